@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(pickplace VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(PICKPLACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PICKPLACE_BUILD_BENCH "Build the benchmarks (needs orocos-kdl)" OFF)
+option(PICKPLACE_BUILD_APPS "Build the pickplace command" ON)
+
+include(cmake/warnings.cmake)
+include(cmake/sanitizers.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tl-expected REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+
+# Robot files compiled in, so --robot NAME works from any folder.
+file(GLOB robot_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/robots/*.yaml)
+string(REPLACE ";" "|" robot_files_joined "${robot_files}")
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp
+          -DSYMBOL=robotFiles -DBASE=${CMAKE_SOURCE_DIR}/robots "-DFILES=${robot_files_joined}"
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${robot_files} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding robot files" VERBATIM)
+
+file(GLOB_RECURSE library_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+add_library(pickplace_lib STATIC ${library_sources} ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp)
+target_include_directories(pickplace_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(pickplace_lib PUBLIC Eigen3::Eigen tl::expected fmt::fmt
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+pickplace_warnings(pickplace_lib)
+
+if(PICKPLACE_BUILD_APPS)
+  include(cmake/web_bundle.cmake)
+  file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/cli/*.cpp
+       ${CMAKE_SOURCE_DIR}/app/studio/*.cpp)
+  add_executable(pickplace ${app_sources} ${PICKPLACE_WEB_BUNDLE_CPP})
+  target_include_directories(pickplace PRIVATE ${CMAKE_SOURCE_DIR}/app)
+  target_link_libraries(pickplace PRIVATE pickplace_lib CLI11::CLI11 nlohmann_json::nlohmann_json
+                        yaml-cpp PkgConfig::HTTPLIB)
+  target_compile_definitions(pickplace PRIVATE PICKPLACE_VERSION="${PROJECT_VERSION}")
+  pickplace_warnings(pickplace)
+endif()
+
+enable_testing()
+add_subdirectory(tests)
+
+if(PICKPLACE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

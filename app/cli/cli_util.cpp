@@ -1,0 +1,108 @@
+#include "cli/cli_util.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include "pickplace/core/rotation.hpp"
+#include "pickplace/core/units.hpp"
+#include "pickplace/io/atomic_file.hpp"
+#include "pickplace/io/robot_file.hpp"
+
+namespace pickplace::cli {
+
+void die(const std::string& message, int code) {
+  std::cerr << "pickplace: " << message << "\n";
+  std::cout.flush();
+  std::exit(code);
+}
+
+void addRobotOption(CLI::App& command, std::string& robot) {
+  robot = kDefaultRobot;
+  command.add_option("--robot", robot, "built-in robot name or robot file (YAML)")
+      ->capture_default_str();
+}
+
+RobotModel loadRobotOrDie(const std::string& name_or_file) { return orDie(loadRobot(name_or_file)); }
+
+std::optional<std::vector<double>> parseNumbers(const std::string& text) {
+  std::string cleaned = text;
+  for (char& c : cleaned) {
+    if (c == ',' || c == '\t' || c == ';') c = ' ';
+  }
+  std::istringstream in(cleaned);
+  std::vector<double> values;
+  std::string token;
+  while (in >> token) {
+    char* end = nullptr;
+    const double value = std::strtod(token.c_str(), &end);
+    if (end == token.c_str() || *end != '\0') return std::nullopt;
+    values.push_back(value);
+  }
+  return values;
+}
+
+Result<std::vector<double>> parseNumberList(const std::string& text, size_t n, const std::string& what) {
+  auto values = parseNumbers(text);
+  if (!values) return fail(fmt::format("{}: '{}' is not a list of numbers", what, text));
+  if (values->size() != n) {
+    return fail(fmt::format("{}: expected {} numbers, got {}", what, n, values->size()));
+  }
+  for (double v : *values) {
+    if (!std::isfinite(v)) return fail(fmt::format("{}: '{}' contains a value that is not finite", what, text));
+  }
+  return *values;
+}
+
+Result<JointVector> parseJointVector(const std::string& text, double scale, const std::string& what) {
+  auto values = parseNumberList(text, kDof, what);
+  if (!values) return tl::unexpected(values.error());
+  JointVector q;
+  for (int i = 0; i < kDof; ++i) q[i] = (*values)[static_cast<size_t>(i)] * scale;
+  return q;
+}
+
+nlohmann::json matrixJson(const Pose& X) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int c = 0; c < 4; ++c) row.push_back(X.matrix()(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json vectorJson(const JointVector& v) {
+  return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size()));
+}
+
+nlohmann::json vectorJson(const Vector3& v) { return nlohmann::json({v.x(), v.y(), v.z()}); }
+
+void writeOutput(const std::string& path, const std::string& contents) {
+  if (path == "-") {
+    std::cout << contents;
+    std::cout.flush();
+    return;
+  }
+  orDie(writeFileAtomically(path, contents), kExitFailure);
+}
+
+std::string formatPose(const Pose& X) {
+  std::string out;
+  const auto& M = X.matrix();
+  for (int r = 0; r < 3; ++r) {
+    out += fmt::format("  [ {:9.6f} {:9.6f} {:9.6f} {:12.6f} ]\n", M(r, 0), M(r, 1), M(r, 2), M(r, 3) * 1e3);
+  }
+  out += fmt::format("  [ {:9.6f} {:9.6f} {:9.6f} {:12.6f} ]   (rotation; position in mm)\n", 0.0, 0.0, 0.0, 1.0);
+  const Vector3 p = X.translation() * 1e3;
+  const Rpy rpy = rpyFromRotation(X.linear());
+  out += fmt::format("position [mm]:          x {:.6f}  y {:.6f}  z {:.6f}\n", p.x(), p.y(), p.z());
+  out += fmt::format("roll-pitch-yaw [deg]:   roll {:.6f}  pitch {:.6f}  yaw {:.6f}\n",
+                     rpy.roll * kRadToDeg, rpy.pitch * kRadToDeg, rpy.yaw * kRadToDeg);
+  return out;
+}
+
+}  // namespace pickplace::cli

@@ -1,0 +1,50 @@
+#pragma once
+// Shared helpers of the CLI: parsing numbers from flags and stdin lines, JSON of poses,
+// output to files (atomically) or stdout, and errors as exit codes.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pickplace/core/error.hpp"
+#include "pickplace/core/types.hpp"
+#include "pickplace/robot/robot_model.hpp"
+
+namespace pickplace::cli {
+
+/// Exit codes: 1 for a failed computation (unreachable, limits), 2 for bad input.
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+/// Prints "pickplace: <message>" on stderr and leaves the command with the code.
+[[noreturn]] void die(const std::string& message, int code = kExitBadInput);
+
+/// Returns the value or dies with its error.
+template <class T>
+T orDie(Result<T> result, int code = kExitBadInput) {
+  if (!result) die(result.error().message, code);
+  if constexpr (!std::is_void_v<T>) return std::move(*result);
+}
+
+/// Adds --robot NAME|FILE (default seed6r) and returns the bound string.
+void addRobotOption(CLI::App& command, std::string& robot);
+RobotModel loadRobotOrDie(const std::string& name_or_file);
+
+/// Numbers separated by commas and/or spaces; nullopt if anything else is there.
+std::optional<std::vector<double>> parseNumbers(const std::string& text);
+/// Exactly n numbers, or an error naming `what`.
+Result<std::vector<double>> parseNumberList(const std::string& text, size_t n, const std::string& what);
+Result<JointVector> parseJointVector(const std::string& text, double scale, const std::string& what);
+
+nlohmann::json matrixJson(const Pose& X);
+nlohmann::json vectorJson(const JointVector& v);
+nlohmann::json vectorJson(const Vector3& v);
+
+/// Writes to a file atomically, or to stdout when path is "-".
+void writeOutput(const std::string& path, const std::string& contents);
+
+/// Pose for people: 4x4 with the position in mm, then position [mm] and rpy [deg].
+std::string formatPose(const Pose& X);
+
+}  // namespace pickplace::cli

@@ -1,0 +1,44 @@
+#pragma once
+// Forward kinematics: the TCP pose, every link frame, the geometric Jacobian. No heap
+// allocation per call; the model is read-only.
+#include <array>
+
+#include "pickplace/core/types.hpp"
+#include "pickplace/robot/robot_model.hpp"
+
+namespace pickplace {
+
+/// Every frame of the chain in the world, for drawing and for the Jacobian.
+struct LinkFrames {
+  /// [0] DH frame 0 (the base frame), [1..6] DH frames 1..6 (6 = flange), [7] the TCP.
+  std::array<Pose, kDof + 2> X_W;
+  /// Joint i's axis (0-based) in the world: a point on it and its unit direction. In the
+  /// modified convention that is frame i+1's z axis, in the standard one frame i's.
+  std::array<Vector3, kDof> axis_point;
+  std::array<Vector3, kDof> axis_direction;
+
+  const Pose& tcp() const { return X_W[kDof + 1]; }
+  const Pose& flange() const { return X_W[kDof]; }
+};
+
+/// The transform of one DH row at joint angle q (theta = q + offset): X_{i-1,i}.
+Pose dhTransform(const RobotModel& model, int joint, double q);
+
+/// X_WT = X_WB * X_B6(q) * X_FT.
+Pose forwardKinematics(const RobotModel& model, const JointVector& q);
+
+/// X_B6: the flange in the base frame, without base and tool frames.
+Pose chainPose(const RobotModel& model, const JointVector& q);
+
+void computeLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out);
+LinkFrames linkFrames(const RobotModel& model, const JointVector& q);
+
+/// Geometric Jacobian of the TCP in the world frame: [v; w] = J qd.
+Jacobian jacobian(const RobotModel& model, const JointVector& q);
+Jacobian jacobian(const LinkFrames& frames);
+
+/// Yoshikawa's measure sqrt(det(J J^T)); zero at a singularity.
+double manipulability(const Jacobian& J);
+double manipulability(const RobotModel& model, const JointVector& q);
+
+}  // namespace pickplace

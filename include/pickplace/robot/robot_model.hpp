@@ -1,0 +1,94 @@
+#pragma once
+// The robot: six revolute joints on a Denavit-Hartenberg chain, their limits, and the frames
+// that place the chain in the world and the TCP on the flange. Immutable after construction.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "pickplace/core/error.hpp"
+#include "pickplace/core/types.hpp"
+
+namespace pickplace {
+
+enum class DhConvention {
+  /// Craig: row i is RotX(alpha_{i-1}) TransX(a_{i-1}) RotZ(theta_i) TransZ(d_i); joint i turns
+  /// about z_i.
+  Modified,
+  /// Classic: row i is RotZ(theta_i) TransZ(d_i) TransX(a_i) RotX(alpha_i); joint i turns about
+  /// z_{i-1}.
+  Standard,
+};
+
+/// One DH row in SI. In the modified convention alpha and a are alpha_{i-1} and a_{i-1}.
+struct DhRow {
+  double alpha = 0;         ///< rad
+  double a = 0;             ///< m
+  double d = 0;             ///< m
+  double theta_offset = 0;  ///< rad: theta_i = q_i + theta_offset
+};
+
+struct JointLimits {
+  double min = -kPiLimit;       ///< rad
+  double max = kPiLimit;        ///< rad
+  double max_velocity = 1;      ///< rad/s, > 0
+  double max_acceleration = 1;  ///< rad/s^2, > 0
+  double max_jerk = 1;          ///< rad/s^3, > 0
+  static constexpr double kPiLimit = 3.14159265358979323846;
+};
+
+struct JointSpec {
+  std::string name;
+  DhRow dh;
+  JointLimits limits;
+};
+
+/// Everything that describes a robot, as plain fields. RobotModel validates it once.
+struct RobotSpec {
+  std::string name;
+  DhConvention convention = DhConvention::Modified;
+  std::vector<JointSpec> joints;       ///< exactly kDof
+  Pose X_WB = Pose::Identity();        ///< base B in the world W
+  Pose X_FT = Pose::Identity();        ///< TCP T in the flange F (the last DH frame)
+  std::map<std::string, JointVector> named_poses;  ///< "home" at least (q = 0 when absent)
+};
+
+class RobotModel {
+ public:
+  /// Validates the spec: kDof joints, finite values, min <= max, positive velocity,
+  /// acceleration and jerk limits, orthonormal frames, named poses within limits. The message
+  /// names the joint and the field, e.g. "joint 3 (elbow): max_velocity must be > 0, got -1".
+  static Result<RobotModel> create(RobotSpec spec);
+
+  const std::string& name() const { return spec_.name; }
+  DhConvention convention() const { return spec_.convention; }
+  const JointSpec& joint(int i) const { return spec_.joints[static_cast<size_t>(i)]; }
+  const DhRow& dh(int i) const { return joint(i).dh; }
+  const JointLimits& limits(int i) const { return joint(i).limits; }
+  const Pose& baseFrame() const { return spec_.X_WB; }  ///< X_WB
+  const Pose& toolFrame() const { return spec_.X_FT; }  ///< X_FT
+  const std::map<std::string, JointVector>& namedPoses() const { return spec_.named_poses; }
+  JointVector home() const { return spec_.named_poses.at("home"); }
+  const RobotSpec& spec() const { return spec_; }
+  /// cos and sin of each row's alpha, computed once (the FK hot path needs them every call).
+  double cosAlpha(int i) const { return cos_alpha_[static_cast<size_t>(i)]; }
+  double sinAlpha(int i) const { return sin_alpha_[static_cast<size_t>(i)]; }
+
+  JointVector minPositions() const;
+  JointVector maxPositions() const;
+  JointVector maxVelocities() const;
+  JointVector maxAccelerations() const;
+  JointVector maxJerks() const;
+
+  /// True when every joint lies within [min - tol, max + tol].
+  bool withinLimits(const JointVector& q, double tol = 1e-12) const;
+
+  /// A copy with other base and tool frames (validated the same way).
+  Result<RobotModel> withFrames(const Pose& X_WB, const Pose& X_FT) const;
+
+ private:
+  explicit RobotModel(RobotSpec spec);
+  RobotSpec spec_;
+  std::array<double, kDof> cos_alpha_{}, sin_alpha_{};
+};
+
+}  // namespace pickplace

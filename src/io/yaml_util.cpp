@@ -1,0 +1,149 @@
+#include "yaml_util.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pickplace::yaml {
+
+std::string Context::where(const YAML::Mark& mark, std::string_view field) const {
+  std::string out = source_;
+  if (!mark.is_null()) out += fmt::format(":{}:{}", mark.line + 1, mark.column + 1);
+  if (!field.empty()) out += fmt::format(": {}", field);
+  return out;
+}
+
+std::string Context::where(const YAML::Node& node, std::string_view field) const {
+  return where(node ? node.Mark() : YAML::Mark::null_mark(), field);
+}
+
+tl::unexpected<Error> Context::error(const YAML::Node& node, std::string_view field,
+                                     std::string_view reason) const {
+  return fail(fmt::format("{}: {}", where(node, field), reason));
+}
+
+Result<void> Context::requireMap(const YAML::Node& node, std::string_view field) const {
+  if (!node.IsMap()) return error(node, field, "expected a mapping (key: value)");
+  return {};
+}
+
+Result<void> Context::requireSequence(const YAML::Node& node, std::string_view field) const {
+  if (!node.IsSequence()) return error(node, field, "expected a list");
+  return {};
+}
+
+Result<void> Context::checkKeys(const YAML::Node& map, std::string_view field,
+                                std::initializer_list<std::string_view> allowed) const {
+  if (auto ok = requireMap(map, field); !ok) return ok;
+  for (const auto& item : map) {
+    const std::string key = item.first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string reason = fmt::format("unknown key '{}'", key);
+    if (const std::string near = suggest(key, allowed); !near.empty()) {
+      reason += fmt::format(" (did you mean '{}'?)", near);
+    } else {
+      std::vector<std::string> names(allowed.begin(), allowed.end());
+      reason += fmt::format(" (expected one of: {})", fmt::join(names, ", "));
+    }
+    return fail(fmt::format("{}: {}", where(item.first, child(field, key)), reason));
+  }
+  return {};
+}
+
+Result<double> Context::number(const YAML::Node& node, std::string_view field) const {
+  if (!node) return fail(fmt::format("{}: {}: missing", source_, field));
+  if (!node.IsScalar()) return error(node, field, "expected a number");
+  const std::string& text = node.Scalar();
+  double value = 0;
+  try {
+    size_t used = 0;
+    value = std::stod(text, &used);
+    if (used != text.size()) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    return error(node, field, fmt::format("expected a number, got '{}'", text));
+  }
+  if (!std::isfinite(value)) return error(node, field, fmt::format("'{}' is not finite", text));
+  return value;
+}
+
+Result<std::string> Context::string(const YAML::Node& node, std::string_view field) const {
+  if (!node) return fail(fmt::format("{}: {}: missing", source_, field));
+  if (!node.IsScalar()) return error(node, field, "expected a text value");
+  return node.Scalar();
+}
+
+Result<bool> Context::boolean(const YAML::Node& node, std::string_view field) const {
+  if (!node) return fail(fmt::format("{}: {}: missing", source_, field));
+  bool value = false;
+  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
+    return error(node, field, "expected true or false");
+  }
+  return value;
+}
+
+Result<std::vector<double>> Context::numbers(const YAML::Node& node, std::string_view field,
+                                             int size) const {
+  if (!node) return fail(fmt::format("{}: {}: missing", source_, field));
+  if (!node.IsSequence()) {
+    return error(node, field,
+                 size >= 0 ? fmt::format("expected a list of {} numbers", size) : "expected a list");
+  }
+  if (size >= 0 && node.size() != static_cast<size_t>(size)) {
+    return error(node, field, fmt::format("expected {} numbers, got {}", size, node.size()));
+  }
+  std::vector<double> out;
+  for (size_t i = 0; i < node.size(); ++i) {
+    auto value = number(node[i], child(field, i));
+    if (!value) return tl::unexpected(value.error());
+    out.push_back(*value);
+  }
+  return out;
+}
+
+Result<YAML::Node> parse(std::string_view text, const Context& context) {
+  try {
+    return YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    return fail(fmt::format("{}: {}", context.where(e.mark, ""), e.msg));
+  }
+}
+
+namespace {
+size_t editDistance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
+
+std::string suggest(std::string_view word, std::initializer_list<std::string_view> candidates) {
+  std::string best;
+  size_t best_distance = std::numeric_limits<size_t>::max();
+  for (auto candidate : candidates) {
+    const size_t d = editDistance(word, candidate);
+    if (d < best_distance) {
+      best_distance = d;
+      best = candidate;
+    }
+  }
+  return best_distance <= std::max<size_t>(2, word.size() / 3) ? best : std::string();
+}
+
+std::string child(std::string_view field, std::string_view key) {
+  return field.empty() ? std::string(key) : fmt::format("{}.{}", field, key);
+}
+
+std::string child(std::string_view field, size_t index) { return fmt::format("{}[{}]", field, index); }
+
+}  // namespace pickplace::yaml
