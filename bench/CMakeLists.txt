@@ -1,0 +1,10 @@
+# Benchmarks, side by side with orocos-kdl. Built on the distribution's flags (no -march=native):
+# Debian's KDL crashes in its destructors when Eigen's alignment differs from its own.
+find_package(benchmark REQUIRED)
+find_package(orocos_kdl REQUIRED)
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(pickplace_bench ${bench_sources})
+target_include_directories(pickplace_bench PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/app
+                           ${CMAKE_CURRENT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(pickplace_bench PRIVATE pickplace_lib benchmark::benchmark_main
+                      ${orocos_kdl_LIBRARIES} nlohmann_json::nlohmann_json)

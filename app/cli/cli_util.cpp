@@ -26,7 +26,9 @@ void addRobotOption(CLI::App& command, std::string& robot) {
       ->capture_default_str();
 }
 
-RobotModel loadRobotOrDie(const std::string& name_or_file) { return orDie(loadRobot(name_or_file)); }
+RobotModel loadRobotOrDie(const std::string& name_or_file) {
+  return orDie(loadRobot(name_or_file));
+}
 
 std::optional<std::vector<double>> parseNumbers(const std::string& text) {
   std::string cleaned = text;
@@ -45,19 +47,22 @@ std::optional<std::vector<double>> parseNumbers(const std::string& text) {
   return values;
 }
 
-Result<std::vector<double>> parseNumberList(const std::string& text, size_t n, const std::string& what) {
+Result<std::vector<double>> parseNumberList(const std::string& text, size_t n,
+                                            const std::string& what) {
   auto values = parseNumbers(text);
   if (!values) return fail(fmt::format("{}: '{}' is not a list of numbers", what, text));
   if (values->size() != n) {
     return fail(fmt::format("{}: expected {} numbers, got {}", what, n, values->size()));
   }
   for (double v : *values) {
-    if (!std::isfinite(v)) return fail(fmt::format("{}: '{}' contains a value that is not finite", what, text));
+    if (!std::isfinite(v))
+      return fail(fmt::format("{}: '{}' contains a value that is not finite", what, text));
   }
   return *values;
 }
 
-Result<JointVector> parseJointVector(const std::string& text, double scale, const std::string& what) {
+Result<JointVector> parseJointVector(const std::string& text, double scale,
+                                     const std::string& what) {
   auto values = parseNumberList(text, kDof, what);
   if (!values) return tl::unexpected(values.error());
   JointVector q;
@@ -79,7 +84,9 @@ nlohmann::json vectorJson(const JointVector& v) {
   return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size()));
 }
 
-nlohmann::json vectorJson(const Vector3& v) { return nlohmann::json({v.x(), v.y(), v.z()}); }
+nlohmann::json vectorJson(const Vector3& v) {
+  return nlohmann::json({v.x(), v.y(), v.z()});
+}
 
 void writeOutput(const std::string& path, const std::string& contents) {
   if (path == "-") {
@@ -94,9 +101,11 @@ std::string formatPose(const Pose& X) {
   std::string out;
   const auto& M = X.matrix();
   for (int r = 0; r < 3; ++r) {
-    out += fmt::format("  [ {:9.6f} {:9.6f} {:9.6f} {:12.6f} ]\n", M(r, 0), M(r, 1), M(r, 2), M(r, 3) * 1e3);
+    out += fmt::format("  [ {:9.6f} {:9.6f} {:9.6f} {:12.6f} ]\n", M(r, 0), M(r, 1), M(r, 2),
+                       M(r, 3) * 1e3);
   }
-  out += fmt::format("  [ {:9.6f} {:9.6f} {:9.6f} {:12.6f} ]   (rotation; position in mm)\n", 0.0, 0.0, 0.0, 1.0);
+  out += fmt::format("  [ {:9.6f} {:9.6f} {:9.6f} {:12.6f} ]   (rotation; position in mm)\n", 0.0,
+                     0.0, 0.0, 1.0);
   const Vector3 p = X.translation() * 1e3;
   const Rpy rpy = rpyFromRotation(X.linear());
   out += fmt::format("position [mm]:          x {:.6f}  y {:.6f}  z {:.6f}\n", p.x(), p.y(), p.z());

@@ -34,8 +34,10 @@ RobotModel loadRobotOrDie(const std::string& name_or_file);
 /// Numbers separated by commas and/or spaces; nullopt if anything else is there.
 std::optional<std::vector<double>> parseNumbers(const std::string& text);
 /// Exactly n numbers, or an error naming `what`.
-Result<std::vector<double>> parseNumberList(const std::string& text, size_t n, const std::string& what);
-Result<JointVector> parseJointVector(const std::string& text, double scale, const std::string& what);
+Result<std::vector<double>> parseNumberList(const std::string& text, size_t n,
+                                            const std::string& what);
+Result<JointVector> parseJointVector(const std::string& text, double scale,
+                                     const std::string& what);
 
 nlohmann::json matrixJson(const Pose& X);
 nlohmann::json vectorJson(const JointVector& v);

@@ -4,12 +4,12 @@
 
 namespace pickplace::cli {
 
-void addRobotCommand(CLI::App& app);     // robot_command.cpp
-void addFkCommand(CLI::App& app);        // fk_command.cpp
-void addIkCommand(CLI::App& app);        // ik_command.cpp
-void addTrajCommand(CLI::App& app);      // traj_command.cpp
-void addPlanCommands(CLI::App& app);     // plan_command.cpp: plan, simulate, new
-void addServeCommand(CLI::App& app);     // serve_command.cpp
-void addDiagramCommand(CLI::App& app);   // diagram_command.cpp
+void addRobotCommand(CLI::App& app);    // robot_command.cpp
+void addFkCommand(CLI::App& app);       // fk_command.cpp
+void addIkCommand(CLI::App& app);       // ik_command.cpp
+void addTrajCommand(CLI::App& app);     // traj_command.cpp
+void addPlanCommands(CLI::App& app);    // plan_command.cpp: plan, simulate, new
+void addServeCommand(CLI::App& app);    // serve_command.cpp
+void addDiagramCommand(CLI::App& app);  // diagram_command.cpp
 
 }  // namespace pickplace::cli

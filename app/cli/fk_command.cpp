@@ -50,7 +50,8 @@ int runBatch(const RobotModel& model, const FkOptions& options) {
     auto q = parseJointVector(line, scale, fmt::format("line {}", line_number));
     if (!q) {
       any_error = true;
-      std::cout << nlohmann::json{{"error", q.error().message}, {"line", line_number}}.dump() << "\n";
+      std::cout << nlohmann::json{{"error", q.error().message}, {"line", line_number}}.dump()
+                << "\n";
       continue;
     }
     std::cout << fkJson(model, *q, options.frames).dump() << "\n";
@@ -61,12 +62,15 @@ int runBatch(const RobotModel& model, const FkOptions& options) {
 }  // namespace
 
 void addFkCommand(CLI::App& app) {
-  auto* fk = app.add_subcommand("fk", "forward kinematics: the TCP pose in the world for joint values");
+  auto* fk =
+      app.add_subcommand("fk", "forward kinematics: the TCP pose in the world for joint values");
   auto options = std::make_shared<FkOptions>();
   addRobotOption(*fk, options->robot);
   fk->add_flag("--deg", options->deg, "joint values in degrees (default radians)");
-  fk->add_flag("--json", options->json, "JSON: matrix (4x4 row-major, m), position [m], rpy [rad], quaternion (w,x,y,z)");
-  fk->add_flag("--frames", options->frames, "with --json/--batch: every link frame as a 4x4 matrix");
+  fk->add_flag("--json", options->json,
+               "JSON: matrix (4x4 row-major, m), position [m], rpy [rad], quaternion (w,x,y,z)");
+  fk->add_flag("--frames", options->frames,
+               "with --json/--batch: every link frame as a 4x4 matrix");
   fk->add_flag("--batch", options->batch,
                "read one joint vector per line from stdin, print one JSON object per line");
   fk->add_option("Q", options->q, "six joint values (rad, or deg with --deg)");

@@ -17,8 +17,11 @@ nlohmann::json robotJson(const RobotModel& model) {
   nlohmann::json j;
   j["name"] = model.name();
   j["convention"] = model.convention() == DhConvention::Modified ? "modified" : "standard";
-  j["units"] = {{"length", "m"}, {"angle", "rad"}, {"velocity", "rad/s"},
-                {"acceleration", "rad/s^2"}, {"jerk", "rad/s^3"}};
+  j["units"] = {{"length", "m"},
+                {"angle", "rad"},
+                {"velocity", "rad/s"},
+                {"acceleration", "rad/s^2"},
+                {"jerk", "rad/s^3"}};
   j["joints"] = nlohmann::json::array();
   for (int i = 0; i < kDof; ++i) {
     const JointSpec& joint = model.joint(i);
@@ -44,17 +47,20 @@ nlohmann::json robotJson(const RobotModel& model) {
 
 std::string robotText(const RobotModel& model) {
   const bool modified = model.convention() == DhConvention::Modified;
-  std::string out = fmt::format("robot {} ({} DH)\n\n", model.name(), modified ? "modified (Craig)" : "standard");
+  std::string out =
+      fmt::format("robot {} ({} DH)\n\n", model.name(), modified ? "modified (Craig)" : "standard");
   out += modified ? "  i  name          alpha_{i-1}[deg]  a_{i-1}[mm]   d_i[mm]  offset[deg]"
                   : "  i  name          alpha_i[deg]      a_i[mm]       d_i[mm]  offset[deg]";
   out += "   min[deg]   max[deg]  vmax[deg/s]  amax[deg/s^2]  jmax[deg/s^3]\n";
   for (int i = 0; i < kDof; ++i) {
     const JointSpec& j = model.joint(i);
-    out += fmt::format("  {}  {:<12} {:>12.4f} {:>14.3f} {:>9.3f} {:>12.4f} {:>10.2f} {:>10.2f} {:>12.2f} {:>14.2f} {:>14.2f}\n",
-                       i + 1, j.name, j.dh.alpha * kRadToDeg, j.dh.a * 1e3, j.dh.d * 1e3,
-                       j.dh.theta_offset * kRadToDeg, j.limits.min * kRadToDeg, j.limits.max * kRadToDeg,
-                       j.limits.max_velocity * kRadToDeg, j.limits.max_acceleration * kRadToDeg,
-                       j.limits.max_jerk * kRadToDeg);
+    out += fmt::format(
+        "  {}  {:<12} {:>12.4f} {:>14.3f} {:>9.3f} {:>12.4f} {:>10.2f} {:>10.2f} {:>12.2f} "
+        "{:>14.2f} {:>14.2f}\n",
+        i + 1, j.name, j.dh.alpha * kRadToDeg, j.dh.a * 1e3, j.dh.d * 1e3,
+        j.dh.theta_offset * kRadToDeg, j.limits.min * kRadToDeg, j.limits.max * kRadToDeg,
+        j.limits.max_velocity * kRadToDeg, j.limits.max_acceleration * kRadToDeg,
+        j.limits.max_jerk * kRadToDeg);
   }
   out += "\nnamed poses [deg]:\n";
   for (const auto& [name, q] : model.namedPoses()) {

@@ -27,9 +27,13 @@ Rpy rpyFromRotation(const Rotation& R) {
   return rpy;
 }
 
-Quaternion quaternionFromRotation(const Rotation& R) { return Quaternion(R).normalized(); }
+Quaternion quaternionFromRotation(const Rotation& R) {
+  return Quaternion(R).normalized();
+}
 
-Rotation rotationFromQuaternion(const Quaternion& q) { return q.normalized().toRotationMatrix(); }
+Rotation rotationFromQuaternion(const Quaternion& q) {
+  return q.normalized().toRotationMatrix();
+}
 
 Pose poseFromXyzRpy(const Vector3& xyz, const Rpy& rpy) {
   Pose X = Pose::Identity();

@@ -22,19 +22,22 @@ Result<UnitScale> readUnits(const YAML::Node& root, const yaml::Context& ctx) {
   UnitScale scale;
   const YAML::Node units = root["units"];
   if (!units) return scale;
-  if (auto ok = ctx.checkKeys(units, "units", {"length", "angle"}); !ok) return tl::unexpected(ok.error());
+  if (auto ok = ctx.checkKeys(units, "units", {"length", "angle"}); !ok)
+    return tl::unexpected(ok.error());
   if (units["length"]) {
     auto text = ctx.string(units["length"], "units.length");
     if (!text) return tl::unexpected(text.error());
     auto unit = parseLengthUnit(*text);
-    if (!unit) return ctx.error(units["length"], "units.length", fmt::format("'{}' is not mm or m", *text));
+    if (!unit)
+      return ctx.error(units["length"], "units.length", fmt::format("'{}' is not mm or m", *text));
     scale.length = toSi(*unit);
   }
   if (units["angle"]) {
     auto text = ctx.string(units["angle"], "units.angle");
     if (!text) return tl::unexpected(text.error());
     auto unit = parseAngleUnit(*text);
-    if (!unit) return ctx.error(units["angle"], "units.angle", fmt::format("'{}' is not deg or rad", *text));
+    if (!unit)
+      return ctx.error(units["angle"], "units.angle", fmt::format("'{}' is not deg or rad", *text));
     scale.angle = toSi(*unit);
   }
   return scale;
@@ -123,8 +126,9 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
   auto parsed = yaml::parse(text, ctx);
   if (!parsed) return tl::unexpected(parsed.error());
   const YAML::Node root = *parsed;
-  if (auto ok = ctx.checkKeys(root, "", {"name", "units", "convention", "joints", "base", "tool", "poses",
-                                          "description"});
+  if (auto ok = ctx.checkKeys(
+          root, "",
+          {"name", "units", "convention", "joints", "base", "tool", "poses", "description"});
       !ok) {
     return tl::unexpected(ok.error());
   }
@@ -151,7 +155,8 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
   if (!joints) return ctx.error(root, "joints", "missing");
   if (auto ok = ctx.requireSequence(joints, "joints"); !ok) return tl::unexpected(ok.error());
   if (joints.size() != static_cast<size_t>(kDof)) {
-    return ctx.error(joints, "joints", fmt::format("expected {} joints, got {}", kDof, joints.size()));
+    return ctx.error(joints, "joints",
+                     fmt::format("expected {} joints, got {}", kDof, joints.size()));
   }
   for (size_t i = 0; i < joints.size(); ++i) {
     auto joint = readJoint(joints[i], i, ctx, *scale);

@@ -87,8 +87,9 @@ Result<std::vector<double>> Context::numbers(const YAML::Node& node, std::string
                                              int size) const {
   if (!node) return fail(fmt::format("{}: {}: missing", source_, field));
   if (!node.IsSequence()) {
-    return error(node, field,
-                 size >= 0 ? fmt::format("expected a list of {} numbers", size) : "expected a list");
+    return error(
+        node, field,
+        size >= 0 ? fmt::format("expected a list of {} numbers", size) : "expected a list");
   }
   if (size >= 0 && node.size() != static_cast<size_t>(size)) {
     return error(node, field, fmt::format("expected {} numbers, got {}", size, node.size()));
@@ -144,6 +145,8 @@ std::string child(std::string_view field, std::string_view key) {
   return field.empty() ? std::string(key) : fmt::format("{}.{}", field, key);
 }
 
-std::string child(std::string_view field, size_t index) { return fmt::format("{}[{}]", field, index); }
+std::string child(std::string_view field, size_t index) {
+  return fmt::format("{}[{}]", field, index);
+}
 
 }  // namespace pickplace::yaml

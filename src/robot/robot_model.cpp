@@ -16,7 +16,8 @@ std::string jointLabel(size_t index, const JointSpec& joint) {
 }
 
 Result<void> checkFinite(const std::string& where, const char* field, double value) {
-  if (!std::isfinite(value)) return fail(fmt::format("{}: {} must be a finite number", where, field));
+  if (!std::isfinite(value))
+    return fail(fmt::format("{}: {} must be a finite number", where, field));
   return {};
 }
 
@@ -36,11 +37,12 @@ Result<void> checkJoint(size_t index, const JointSpec& joint) {
     if (auto ok = checkFinite(where, field, value); !ok) return ok;
   }
   if (lim.min > lim.max) {
-    return fail(fmt::format("{}: min ({} rad) is greater than max ({} rad)", where, lim.min, lim.max));
+    return fail(
+        fmt::format("{}: min ({} rad) is greater than max ({} rad)", where, lim.min, lim.max));
   }
-  for (auto [field, value] : {std::pair{"max_velocity", lim.max_velocity},
-                              std::pair{"max_acceleration", lim.max_acceleration},
-                              std::pair{"max_jerk", lim.max_jerk}}) {
+  for (auto [field, value] :
+       {std::pair{"max_velocity", lim.max_velocity},
+        std::pair{"max_acceleration", lim.max_acceleration}, std::pair{"max_jerk", lim.max_jerk}}) {
     if (auto ok = checkPositive(where, field, value); !ok) return ok;
   }
   return {};
@@ -89,11 +91,11 @@ Result<RobotModel> RobotModel::create(RobotSpec spec) {
   return model;
 }
 
-#define PICKPLACE_JOINT_VECTOR(method, field)                          \
-  JointVector RobotModel::method() const {                             \
-    JointVector v;                                                     \
-    for (int i = 0; i < kDof; ++i) v[i] = limits(i).field;             \
-    return v;                                                          \
+#define PICKPLACE_JOINT_VECTOR(method, field)              \
+  JointVector RobotModel::method() const {                 \
+    JointVector v;                                         \
+    for (int i = 0; i < kDof; ++i) v[i] = limits(i).field; \
+    return v;                                              \
   }
 PICKPLACE_JOINT_VECTOR(minPositions, min)
 PICKPLACE_JOINT_VECTOR(maxPositions, max)

@@ -14,7 +14,8 @@ using test::robot;
 void expectPose(const Pose& X, const Eigen::Matrix<double, 3, 4>& expected_mm, double rot_tol,
                 double pos_tol_mm) {
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(X.matrix()(r, c), expected_mm(r, c), rot_tol) << r << "," << c;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(X.matrix()(r, c), expected_mm(r, c), rot_tol) << r << "," << c;
     EXPECT_NEAR(X.translation()[r] * 1e3, expected_mm(r, 3), pos_tol_mm) << "row " << r;
   }
 }

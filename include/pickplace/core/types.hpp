@@ -9,8 +9,8 @@ namespace pickplace {
 /// pickplace plans for 6-DOF arms; fixed sizes keep every hot path free of heap allocation.
 inline constexpr int kDof = 6;
 
-using JointVector = Eigen::Matrix<double, kDof, 1>;   ///< q [rad], qd [rad/s], qdd [rad/s^2]
-using Jacobian = Eigen::Matrix<double, 6, kDof>;      ///< rows vx, vy, vz, wx, wy, wz
+using JointVector = Eigen::Matrix<double, kDof, 1>;  ///< q [rad], qd [rad/s], qdd [rad/s^2]
+using Jacobian = Eigen::Matrix<double, 6, kDof>;     ///< rows vx, vy, vz, wx, wy, wz
 using Vector3 = Eigen::Vector3d;
 using Rotation = Eigen::Matrix3d;
 using Quaternion = Eigen::Quaterniond;

@@ -15,8 +15,12 @@ enum class LengthUnit { Millimetre, Metre };
 enum class AngleUnit { Degree, Radian };
 
 /// Factor that turns a value in the unit into SI (m or rad).
-constexpr double toSi(LengthUnit unit) { return unit == LengthUnit::Millimetre ? 1e-3 : 1.0; }
-constexpr double toSi(AngleUnit unit) { return unit == AngleUnit::Degree ? kDegToRad : 1.0; }
+constexpr double toSi(LengthUnit unit) {
+  return unit == LengthUnit::Millimetre ? 1e-3 : 1.0;
+}
+constexpr double toSi(AngleUnit unit) {
+  return unit == AngleUnit::Degree ? kDegToRad : 1.0;
+}
 
 /// "mm" | "m" and "deg" | "rad"; nullopt for anything else.
 std::optional<LengthUnit> parseLengthUnit(std::string_view text);

@@ -63,9 +63,9 @@ struct IkResult {
   std::array<IkSolution, kMaxIkSolutions> solutions{};
   int count = 0;
   IkFailure failure = IkFailure::None;
-  double out_of_reach_by = 0;  ///< m, for OutOfReach
-  int iterations = 0;          ///< numeric solver only
-  double position_error = 0;   ///< m, of the best solution (numeric solver)
+  double out_of_reach_by = 0;    ///< m, for OutOfReach
+  int iterations = 0;            ///< numeric solver only
+  double position_error = 0;     ///< m, of the best solution (numeric solver)
   double orientation_error = 0;  ///< rad, of the best solution (numeric solver)
 
   const IkSolution* begin() const { return solutions.data(); }

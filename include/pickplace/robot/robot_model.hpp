@@ -46,9 +46,9 @@ struct JointSpec {
 struct RobotSpec {
   std::string name;
   DhConvention convention = DhConvention::Modified;
-  std::vector<JointSpec> joints;       ///< exactly kDof
-  Pose X_WB = Pose::Identity();        ///< base B in the world W
-  Pose X_FT = Pose::Identity();        ///< TCP T in the flange F (the last DH frame)
+  std::vector<JointSpec> joints;                   ///< exactly kDof
+  Pose X_WB = Pose::Identity();                    ///< base B in the world W
+  Pose X_FT = Pose::Identity();                    ///< TCP T in the flange F (the last DH frame)
   std::map<std::string, JointVector> named_poses;  ///< "home" at least (q = 0 when absent)
 };
 

@@ -1,0 +1,60 @@
+# pickplace: `make run` sets up, builds and runs the main job; `make test` runs every test.
+BUILD       ?= build
+ASAN_BUILD  ?= build-asan
+BENCH_BUILD ?= build-bench
+JOBS        ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+.PHONY: all setup build test test-unit test-asan bench run docs format format-check web clean
+
+all: build
+
+setup:
+	@bash scripts/setup.sh
+
+web: setup
+	@bash scripts/build_web.sh
+
+$(BUILD)/build.ninja:
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS)
+
+build: setup web $(BUILD)/build.ninja
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build format-check
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE deep
+	$(MAKE) test-asan
+
+test-asan: setup
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPICKPLACE_SANITIZE=ON \
+	  -DPICKPLACE_BUILD_APPS=OFF
+	cmake --build $(ASAN_BUILD) -j $(JOBS) --target unit_tests
+	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS) -L unit -LE deep
+
+test-deep: build
+	cd $(BUILD) && ctest --output-on-failure -L deep
+
+bench: setup
+	cmake -S . -B $(BENCH_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPICKPLACE_BUILD_BENCH=ON
+	cmake --build $(BENCH_BUILD) -j $(JOBS)
+	$(BENCH_BUILD)/bin/pickplace_bench --benchmark_min_time=0.2
+
+run: build
+	$(BUILD)/bin/pickplace robot show
+	@echo
+	$(BUILD)/bin/pickplace fk 0 0 0 0 0 0
+
+docs: build
+	bash scripts/make_docs.sh
+
+format:
+	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
+
+format-check:
+	@bad=$$(git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run -Werror 2>&1 | grep -c warning || true); \
+	if [ "$$bad" != "0" ]; then echo "clang-format: files need formatting (run 'make format'):"; \
+	  git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run 2>&1 | grep warning | cut -d: -f1 | sort -u; exit 1; fi
+
+clean:
+	rm -rf $(BUILD) $(ASAN_BUILD) $(BENCH_BUILD)
