@@ -22,7 +22,7 @@ build: setup web $(BUILD)/build.ninja
 	cmake --build $(BUILD) -j $(JOBS)
 
 test: build format-check
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE deep
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	$(MAKE) test-asan
 
 test-asan: setup
@@ -30,10 +30,10 @@ test-asan: setup
 	  -DPICKPLACE_BUILD_APPS=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS) --target unit_tests
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --output-on-failure -j $(JOBS) -L unit -LE deep
+	  ctest --output-on-failure -j $(JOBS) -L unit
 
 test-deep: build
-	cd $(BUILD) && ctest --output-on-failure -L deep
+	cd $(BUILD) && PICKPLACE_DEEP=1 ctest --output-on-failure -L unit
 
 bench: setup
 	cmake -S . -B $(BENCH_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPICKPLACE_BUILD_BENCH=ON

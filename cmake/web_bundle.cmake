@@ -1,6 +1,8 @@
 # The studio's web bundle (web/dist, built by esbuild) embedded into the binary.
 # When the bundle has not been built, an empty table is embedded and `serve` says so.
-file(GLOB web_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/web/dist/*)
+# GLOB_RECURSE with CONFIGURE_DEPENDS: the list is re-checked at every build, so a bundle built
+# after configuring (scripts/build_web.sh runs before the build in the Makefile) is picked up.
+file(GLOB_RECURSE web_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/web/dist/*)
 string(REPLACE ";" "|" web_files_joined "${web_files}")
 set(PICKPLACE_WEB_BUNDLE_CPP ${CMAKE_BINARY_DIR}/generated/embedded_web.cpp)
 add_custom_command(

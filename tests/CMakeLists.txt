@@ -10,6 +10,7 @@ gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 # CLI end-to-end tests: each tests/cli/*.sh runs against the built binary.
 if(PICKPLACE_BUILD_APPS)
   file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+  list(FILTER cli_tests EXCLUDE REGEX "/lib\\.sh$")
   foreach(script ${cli_tests})
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME cli.${name} COMMAND bash ${script})

@@ -1,6 +1,5 @@
 #include "pickplace/core/rotation.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace pickplace {
@@ -14,9 +13,10 @@ Rotation rotationFromRpy(const Rpy& rpy) {
 
 Rpy rpyFromRotation(const Rotation& R) {
   Rpy rpy;
-  const double sp = std::clamp(-R(2, 0), -1.0, 1.0);
-  rpy.pitch = std::asin(sp);
-  if (std::abs(sp) > 1.0 - 1e-12) {
+  // atan2 instead of asin(-R20): asin loses half the digits near pitch = +-pi/2.
+  const double cp = std::hypot(R(0, 0), R(1, 0));
+  rpy.pitch = std::atan2(-R(2, 0), cp);
+  if (cp < 1e-12) {
     // Gimbal lock: only roll - yaw (pitch = +pi/2) or roll + yaw (pitch = -pi/2) is defined.
     rpy.roll = 0.0;
     rpy.yaw = std::atan2(-R(0, 1), R(1, 1));

@@ -154,14 +154,14 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
   const YAML::Node joints = root["joints"];
   if (!joints) return ctx.error(root, "joints", "missing");
   if (auto ok = ctx.requireSequence(joints, "joints"); !ok) return tl::unexpected(ok.error());
-  if (joints.size() != static_cast<size_t>(kDof)) {
-    return ctx.error(joints, "joints",
-                     fmt::format("expected {} joints, got {}", kDof, joints.size()));
-  }
   for (size_t i = 0; i < joints.size(); ++i) {
     auto joint = readJoint(joints[i], i, ctx, *scale);
     if (!joint) return tl::unexpected(joint.error());
     spec.joints.push_back(*joint);
+  }
+  if (joints.size() != static_cast<size_t>(kDof)) {
+    return ctx.error(joints, "joints",
+                     fmt::format("expected {} joints, got {}", kDof, joints.size()));
   }
   if (root["base"]) {
     auto X = readFrame(root["base"], "base", ctx, *scale);

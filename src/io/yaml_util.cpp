@@ -141,6 +141,19 @@ std::string suggest(std::string_view word, std::initializer_list<std::string_vie
   return best_distance <= std::max<size_t>(2, word.size() / 3) ? best : std::string();
 }
 
+std::string suggest(std::string_view word, const std::vector<std::string>& candidates) {
+  std::string best;
+  size_t best_distance = std::numeric_limits<size_t>::max();
+  for (const auto& candidate : candidates) {
+    const size_t d = editDistance(word, candidate);
+    if (d < best_distance) {
+      best_distance = d;
+      best = candidate;
+    }
+  }
+  return best_distance <= std::max<size_t>(2, word.size() / 3) ? best : std::string();
+}
+
 std::string child(std::string_view field, std::string_view key) {
   return field.empty() ? std::string(key) : fmt::format("{}.{}", field, key);
 }

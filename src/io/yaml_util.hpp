@@ -45,6 +45,7 @@ Result<YAML::Node> parse(std::string_view text, const Context& context);
 
 /// Nearest candidate within a small edit distance, or empty.
 std::string suggest(std::string_view word, std::initializer_list<std::string_view> candidates);
+std::string suggest(std::string_view word, const std::vector<std::string>& candidates);
 
 /// "field.sub" or "field[3]" paths for messages.
 std::string child(std::string_view field, std::string_view key);

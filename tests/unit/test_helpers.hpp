@@ -2,7 +2,9 @@
 // Shared by the unit tests: built-in robots and seeded random configurations.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <random>
+#include <string>
 
 #include "pickplace/io/robot_file.hpp"
 #include "pickplace/robot/robot_model.hpp"
@@ -25,6 +27,12 @@ inline JointVector randomConfiguration(const RobotModel& model, std::mt19937_64&
     q[i] = u(rng);
   }
   return q;
+}
+
+/// Property tests run a tenth of their cases by default, all of them with PICKPLACE_DEEP=1.
+inline int caseCount(int full) {
+  const char* deep = std::getenv("PICKPLACE_DEEP");
+  return (deep != nullptr && std::string(deep) == "1") ? full : std::max(1, full / 10);
 }
 
 }  // namespace pickplace::test

@@ -14,6 +14,10 @@ struct EmbeddedFile {
 /// The robot files of `robots/`, e.g. path "seed6r.yaml".
 std::span<const EmbeddedFile> robotFiles();
 
+/// The studio's web bundle (web/dist), e.g. path "index.html"; empty when it was not built.
+/// Defined by the generated source compiled into the `pickplace` binary only.
+std::span<const EmbeddedFile> webFiles();
+
 /// Finds a file by its path in a table; nullopt when absent.
 std::optional<std::string_view> find(std::span<const EmbeddedFile> files, std::string_view path);
 

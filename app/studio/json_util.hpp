@@ -1,0 +1,55 @@
+#pragma once
+// JSON helpers of the studio's API: reading typed values out of request bodies with messages
+// that name the field, and writing poses and joint vectors.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "pickplace/core/error.hpp"
+#include "pickplace/core/types.hpp"
+
+namespace pickplace::studio {
+
+/// Status codes used by the API.
+inline constexpr int kOk = 200;
+inline constexpr int kBadRequest = 400;
+inline constexpr int kNotFound = 404;
+inline constexpr int kMethodNotAllowed = 405;
+inline constexpr int kPayloadTooLarge = 413;
+inline constexpr int kUnsupportedMediaType = 415;
+inline constexpr int kUnprocessable = 422;  ///< well-formed, but cannot be planned/solved
+inline constexpr int kInternalError = 500;
+
+/// An error with the HTTP status it maps to.
+struct ApiError {
+  int status = kBadRequest;
+  std::string message;
+};
+
+template <class T>
+using ApiResult = tl::expected<T, ApiError>;
+
+inline tl::unexpected<ApiError> apiFail(int status, std::string message) {
+  return tl::unexpected<ApiError>(ApiError{status, std::move(message)});
+}
+
+/// Parses a request body as a JSON object; an empty body is an empty object.
+ApiResult<nlohmann::json> parseJsonObject(const std::string& body);
+
+/// A finite number at j[key] (or j itself when key is empty); `what` names it in messages.
+ApiResult<double> readNumber(const nlohmann::json& j, const std::string& what);
+/// An array of exactly n finite numbers.
+ApiResult<std::vector<double>> readNumbers(const nlohmann::json& j, std::size_t n,
+                                           const std::string& what);
+ApiResult<JointVector> readJointVector(const nlohmann::json& j, const std::string& what);
+
+/// A pose: {"matrix": 4x4 row-major} or {"position": [x,y,z], "rpy": [r,p,y]} or
+/// {"position": [...], "quaternion": [w,x,y,z]}. Lengths in metres, angles in radians.
+ApiResult<Pose> readPose(const nlohmann::json& j, const std::string& what);
+
+nlohmann::json matrixJson(const Pose& X);
+nlohmann::json vectorJson(const JointVector& v);
+nlohmann::json vectorJson(const Vector3& v);
+/// {"matrix", "position", "rpy", "quaternion"} in m and rad.
+nlohmann::json poseJson(const Pose& X);
+
+}  // namespace pickplace::studio

@@ -1,0 +1,158 @@
+// GET /api/robot, POST /api/fk, POST /api/ik.
+#include <fmt/format.h>
+
+#include "pickplace/core/units.hpp"
+#include "pickplace/io/robot_file.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
+#include "studio/routes.hpp"
+
+namespace pickplace::studio {
+namespace {
+
+const char* failureName(IkFailure failure) {
+  switch (failure) {
+    case IkFailure::None:
+      return "none";
+    case IkFailure::InvalidPose:
+      return "invalid_pose";
+    case IkFailure::OutOfReach:
+      return "out_of_reach";
+    case IkFailure::OrientationUnreachable:
+      return "orientation_unreachable";
+    case IkFailure::OutsideLimits:
+      return "outside_limits";
+    case IkFailure::NoConvergence:
+      return "no_convergence";
+  }
+  return "unknown";
+}
+
+/// q from body["q"] (rad) or body["q_deg"] (deg); the model's home when neither is there.
+ApiResult<JointVector> readJoints(const RobotEntry& robot, const nlohmann::json& body,
+                                  const std::string& key, bool required) {
+  if (body.contains(key)) return readJointVector(body[key], key);
+  if (body.contains(key + "_deg")) {
+    auto q = readJointVector(body[key + "_deg"], key + "_deg");
+    if (!q) return q;
+    return JointVector(*q * kDegToRad);
+  }
+  if (required) {
+    return apiFail(
+        kBadRequest,
+        fmt::format("\"{}\" is missing: six joint values in rad (or \"{}_deg\")", key, key));
+  }
+  return robot.model.home();
+}
+
+}  // namespace
+
+nlohmann::json robotJson(const RobotEntry& robot) {
+  const RobotModel& model = robot.model;
+  nlohmann::json j;
+  j["name"] = model.name();
+  j["convention"] = model.convention() == DhConvention::Modified ? "modified" : "standard";
+  j["units"] = {{"length", "m"},
+                {"angle", "rad"},
+                {"velocity", "rad/s"},
+                {"acceleration", "rad/s^2"},
+                {"jerk", "rad/s^3"}};
+  j["joints"] = nlohmann::json::array();
+  for (int i = 0; i < kDof; ++i) {
+    const JointSpec& joint = model.joint(i);
+    j["joints"].push_back({{"index", i + 1},
+                           {"name", joint.name},
+                           {"alpha", joint.dh.alpha},
+                           {"a", joint.dh.a},
+                           {"d", joint.dh.d},
+                           {"offset", joint.dh.theta_offset},
+                           {"min", joint.limits.min},
+                           {"max", joint.limits.max},
+                           {"max_velocity", joint.limits.max_velocity},
+                           {"max_acceleration", joint.limits.max_acceleration},
+                           {"max_jerk", joint.limits.max_jerk}});
+  }
+  j["base"] = poseJson(model.baseFrame());
+  j["tool"] = poseJson(model.toolFrame());
+  j["home"] = vectorJson(model.home());
+  j["poses"] = nlohmann::json::object();
+  for (const auto& [name, q] : model.namedPoses()) j["poses"][name] = vectorJson(q);
+  j["home_tcp"] = poseJson(forwardKinematics(model, model.home()));
+  j["ik"] = {{"analytic", robot.ik.isAnalytic()}, {"why_not_analytic", robot.ik.whyNotAnalytic()}};
+  j["builtin_robots"] = builtinRobotNames();
+  return j;
+}
+
+ApiResult<nlohmann::json> fkRoute(const RobotEntry& robot, const nlohmann::json& body) {
+  auto q = readJoints(robot, body, "q", true);
+  if (!q) return tl::unexpected(q.error());
+  const RobotModel& model = robot.model;
+  const LinkFrames frames = linkFrames(model, *q);
+  nlohmann::json j = poseJson(frames.tcp());
+  j["q"] = vectorJson(*q);
+  j["manipulability"] = manipulability(jacobian(frames));
+  j["within_limits"] = model.withinLimits(*q);
+  nlohmann::json outside = nlohmann::json::array();
+  for (int i = 0; i < kDof; ++i) {
+    if ((*q)[i] < model.limits(i).min || (*q)[i] > model.limits(i).max) outside.push_back(i + 1);
+  }
+  j["joints_outside_limits"] = outside;
+  j["frames"] = nlohmann::json::array();
+  for (const Pose& F : frames.X_W) j["frames"].push_back(matrixJson(F));
+  j["axes"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < static_cast<std::size_t>(kDof); ++i) {
+    j["axes"].push_back({{"point", vectorJson(frames.axis_point[i])},
+                         {"direction", vectorJson(frames.axis_direction[i])}});
+  }
+  return j;
+}
+
+ApiResult<nlohmann::json> ikRoute(const RobotEntry& robot, const nlohmann::json& body) {
+  if (!body.contains("pose")) {
+    return apiFail(kBadRequest,
+                   "\"pose\" is missing: {\"matrix\": 4x4} or {\"position\": [m], \"rpy\": [rad]}");
+  }
+  auto X = readPose(body["pose"], "pose");
+  if (!X) return tl::unexpected(X.error());
+  auto reference = readJoints(robot, body, "reference", false);
+  if (!reference) return tl::unexpected(reference.error());
+
+  const IkResult result = robot.ik.solveAll(*X, *reference);
+  const IkSolution* nearest = nearestSolution(result, *reference);
+  nlohmann::json j;
+  j["pose"] = poseJson(*X);
+  j["reference"] = vectorJson(*reference);
+  j["analytic"] = robot.ik.isAnalytic();
+  j["reachable"] = nearest != nullptr;
+  j["failure"] = nearest != nullptr ? "none" : failureName(result.failure);
+  if (nearest == nullptr) {
+    j["message"] = result.describe();
+    if (result.failure == IkFailure::OutOfReach) j["out_of_reach_by"] = result.out_of_reach_by;
+  }
+  j["solutions"] = nlohmann::json::array();
+  int nearest_index = -1;
+  int index = 0;
+  for (const IkSolution& s : result) {
+    if (&s == nearest) nearest_index = index;
+    j["solutions"].push_back({{"q", vectorJson(s.q)},
+                              {"branch", branchLabel(s.branch)},
+                              {"within_limits", s.within_limits},
+                              {"singularity",
+                               {{"wrist", s.singularity.wrist},
+                                {"shoulder", s.singularity.shoulder},
+                                {"elbow", s.singularity.elbow}}}});
+    ++index;
+  }
+  j["nearest"] = nearest_index >= 0 ? nlohmann::json(nearest_index) : nlohmann::json(nullptr);
+  if (nearest != nullptr) {
+    j["q"] = vectorJson(nearest->q);
+    j["branch"] = branchLabel(nearest->branch);
+  }
+  if (!robot.ik.isAnalytic()) {
+    j["iterations"] = result.iterations;
+    j["position_error"] = result.position_error;
+    j["orientation_error"] = result.orientation_error;
+  }
+  return j;
+}
+
+}  // namespace pickplace::studio

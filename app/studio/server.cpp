@@ -1,0 +1,135 @@
+#include "studio/server.hpp"
+
+#include <fmt/format.h>
+#include <httplib.h>
+
+#include <chrono>
+#include <iostream>
+#include <mutex>
+
+#include "studio/json_util.hpp"
+
+namespace pickplace::studio {
+namespace {
+
+Request toStudioRequest(const httplib::Request& in) {
+  Request out;
+  out.method = in.method;
+  out.path = in.path;
+  for (const auto& [key, value] : in.params) out.query.emplace(key, value);
+  out.body = in.body;
+  out.content_type = in.get_header_value("Content-Type");
+  return out;
+}
+
+void apply(const Response& from, httplib::Response& to) {
+  to.status = from.status;
+  for (const auto& [key, value] : from.headers) to.set_header(key, value);
+  to.set_content(from.body, from.content_type.c_str());
+}
+
+std::string statusMessage(int status) {
+  switch (status) {
+    case 400:
+      return "bad request";
+    case 404:
+      return "not found";
+    case 405:
+      return "method not allowed";
+    case 413:
+      return "request body over the size limit";
+    case 414:
+      return "request URI too long";
+    case 416:
+      return "range not satisfiable";
+    default:
+      return fmt::format("HTTP status {}", status);
+  }
+}
+
+}  // namespace
+
+struct Server::Impl {
+  const Studio& studio;
+  ServerOptions options;
+  httplib::Server http;
+  int bound_port = -1;
+  std::mutex log_mutex;
+
+  Impl(const Studio& s, ServerOptions o) : studio(s), options(std::move(o)) {}
+};
+
+Server::Server(const Studio& studio, ServerOptions options)
+    : impl_(std::make_unique<Impl>(studio, std::move(options))) {
+  Impl& impl = *impl_;
+  const std::size_t threads = static_cast<std::size_t>(std::max(1, impl.options.threads));
+  impl.http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  // httplib refuses larger bodies with 413 before the handler runs; handle() checks again.
+  impl.http.set_payload_max_length(studio.config().max_body_bytes);
+  impl.http.set_read_timeout(10, 0);
+  impl.http.set_write_timeout(10, 0);
+  impl.http.set_keep_alive_timeout(5);
+
+  const auto handler = [&impl](const httplib::Request& req, httplib::Response& res) {
+    apply(impl.studio.handle(toStudioRequest(req)), res);
+  };
+  for (const char* pattern : {"/.*"}) {
+    impl.http.Get(pattern, handler);
+    impl.http.Post(pattern, handler);
+    impl.http.Put(pattern, handler);
+    impl.http.Patch(pattern, handler);
+    impl.http.Delete(pattern, handler);
+  }
+  // Errors httplib produces itself (413, 400 for a malformed request, 404 for no route) get a
+  // JSON body like every other error; responses that have a body already keep it.
+  impl.http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    apply(errorResponse(res.status, statusMessage(res.status)), res);
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  impl.http.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+        apply(errorResponse(kInternalError, "internal error"), res);
+      });
+  if (impl.options.log) {
+    impl.http.set_logger([&impl](const httplib::Request& req, const httplib::Response& res) {
+      std::lock_guard lock(impl.log_mutex);
+      std::cerr << fmt::format("{} {} -> {} ({} bytes)\n", req.method, req.path, res.status,
+                               res.body.size());
+    });
+  }
+}
+
+Server::~Server() = default;
+
+Result<void> Server::bind() {
+  Impl& impl = *impl_;
+  if (impl.options.port < 0 || impl.options.port > 65535) {
+    return fail(fmt::format("--port {}: expected 0..65535", impl.options.port));
+  }
+  if (impl.options.port == 0) {
+    impl.bound_port = impl.http.bind_to_any_port(impl.options.host);
+  } else {
+    impl.bound_port =
+        impl.http.bind_to_port(impl.options.host, impl.options.port) ? impl.options.port : -1;
+  }
+  if (impl.bound_port < 0) {
+    return fail(fmt::format("cannot listen on {}:{} (address in use, or not an address here)",
+                            impl.options.host, impl.options.port));
+  }
+  return {};
+}
+
+int Server::port() const {
+  return impl_->bound_port;
+}
+
+void Server::run() {
+  impl_->http.listen_after_bind();
+}
+
+void Server::stop() {
+  impl_->http.stop();
+}
+
+}  // namespace pickplace::studio

@@ -1,0 +1,316 @@
+#include "studio/studio.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "pickplace/io/embedded_files.hpp"
+#include "pickplace/io/robot_file.hpp"
+#include "studio/routes.hpp"
+
+#ifndef PICKPLACE_VERSION
+#define PICKPLACE_VERSION "dev"
+#endif
+
+namespace pickplace::studio {
+namespace {
+
+// Shown when the binary was built without the web bundle (npm missing): never a blank page.
+constexpr const char* kNoBundlePage = R"(<!doctype html>
+<html><head><meta charset="utf-8"><title>pickplace studio</title></head>
+<body style="font-family: sans-serif; margin: 3em">
+<h1>pickplace studio</h1>
+<p>This binary was built without the web bundle. Run <code>bash scripts/build_web.sh</code>
+and rebuild, or start the server with <code>--web-root web/dist</code>.</p>
+<p>The JSON API works: <a href="/api/robot">/api/robot</a>.</p>
+</body></html>
+)";
+
+bool isBuiltinName(const std::string& name) {
+  for (const auto& builtin : builtinRobotNames()) {
+    if (builtin == name) return true;
+  }
+  return false;
+}
+
+Response jsonResponse(const nlohmann::json& j, int status = kOk) {
+  Response response;
+  response.status = status;
+  response.content_type = "application/json";
+  // Invalid UTF-8 in a message (say, echoed from a file) must not make dump() throw.
+  response.body = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return response;
+}
+
+Response fromError(const ApiError& error) {
+  return errorResponse(error.status, error.message);
+}
+
+}  // namespace
+
+struct Studio::Impl {
+  StudioConfig config;
+  TaskSource task;
+  std::shared_ptr<const RobotEntry> default_robot;
+  mutable std::mutex mutex;
+  mutable std::map<std::string, std::shared_ptr<const RobotEntry>> robots;
+
+  /// The robot a request names (query ?robot= or body "robot"), built-in names only: a request
+  /// must not make the server read files. The default robot when none is named.
+  ApiResult<std::shared_ptr<const RobotEntry>> robotFor(const std::string& name) const {
+    if (name.empty() || name == default_robot->model.name() || name == config.robot) {
+      return default_robot;
+    }
+    if (!isBuiltinName(name)) {
+      return apiFail(kBadRequest, fmt::format("unknown robot '{}' (built-in robots: {})", name,
+                                              fmt::join(builtinRobotNames(), ", ")));
+    }
+    std::lock_guard lock(mutex);
+    auto it = robots.find(name);
+    if (it != robots.end()) return it->second;
+    auto model = loadRobot(name);
+    if (!model) return apiFail(kBadRequest, model.error().message);
+    auto entry = std::make_shared<const RobotEntry>(std::move(*model));
+    robots.emplace(name, entry);
+    return entry;
+  }
+
+  Response api(const Request& request) const;
+  Response staticFile(const Request& request) const;
+};
+
+Studio::Studio(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Studio::Studio(Studio&&) noexcept = default;
+Studio& Studio::operator=(Studio&&) noexcept = default;
+Studio::~Studio() = default;
+
+const StudioConfig& Studio::config() const {
+  return impl_->config;
+}
+
+Result<Studio> Studio::create(const StudioConfig& config) {
+  auto impl = std::make_unique<Impl>();
+  impl->config = config;
+  auto model = loadRobot(config.robot);
+  if (!model) return tl::unexpected(model.error());
+  impl->default_robot = std::make_shared<const RobotEntry>(std::move(*model));
+  if (!config.task_file.empty()) {
+    std::ifstream in(config.task_file, std::ios::binary);
+    if (!in) return fail(fmt::format("{}: cannot open the task file", config.task_file));
+    std::ostringstream text;
+    text << in.rdbuf();
+    impl->task = TaskSource{text.str(), config.task_file};
+    auto checked = checkTask(*impl->default_robot, impl->task);
+    if (!checked) return tl::unexpected(checked.error());
+  } else {
+    impl->task = TaskSource{"", "default"};
+  }
+  if (!config.web_root.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(config.web_root, ec)) {
+      return fail(fmt::format("--web-root {}: not a folder", config.web_root));
+    }
+  }
+  return Studio(std::move(impl));
+}
+
+Response errorResponse(int status, const std::string& message) {
+  return jsonResponse({{"error", message}, {"status", status}}, status);
+}
+
+Response Studio::handle(const Request& request) const noexcept {
+  try {
+    if (request.body.size() > impl_->config.max_body_bytes) {
+      return errorResponse(kPayloadTooLarge,
+                           fmt::format("request body of {} bytes is over the limit of {} bytes",
+                                       request.body.size(), impl_->config.max_body_bytes));
+    }
+    if (request.path == "/api" || request.path.starts_with("/api/")) return impl_->api(request);
+    if (request.method != "GET" && request.method != "HEAD") {
+      return errorResponse(kMethodNotAllowed, fmt::format("{} {}: only GET serves files",
+                                                          request.method, request.path));
+    }
+    return impl_->staticFile(request);
+  } catch (const std::exception& e) {
+    try {
+      return errorResponse(kInternalError, fmt::format("internal error: {}", e.what()));
+    } catch (...) {
+    }
+  } catch (...) {
+  }
+  Response response;
+  response.status = kInternalError;
+  response.body = R"({"error":"internal error","status":500})";
+  return response;
+}
+
+Response Studio::Impl::api(const Request& request) const {
+  const std::string& path = request.path;
+  const bool get = request.method == "GET" || request.method == "HEAD";
+  const bool post = request.method == "POST";
+
+  struct Route {
+    const char* path;
+    const char* method;
+  };
+  static constexpr Route kRoutes[] = {{"/api/health", "GET"},    {"/api/robot", "GET"},
+                                      {"/api/robots", "GET"},    {"/api/task", "GET"},
+                                      {"/api/fk", "POST"},       {"/api/ik", "POST"},
+                                      {"/api/plan", "POST"},     {"/api/plan/csv", "POST"},
+                                      {"/api/simulate", "POST"}, {"/api/task/yaml", "POST"}};
+  const Route* route = nullptr;
+  for (const Route& r : kRoutes) {
+    if (path == r.path) route = &r;
+  }
+  if (route == nullptr) {
+    return errorResponse(kNotFound, fmt::format("no API route {}", path));
+  }
+  const bool wants_get = std::string_view(route->method) == "GET";
+  if ((wants_get && !get) || (!wants_get && !post)) {
+    Response response = errorResponse(
+        kMethodNotAllowed, fmt::format("{} {}: use {}", request.method, path, route->method));
+    response.headers["Allow"] = route->method;
+    return response;
+  }
+
+  // The robot: ?robot=NAME, or "robot" in a JSON body.
+  std::string robot_name;
+  if (auto it = request.query.find("robot"); it != request.query.end()) robot_name = it->second;
+
+  if (path == "/api/health") {
+    return jsonResponse({{"ok", true}, {"version", PICKPLACE_VERSION}});
+  }
+  if (path == "/api/robots") {
+    return jsonResponse(
+        {{"robots", builtinRobotNames()}, {"default", default_robot->model.name()}});
+  }
+
+  // JSON routes: fk and ik take a JSON object.
+  if (path == "/api/fk" || path == "/api/ik") {
+    auto body = parseJsonObject(request.body);
+    if (!body) return fromError(body.error());
+    if (body->contains("robot")) {
+      if (!(*body)["robot"].is_string())
+        return errorResponse(kBadRequest, "robot: expected a name");
+      robot_name = (*body)["robot"].get<std::string>();
+    }
+    auto robot = robotFor(robot_name);
+    if (!robot) return fromError(robot.error());
+    auto answer = path == "/api/fk" ? fkRoute(**robot, *body) : ikRoute(**robot, *body);
+    if (!answer) return fromError(answer.error());
+    return jsonResponse(*answer);
+  }
+
+  auto robot = robotFor(robot_name);
+  if (!robot) return fromError(robot.error());
+  if (path == "/api/robot") return jsonResponse(robotJson(**robot));
+
+  ApiResult<nlohmann::json> answer;
+  if (path == "/api/task") {
+    answer = taskRoute(**robot, task);
+  } else if (path == "/api/plan") {
+    answer = planRoute(**robot, request.body);
+  } else if (path == "/api/simulate") {
+    answer = simulateRoute(**robot, request.body);
+  } else if (path == "/api/task/yaml") {
+    answer = taskYamlRoute(**robot, request.body);
+  } else if (path == "/api/plan/csv") {
+    auto csv = planCsvRoute(**robot, request.body);
+    if (!csv) return fromError(csv.error());
+    Response response;
+    response.content_type = "text/csv";
+    response.body = std::move(*csv);
+    response.headers["Content-Disposition"] = "attachment; filename=\"plan.csv\"";
+    return response;
+  } else {
+    return errorResponse(kNotFound, fmt::format("no API route {}", path));
+  }
+  if (!answer) return fromError(answer.error());
+  return jsonResponse(*answer);
+}
+
+std::string mimeType(const std::string& path) {
+  static const std::pair<const char*, const char*> kTypes[] = {
+      {".html", "text/html; charset=utf-8"},
+      {".js", "text/javascript; charset=utf-8"},
+      {".mjs", "text/javascript; charset=utf-8"},
+      {".css", "text/css; charset=utf-8"},
+      {".json", "application/json"},
+      {".map", "application/json"},
+      {".svg", "image/svg+xml"},
+      {".png", "image/png"},
+      {".ico", "image/x-icon"},
+      {".txt", "text/plain; charset=utf-8"},
+      {".yaml", "text/yaml; charset=utf-8"},
+      {".woff2", "font/woff2"},
+  };
+  for (const auto& [ext, type] : kTypes) {
+    if (path.ends_with(ext)) return type;
+  }
+  return "application/octet-stream";
+}
+
+std::string bundlePath(const std::string& url_path) {
+  if (url_path.empty() || url_path.front() != '/') return "";
+  if (url_path.find('\0') != std::string::npos || url_path.find('\\') != std::string::npos) {
+    return "";
+  }
+  std::string out;
+  std::size_t start = 1;
+  while (start <= url_path.size()) {
+    std::size_t end = url_path.find('/', start);
+    if (end == std::string::npos) end = url_path.size();
+    const std::string segment = url_path.substr(start, end - start);
+    if (segment == "..") return "";
+    if (!segment.empty() && segment != ".") {
+      if (segment.find(':') != std::string::npos) return "";
+      if (!out.empty()) out += '/';
+      out += segment;
+    }
+    start = end + 1;
+  }
+  if (out.empty() || url_path.back() == '/') out += out.empty() ? "index.html" : "/index.html";
+  return out;
+}
+
+Response Studio::Impl::staticFile(const Request& request) const {
+  const std::string rel = bundlePath(request.path);
+  if (rel.empty()) return errorResponse(kNotFound, fmt::format("no file {}", request.path));
+  Response response;
+  response.content_type = mimeType(rel);
+  // index.html names the bundle; it must not be cached across rebuilds.
+  response.headers["Cache-Control"] = "no-cache";
+  if (!config.web_root.empty()) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path root = fs::weakly_canonical(fs::path(config.web_root), ec);
+    const fs::path file = fs::weakly_canonical(root / fs::path(rel), ec);
+    if (ec) return errorResponse(kNotFound, fmt::format("no file {}", request.path));
+    // Symlinks inside the root must not lead out of it either.
+    auto [root_end, file_it] = std::mismatch(root.begin(), root.end(), file.begin(), file.end());
+    if (root_end != root.end() || !fs::is_regular_file(file, ec)) {
+      return errorResponse(kNotFound, fmt::format("no file {}", request.path));
+    }
+    std::ifstream in(file, std::ios::binary);
+    if (!in) return errorResponse(kNotFound, fmt::format("no file {}", request.path));
+    std::ostringstream content;
+    content << in.rdbuf();
+    response.body = content.str();
+    return response;
+  }
+  const auto files = embedded::webFiles();
+  if (auto data = embedded::find(files, rel)) {
+    response.body = std::string(*data);
+    return response;
+  }
+  if (files.empty() && rel == "index.html") {
+    response.body = kNoBundlePage;
+    return response;
+  }
+  return errorResponse(kNotFound, fmt::format("no file {}", request.path));
+}
+
+}  // namespace pickplace::studio

@@ -1,0 +1,35 @@
+#pragma once
+// Task files (YAML, or JSON, which YAML reads as well). Schema: docs/task-file.md.
+// Messages name the file, line, column and key: "cell.yaml:12:7: tasks[0].pick: no object
+// 'cub' (did you mean 'cube'?)".
+#include <string>
+#include <string_view>
+
+#include "pickplace/core/error.hpp"
+#include "pickplace/program/task.hpp"
+
+namespace pickplace {
+
+struct TaskReadOptions {
+  /// Folder that relative robot file paths are resolved against ("" = the current folder).
+  std::string base_dir;
+};
+
+/// Parses task YAML or JSON text; `source` names it in messages.
+Result<TaskFile> parseTaskYaml(std::string_view text, const std::string& source,
+                               const TaskReadOptions& options = {});
+
+/// Reads a task file from disk (robot files relative to the task file's folder).
+Result<TaskFile> loadTaskFile(const std::string& path);
+
+/// The built-in default program: the report's example. Pick a 20 mm cube at (170, 0, 0) mm and
+/// place it at (0, 170, 0) mm, tool pointing down, 50 mm approach, the TCP at the flange.
+std::string_view defaultTaskYaml();
+
+/// A commented task file to start from (`pickplace new`).
+std::string_view exampleTaskYaml();
+
+/// The default program, parsed.
+Result<TaskFile> defaultTask();
+
+}  // namespace pickplace

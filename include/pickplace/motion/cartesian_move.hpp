@@ -1,0 +1,125 @@
+#pragma once
+// Straight-line Cartesian moves (LIN) of the TCP.
+//
+// The TCP position moves on the segment from `from` to `to`, the orientation by quaternion
+// SLERP (shortest arc) on the same path parameter sigma in [0, 1]. A 1-D profile (lspb or
+// scurve) drives sigma under the TCP speed, acceleration (and jerk) limits and the rotation
+// speed/acceleration limits. The joints come from the analytic IK at every sample of the
+// planning period (1 ms by default), on the branch of the start configuration from start to
+// end, each sample the 2 pi representative nearest to the previous one; between samples the
+// joint path is a quintic Hermite interpolant in sigma, and its TCP is checked to stay on the
+// line (planning refines the grid where it would not).
+//
+// Where the line needs more joint velocity or acceleration than the robot allows (near a
+// singularity), the path slows down there: sigma is re-timed along the path (forward/backward
+// passes over the sample grid under every joint's velocity and acceleration limit and the TCP
+// limits) and a warning says where. Where the line leaves the workspace, hits a joint limit or
+// passes through a singularity (the branch cannot be kept continuously), planning fails and
+// says where along the line (mm) and why.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pickplace/core/error.hpp"
+#include "pickplace/core/types.hpp"
+#include "pickplace/kinematics/ik.hpp"
+#include "pickplace/motion/joint_move.hpp"
+#include "pickplace/motion/profiles.hpp"
+#include "pickplace/robot/robot_model.hpp"
+
+namespace pickplace {
+
+/// Limits of the TCP along the line. All > 0.
+struct CartesianLimits {
+  double speed = 0.25;                 ///< m/s
+  double acceleration = 1.0;           ///< m/s^2
+  double jerk = 10.0;                  ///< m/s^3 (scurve only)
+  double rotation_speed = 1.5;         ///< rad/s
+  double rotation_acceleration = 6.0;  ///< rad/s^2
+  double rotation_jerk = 60.0;         ///< rad/s^3 (scurve only)
+};
+
+struct CartesianMoveRequest {
+  Pose from = Pose::Identity();  ///< X_WT at the start
+  Pose to = Pose::Identity();    ///< X_WT at the end
+  /// The joint configuration at `from` (it must reproduce `from` to 1e-6 m / 1e-6 rad); its
+  /// IK branch is kept along the whole line.
+  JointVector start = JointVector::Zero();
+  ProfileType profile = ProfileType::Lspb;  ///< lspb or scurve
+  CartesianLimits limits;
+  /// Fraction (0, 1] of the robot's joint velocity/acceleration limits the line may use.
+  double joint_limit_fraction = 1.0;
+  double sample_period = 1e-3;  ///< s: IK resolution of the planner (> 0, <= 0.1)
+};
+
+/// Where and why a line cannot be planned (also in the error message).
+struct CartesianFailure {
+  double distance = 0;  ///< m along the line from `from`
+  double fraction = 0;  ///< sigma in [0, 1]
+  std::string reason;   ///< "out of reach by 12.3 mm", "passes through the wrist singularity", ...
+};
+
+class CartesianMove {
+ public:
+  double duration() const { return duration_; }
+  /// Joint state at t (held outside [0, duration]).
+  JointState at(double t) const;
+  /// The commanded TCP pose on the line at t.
+  Pose poseAt(double t) const;
+  /// The path parameter sigma in [0, 1] and its time derivatives at t.
+  ProfileState pathAt(double t) const;
+  /// The TCP pose at path parameter sigma in [0, 1].
+  Pose poseAtFraction(double sigma) const;
+
+  const Pose& from() const { return from_; }
+  const Pose& to() const { return to_; }
+  double length() const { return length_; }        ///< m
+  double rotationAngle() const { return angle_; }  ///< rad
+  const Branch& branch() const { return branch_; }
+  JointVector start() const;
+  JointVector end() const;
+  /// True when the profile was slowed down for joint limits somewhere along the line.
+  bool timeScaled() const { return time_scaled_; }
+  /// Number of IK solutions computed while planning.
+  int ikSolves() const { return ik_solves_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  friend Result<CartesianMove> planCartesianMove(const RobotModel&, const IkSolver&,
+                                                 const CartesianMoveRequest&, CartesianFailure*);
+  struct Knot {
+    double sigma = 0;        ///< path parameter
+    JointVector q, dq, ddq;  ///< q(sigma), dq/dsigma, d2q/dsigma2
+  };
+  /// Time law: sigma(t). Either the nominal profile (time_knots_ empty) or piecewise constant
+  /// path acceleration over the knots (after re-timing).
+  Profile nominal_;
+  std::vector<double> time_knots_;  ///< t at each knot (re-timed only)
+  std::vector<double> rate_knots_;  ///< dsigma/dt at each knot (re-timed only)
+  std::vector<Knot> knots_;
+  Pose from_ = Pose::Identity(), to_ = Pose::Identity();
+  Vector3 p_from_ = Vector3::Zero(), p_to_ = Vector3::Zero();
+  Quaternion quat_from_ = Quaternion::Identity(), quat_to_ = Quaternion::Identity();
+  double length_ = 0, angle_ = 0, duration_ = 0;
+  Branch branch_;
+  bool time_scaled_ = false;
+  int ik_solves_ = 0;
+  std::vector<std::string> warnings_;
+};
+
+/// Plans a LIN move. The error message says where ("at 42.0 mm of 100.0 mm along the line")
+/// and why; `failure`, when given, receives the same in fields.
+Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver& ik,
+                                        const CartesianMoveRequest& request,
+                                        CartesianFailure* failure = nullptr);
+
+/// The pose moved back along its own tool z axis by `distance` [m]: X_WT * Trans(0, 0, -d).
+/// With the tool z pointing down onto a part, that is the point above it (the report's
+/// "grasp-up"/"goal-up" points, section 5.2).
+Pose approachPose(const Pose& X_WT, double distance);
+/// The same point, named for leaving: the retreat from X_WT back along tool z.
+inline Pose departPose(const Pose& X_WT, double distance) {
+  return approachPose(X_WT, distance);
+}
+
+}  // namespace pickplace

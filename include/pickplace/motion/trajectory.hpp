@@ -1,0 +1,128 @@
+#pragma once
+// A timed joint trajectory: a chain of segments (PTP, LIN, holds) played back to back, its
+// sampling at a fixed period, and CSV/JSON export. SI units throughout (s, rad, m).
+#include <memory>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "pickplace/core/error.hpp"
+#include "pickplace/core/types.hpp"
+#include "pickplace/motion/cartesian_move.hpp"
+#include "pickplace/motion/joint_move.hpp"
+#include "pickplace/robot/robot_model.hpp"
+
+namespace pickplace {
+
+/// Standing still at q for a duration (gripper actions, waits).
+struct HoldSegment {
+  JointVector q = JointVector::Zero();
+  double duration = 0;  ///< s, >= 0
+  JointState at(double /*t*/) const {
+    JointState s;
+    s.q = q;
+    return s;
+  }
+};
+
+enum class SegmentKind : std::uint8_t { Joint, Cartesian, Hold };
+
+struct Segment {
+  SegmentKind kind = SegmentKind::Hold;
+  std::string label;      ///< free text, e.g. the planner's stage name "approach pick"
+  double start_time = 0;  ///< s from the start of the trajectory
+  double duration = 0;    ///< s
+  /// Shared, so copying a trajectory is cheap; the moves are immutable once appended.
+  std::variant<std::shared_ptr<const JointMove>, std::shared_ptr<const CartesianMove>, HoldSegment>
+      motion;
+  double endTime() const { return start_time + duration; }
+  JointState at(double t_local) const;
+};
+
+/// State of the trajectory at one instant.
+struct TrajectoryState {
+  double t = 0;      ///< s
+  int segment = -1;  ///< index of the segment t falls in (the later one at a boundary)
+  JointState joints;
+};
+
+/// One row of a sampled trajectory.
+struct TrajectorySample {
+  double t = 0;                            ///< s
+  int segment = -1;                        ///< segment index
+  JointVector q = JointVector::Zero();     ///< rad
+  JointVector qd = JointVector::Zero();    ///< rad/s
+  JointVector qdd = JointVector::Zero();   ///< rad/s^2
+  JointVector qddd = JointVector::Zero();  ///< rad/s^3
+  Pose X_WT = Pose::Identity();            ///< TCP in the world (forward kinematics of q)
+};
+
+class Trajectory {
+ public:
+  /// Appends back to back. The first segment sets the start; every later one must start
+  /// where the previous ends (positions to 1e-8 rad, velocities to 1e-8 rad/s), else an error
+  /// naming the joint.
+  Result<void> append(JointMove move, std::string label = {});
+  Result<void> append(CartesianMove move, std::string label = {});
+  Result<void> appendHold(const JointVector& q, double duration, std::string label = {});
+  /// Holds the current end configuration (error on an empty trajectory).
+  Result<void> appendHold(double duration, std::string label = {});
+
+  bool empty() const { return segments_.empty(); }
+  double duration() const;
+  const std::vector<Segment>& segments() const { return segments_; }
+  JointVector start() const;  ///< @pre !empty()
+  JointVector end() const;    ///< @pre !empty()
+  JointVector endVelocity() const;
+
+  /// State at t; before 0 the start, after the end the end (at rest unless the last segment
+  /// ends moving). @pre !empty()
+  TrajectoryState at(double t) const;
+  /// Index of the segment containing t (the later one at a boundary), clamped to the ends.
+  int segmentAt(double t) const;
+
+ private:
+  Result<void> push(Segment segment, const JointVector& q0, const JointVector& qd0,
+                    const JointVector& q1, const JointVector& qd1);
+  std::vector<Segment> segments_;
+  JointVector end_q_ = JointVector::Zero(), end_qd_ = JointVector::Zero();
+};
+
+/// Samples at t = 0, dt, 2 dt, ... and always at the end: when dt does not divide the duration
+/// the last sample falls at the end (no sample closer than 1e-9 s to it is doubled). The TCP pose
+/// is the forward kinematics of q. Error for dt <= 0, non-finite, or an empty trajectory.
+Result<std::vector<TrajectorySample>> sampleTrajectory(const RobotModel& model,
+                                                       const Trajectory& trajectory, double dt);
+
+/// A further CSV column: a name and one cell per sample (already formatted).
+struct ExtraColumn {
+  std::string name;
+  std::vector<std::string> values;
+};
+
+struct CsvOptions {
+  /// Append tcp_x,tcp_y,tcp_z [m] and tcp_qw,tcp_qx,tcp_qy,tcp_qz (unit quaternion).
+  bool tcp = true;
+  /// Append qddd1..qddd6 [rad/s^3].
+  bool jerk = false;
+  /// Append a `segment` column (index).
+  bool segment = false;
+  std::vector<ExtraColumn> extra;  ///< each with exactly one value per sample
+};
+
+/// CSV, SI units: header `t,q1,...,q6,qd1,...,qd6,qdd1,...,qdd6`, then the optional columns in
+/// the order tcp, jerk, segment, extra. Numbers in the shortest form that reads back exactly.
+/// Error when an extra column has the wrong number of values.
+Result<std::string> samplesToCsv(const std::vector<TrajectorySample>& samples,
+                                 const CsvOptions& options = {});
+
+/// JSON, SI units:
+/// {"units": {"t": "s", "q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "position": "m"},
+///  "duration": T, "dt": dt, "count": n,
+///  "segments": [{"kind": "joint"|"cartesian"|"hold", "label", "start", "duration"}],
+///  "t": [...], "q": [[6]...], "qd": [[6]...], "qdd": [[6]...],
+///  "tcp": {"position": [[3]...], "quaternion": [[w,x,y,z]...]}}
+std::string samplesToJson(const Trajectory& trajectory,
+                          const std::vector<TrajectorySample>& samples, double dt);
+
+}  // namespace pickplace

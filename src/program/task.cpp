@@ -1,0 +1,66 @@
+#include "pickplace/program/task.hpp"
+
+namespace pickplace {
+
+std::string_view profileName(MotionProfile profile) {
+  switch (profile) {
+    case MotionProfile::Cubic:
+      return "cubic";
+    case MotionProfile::Quintic:
+      return "quintic";
+    case MotionProfile::Lspb:
+      return "lspb";
+    case MotionProfile::Scurve:
+      return "scurve";
+  }
+  return "lspb";
+}
+
+std::optional<MotionProfile> parseProfile(std::string_view text) {
+  if (text == "cubic") return MotionProfile::Cubic;
+  if (text == "quintic") return MotionProfile::Quintic;
+  if (text == "lspb" || text == "trapezoid") return MotionProfile::Lspb;
+  if (text == "scurve") return MotionProfile::Scurve;
+  return std::nullopt;
+}
+
+std::string_view stageKindName(StageKind kind) {
+  switch (kind) {
+    case StageKind::Ptp:
+      return "ptp";
+    case StageKind::Lin:
+      return "lin";
+    case StageKind::Grip:
+      return "grip";
+    case StageKind::Release:
+      return "release";
+    case StageKind::Wait:
+      return "wait";
+  }
+  return "wait";
+}
+
+Target Target::joints(const JointVector& q, std::string description) {
+  Target t;
+  t.kind = Kind::Joints;
+  t.q = q;
+  t.description = std::move(description);
+  return t;
+}
+
+Target Target::pose(const Pose& X_WT, std::string description) {
+  Target t;
+  t.kind = Kind::Pose;
+  t.X_WT = X_WT;
+  t.description = std::move(description);
+  return t;
+}
+
+const ObjectSpec* TaskFile::findObject(std::string_view name) const {
+  for (const auto& object : objects) {
+    if (object.name == name) return &object;
+  }
+  return nullptr;
+}
+
+}  // namespace pickplace
