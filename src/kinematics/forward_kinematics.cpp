@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/sincos.hpp"
+
 namespace pickplace {
 namespace {
 
@@ -12,10 +14,8 @@ struct RowTransform {
   Vector3 p;
 };
 
-inline RowTransform rowTransform(const RobotModel& model, int i, double q) {
+inline RowTransform rowTransform(const RobotModel& model, int i, double ct, double st) {
   const DhRow& dh = model.dh(i);
-  const double theta = q + dh.theta_offset;
-  const double ct = std::cos(theta), st = std::sin(theta);
   const double ca = model.cosAlpha(i), sa = model.sinAlpha(i);
   RowTransform T;
   if (model.convention() == DhConvention::Modified) {
@@ -28,9 +28,67 @@ inline RowTransform rowTransform(const RobotModel& model, int i, double q) {
   return T;
 }
 
-inline void compose(Rotation& R, Vector3& p, const RowTransform& T) {
-  p += R * T.p;
-  R = R * T.R;
+inline RowTransform rowTransform(const RobotModel& model, int i, double q) {
+  double st = 0, ct = 1;
+  detail::sincos(q + model.dh(i).theta_offset, st, ct);
+  return rowTransform(model, i, ct, st);
+}
+
+// Plane rotation of two columns: (u, v) <- (c u + s v, -s u + c v). Right-multiplying by
+// RotX or RotZ only mixes two columns, which is cheaper and shallower than a 3x3 product.
+inline void rotateColumns(Rotation& R, int u, int v, double c, double s) {
+  const Vector3 cu = R.col(u), cv = R.col(v);
+  R.col(u) = c * cu + s * cv;
+  R.col(v) = c * cv - s * cu;
+}
+
+// (R, p) <- (R, p) * X_{i-1,i}(theta) for a DH row, given cos and sin of theta.
+template <DhConvention kConvention>
+inline void applyRow(const RobotModel::PackedRow& row, double ct, double st, Rotation& R,
+                     Vector3& p) {
+  if constexpr (kConvention == DhConvention::Modified) {
+    // RotX(alpha) TransX(a) RotZ(theta) TransZ(d)
+    rotateColumns(R, 1, 2, row.cos_alpha, row.sin_alpha);
+    p += row.a * R.col(0);
+    rotateColumns(R, 0, 1, ct, st);
+    p += row.d * R.col(2);
+  } else {
+    // RotZ(theta) TransZ(d) TransX(a) RotX(alpha)
+    rotateColumns(R, 0, 1, ct, st);
+    p += row.d * R.col(2) + row.a * R.col(0);
+    rotateColumns(R, 1, 2, row.cos_alpha, row.sin_alpha);
+  }
+}
+
+inline void applyRow(const RobotModel& model, int i, double ct, double st, Rotation& R,
+                     Vector3& p) {
+  if (model.convention() == DhConvention::Modified) {
+    applyRow<DhConvention::Modified>(model.packedRow(i), ct, st, R, p);
+  } else {
+    applyRow<DhConvention::Standard>(model.packedRow(i), ct, st, R, p);
+  }
+}
+
+// The chain X_B6 composed onto (R, p), with all six sines and cosines taken first.
+template <DhConvention kConvention>
+inline void composeChain(const RobotModel& model, const JointVector& q, Rotation& R, Vector3& p) {
+  std::array<double, kDof> s{}, c{};
+  for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
+    detail::sincos(
+        q[static_cast<Eigen::Index>(i)] + model.packedRow(static_cast<int>(i)).theta_offset, s[i],
+        c[i]);
+  }
+  for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
+    applyRow<kConvention>(model.packedRow(static_cast<int>(i)), c[i], s[i], R, p);
+  }
+}
+
+inline void composeChain(const RobotModel& model, const JointVector& q, Rotation& R, Vector3& p) {
+  if (model.convention() == DhConvention::Modified) {
+    composeChain<DhConvention::Modified>(model, q, R, p);
+  } else {
+    composeChain<DhConvention::Standard>(model, q, R, p);
+  }
 }
 
 }  // namespace
@@ -46,7 +104,7 @@ Pose dhTransform(const RobotModel& model, int joint, double q) {
 Pose chainPose(const RobotModel& model, const JointVector& q) {
   Rotation R = Rotation::Identity();
   Vector3 p = Vector3::Zero();
-  for (int i = 0; i < kDof; ++i) compose(R, p, rowTransform(model, i, q[i]));
+  composeChain(model, q, R, p);
   Pose X = Pose::Identity();
   X.linear() = R;
   X.translation() = p;
@@ -56,7 +114,7 @@ Pose chainPose(const RobotModel& model, const JointVector& q) {
 Pose forwardKinematics(const RobotModel& model, const JointVector& q) {
   Rotation R = model.baseFrame().linear();
   Vector3 p = model.baseFrame().translation();
-  for (int i = 0; i < kDof; ++i) compose(R, p, rowTransform(model, i, q[i]));
+  composeChain(model, q, R, p);
   const Pose& X_FT = model.toolFrame();
   Pose X = Pose::Identity();
   X.translation() = p + R * X_FT.translation();
@@ -66,9 +124,16 @@ Pose forwardKinematics(const RobotModel& model, const JointVector& q) {
 
 void computeLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out) {
   out.X_W[0] = model.baseFrame();
+  Rotation R = model.baseFrame().linear();
+  Vector3 p = model.baseFrame().translation();
   for (int i = 0; i < kDof; ++i) {
-    const auto k = static_cast<size_t>(i);
-    out.X_W[k + 1] = out.X_W[k] * dhTransform(model, i, q[i]);
+    double st = 0, ct = 1;
+    detail::sincos(q[i] + model.packedRow(i).theta_offset, st, ct);
+    applyRow(model, i, ct, st, R, p);
+    Pose& X = out.X_W[static_cast<size_t>(i) + 1];
+    X.linear() = R;
+    X.translation() = p;
+    X.makeAffine();
   }
   out.X_W[kDof + 1] = out.X_W[kDof] * model.toolFrame();
   const size_t shift = model.convention() == DhConvention::Modified ? 1 : 0;

@@ -57,11 +57,15 @@ Result<void> checkFrame(const char* field, const Pose& X) {
 }  // namespace
 
 RobotModel::RobotModel(RobotSpec spec) : spec_(std::move(spec)) {
-  for (size_t i = 0; i < spec_.joints.size(); ++i) {
-    const double alpha = spec_.joints[i].dh.alpha;
+  for (size_t i = 0; i < spec_.joints.size() && i < packed_.size(); ++i) {
+    const DhRow& dh = spec_.joints[i].dh;
     // Exact zeros for the right angles DH tables are made of keep FK free of 1e-17 noise.
-    cos_alpha_[i] = std::abs(std::abs(alpha) - kPi / 2) < 1e-15 ? 0.0 : std::cos(alpha);
-    sin_alpha_[i] = std::abs(alpha) < 1e-15 ? 0.0 : std::sin(alpha);
+    packed_[i].cos_alpha =
+        std::abs(std::abs(dh.alpha) - kPi / 2) < 1e-15 ? 0.0 : std::cos(dh.alpha);
+    packed_[i].sin_alpha = std::abs(dh.alpha) < 1e-15 ? 0.0 : std::sin(dh.alpha);
+    packed_[i].a = dh.a;
+    packed_[i].d = dh.d;
+    packed_[i].theta_offset = dh.theta_offset;
   }
 }
 

@@ -69,9 +69,13 @@ class RobotModel {
   const std::map<std::string, JointVector>& namedPoses() const { return spec_.named_poses; }
   JointVector home() const { return spec_.named_poses.at("home"); }
   const RobotSpec& spec() const { return spec_; }
-  /// cos and sin of each row's alpha, computed once (the FK hot path needs them every call).
-  double cosAlpha(int i) const { return cos_alpha_[static_cast<size_t>(i)]; }
-  double sinAlpha(int i) const { return sin_alpha_[static_cast<size_t>(i)]; }
+  /// One DH row packed for the FK hot path: cos and sin of alpha computed once, contiguous.
+  struct PackedRow {
+    double cos_alpha, sin_alpha, a, d, theta_offset;
+  };
+  const PackedRow& packedRow(int i) const { return packed_[static_cast<size_t>(i)]; }
+  double cosAlpha(int i) const { return packedRow(i).cos_alpha; }
+  double sinAlpha(int i) const { return packedRow(i).sin_alpha; }
 
   JointVector minPositions() const;
   JointVector maxPositions() const;
@@ -88,7 +92,7 @@ class RobotModel {
  private:
   explicit RobotModel(RobotSpec spec);
   RobotSpec spec_;
-  std::array<double, kDof> cos_alpha_{}, sin_alpha_{};
+  std::array<PackedRow, kDof> packed_{};
 };
 
 }  // namespace pickplace

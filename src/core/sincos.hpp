@@ -1,0 +1,59 @@
+#pragma once
+// sin and cos of a few angles at once, inline and branch-free, for the FK hot path: libm's
+// sin and cos each check for huge arguments and cost more than the polynomial itself.
+//
+// Cody-Waite reduction by pi/2 in three parts (exact for |x| < 2^19 rad), then the classic
+// minimax polynomials on [-pi/4, pi/4] (the coefficients every libm descended from fdlibm
+// uses). Error below 2 ulp; tests/unit/sincos_test.cpp checks it against std::sin/std::cos.
+// Angles beyond kMaxReducible fall back to libm.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace pickplace::detail {
+
+inline constexpr double kMaxReducible = 1e5;
+
+inline void sincosReduced(double x, double& s, double& c) {
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  constexpr double kPio2_1 = 1.57079632673412561417e+00;  // first 33 bits of pi/2
+  constexpr double kPio2_2 = 6.07710050630396597660e-11;  // next 33 bits
+  constexpr double kPio2_3 = 2.02226624879595063154e-21;  // the rest
+  constexpr double kShifter = 6755399441055744.0;         // 1.5 * 2^52: rounds to integer
+  const double kd = (x * kTwoOverPi + kShifter) - kShifter;
+  const double r = ((x - kd * kPio2_1) - kd * kPio2_2) - kd * kPio2_3;
+  const double z = r * r;
+  const double sin_r =
+      r + r * z *
+              (-1.66666666666666324348e-01 +
+               z * (8.33333333332248946124e-03 +
+                    z * (-1.98412698298579493134e-04 +
+                         z * (2.75573137070700676789e-06 + z * (-2.50507602534068634195e-08 +
+                                                                z * 1.58969099521155010221e-10)))));
+  const double cos_r =
+      1.0 - 0.5 * z +
+      z * z *
+          (4.16666666666666019037e-02 +
+           z * (-1.38888888888741095749e-03 +
+                z * (2.48015872894767294178e-05 +
+                     z * (-2.75573143513906633035e-07 +
+                          z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+  const auto quadrant = static_cast<std::int64_t>(kd) & 3;
+  // quadrant 0: (s, c); 1: (c, -s); 2: (-s, -c); 3: (-c, s)
+  const bool swap = (quadrant & 1) != 0;
+  const double sin_sign = (quadrant & 2) != 0 ? -1.0 : 1.0;
+  const double cos_sign = ((quadrant + 1) & 2) != 0 ? -1.0 : 1.0;
+  s = sin_sign * (swap ? cos_r : sin_r);
+  c = cos_sign * (swap ? sin_r : cos_r);
+}
+
+inline void sincos(double x, double& s, double& c) {
+  if (std::abs(x) < kMaxReducible) {
+    sincosReduced(x, s, c);
+  } else {
+    s = std::sin(x);
+    c = std::cos(x);
+  }
+}
+
+}  // namespace pickplace::detail

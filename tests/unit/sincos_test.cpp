@@ -1,0 +1,38 @@
+#include "core/sincos.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace pickplace {
+namespace {
+
+TEST(Sincos, AgreesWithLibmToAFewUlp) {
+  std::mt19937_64 rng(5);
+  for (double range : {1.0, 4.0, 30.0, 2e4, 2e6}) {
+    std::uniform_real_distribution<double> u(-range, range);
+    for (int n = 0; n < 200000; ++n) {
+      const double x = u(rng);
+      double s = 0, c = 0;
+      detail::sincos(x, s, c);
+      ASSERT_NEAR(s, std::sin(x), 4e-16) << x;
+      ASSERT_NEAR(c, std::cos(x), 4e-16) << x;
+    }
+  }
+}
+
+TEST(Sincos, ExactAtSpecialAngles) {
+  double s = 1, c = 0;
+  detail::sincos(0.0, s, c);
+  EXPECT_EQ(s, 0.0);
+  EXPECT_EQ(c, 1.0);
+  for (int k = -8; k <= 8; ++k) {
+    const double x = k * 1.5707963267948966;
+    detail::sincos(x, s, c);
+    EXPECT_NEAR(s, std::sin(x), 1e-16) << k;
+    EXPECT_NEAR(c, std::cos(x), 1e-16) << k;
+  }
+}
+
+}  // namespace
+}  // namespace pickplace
