@@ -38,8 +38,8 @@ add_custom_command(
 file(GLOB_RECURSE library_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(pickplace_lib STATIC ${library_sources} ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp)
 target_include_directories(pickplace_lib PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(pickplace_lib PUBLIC Eigen3::Eigen tl::expected fmt::fmt
-                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(pickplace_lib PUBLIC Eigen3::Eigen tl::expected fmt::fmt nlohmann_json::nlohmann_json
+                      PRIVATE yaml-cpp)
 pickplace_warnings(pickplace_lib)
 
 if(PICKPLACE_BUILD_APPS)

@@ -17,4 +17,5 @@ if(PICKPLACE_BUILD_APPS)
     set_tests_properties(cli.${name} PROPERTIES LABELS cli ENVIRONMENT
       "PICKPLACE=$<TARGET_FILE:pickplace>;SOURCE_DIR=${CMAKE_SOURCE_DIR}")
   endforeach()
+  add_subdirectory(studio)
 endif()

@@ -1,8 +1,215 @@
-// Placeholder until the traj command lands.
+// pickplace traj ptp|lin: plan one joint-space or straight-line move, print a summary, or write
+// its samples as CSV/JSON.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+#include "cli/cli_util.hpp"
 #include "cli/commands.hpp"
+#include "pickplace/core/rotation.hpp"
+#include "pickplace/core/units.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
+#include "pickplace/kinematics/ik.hpp"
+#include "pickplace/motion/cartesian_move.hpp"
+#include "pickplace/motion/joint_move.hpp"
+#include "pickplace/motion/trajectory.hpp"
 
 namespace pickplace::cli {
+namespace {
 
-void addTrajCommand(CLI::App& /*app*/) {}
+constexpr double kDefaultDt = 0.01;  // s
+
+/// One finite number from a flag, or an error naming the flag.
+double parseScalarOrDie(const std::string& text, const std::string& flag) {
+  auto values = parseNumberList(text, 1, flag);
+  if (!values) die(values.error().message);
+  return (*values)[0];
+}
+
+struct Output {
+  std::string dt = "0.01";
+  std::string csv, json;
+};
+
+void addOutputOptions(CLI::App& command, Output& out) {
+  command.add_option("--dt", out.dt, "sampling period of --csv/--json output [s] (default 0.01)");
+  command.add_option("--csv", out.csv,
+                     "write samples as CSV to FILE or - (stdout): t,q1..q6,qd1..qd6,qdd1..qdd6,"
+                     "tcp_x,tcp_y,tcp_z,tcp_qw,tcp_qx,tcp_qy,tcp_qz; SI units (s, rad, m)");
+  command.add_option("--json", out.json, "write samples as JSON to FILE or - (SI units)");
+}
+
+/// Samples the trajectory and writes what was asked for; false when nothing was asked.
+bool writeSamples(const RobotModel& model, const Trajectory& trajectory, const Output& out) {
+  if (out.csv.empty() && out.json.empty()) return false;
+  const double dt = parseScalarOrDie(out.dt, "--dt");
+  if (!(dt > 0)) die(fmt::format("--dt: the sampling period must be > 0 s, got {} s", dt));
+  if (out.csv == "-" && out.json == "-") die("--csv and --json cannot both write to stdout");
+  const auto samples = orDie(sampleTrajectory(model, trajectory, dt));
+  if (!out.csv.empty()) writeOutput(out.csv, orDie(samplesToCsv(samples)));
+  if (!out.json.empty()) writeOutput(out.json, samplesToJson(trajectory, samples, dt) + "\n");
+  return true;
+}
+
+void printWarnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) std::cerr << "pickplace: warning: " << w << "\n";
+}
+
+// --- ptp -----------------------------------------------------------------------------------
+
+struct PtpOptions {
+  std::string robot, from, to, profile, duration, blend, from_velocity, to_velocity, speed = "1";
+  bool deg = false;
+  Output out;
+};
+
+void runPtp(const PtpOptions& o) {
+  const RobotModel model = loadRobotOrDie(o.robot);
+  const double scale = o.deg ? kDegToRad : 1.0;
+  JointMoveRequest r;
+  r.from = orDie(parseJointVector(o.from, scale, "--from"));
+  r.to = orDie(parseJointVector(o.to, scale, "--to"));
+  r.profile = orDie(parseProfileType(o.profile));
+  r.speed = parseScalarOrDie(o.speed, "--speed");
+  if (!o.duration.empty()) r.duration = parseScalarOrDie(o.duration, "--duration");
+  if (!o.blend.empty()) r.blend = parseScalarOrDie(o.blend, "--blend");
+  if (!o.from_velocity.empty())
+    r.from_velocity = orDie(parseJointVector(o.from_velocity, scale, "--from-velocity"));
+  if (!o.to_velocity.empty())
+    r.to_velocity = orDie(parseJointVector(o.to_velocity, scale, "--to-velocity"));
+  const JointMove move = orDie(planJointMove(model, r));
+  std::vector<std::string> warnings;
+  for (const LimitWarning& w : move.warnings) warnings.push_back(w.message);
+  printWarnings(warnings);
+
+  Trajectory trajectory;
+  orDie(trajectory.append(move, "ptp"), kExitFailure);
+  if (writeSamples(model, trajectory, o.out)) return;
+
+  std::cout << fmt::format("ptp {} on {}: duration {:.6f} s", profileTypeName(move.profile),
+                           model.name(), move.duration);
+  if (move.leading_joint >= 0)
+    std::cout << fmt::format(" (minimum time, set by joint {} ({}), speed {})",
+                             move.leading_joint + 1, model.joint(move.leading_joint).name, r.speed);
+  else if (r.duration)
+    std::cout << " (as given)";
+  std::cout << "\n";
+  std::cout << "joint   from [deg]    to [deg]   peak vel [deg/s] (limit)   peak acc [deg/s^2] "
+               "(limit)\n";
+  for (int i = 0; i < kDof; ++i) {
+    const ProfilePeaks p = move.joints[static_cast<size_t>(i)].peaks();
+    const JointLimits& l = model.limits(i);
+    std::cout << fmt::format("{:>5} {:12.4f} {:11.4f} {:12.4f} ({:8.2f}) {:14.4f} ({:9.2f})\n",
+                             i + 1, r.from[i] * kRadToDeg, r.to[i] * kRadToDeg,
+                             p.velocity * kRadToDeg, l.max_velocity * kRadToDeg,
+                             p.acceleration * kRadToDeg, l.max_acceleration * kRadToDeg);
+  }
+}
+
+// --- lin -----------------------------------------------------------------------------------
+
+struct LinOptions {
+  std::string robot, from_pose, to_pose, speed, profile = "lspb", near;
+  bool mm = false, deg = false;
+  Output out;
+};
+
+Pose parsePoseOrDie(const std::string& text, const std::string& flag, bool mm, bool deg) {
+  const auto v = orDie(parseNumberList(text, 6, flag));
+  const double ls = mm ? kMmToM : 1.0, as = deg ? kDegToRad : 1.0;
+  return poseFromXyzRpy(Vector3(v[0] * ls, v[1] * ls, v[2] * ls),
+                        Rpy{v[3] * as, v[4] * as, v[5] * as});
+}
+
+void runLin(const LinOptions& o) {
+  const RobotModel model = loadRobotOrDie(o.robot);
+  const IkSolver ik(model);
+  CartesianMoveRequest r;
+  r.from = parsePoseOrDie(o.from_pose, "--from-pose", o.mm, o.deg);
+  r.to = parsePoseOrDie(o.to_pose, "--to-pose", o.mm, o.deg);
+  r.profile = orDie(parseProfileType(o.profile));
+  if (r.profile != ProfileType::Lspb && r.profile != ProfileType::SCurve)
+    die(fmt::format("--profile: a line takes lspb or scurve, not {}", o.profile));
+  if (!o.speed.empty()) {
+    r.limits.speed = parseScalarOrDie(o.speed, "--speed");
+    if (!(r.limits.speed > 0)) die(fmt::format("--speed must be > 0 m/s, got {}", o.speed));
+  }
+  const JointVector near = o.near.empty()
+                               ? model.home()
+                               : orDie(parseJointVector(o.near, o.deg ? kDegToRad : 1.0, "--near"));
+  auto start = ik.solveNearest(r.from, near);
+  if (!start) die("the start pose has no IK solution: " + start.error().message, kExitFailure);
+  r.start = start->q;
+  const CartesianMove move = orDie(planCartesianMove(model, ik, r), kExitFailure);
+  printWarnings(move.warnings());
+
+  Trajectory trajectory;
+  orDie(trajectory.append(move, "lin"), kExitFailure);
+  if (writeSamples(model, trajectory, o.out)) return;
+
+  std::cout << fmt::format("lin {} on {}: {:.3f} mm, {:.3f} deg rotation, duration {:.6f} s{}\n",
+                           profileTypeName(r.profile), model.name(), move.length() * 1e3,
+                           move.rotationAngle() * kRadToDeg, move.duration(),
+                           move.timeScaled() ? " (slowed down for the joint limits)" : "");
+  std::cout << fmt::format("TCP limits: {} m/s, {} m/s^2, {} rad/s; branch {}; {} IK solutions\n",
+                           r.limits.speed, r.limits.acceleration, r.limits.rotation_speed,
+                           ik.isAnalytic() ? branchLabel(move.branch()) : "numeric",
+                           move.ikSolves());
+  const JointVector q0 = move.start() * kRadToDeg, q1 = move.end() * kRadToDeg;
+  std::cout << fmt::format("start q [deg]: {:.4f}\n", fmt::join(q0.data(), q0.data() + kDof, ", "));
+  std::cout << fmt::format("end   q [deg]: {:.4f}\n", fmt::join(q1.data(), q1.data() + kDof, ", "));
+}
+
+}  // namespace
+
+void addTrajCommand(CLI::App& app) {
+  auto* traj = app.add_subcommand("traj", "plan one move (ptp or lin) and print or sample it");
+  traj->require_subcommand(1);
+
+  auto* ptp =
+      traj->add_subcommand("ptp", "synchronised joint move: all joints start and end together");
+  auto po = std::make_shared<PtpOptions>();
+  addRobotOption(*ptp, po->robot);
+  ptp->add_option("--from", po->from, "start joints: six numbers [rad, or deg with --deg]")
+      ->required();
+  ptp->add_option("--to", po->to, "goal joints: six numbers [rad, or deg with --deg]")->required();
+  ptp->add_option("--profile", po->profile, "cubic | quintic | lspb | scurve")->required();
+  ptp->add_option("--duration", po->duration,
+                  "move duration [s], honoured as given (warns when a joint exceeds a limit); "
+                  "default: the minimum time under the robot's limits");
+  ptp->add_option("--blend", po->blend,
+                  "lspb blend time [s] (default 0.2 of --duration, or minimum time)");
+  ptp->add_option("--from-velocity", po->from_velocity,
+                  "start joint velocities [rad/s, or deg/s with --deg] (cubic, quintic)");
+  ptp->add_option("--to-velocity", po->to_velocity,
+                  "goal joint velocities [rad/s, or deg/s with --deg] (cubic, quintic)");
+  ptp->add_option("--speed", po->speed,
+                  "fraction (0, 1] of the joint limits (velocity x s, acceleration x s^2, jerk "
+                  "x s^3); default 1");
+  ptp->add_flag("--deg", po->deg, "joint values in deg and deg/s (default rad, rad/s)");
+  addOutputOptions(*ptp, po->out);
+  ptp->callback([po] { runPtp(*po); });
+
+  auto* lin = traj->add_subcommand(
+      "lin", "straight-line TCP move (SLERP orientation), IK at every 1 ms of the line");
+  auto lo = std::make_shared<LinOptions>();
+  addRobotOption(*lin, lo->robot);
+  lin->add_option("--from-pose", lo->from_pose,
+                  "start TCP pose x,y,z,roll,pitch,yaw [m and rad; --mm, --deg]")
+      ->required();
+  lin->add_option("--to-pose", lo->to_pose,
+                  "goal TCP pose x,y,z,roll,pitch,yaw [m and rad; --mm, --deg]")
+      ->required();
+  lin->add_option("--speed", lo->speed, "TCP speed limit [m/s, also with --mm] (default 0.25)");
+  lin->add_option("--profile", lo->profile, "path profile: lspb | scurve (default lspb)");
+  lin->add_option("--near", lo->near,
+                  "start from the IK solution nearest to these joints [rad, or deg with --deg] "
+                  "(default: the robot's home)");
+  lin->add_flag("--mm", lo->mm, "pose positions in mm (default m)");
+  lin->add_flag("--deg", lo->deg, "pose angles and --near in deg (default rad)");
+  addOutputOptions(*lin, lo->out);
+  lin->callback([lo] { runLin(*lo); });
+}
 
 }  // namespace pickplace::cli

@@ -23,13 +23,15 @@ inline constexpr int kInternalError = 500;
 struct ApiError {
   int status = kBadRequest;
   std::string message;
+  /// More fields of the error answer (e.g. the stage a plan failed at); an object.
+  nlohmann::json details = nlohmann::json::object();
 };
 
 template <class T>
 using ApiResult = tl::expected<T, ApiError>;
 
 inline tl::unexpected<ApiError> apiFail(int status, std::string message) {
-  return tl::unexpected<ApiError>(ApiError{status, std::move(message)});
+  return tl::unexpected<ApiError>(ApiError{status, std::move(message), nlohmann::json::object()});
 }
 
 /// Parses a request body as a JSON object; an empty body is an empty object.

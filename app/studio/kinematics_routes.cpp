@@ -127,6 +127,10 @@ ApiResult<nlohmann::json> ikRoute(const RobotEntry& robot, const nlohmann::json&
   if (nearest == nullptr) {
     j["message"] = result.describe();
     if (result.failure == IkFailure::OutOfReach) j["out_of_reach_by"] = result.out_of_reach_by;
+    if (result.failure == IkFailure::OutsideLimits && result.limit_joint >= 0) {
+      j["limit_joint"] = result.limit_joint + 1;
+      j["limit_violation"] = result.limit_violation;
+    }
   }
   j["solutions"] = nlohmann::json::array();
   int nearest_index = -1;
@@ -134,7 +138,7 @@ ApiResult<nlohmann::json> ikRoute(const RobotEntry& robot, const nlohmann::json&
   for (const IkSolution& s : result) {
     if (&s == nearest) nearest_index = index;
     j["solutions"].push_back({{"q", vectorJson(s.q)},
-                              {"branch", branchLabel(s.branch)},
+                              {"branch", s.has_branch ? branchLabel(s.branch) : "numeric"},
                               {"within_limits", s.within_limits},
                               {"singularity",
                                {{"wrist", s.singularity.wrist},
@@ -145,7 +149,7 @@ ApiResult<nlohmann::json> ikRoute(const RobotEntry& robot, const nlohmann::json&
   j["nearest"] = nearest_index >= 0 ? nlohmann::json(nearest_index) : nlohmann::json(nullptr);
   if (nearest != nullptr) {
     j["q"] = vectorJson(nearest->q);
-    j["branch"] = branchLabel(nearest->branch);
+    j["branch"] = nearest->has_branch ? branchLabel(nearest->branch) : "numeric";
   }
   if (!robot.ik.isAnalytic()) {
     j["iterations"] = result.iterations;

@@ -1,24 +1,169 @@
-// POST /api/plan, /api/simulate, GET /api/task (temporary until the planner lands).
+// The task routes: GET /api/task, POST /api/task/parse, POST /api/task/yaml, and the plan and
+// simulate routes over the same task bodies.
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "pickplace/io/robot_file.hpp"
+#include "pickplace/io/task_file.hpp"
+#include "studio/plan_json.hpp"
 #include "studio/routes.hpp"
+#include "studio/yaml_json.hpp"
 
 namespace pickplace::studio {
+namespace {
 
-ApiResult<nlohmann::json> taskRoute(const RobotEntry&, const TaskSource& task) {
-  return nlohmann::json{{"yaml", task.text}, {"source", task.name}};
+constexpr const char* kRequestSource = "<request>";
+
+bool isBuiltinRobot(const std::string& name) {
+  for (const auto& builtin : builtinRobotNames()) {
+    if (builtin == name) return true;
+  }
+  return false;
 }
-ApiResult<nlohmann::json> planRoute(const RobotEntry&, const std::string&) {
-  return apiFail(503, "the planner is not part of this build yet");
+
+std::string trimmed(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return "";
+  const auto last = text.find_last_not_of(" \t\r\n");
+  return text.substr(first, last - first + 1);
 }
-ApiResult<nlohmann::json> simulateRoute(const RobotEntry&, const std::string&) {
-  return apiFail(503, "the simulator is not part of this build yet");
+
+}  // namespace
+
+ApiResult<ParsedTask> readTaskBody(const StudioConfig& config, const TaskSource& startup,
+                                   const std::string& body) {
+  ParsedTask parsed;
+  const std::string text = trimmed(body);
+  if (text.empty() || text == "{}") {
+    parsed.yaml = std::string(defaultTaskYaml());
+    parsed.source = "<default program>";
+  } else if (text.front() == '{') {
+    try {
+      parsed.document = nlohmann::ordered_json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      return apiFail(kBadRequest,
+                     fmt::format("request body is not valid JSON (at byte {})", e.byte));
+    }
+    // Planned from its YAML form, so line numbers in messages match the file "save" writes.
+    parsed.yaml = jsonToYaml(parsed.document);
+    parsed.source = kRequestSource;
+  } else {
+    parsed.yaml = body;
+    parsed.source = kRequestSource;
+  }
+  if (parsed.document.is_null()) {
+    auto document = yamlToJson(parsed.yaml, parsed.source);
+    if (!document) return apiFail(kBadRequest, document.error().message);
+    parsed.document = std::move(*document);
+  }
+  if (!parsed.document.is_object()) {
+    return apiFail(kBadRequest, "a task must be a mapping (robot, objects, tasks, ...)");
+  }
+
+  // Which robot files a request may name: built-in robots, the start-up task's robot (relative
+  // to that task's folder) and the server's --robot. Nothing else is read from disk.
+  TaskReadOptions options;
+  if (parsed.document.contains("robot")) {
+    const auto& robot = parsed.document["robot"];
+    if (!robot.is_string()) return apiFail(kBadRequest, "robot: expected a robot name");
+    const std::string name = robot.get<std::string>();
+    std::string startup_robot;
+    if (!startup.text.empty()) {
+      auto startup_document = yamlToJson(startup.text, startup.name);
+      if (startup_document && startup_document->is_object() &&
+          startup_document->contains("robot") && (*startup_document)["robot"].is_string()) {
+        startup_robot = (*startup_document)["robot"].get<std::string>();
+      }
+    }
+    if (!startup_robot.empty() && name == startup_robot) {
+      options.base_dir = std::filesystem::path(startup.name).parent_path().string();
+    } else if (name != config.robot && !isBuiltinRobot(name)) {
+      return apiFail(kBadRequest,
+                     fmt::format("robot '{}': the studio loads built-in robots ({}) or the robot "
+                                 "it was started with",
+                                 name, fmt::join(builtinRobotNames(), ", ")));
+    }
+  }
+  auto task = parseTaskYaml(parsed.yaml, parsed.source, options);
+  if (!task) {
+    ApiError error{kUnprocessable, task.error().message, nlohmann::json::object()};
+    error.details["stage"] = "task";
+    error.details["section"] = sectionOf(task.error().message);
+    return tl::unexpected(error);
+  }
+  parsed.task = std::make_shared<TaskFile>(std::move(*task));
+  return parsed;
 }
-ApiResult<nlohmann::json> taskYamlRoute(const RobotEntry&, const std::string&) {
-  return apiFail(503, "the planner is not part of this build yet");
+
+std::string sectionOf(const std::string& message) {
+  // "<request>:12:7: tasks[0].place: ..." -> "tasks.0"
+  for (const char* key : {"tasks[", "objects[", "program["}) {
+    const auto at = message.find(key);
+    if (at == std::string::npos) continue;
+    const auto open = at + std::string_view(key).size();
+    const auto close = message.find(']', open);
+    if (close == std::string::npos) continue;
+    return fmt::format("{}.{}", std::string_view(key).substr(0, std::string_view(key).size() - 1),
+                       message.substr(open, close - open));
+  }
+  return "";
 }
-ApiResult<std::string> planCsvRoute(const RobotEntry&, const std::string&) {
-  return apiFail(503, "the planner is not part of this build yet");
+
+ApiResult<nlohmann::json> taskRoute(const TaskSource& startup, bool want_default) {
+  const bool use_default = want_default || startup.text.empty();
+  const std::string yaml = use_default ? std::string(defaultTaskYaml()) : startup.text;
+  const std::string source = use_default ? "default program" : startup.name;
+  auto document = yamlToJson(yaml, source);
+  if (!document) return apiFail(kInternalError, document.error().message);
+  nlohmann::json j;
+  j["source"] = source;
+  j["yaml"] = yaml;
+  j["document"] = nlohmann::json::parse(document->dump());
+  return j;
 }
-Result<void> checkTask(const RobotEntry&, const TaskSource&) {
+
+ApiResult<nlohmann::json> taskParseRoute(const StudioConfig& config, const TaskSource& startup,
+                                         const std::string& body) {
+  if (trimmed(body).empty()) return apiFail(kBadRequest, "the body is empty: send task YAML");
+  auto document = trimmed(body).front() == '{' ? ([&]() -> Result<nlohmann::ordered_json> {
+    try {
+      return nlohmann::ordered_json::parse(body);
+    } catch (const nlohmann::json::parse_error& e) {
+      return fail(fmt::format("not valid JSON (at byte {})", e.byte));
+    }
+  }())
+                                               : yamlToJson(body, kRequestSource);
+  if (!document) return apiFail(kBadRequest, document.error().message);
+  if (!document->is_object()) {
+    return apiFail(kBadRequest, "a task must be a mapping (robot, objects, tasks, ...)");
+  }
+  nlohmann::json j;
+  j["document"] = nlohmann::json::parse(document->dump());
+  j["yaml"] = body;
+  auto parsed = readTaskBody(config, startup, body);
+  j["valid"] = parsed.has_value();
+  if (!parsed) j["message"] = parsed.error().message;
+  return j;
+}
+
+ApiResult<nlohmann::json> taskYamlRoute(const std::string& body) {
+  nlohmann::ordered_json document;
+  try {
+    document = nlohmann::ordered_json::parse(trimmed(body).empty() ? "{}" : body);
+  } catch (const nlohmann::json::parse_error& e) {
+    return apiFail(kBadRequest, fmt::format("request body is not valid JSON (at byte {})", e.byte));
+  }
+  if (!document.is_object()) return apiFail(kBadRequest, "the task document must be an object");
+  return nlohmann::json{{"yaml", jsonToYaml(document)}};
+}
+
+Result<void> checkTask(const StudioConfig& config, const TaskSource& startup) {
+  TaskReadOptions options;
+  options.base_dir = std::filesystem::path(startup.name).parent_path().string();
+  auto task = parseTaskYaml(startup.text, startup.name, options);
+  if (!task) return tl::unexpected(task.error());
+  (void)config;
   return {};
 }
 

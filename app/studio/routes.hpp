@@ -8,6 +8,7 @@
 #include "pickplace/kinematics/ik.hpp"
 #include "pickplace/robot/robot_model.hpp"
 #include "studio/json_util.hpp"
+#include "studio/studio.hpp"
 
 namespace pickplace::studio {
 
@@ -31,19 +32,27 @@ nlohmann::json robotJson(const RobotEntry& robot);
 ApiResult<nlohmann::json> fkRoute(const RobotEntry& robot, const nlohmann::json& body);
 ApiResult<nlohmann::json> ikRoute(const RobotEntry& robot, const nlohmann::json& body);
 
-// program_routes.cpp
-/// GET /api/task: the start-up task as YAML text and as JSON.
-ApiResult<nlohmann::json> taskRoute(const RobotEntry& robot, const TaskSource& task);
-/// POST /api/plan: body is a task as JSON, or YAML text; empty or {} = the default program.
-ApiResult<nlohmann::json> planRoute(const RobotEntry& robot, const std::string& body);
-/// POST /api/simulate: the same body; the plan and the simulated run.
-ApiResult<nlohmann::json> simulateRoute(const RobotEntry& robot, const std::string& body);
-/// POST /api/task/yaml: a task as JSON -> its YAML text (for "save").
-ApiResult<nlohmann::json> taskYamlRoute(const RobotEntry& robot, const std::string& body);
+// program_routes.cpp. A task body is a task document (JSON object, the task file's structure)
+// or task YAML text; an empty body or {} is the default program. Robots: built-in names, or
+// the robot the server was started with; a request never makes the server read other files.
+/// GET /api/task: the start-up task (or the default program) as YAML text and as a document.
+ApiResult<nlohmann::json> taskRoute(const TaskSource& startup, bool want_default);
+/// POST /api/task/parse: YAML or JSON text -> the document (and whether it is a valid task).
+ApiResult<nlohmann::json> taskParseRoute(const StudioConfig& config, const TaskSource& startup,
+                                         const std::string& body);
+/// POST /api/task/yaml: a document -> its YAML text (for "save").
+ApiResult<nlohmann::json> taskYamlRoute(const std::string& body);
+/// POST /api/plan: the plan: cycle_time_s, samples, stages, the report, the resolved scene.
+ApiResult<nlohmann::json> planRoute(const StudioConfig& config, const TaskSource& startup,
+                                    const std::string& body);
+/// POST /api/simulate: the simulated run of the same task.
+ApiResult<nlohmann::json> simulateRoute(const StudioConfig& config, const TaskSource& startup,
+                                        const std::string& body);
 /// POST /api/plan/csv: the plan's samples as the CLI's `plan --csv` text.
-ApiResult<std::string> planCsvRoute(const RobotEntry& robot, const std::string& body);
+ApiResult<std::string> planCsvRoute(const StudioConfig& config, const TaskSource& startup,
+                                    const std::string& body);
 
-/// Checks a start-up task text; the error names the file, line and field.
-Result<void> checkTask(const RobotEntry& robot, const TaskSource& task);
+/// Checks the start-up task; the error names the file, line and field.
+Result<void> checkTask(const StudioConfig& config, const TaskSource& startup);
 
 }  // namespace pickplace::studio

@@ -1,13 +1,14 @@
 #include "studio/server.hpp"
 
 #include <fmt/format.h>
-#include <httplib.h>
 
 #include <chrono>
 #include <iostream>
 #include <mutex>
 
-#include "studio/json_util.hpp"
+// httplib.h pulls in <resolv.h>, whose `_res` macro breaks Eigen's headers: nothing that
+// includes Eigen may come after it.
+#include <httplib.h>
 
 namespace pickplace::studio {
 namespace {
@@ -82,14 +83,15 @@ Server::Server(const Studio& studio, ServerOptions options)
   }
   // Errors httplib produces itself (413, 400 for a malformed request, 404 for no route) get a
   // JSON body like every other error; responses that have a body already keep it.
-  impl.http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
-    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    apply(errorResponse(res.status, statusMessage(res.status)), res);
-    return httplib::Server::HandlerResponse::Handled;
-  });
+  impl.http.set_error_handler(
+      httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        apply(errorResponse(res.status, statusMessage(res.status)), res);
+        return httplib::Server::HandlerResponse::Handled;
+      }));
   impl.http.set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
-        apply(errorResponse(kInternalError, "internal error"), res);
+        apply(errorResponse(500, "internal error"), res);
       });
   if (impl.options.log) {
     impl.http.set_logger([&impl](const httplib::Request& req, const httplib::Response& res) {

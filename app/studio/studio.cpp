@@ -103,7 +103,7 @@ Result<Studio> Studio::create(const StudioConfig& config) {
     std::ostringstream text;
     text << in.rdbuf();
     impl->task = TaskSource{text.str(), config.task_file};
-    auto checked = checkTask(*impl->default_robot, impl->task);
+    auto checked = checkTask(impl->config, impl->task);
     if (!checked) return tl::unexpected(checked.error());
   } else {
     impl->task = TaskSource{"", "default"};
@@ -210,15 +210,18 @@ Response Studio::Impl::api(const Request& request) const {
 
   ApiResult<nlohmann::json> answer;
   if (path == "/api/task") {
-    answer = taskRoute(**robot, task);
+    const auto wants_default = request.query.find("default");
+    answer = taskRoute(task, wants_default != request.query.end() && wants_default->second != "0");
   } else if (path == "/api/plan") {
-    answer = planRoute(**robot, request.body);
+    answer = planRoute(config, task, request.body);
   } else if (path == "/api/simulate") {
-    answer = simulateRoute(**robot, request.body);
+    answer = simulateRoute(config, task, request.body);
   } else if (path == "/api/task/yaml") {
-    answer = taskYamlRoute(**robot, request.body);
+    answer = taskYamlRoute(request.body);
+  } else if (path == "/api/task/parse") {
+    answer = taskParseRoute(config, task, request.body);
   } else if (path == "/api/plan/csv") {
-    auto csv = planCsvRoute(**robot, request.body);
+    auto csv = planCsvRoute(config, task, request.body);
     if (!csv) return fromError(csv.error());
     Response response;
     response.content_type = "text/csv";

@@ -11,12 +11,23 @@ std::string escapeXml(std::string_view text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -38,7 +49,9 @@ SvgWriter::SvgWriter(double width, double height, std::string_view title)
   body_ += fmt::format("  <title>{}</title>\n", escapeXml(title));
 }
 
-void SvgWriter::indent() { body_.append(static_cast<size_t>(2 * depth_), ' '); }
+void SvgWriter::indent() {
+  body_.append(static_cast<size_t>(2 * depth_), ' ');
+}
 
 void SvgWriter::open(std::string_view tag, const SvgAttrs& fixed, const SvgAttrs& attrs,
                      bool self_close) {
@@ -65,7 +78,9 @@ void SvgWriter::beginDefs() {
   ++depth_;
 }
 
-void SvgWriter::endDefs() { endGroup(); }
+void SvgWriter::endDefs() {
+  endGroup();
+}
 
 void SvgWriter::beginGroup(const SvgAttrs& attrs) {
   open("g", {}, attrs, false);
@@ -84,7 +99,9 @@ void SvgWriter::endGroup() {
 
 void SvgWriter::line(SvgPoint a, SvgPoint b, const SvgAttrs& attrs) {
   open("line",
-       {{"x1", svgNumber(a.x)}, {"y1", svgNumber(a.y)}, {"x2", svgNumber(b.x)},
+       {{"x1", svgNumber(a.x)},
+        {"y1", svgNumber(a.y)},
+        {"x2", svgNumber(b.x)},
         {"y2", svgNumber(b.y)}},
        attrs, true);
 }
@@ -109,8 +126,9 @@ void SvgWriter::polygon(std::span<const SvgPoint> points, const SvgAttrs& attrs)
 }
 
 void SvgWriter::circle(SvgPoint centre, double radius, const SvgAttrs& attrs) {
-  open("circle", {{"cx", svgNumber(centre.x)}, {"cy", svgNumber(centre.y)}, {"r", svgNumber(radius)}},
-       attrs, true);
+  open("circle",
+       {{"cx", svgNumber(centre.x)}, {"cy", svgNumber(centre.y)}, {"r", svgNumber(radius)}}, attrs,
+       true);
 }
 
 void SvgWriter::ellipse(SvgPoint centre, double rx, double ry, double rotation_deg,

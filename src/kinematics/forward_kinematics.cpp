@@ -72,11 +72,18 @@ inline void applyRow(const RobotModel& model, int i, double ct, double st, Rotat
 // The chain X_B6 composed onto (R, p), with all six sines and cosines taken first.
 template <DhConvention kConvention>
 inline void composeChain(const RobotModel& model, const JointVector& q, Rotation& R, Vector3& p) {
-  std::array<double, kDof> s{}, c{};
+  std::array<double, kDof> theta{}, s{}, c{};
+  bool reducible = true;
   for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
-    detail::sincos(
-        q[static_cast<Eigen::Index>(i)] + model.packedRow(static_cast<int>(i)).theta_offset, s[i],
-        c[i]);
+    theta[i] = q[static_cast<Eigen::Index>(i)] + model.packedRow(static_cast<int>(i)).theta_offset;
+    reducible = reducible && std::abs(theta[i]) < detail::kMaxReducible;
+  }
+  // One range check for all six keeps the sine-cosine loop branch-free.
+  if (reducible) {
+    for (size_t i = 0; i < static_cast<size_t>(kDof); ++i)
+      detail::sincosReduced(theta[i], s[i], c[i]);
+  } else {
+    for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) detail::sincos(theta[i], s[i], c[i]);
   }
   for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
     applyRow<kConvention>(model.packedRow(static_cast<int>(i)), c[i], s[i], R, p);

@@ -2,28 +2,6 @@
 
 namespace pickplace {
 
-std::string_view profileName(MotionProfile profile) {
-  switch (profile) {
-    case MotionProfile::Cubic:
-      return "cubic";
-    case MotionProfile::Quintic:
-      return "quintic";
-    case MotionProfile::Lspb:
-      return "lspb";
-    case MotionProfile::Scurve:
-      return "scurve";
-  }
-  return "lspb";
-}
-
-std::optional<MotionProfile> parseProfile(std::string_view text) {
-  if (text == "cubic") return MotionProfile::Cubic;
-  if (text == "quintic") return MotionProfile::Quintic;
-  if (text == "lspb" || text == "trapezoid") return MotionProfile::Lspb;
-  if (text == "scurve") return MotionProfile::Scurve;
-  return std::nullopt;
-}
-
 std::string_view stageKindName(StageKind kind) {
   switch (kind) {
     case StageKind::Ptp:
@@ -50,7 +28,7 @@ Target Target::joints(const JointVector& q, std::string description) {
 
 Target Target::pose(const Pose& X_WT, std::string description) {
   Target t;
-  t.kind = Kind::Pose;
+  t.kind = Kind::Cartesian;
   t.X_WT = X_WT;
   t.description = std::move(description);
   return t;

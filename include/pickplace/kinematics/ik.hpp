@@ -3,9 +3,12 @@
 // the model is of its class (six revolute joints, axis 1 perpendicular to the parallel axes 2 and
 // 3, a spherical wrist), the numeric solver otherwise. Solves for the TCP pose in the world.
 //
-// Branch naming (docs/kinematics.md): shoulder front|back (the wrist centre in front of or
-// behind axis 1, in the arm's own x direction at q1), elbow up|down, wrist noflip|flip (the
-// sign of q5 relative to the model's zero). Label text: "front/up/noflip".
+// Branch naming (docs/inverse-kinematics.md): shoulder front|back (the wrist centre in front of
+// or behind axis 1, in the arm's own x direction at q1: frame 1's x axis), elbow up|down (the
+// elbow above or below the shoulder-wrist line, seen from the side the arm reaches to), wrist
+// noflip|flip (which side of the wrist singularity q5 lies on; noflip is the side of the model's
+// zero, or q5 > 0 when q5 = 0 is itself singular). Label text: "front/up/noflip". Solutions of
+// the numeric solver have no branch: their label is "numeric".
 #include <array>
 #include <cstdint>
 #include <string>
@@ -33,10 +36,13 @@ std::string branchLabel(const Branch& branch);
 Result<Branch> parseBranch(const std::string& label);
 
 /// How far a configuration is from each singularity (0 = exactly singular).
+/// Thresholds below which the analytic solver treats a configuration as exactly singular.
 struct SingularityDistances {
-  double wrist = 0;     ///< |sin| of the angle between axes 4 and 6 [-]
-  double shoulder = 0;  ///< distance of the wrist centre from axis 1 [m]
-  double elbow = 0;     ///< |sin| of the elbow angle away from fully stretched/folded [-]
+  double wrist = 0;  ///< |sin| of the angle between axes 4 and 6 [-]
+  /// Distance of the wrist centre from the plane through axis 1 parallel to axes 2 and 3,
+  /// shifted by the shoulder offset; with no shoulder offset, its distance from axis 1 [m].
+  double shoulder = 0;
+  double elbow = 0;  ///< |sin| of the elbow angle away from fully stretched/folded [-]
 };
 
 struct IkSolution {
@@ -44,7 +50,27 @@ struct IkSolution {
   Branch branch;
   bool within_limits = false;
   SingularityDistances singularity;
+  bool has_branch = true;  ///< false for solutions of the numeric solver (label "numeric")
 };
+
+/// Below these the analytic solver treats a configuration as exactly singular (joint 1 from the
+/// reference at the shoulder; the split between joints 4 and 6 nearest to the reference at the
+/// wrist). Above them it solves the regular way: the answer then still reproduces the pose.
+inline constexpr double kWristSingularTolerance = 1e-10;     ///< |sin| [-]
+inline constexpr double kShoulderSingularTolerance = 1e-12;  ///< m
+/// Poses this far beyond the workspace boundary are still solved, at the boundary [m].
+inline constexpr double kReachTolerance = 1e-10;
+
+/// Which workspace boundary an OutOfReach pose is beyond.
+enum class ReachBound : std::uint8_t {
+  None,
+  TooFar,          ///< the wrist centre beyond the stretched arm
+  TooNear,         ///< the wrist centre nearer to axis 2 than the folded arm reaches
+  ShoulderOffset,  ///< the wrist centre nearer to axis 1 than the shoulder offset allows
+};
+
+/// Why a pose is invalid.
+enum class InvalidPoseReason : std::uint8_t { None, NotFinite, NotOrthonormal };
 
 /// Why a pose has no solution.
 enum class IkFailure : std::uint8_t {
@@ -68,6 +94,17 @@ struct IkResult {
   double position_error = 0;     ///< m, of the best solution (numeric solver)
   double orientation_error = 0;  ///< rad, of the best solution (numeric solver)
 
+  bool analytic = true;                                        ///< which solver produced the result
+  ReachBound reach_bound = ReachBound::None;                   ///< for OutOfReach
+  InvalidPoseReason invalid_reason = InvalidPoseReason::None;  ///< for InvalidPose
+  double rotation_error = 0;  ///< max |R^T R - I| of an InvalidPose that is not orthonormal
+  /// For OutsideLimits: the joint (0-based) and by how much [rad] the solution nearest to the
+  /// limits (smallest total violation) leaves them.
+  int limit_joint = -1;
+  double limit_violation = 0;
+  int restarts = 0;        ///< numeric solver: random restarts used
+  bool truncated = false;  ///< more 2 pi representatives than kMaxIkSolutions: some left out
+
   const IkSolution* begin() const { return solutions.data(); }
   const IkSolution* end() const { return solutions.data() + count; }
   bool empty() const { return count == 0; }
@@ -75,9 +112,22 @@ struct IkResult {
   std::string describe() const;
 };
 
+/// How IkSolver solves. The defaults suit every built-in robot.
+struct IkOptions {
+  bool force_numeric = false;  ///< use the numeric solver even when the analytic one applies
+  /// Numeric solver: how many distinct solutions solveAll looks for (random restarts until
+  /// found or the restart budget is spent). 1 = stop at the first.
+  int numeric_solutions = 1;
+  int max_iterations = 100;              ///< numeric: per start
+  int max_restarts = 50;                 ///< numeric: random restarts after the reference
+  double position_tolerance = 1e-10;     ///< numeric: m
+  double orientation_tolerance = 1e-10;  ///< numeric: rad
+  std::uint64_t seed = 1;  ///< numeric: restarts are random, but reproducible per call
+};
+
 class IkSolver {
  public:
-  explicit IkSolver(const RobotModel& model);
+  explicit IkSolver(const RobotModel& model, const IkOptions& options = {});
   IkSolver(const IkSolver&);
   IkSolver& operator=(const IkSolver&);
   ~IkSolver();
@@ -105,6 +155,10 @@ class IkSolver {
   struct Impl;
   Impl* impl_;
 };
+
+/// Weighted squared joint distance sum_i w_i (a_i - b_i)^2 [rad^2].
+double jointDistance(const JointVector& a, const JointVector& b,
+                     const JointVector& weights = JointVector::Ones());
 
 /// Selection over a result: nearest within limits, or nullptr.
 const IkSolution* nearestSolution(const IkResult& result, const JointVector& reference,

@@ -90,6 +90,7 @@ class CartesianMove {
   struct Knot {
     double sigma = 0;        ///< path parameter
     JointVector q, dq, ddq;  ///< q(sigma), dq/dsigma, d2q/dsigma2
+    double t_nominal = 0;    ///< time of sigma under the nominal profile
   };
   /// Time law: sigma(t). Either the nominal profile (time_knots_ empty) or piecewise constant
   /// path acceleration over the knots (after re-timing).

@@ -14,32 +14,28 @@
 #include "pickplace/core/types.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/ik.hpp"
+#include "pickplace/motion/profiles.hpp"
 #include "pickplace/robot/robot_model.hpp"
 
 namespace pickplace {
 
-/// The 1-D profile of a move: of every joint for PTP, along the path for LIN.
-enum class MotionProfile : std::uint8_t { Cubic, Quintic, Lspb, Scurve };
-
-/// "cubic" | "quintic" | "lspb" | "scurve".
-std::string_view profileName(MotionProfile profile);
-/// Accepts the names above ("trapezoid" is an alias of lspb); nullopt for anything else.
-std::optional<MotionProfile> parseProfile(std::string_view text);
-
-/// Joint-space (PTP) moves.
+/// Joint-space (PTP) moves: the minimum time under the joint limits scaled by `speed`.
 struct JointMotion {
-  MotionProfile profile = MotionProfile::Lspb;
-  double speed = 0.5;         ///< fraction (0, 1] of every joint's velocity limit
-  double acceleration = 0.5;  ///< fraction (0, 1] of every joint's acceleration limit
-  double blend = 0.2;         ///< lspb: blend time as a fraction of the duration, (0, 0.5]
+  ProfileType profile = ProfileType::Lspb;
+  /// Fraction (0, 1] of the joint limits, a speed override: velocities times s, accelerations
+  /// times s^2 (motion/joint_move.hpp).
+  double speed = 0.5;
+  /// lspb only: the blend time as a fraction (0, 0.5] of each move (the report's 0.2), the
+  /// shortest such move within the limits; nullopt: the minimum-time trapezoid.
+  std::optional<double> blend;
 };
 
 /// Straight-line (LIN) moves of the TCP.
 struct LinearMotion {
-  MotionProfile profile = MotionProfile::Lspb;
-  double speed = 0.1;           ///< TCP speed [m/s]
-  double acceleration = 0.5;    ///< TCP acceleration [m/s^2]
-  double rotation_speed = 1.5;  ///< TCP rotation speed [rad/s]
+  ProfileType profile = ProfileType::Lspb;  ///< lspb or scurve
+  double speed = 0.1;                       ///< TCP speed [m/s]
+  double acceleration = 1.0;                ///< TCP acceleration [m/s^2]
+  double rotation_speed = 1.5;              ///< TCP rotation speed [rad/s]
 };
 
 struct GripperTiming {
@@ -75,11 +71,11 @@ struct ObjectSpec {
 /// A named pose or a move target: joints, or a TCP pose in the world (with an optional IK
 /// branch for joint moves to it).
 struct Target {
-  enum class Kind : std::uint8_t { Joints, Pose };
+  enum class Kind : std::uint8_t { Joints, Cartesian };
   Kind kind = Kind::Joints;
   JointVector q = JointVector::Zero();  ///< Joints
-  Pose X_WT = Pose::Identity();         ///< Pose: the TCP in the world
-  std::optional<Branch> branch;         ///< Pose: the IK branch a joint move goes to
+  Pose X_WT = Pose::Identity();         ///< Cartesian: the TCP in the world
+  std::optional<Branch> branch;         ///< Cartesian: the IK branch a joint move goes to
   std::string description;              ///< for messages: "named pose 'ready'"
 
   static Target joints(const JointVector& q, std::string description);
@@ -121,19 +117,19 @@ struct Step {
 };
 
 struct TaskFile {
-  std::string source;                             ///< file name or "<default>"
-  std::string robot_name;                         ///< as written: built-in name or a file
-  RobotModel robot;                               ///< with the task's tool
-  JointVector home = JointVector::Zero();         ///< the cycle starts and ends here
-  std::vector<ObjectSpec> objects;                ///< in file order, patterns expanded
-  std::optional<double> table_z;                  ///< table top [m]; nullopt: no table
-  std::map<std::string, Pose> frames;             ///< work-object frames, resolved to the world
-  std::map<std::string, Target> poses;            ///< named poses, resolved
-  MotionSettings motion;                          ///< the file's defaults
+  std::string source;                      ///< file name or "<default>"
+  std::string robot_name;                  ///< as written: built-in name or a file
+  RobotModel robot;                        ///< with the task's tool
+  JointVector home = JointVector::Zero();  ///< the cycle starts and ends here
+  std::vector<ObjectSpec> objects;         ///< in file order, patterns expanded
+  std::optional<double> table_z;           ///< table top [m]; nullopt: no table
+  std::map<std::string, Pose> frames;      ///< work-object frames, resolved to the world
+  std::map<std::string, Target> poses;     ///< named poses, resolved
+  MotionSettings motion;                   ///< the file's defaults
   CheckSettings checks;
-  std::vector<PickPlaceTask> tasks;               ///< the task form (pallets expanded)
-  std::vector<Step> program;                      ///< the explicit program form
-  bool explicit_program = false;                  ///< program (true) or tasks (false)
+  std::vector<PickPlaceTask> tasks;  ///< the task form (pallets expanded)
+  std::vector<Step> program;         ///< the explicit program form
+  bool explicit_program = false;     ///< program (true) or tasks (false)
 
   const ObjectSpec* findObject(std::string_view name) const;
 };

@@ -1,0 +1,32 @@
+#pragma once
+// Task bodies of the API read into task files, shared by the task, plan and simulate routes.
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "pickplace/program/task.hpp"
+#include "studio/routes.hpp"
+
+namespace pickplace::studio {
+
+struct ParsedTask {
+  nlohmann::ordered_json document;  ///< the task file's structure, as sent or as parsed
+  std::string yaml;                 ///< the text that was parsed
+  std::string source;               ///< "<request>" or "<default program>"
+  std::shared_ptr<const TaskFile> task;
+};
+
+/// Reads a task body (see routes.hpp). 400 for a malformed body or a robot the studio may not
+/// load; 422 when the task file is invalid, with "stage": "task" and the form "section" the
+/// message names ("tasks.0", "objects.1", "").
+ApiResult<ParsedTask> readTaskBody(const StudioConfig& config, const TaskSource& startup,
+                                   const std::string& body);
+
+/// "tasks.0" for a message naming tasks[0], likewise objects[i] and program[i]; else "".
+std::string sectionOf(const std::string& message);
+
+/// The resolved scene of a task for drawing: objects (name, size [m], grasp frame matrix) and
+/// the table top [m] or null.
+nlohmann::json sceneJson(const TaskFile& task);
+
+}  // namespace pickplace::studio

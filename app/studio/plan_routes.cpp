@@ -1,0 +1,126 @@
+// POST /api/plan, /api/plan/csv, /api/simulate: a task body planned (and simulated) with the
+// library; the answers are the CLI's JSON (program/plan_json.hpp) plus what the browser draws.
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "pickplace/program/plan_json.hpp"
+#include "pickplace/program/planner.hpp"
+#include "pickplace/sim/simulator.hpp"
+#include "studio/plan_json.hpp"
+
+namespace pickplace::studio {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+/// A planning failure: 422 with the stage it belongs to. The planner's message starts with
+/// "task 1 (pick cube), stage 'approach pick': ..." (or "step 3 (movel), stage ..."); the
+/// expanded program gives the list of stages and the index of the failing one.
+ApiError planError(const TaskFile& task, const std::string& message) {
+  ApiError error{kUnprocessable, message, nlohmann::json::object()};
+  error.details["stage"] = nullptr;
+  error.details["section"] = sectionOf(message);
+  error.details["scene"] = sceneJson(task);
+  auto steps = expandProgram(task);
+  if (!steps) return error;
+  nlohmann::json stages = nlohmann::json::array();
+  int failed = -1;
+  for (std::size_t i = 0; i < steps->size(); ++i) {
+    const Step& step = (*steps)[i];
+    stages.push_back(
+        {{"name", step.name},
+         {"kind", std::string(stageKindName(step.kind))},
+         {"task", step.task >= 0 ? nlohmann::json(step.task) : nlohmann::json(nullptr)},
+         {"context", step.context}});
+    const std::string prefix = fmt::format("{}, stage '{}'", step.context, step.name);
+    if (failed < 0 && message.starts_with(prefix)) failed = static_cast<int>(i);
+  }
+  error.details["stages"] = stages;
+  if (failed >= 0) {
+    const Step& step = (*steps)[static_cast<std::size_t>(failed)];
+    error.details["stage"] = failed;
+    error.details["stage_name"] = step.name;
+    if (step.task >= 0) {
+      error.details["task"] = step.task;
+      if (error.details["section"] == "")
+        error.details["section"] = fmt::format("tasks.{}", step.task);
+    }
+  }
+  return error;
+}
+
+struct Planned {
+  ParsedTask parsed;
+  Plan plan;
+  double parse_ms = 0;
+  double plan_ms = 0;
+};
+
+ApiResult<Planned> planBody(const StudioConfig& config, const TaskSource& startup,
+                            const std::string& body) {
+  const auto start = Clock::now();
+  auto parsed = readTaskBody(config, startup, body);
+  if (!parsed) return tl::unexpected(parsed.error());
+  const double parse_ms = msSince(start);
+  const auto plan_start = Clock::now();
+  auto plan = planProgram(*parsed->task);
+  if (!plan) return tl::unexpected(planError(*parsed->task, plan.error().message));
+  return Planned{std::move(*parsed), std::move(*plan), parse_ms, msSince(plan_start)};
+}
+
+}  // namespace
+
+nlohmann::json sceneJson(const TaskFile& task) {
+  nlohmann::json objects = nlohmann::json::array();
+  for (const ObjectSpec& o : task.objects) {
+    objects.push_back(
+        {{"name", o.name}, {"size", vectorJson(o.size)}, {"matrix", matrixJson(o.X_WG)}});
+  }
+  return {{"objects", objects},
+          {"table_z", task.table_z ? nlohmann::json(*task.table_z) : nlohmann::json(nullptr)}};
+}
+
+ApiResult<nlohmann::json> planRoute(const StudioConfig& config, const TaskSource& startup,
+                                    const std::string& body) {
+  auto planned = planBody(config, startup, body);
+  if (!planned) return tl::unexpected(planned.error());
+  nlohmann::json j = planToJson(planned->plan, true);
+  j["scene"] = sceneJson(planned->plan.task);
+  j["robot_model"] = robotJson(RobotEntry(planned->plan.task.robot));
+  j["parse_time_ms"] = planned->parse_ms;
+  j["planning_time_ms"] = planned->plan_ms;
+  return j;
+}
+
+ApiResult<nlohmann::json> simulateRoute(const StudioConfig& config, const TaskSource& startup,
+                                        const std::string& body) {
+  auto planned = planBody(config, startup, body);
+  if (!planned) return tl::unexpected(planned.error());
+  const auto start = Clock::now();
+  const Run run = simulate(planned->plan);
+  nlohmann::json j;
+  j["cycle_time_s"] = planned->plan.report.cycle_time_s;
+  j["ok"] = run.ok();
+  j["run"] = runToJson(run, true);
+  j["plan"] = planToJson(planned->plan, false);
+  j["scene"] = sceneJson(planned->plan.task);
+  j["planning_time_ms"] = planned->plan_ms;
+  j["simulation_time_ms"] = msSince(start);
+  return j;
+}
+
+ApiResult<std::string> planCsvRoute(const StudioConfig& config, const TaskSource& startup,
+                                    const std::string& body) {
+  auto planned = planBody(config, startup, body);
+  if (!planned) return tl::unexpected(planned.error());
+  auto csv = planToCsv(planned->plan);
+  if (!csv) return apiFail(kInternalError, csv.error().message);
+  return std::move(*csv);
+}
+
+}  // namespace pickplace::studio

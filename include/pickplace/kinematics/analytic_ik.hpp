@@ -1,0 +1,83 @@
+#pragma once
+// The closed-form solver for arms of the class of seed6r and puma560: six revolute joints, axis 1
+// perpendicular to the parallel axes 2 and 3, a spherical wrist (axes 4, 5, 6 meet in one point),
+// with any shoulder offset, elbow offset, joint offsets and joint signs.
+//
+// The geometry is read from the model at q = 0 (product of exponentials): every joint axis as a
+// line in the base frame, the wrist centre and the flange. Nothing in the robot file says that a
+// model is of the class; AnalyticIk::create checks it and says which condition fails.
+//
+// Works in the base frame B and the flange frame F (the last DH frame); IkSolver adds the base
+// and tool frames, the joint limits and the 2 pi representatives.
+#include <array>
+
+#include "pickplace/core/error.hpp"
+#include "pickplace/core/types.hpp"
+#include "pickplace/kinematics/ik.hpp"
+#include "pickplace/robot/robot_model.hpp"
+
+namespace pickplace {
+
+/// The 8 branches in their fixed order: index = 4 shoulder + 2 elbow + wrist.
+inline constexpr int kIkBranches = 8;
+Branch branchFromIndex(int index);
+int branchIndex(const Branch& branch);
+
+/// The raw closed-form answer: one solution per branch, angles in [-pi, pi].
+struct AnalyticIkSolutions {
+  std::array<IkSolution, kIkBranches> solutions{};
+  std::array<bool, kIkBranches> valid{};  ///< false where that branch has no solution
+  int valid_count = 0;
+  IkFailure failure = IkFailure::None;  ///< None, OutOfReach or OrientationUnreachable
+  ReachBound reach_bound = ReachBound::None;
+  double out_of_reach_by = 0;  ///< m: the smallest excess over the branches tried
+};
+
+/// Geometry of the class, in the base frame at q = 0 (all unit vectors; lengths in m).
+struct AnalyticIkGeometry {
+  Vector3 z1, o1;           ///< axis 1: direction and a point
+  Vector3 u;                ///< direction of axis 2 (axis 3 is parallel: sign s3)
+  double s3 = 1;            ///< +1 when axis 3 points the way of axis 2, -1 when opposite
+  Vector3 f;                ///< z1 x u: with z1 it spans the plane the arm moves in
+  double forward_sign = 1;  ///< +1 when frame 1's x axis points along f (front = that side)
+  double beta = 0;          ///< u . (c0 - o1): the shoulder offset along axis 2 [m]
+  double shoulder_x = 0, shoulder_y = 0;  ///< axis 2 in the arm plane (f, z1), relative to o1
+  double a_x = 0, a_y = 0;                ///< axis 2 -> axis 3 in the arm plane
+  double b_x = 0, b_y = 0;                ///< axis 3 -> wrist centre in the arm plane
+  double upper_arm = 0;                   ///< |a| [m]
+  double forearm = 0;                     ///< |b| [m]
+  double cos_psi = 1, sin_psi = 0;        ///< angle from a to b at q = 0
+  Vector3 c0;                             ///< wrist centre at q = 0 (base frame)
+  Vector3 c_F;                            ///< wrist centre in the flange frame
+  Rotation R_home;                        ///< flange rotation at q = 0 (base frame)
+  Vector3 w4, w5, w6;                     ///< wrist axis directions at q = 0
+  Vector3 w5_x_w6;
+  double w5_dot_w6 = 0;
+  double wrist_a = 1, wrist_b = 0, wrist_c = 0;  ///< w4 . exp(w5 q5) w6 = a cos + b sin + c
+  double wrist_m = 1;                            ///< hypot(a, b)
+  double cos_psi5 = 1, sin_psi5 = 0;             ///< q5 where axes 4 and 6 align (psi5)
+  double psi5 = 0;                               ///< rad
+  double noflip_sign = 1;           ///< noflip: q5 = psi5 + noflip_sign * gamma, gamma in [0, pi]
+  bool perpendicular_wrist = true;  ///< w4 _|_ w5 _|_ w6: the flip is (q4+pi, 2 psi5-q5, q6+pi)
+  Vector3 x4, x6;                   ///< unit vectors perpendicular to w4 and w6
+};
+
+class AnalyticIk {
+ public:
+  /// The solver for a model of the class, or an error naming the condition that fails, e.g.
+  /// "axes 2 and 3 are not parallel (angle 12.0 deg)".
+  static Result<AnalyticIk> create(const RobotModel& model);
+
+  /// All 8 branches for the flange pose in the base frame. `reference` resolves the
+  /// singularities (joint 1 at the shoulder, the split of joints 4 and 6 at the wrist).
+  /// No heap allocation. @pre X_BF is finite with an orthonormal rotation.
+  void solve(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out) const;
+
+  const AnalyticIkGeometry& geometry() const { return g_; }
+
+ private:
+  AnalyticIk() = default;
+  AnalyticIkGeometry g_;
+};
+
+}  // namespace pickplace

@@ -1,0 +1,88 @@
+#pragma once
+// Program -> Plan: the tasks expand into the report's cycle (PTP above the pick, LIN down, grip,
+// LIN up, PTP above the place, LIN down, release, LIN up; home at the start and the end), the
+// moves are planned with the motion library into one timed joint trajectory, and the result is
+// checked before it is returned: every pose reachable, joint limits (position, velocity,
+// acceleration), one IK branch along every line, the TCP and the held object never below the
+// table top. The first failure names the task, the stage and the reason:
+//   "task 1 (pick cube), above pick: the point above the pick is out of reach by 312.0 mm".
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pickplace/core/error.hpp"
+#include "pickplace/motion/trajectory.hpp"
+#include "pickplace/program/task.hpp"
+
+namespace pickplace {
+
+/// One stage of the plan: one move, gripper action or wait.
+struct Stage {
+  std::string name;  ///< "above pick", "approach pick", "grip", ..., "home"
+  StageKind kind = StageKind::Wait;
+  double start_s = 0;
+  double end_s = 0;
+  int task = -1;        ///< 0-based task index, -1 outside tasks (the return home, programs)
+  std::string context;  ///< "task 1 (pick cube)", "step 3 (movel)", "return home"
+  std::string object;   ///< grip/release: the object (planned), may be empty
+  int first_sample = 0, last_sample = 0;  ///< indices into Plan::samples, inclusive
+  double duration() const { return end_s - start_s; }
+};
+
+struct GripperEvent {
+  enum class Kind : std::uint8_t { Close, Open };
+  Kind kind = Kind::Close;
+  double start_s = 0;  ///< the gripper starts to move
+  double end_s = 0;    ///< fully closed / open
+  int stage = 0;       ///< index into Plan::stages
+  std::string object;  ///< the object meant, may be empty
+};
+
+/// Peaks over the whole plan and the place they occur.
+struct PlanReport {
+  double cycle_time_s = 0;
+  std::array<double, kDof> peak_speed_fraction{};         ///< max |qd_i| / max_velocity_i
+  std::array<double, kDof> peak_acceleration_fraction{};  ///< max |qdd_i| / max_acceleration_i
+  double min_manipulability = 0;                          ///< lowest along the path [m^3]
+  double min_manipulability_t = 0;                        ///< s
+  int min_manipulability_stage = 0;
+  double min_table_clearance = 0;     ///< lowest TCP or held-object point above the table [m]
+  double tcp_path_length = 0;         ///< m
+  int ik_solves = 0;                  ///< IK solutions computed by the line planner
+  std::vector<std::string> warnings;  ///< e.g. a line slowed down near a singularity
+};
+
+struct PlanOptions {
+  /// Sample time of the plan; 0 = the task file's motion.dt.
+  double dt = 0;
+};
+
+struct Plan {
+  TaskFile task;            ///< the program it came from (robot, objects, table, settings)
+  std::vector<Step> steps{};  ///< the expanded program, one per stage
+  Trajectory trajectory{};
+  double dt = 0.001;
+  /// On the dt grid from 0, plus every stage boundary (each boundary one sample).
+  std::vector<TrajectorySample> samples{};
+  std::vector<double> gripper{};  ///< per sample: 0 open .. 1 closed (linear while it moves)
+  std::vector<int> stage_of_sample{};
+  std::vector<Stage> stages{};
+  std::vector<GripperEvent> events{};
+  PlanReport report{};
+};
+
+/// The tasks (or the explicit program) as the list of moves they stand for.
+Result<std::vector<Step>> expandProgram(const TaskFile& task);
+
+/// Expands, plans and checks. The error names the task, the stage and the reason.
+Result<Plan> planProgram(const TaskFile& task, const PlanOptions& options = {});
+
+/// Parses task YAML/JSON text (empty: the default program) and plans it.
+Result<Plan> planTaskText(std::string_view text, const std::string& source,
+                          const PlanOptions& options = {});
+
+/// The box corners of an object whose grasp frame is at X_WG (8 points in the world).
+std::array<Vector3, 8> boxCorners(const ObjectSpec& object, const Pose& X_WG);
+
+}  // namespace pickplace

@@ -1,0 +1,73 @@
+#pragma once
+// Plan -> Run: the kinematic simulator. Steps through a plan at dt (and every stage boundary):
+// joints, TCP, gripper, objects. An object is attached when the gripper has closed with the TCP
+// at its grasp frame (within checks.attach_distance and attach_angle) and moves rigidly with
+// the tool until the gripper opens. A grip with nothing there is a violation (the run fails);
+// a release that leaves the object unsupported (neither on the table nor on another object's
+// top face) is a warning; stacking is normal use. Collisions are checked on every step: the
+// TCP or the held object below the table top, the held object overlapping a resting object,
+// the TCP inside a resting object.
+#include <string>
+#include <vector>
+
+#include "pickplace/program/planner.hpp"
+
+namespace pickplace {
+
+struct SimEvent {
+  enum class Kind : std::uint8_t {
+    Start,      ///< the run begins
+    Close,      ///< the gripper starts to close
+    Attach,     ///< an object is attached to the tool
+    Open,       ///< the gripper starts to open
+    Release,    ///< the held object is let go, resting on `on`
+    Warning,    ///< e.g. an object released unsupported
+    Violation,  ///< the run fails: a grip with nothing there, a collision
+    End,        ///< the run ends
+  };
+  double t = 0;  ///< s
+  Kind kind = Kind::Start;
+  std::string object;   ///< the object concerned, may be empty
+  std::string message;  ///< a sentence for people
+  int stage = 0;        ///< index into Plan::stages
+};
+
+/// "start" | "close" | "attach" | "open" | "release" | "warning" | "violation" | "end".
+std::string_view simEventName(SimEvent::Kind kind);
+
+struct RunSample {
+  double t = 0;
+  JointVector q = JointVector::Zero();
+  Pose X_WT = Pose::Identity();
+  double gripper = 0;  ///< 0 open .. 1 closed
+  int held = -1;       ///< index of the held object, -1 for none
+  int stage = 0;
+};
+
+struct ObjectResult {
+  std::string name;
+  Vector3 size = Vector3::Zero();
+  Pose initial_pose = Pose::Identity();  ///< grasp frame in the world at the start
+  Pose final_pose = Pose::Identity();    ///< grasp frame in the world at the end
+  /// "table", the name of the object below, "held" or "" (unsupported).
+  std::string resting_on;
+};
+
+struct Run {
+  double dt = 0.001;
+  std::vector<RunSample> samples;  ///< empty when SimOptions::record_samples is false
+  std::vector<ObjectResult> objects;
+  std::vector<SimEvent> events;      ///< in time order, violations and warnings included
+  std::vector<SimEvent> violations;  ///< the failures again, for a quick look
+  int warnings = 0;
+  bool ok() const { return violations.empty(); }
+};
+
+struct SimOptions {
+  double dt = 0;  ///< step [s]; 0 = the plan's dt
+  bool record_samples = true;
+};
+
+Run simulate(const Plan& plan, const SimOptions& options = {});
+
+}  // namespace pickplace

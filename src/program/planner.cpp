@@ -1,0 +1,506 @@
+// Program -> Plan: expansion of tasks into stages, planning on the motion library, sampling and
+// the checks.
+#include "pickplace/program/planner.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "pickplace/core/rotation.hpp"
+#include "pickplace/core/units.hpp"
+#include "pickplace/io/task_file.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
+#include "pickplace/kinematics/ik.hpp"
+#include "pickplace/motion/cartesian_move.hpp"
+#include "pickplace/motion/joint_move.hpp"
+#include "pickplace/program/world.hpp"
+
+namespace pickplace {
+namespace {
+
+/// Relative slack on velocity and acceleration limits (the profiles meet them to ~1e-12).
+constexpr double kLimitSlack = 1e-6;
+
+std::string mm(double metres) {
+  return fmt::format("{:.1f} mm", metres * 1e3);
+}
+
+Step makeStep(StageKind kind, std::string name, const std::string& context, int task) {
+  Step step;
+  step.kind = kind;
+  step.name = std::move(name);
+  step.context = context;
+  step.task = task;
+  return step;
+}
+
+/// The stage as people read it in messages: "task 1 (pick cube), stage 'above pick'".
+std::string where(const Step& step) {
+  return fmt::format("{}, stage '{}'", step.context, step.name);
+}
+
+struct Planner {
+  const TaskFile& task;
+  const RobotModel& model;
+  IkSolver ik;
+  double dt;
+  Plan plan;
+  std::vector<int> segment_stage;  ///< stage index of each trajectory segment
+
+  Planner(const TaskFile& task_in, double dt_in)
+      : task(task_in), model(task_in.robot), ik(task_in.robot), dt(dt_in), plan{.task = task_in} {}
+
+  Result<JointVector> solveTarget(const Step& step, const JointVector& q) const;
+  Result<void> planPtp(const Step& step, JointVector& q);
+  Result<void> planLin(const Step& step, JointVector& q);
+  Result<void> run(std::vector<Step> steps);
+  void sample();
+  Result<void> check();
+};
+
+Result<JointVector> Planner::solveTarget(const Step& step, const JointVector& q) const {
+  const Target& target = step.target;
+  if (target.kind == Target::Kind::Joints) {
+    if (!model.withinLimits(target.q, 1e-12)) {
+      return fail(
+          fmt::format("{}: {} lies outside the joint limits", where(step), target.description));
+    }
+    return target.q;
+  }
+  const IkResult result = ik.solveAll(target.X_WT, q);
+  if (target.branch) {
+    const IkSolution* best = nullptr;
+    for (const IkSolution& s : result) {
+      if (!s.within_limits || !s.has_branch || !(s.branch == *target.branch)) continue;
+      if (best == nullptr || jointDistance(s.q, q) < jointDistance(best->q, q)) best = &s;
+    }
+    if (best == nullptr) {
+      const std::string why = result.failure != IkFailure::None
+                                  ? result.describe()
+                                  : "not reachable within the joint limits on that branch";
+      return fail(fmt::format("{}: {} has no solution on branch {}: {}", where(step),
+                              target.description, branchLabel(*target.branch), why));
+    }
+    return best->q;
+  }
+  const IkSolution* best = nearestSolution(result, q);
+  if (best == nullptr) {
+    return fail(fmt::format("{}: {} is {}", where(step), target.description, result.describe()));
+  }
+  return best->q;
+}
+
+Result<void> Planner::planPtp(const Step& step, JointVector& q) {
+  auto goal = solveTarget(step, q);
+  if (!goal) return tl::unexpected(goal.error());
+  if ((*goal - q).cwiseAbs().maxCoeff() < 1e-12) return {};  // already there: an empty stage
+  JointMoveRequest request;
+  request.from = q;
+  request.to = *goal;
+  request.profile = step.joint.profile;
+  request.speed = step.joint.speed;
+  if (step.joint.profile == ProfileType::Lspb && step.joint.blend) {
+    // The report's rule, blend = f T: the shortest T that keeps every joint within its limits
+    // (V = dq / (T (1 - f)) <= v, A = V / (f T) <= a).
+    const double f = *step.joint.blend;
+    const double s = step.joint.speed;
+    double duration = 0;
+    for (int i = 0; i < kDof; ++i) {
+      const double dq = std::abs(request.to[i] - request.from[i]);
+      if (dq == 0) continue;
+      const double v = model.limits(i).max_velocity * s;
+      const double a = model.limits(i).max_acceleration * s * s;
+      duration = std::max({duration, dq / (v * (1 - f)), std::sqrt(dq / (a * f * (1 - f)))});
+    }
+    request.duration = duration;
+    request.blend = f * duration;
+  }
+  auto move = planJointMove(model, request);
+  if (!move) return fail(fmt::format("{}: {}", where(step), move.error().message));
+  if (!move->warnings.empty()) {
+    return fail(fmt::format("{}: {}", where(step), move->warnings.front().message));
+  }
+  q = move->end();
+  segment_stage.push_back(static_cast<int>(plan.stages.size()));
+  if (auto ok = plan.trajectory.append(std::move(*move), step.name); !ok) {
+    return fail(fmt::format("{}: {}", where(step), ok.error().message));
+  }
+  return {};
+}
+
+Result<void> Planner::planLin(const Step& step, JointVector& q) {
+  const Pose from = forwardKinematics(model, q);
+  const Pose& to = step.target.X_WT;
+  if ((to.translation() - from.translation()).norm() < 1e-9 &&
+      rotationAngleBetween(from.linear(), to.linear()) < 1e-9) {
+    return {};  // already there
+  }
+  // An unreachable end is said as such before the line is tried.
+  const IkResult end = ik.solveAll(to, q);
+  if (nearestSolution(end, q) == nullptr) {
+    return fail(fmt::format("{}: {} is {}", where(step), step.target.description, end.describe()));
+  }
+  CartesianMoveRequest request;
+  request.from = from;
+  request.to = to;
+  request.start = q;
+  request.profile = step.linear.profile;
+  request.limits.speed = step.linear.speed;
+  request.limits.acceleration = step.linear.acceleration;
+  request.limits.rotation_speed = step.linear.rotation_speed;
+  request.sample_period = dt;
+  auto move = planCartesianMove(model, ik, request);
+  if (!move) {
+    return fail(fmt::format("{}: the line to {}: {}", where(step), step.target.description,
+                            move.error().message));
+  }
+  // One branch along the line: the end configuration is on the start's branch.
+  const JointVector q_end = move->end();
+  const IkResult at_end = ik.solveAll(forwardKinematics(model, q_end), q_end);
+  for (const IkSolution& s : at_end) {
+    if (s.has_branch && jointDistance(s.q, q_end) < 1e-12 && !(s.branch == move->branch())) {
+      return fail(fmt::format("{}: the line starts on branch {} and ends on {}", where(step),
+                              branchLabel(move->branch()), branchLabel(s.branch)));
+    }
+  }
+  const Pose reached = forwardKinematics(model, q_end);
+  if ((reached.translation() - to.translation()).norm() > 1e-6 ||
+      rotationAngleBetween(reached.linear(), to.linear()) > 1e-6) {
+    return fail(fmt::format("{}: the line ends {} from {}", where(step),
+                            mm((reached.translation() - to.translation()).norm()),
+                            step.target.description));
+  }
+  for (const std::string& warning : move->warnings()) {
+    plan.report.warnings.push_back(fmt::format("{}: {}", where(step), warning));
+  }
+  plan.report.ik_solves += move->ikSolves();
+  q = q_end;
+  segment_stage.push_back(static_cast<int>(plan.stages.size()));
+  if (auto ok = plan.trajectory.append(std::move(*move), step.name); !ok) {
+    return fail(fmt::format("{}: {}", where(step), ok.error().message));
+  }
+  return {};
+}
+
+Result<void> Planner::run(std::vector<Step> steps) {
+  JointVector q = task.home;
+  plan.dt = dt;
+  for (const Step& step : steps) {
+    Stage stage;
+    stage.name = step.name;
+    stage.kind = step.kind;
+    stage.task = step.task;
+    stage.context = step.context;
+    stage.object = step.object;
+    stage.start_s = plan.trajectory.empty() ? 0.0 : plan.trajectory.duration();
+    switch (step.kind) {
+      case StageKind::Ptp:
+        if (auto ok = planPtp(step, q); !ok) return ok;
+        break;
+      case StageKind::Lin:
+        if (auto ok = planLin(step, q); !ok) return ok;
+        break;
+      case StageKind::Grip:
+      case StageKind::Release:
+      case StageKind::Wait:
+        if (step.duration > 0) {
+          segment_stage.push_back(static_cast<int>(plan.stages.size()));
+          if (auto ok = plan.trajectory.appendHold(q, step.duration, step.name); !ok) {
+            return fail(fmt::format("{}: {}", where(step), ok.error().message));
+          }
+        }
+        break;
+    }
+    stage.end_s = plan.trajectory.empty() ? 0.0 : plan.trajectory.duration();
+    if (step.kind == StageKind::Grip || step.kind == StageKind::Release) {
+      GripperEvent event;
+      event.kind =
+          step.kind == StageKind::Grip ? GripperEvent::Kind::Close : GripperEvent::Kind::Open;
+      event.start_s = stage.start_s;
+      event.end_s = stage.end_s;
+      event.stage = static_cast<int>(plan.stages.size());
+      event.object = step.object;
+      plan.events.push_back(event);
+    }
+    plan.stages.push_back(stage);
+  }
+  if (plan.trajectory.empty()) {
+    segment_stage.push_back(std::max(0, static_cast<int>(plan.stages.size()) - 1));
+    if (auto ok = plan.trajectory.appendHold(q, 0.0, "start"); !ok) return ok;
+  }
+  plan.steps = std::move(steps);
+  return {};
+}
+
+void Planner::sample() {
+  const auto& segments = plan.trajectory.segments();
+  auto emit = [&](size_t index, double t) {
+    const Segment& segment = segments[index];
+    const JointState state = segment.at(t - segment.start_time);
+    TrajectorySample s;
+    s.t = t;
+    s.segment = static_cast<int>(index);
+    s.q = state.q;
+    s.qd = state.qd;
+    s.qdd = state.qdd;
+    s.qddd = state.qddd;
+    plan.samples.push_back(s);
+    plan.stage_of_sample.push_back(segment_stage[index]);
+  };
+  const size_t n = static_cast<size_t>(plan.trajectory.duration() / dt) + 2 * segments.size() + 2;
+  plan.samples.reserve(n);
+  plan.stage_of_sample.reserve(n);
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const double t0 = segments[i].start_time;
+    const double t1 = segments[i].endTime();
+    if (i == 0) emit(i, t0);
+    // Grid points strictly inside the segment, then its end: every boundary is a sample.
+    for (auto k = static_cast<long>(std::floor(t0 / dt)) + 1;; ++k) {
+      const double t = static_cast<double>(k) * dt;
+      if (t >= t1 - 1e-9) break;
+      if (t <= t0 + 1e-9) continue;
+      emit(i, t);
+    }
+    if (t1 > t0 || i == 0) {
+      if (i + 1 < segments.size()) {
+        emit(i, t1);
+        // The boundary belongs to the stage that starts there.
+        plan.stage_of_sample.back() = segment_stage[i + 1];
+      } else if (t1 > t0) {
+        emit(i, t1);
+      }
+    }
+  }
+  // Stages without a segment of their own (zero duration) and sample ranges of every stage.
+  size_t cursor = 0;
+  for (Stage& stage : plan.stages) {
+    while (cursor + 1 < plan.samples.size() && plan.samples[cursor].t < stage.start_s - 1e-9) {
+      ++cursor;
+    }
+    stage.first_sample = static_cast<int>(cursor);
+    size_t last = cursor;
+    while (last + 1 < plan.samples.size() && plan.samples[last + 1].t <= stage.end_s + 1e-9) {
+      ++last;
+    }
+    stage.last_sample = static_cast<int>(last);
+  }
+}
+
+Result<void> Planner::check() {
+  PlanReport& report = plan.report;
+  const std::vector<ObjectSpec>& objects = task.objects;
+  World world(task.objects, task.checks);
+  const double table = task.table_z.value_or(-std::numeric_limits<double>::infinity());
+  const JointVector vmax = model.maxVelocities();
+  const JointVector amax = model.maxAccelerations();
+  LinkFrames frames;
+  report.min_manipulability = std::numeric_limits<double>::infinity();
+  report.min_table_clearance = std::numeric_limits<double>::infinity();
+  plan.gripper.assign(plan.samples.size(), 0.0);
+  double gripper = 0;
+  size_t next_event = 0;
+  int held = -1;
+  Pose X_TO = Pose::Identity();
+  for (size_t k = 0; k < plan.samples.size(); ++k) {
+    TrajectorySample& s = plan.samples[k];
+    const Step& step = plan.steps[static_cast<size_t>(plan.stage_of_sample[k])];
+    computeLinkFrames(model, s.q, frames);
+    s.X_WT = frames.tcp();
+    // Gripper: attach and detach at the end of each gripper stage, as the simulation does.
+    while (next_event < plan.events.size() && plan.events[next_event].end_s <= s.t + 1e-12) {
+      const GripperEvent& event = plan.events[next_event];
+      if (event.kind == GripperEvent::Kind::Close && held < 0) {
+        held = world.objectAtTcp(s.X_WT);
+        if (held >= 0) X_TO = s.X_WT.inverse() * world.pose(held);
+      } else if (event.kind == GripperEvent::Kind::Open && held >= 0) {
+        world.setPose(held, s.X_WT * X_TO);
+        held = -1;
+      }
+      gripper = event.kind == GripperEvent::Kind::Close ? 1.0 : 0.0;
+      ++next_event;
+    }
+    double g = gripper;
+    if (next_event < plan.events.size()) {
+      const GripperEvent& event = plan.events[next_event];
+      if (s.t >= event.start_s - 1e-12 && event.end_s > event.start_s) {
+        const double u =
+            std::clamp((s.t - event.start_s) / (event.end_s - event.start_s), 0.0, 1.0);
+        g = event.kind == GripperEvent::Kind::Close ? u : 1 - u;
+      }
+    }
+    plan.gripper[k] = g;
+
+    // Joint limits: positions, velocities, accelerations.
+    for (int i = 0; i < kDof; ++i) {
+      const JointLimits& limits = model.limits(i);
+      if (s.q[i] < limits.min - 1e-9 || s.q[i] > limits.max + 1e-9) {
+        return fail(
+            fmt::format("{}: joint {} ({}) reaches {:.2f} deg at t = {:.3f} s, outside "
+                        "its limits [{:g}, {:g}] deg",
+                        where(step), i + 1, model.joint(i).name, s.q[i] * kRadToDeg, s.t,
+                        limits.min * kRadToDeg, limits.max * kRadToDeg));
+      }
+      const double v = std::abs(s.qd[i]) / vmax[i];
+      const double a = std::abs(s.qdd[i]) / amax[i];
+      if (v > 1 + kLimitSlack) {
+        return fail(
+            fmt::format("{}: joint {} ({}) moves at {:.1f} deg/s at t = {:.3f} s, above "
+                        "its limit {:g} deg/s",
+                        where(step), i + 1, model.joint(i).name, std::abs(s.qd[i]) * kRadToDeg, s.t,
+                        vmax[i] * kRadToDeg));
+      }
+      if (a > 1 + kLimitSlack) {
+        return fail(
+            fmt::format("{}: joint {} ({}) accelerates at {:.1f} deg/s^2 at t = {:.3f} s, "
+                        "above its limit {:g} deg/s^2",
+                        where(step), i + 1, model.joint(i).name, std::abs(s.qdd[i]) * kRadToDeg,
+                        s.t, amax[i] * kRadToDeg));
+      }
+      const auto ui = static_cast<size_t>(i);
+      report.peak_speed_fraction[ui] = std::max(report.peak_speed_fraction[ui], v);
+      report.peak_acceleration_fraction[ui] = std::max(report.peak_acceleration_fraction[ui], a);
+    }
+
+    // The table: the TCP and every corner of the held object stay above it.
+    const double tcp_z = s.X_WT.translation().z();
+    double lowest = tcp_z;
+    if (tcp_z < table - task.checks.table_clearance) {
+      return fail(fmt::format("{}: the TCP goes {} below the table top at t = {:.3f} s",
+                              where(step), mm(table - tcp_z), s.t));
+    }
+    if (held >= 0) {
+      const auto& object = objects[static_cast<size_t>(held)];
+      double low = std::numeric_limits<double>::infinity();
+      for (const Vector3& p : boxCorners(object, s.X_WT * X_TO)) low = std::min(low, p.z());
+      if (low < table - task.checks.table_clearance) {
+        return fail(
+            fmt::format("{}: the held object '{}' goes {} below the table top at t = "
+                        "{:.3f} s",
+                        where(step), object.name, mm(table - low), s.t));
+      }
+      lowest = std::min(lowest, low);
+    }
+    report.min_table_clearance = std::min(report.min_table_clearance, lowest - table);
+
+    // Manipulability: J is square, so sqrt(det(J J^T)) = |det J|.
+    const double w = std::abs(jacobian(frames).determinant());
+    if (w < report.min_manipulability) {
+      report.min_manipulability = w;
+      report.min_manipulability_t = s.t;
+      report.min_manipulability_stage = plan.stage_of_sample[k];
+    }
+    if (k > 0) {
+      report.tcp_path_length +=
+          (s.X_WT.translation() - plan.samples[k - 1].X_WT.translation()).norm();
+    }
+  }
+  if (!task.table_z) report.min_table_clearance = std::numeric_limits<double>::infinity();
+  report.cycle_time_s = plan.trajectory.duration();
+  return {};
+}
+
+}  // namespace
+
+std::array<Vector3, 8> boxCorners(const ObjectSpec& object, const Pose& X_WG) {
+  std::array<Vector3, 8> corners;
+  for (size_t c = 0; c < 8; ++c) {
+    const Vector3 p_G((c & 1 ? 0.5 : -0.5) * object.size.x(),
+                      (c & 2 ? 0.5 : -0.5) * object.size.y(), c & 4 ? object.size.z() : 0.0);
+    corners[c] = X_WG * p_G;
+  }
+  return corners;
+}
+
+Result<std::vector<Step>> expandProgram(const TaskFile& task) {
+  if (task.explicit_program) return task.program;
+  std::map<std::string, Pose> where_is;
+  for (const auto& object : task.objects) where_is[object.name] = object.X_WG;
+  std::vector<Step> steps;
+  for (size_t i = 0; i < task.tasks.size(); ++i) {
+    const PickPlaceTask& t = task.tasks[i];
+    const int index = static_cast<int>(i);
+    const std::string context = fmt::format("task {} ({})", i + 1, t.name);
+    if (!where_is.count(t.object)) {
+      return fail(fmt::format("{}: there is no object '{}'", context, t.object));
+    }
+    const Pose X_pick = where_is.at(t.object);
+    Pose X_place = t.X_WG_place;
+    if (!t.on.empty()) {
+      if (!where_is.count(t.on)) {
+        return fail(fmt::format("{}: there is no object '{}' to place on", context, t.on));
+      }
+      X_place = where_is.at(t.on) * t.X_WG_place;
+    }
+    auto add = [&](StageKind kind, const char* name) -> Step& {
+      steps.push_back(makeStep(kind, name, context, index));
+      steps.back().joint = t.joint;
+      steps.back().linear = t.linear;
+      return steps.back();
+    };
+    auto approachTarget = [&](const Pose& X, double distance, const char* what) {
+      return distance > 0 ? Target::pose(approachPose(X, distance),
+                                         fmt::format("the approach point above the {}", what))
+                          : Target::pose(X, fmt::format("the {} pose", what));
+    };
+    add(StageKind::Ptp, "above pick").target = approachTarget(X_pick, t.approach_pick, "pick");
+    if (t.approach_pick > 0) {
+      add(StageKind::Lin, "approach pick").target = Target::pose(X_pick, "the pick pose");
+    }
+    Step& grip = add(StageKind::Grip, "grip");
+    grip.object = t.object;
+    grip.duration = task.motion.gripper.close;
+    if (t.approach_pick > 0) {
+      add(StageKind::Lin, "depart pick").target =
+          Target::pose(approachPose(X_pick, t.approach_pick), "the depart point above the pick");
+    }
+    for (size_t v = 0; v < t.via.size(); ++v) {
+      Step& via = add(StageKind::Ptp, "via");
+      via.name = t.via.size() == 1 ? "via" : fmt::format("via {}", v + 1);
+      via.target = t.via[v];
+    }
+    add(StageKind::Ptp, "above place").target = approachTarget(X_place, t.approach_place, "place");
+    if (t.approach_place > 0) {
+      add(StageKind::Lin, "approach place").target = Target::pose(X_place, "the place pose");
+    }
+    Step& release = add(StageKind::Release, "release");
+    release.object = t.object;
+    release.duration = task.motion.gripper.open;
+    if (t.approach_place > 0) {
+      add(StageKind::Lin, "depart place").target =
+          Target::pose(approachPose(X_place, t.approach_place), "the depart point above the place");
+    }
+    where_is[t.object] = X_place;
+  }
+  Step home = makeStep(StageKind::Ptp, "home", "return home", -1);
+  home.joint = task.motion.joint;
+  home.target = Target::joints(task.home, "the home pose");
+  steps.push_back(home);
+  return steps;
+}
+
+Result<Plan> planProgram(const TaskFile& task, const PlanOptions& options) {
+  const double dt = options.dt > 0 ? options.dt : task.motion.dt;
+  if (!(dt >= 1e-5 && dt <= 0.1)) {
+    return fail(fmt::format("the sample time must lie in [0.00001, 0.1] s, got {:g}", dt));
+  }
+  auto steps = expandProgram(task);
+  if (!steps) return tl::unexpected(steps.error());
+  Planner planner(task, dt);
+  if (auto ok = planner.run(std::move(*steps)); !ok) return tl::unexpected(ok.error());
+  planner.sample();
+  if (auto ok = planner.check(); !ok) return tl::unexpected(ok.error());
+  return std::move(planner.plan);
+}
+
+Result<Plan> planTaskText(std::string_view text, const std::string& source,
+                          const PlanOptions& options) {
+  const bool blank = text.find_first_not_of(" \t\r\n") == std::string_view::npos;
+  auto task =
+      blank ? parseTaskYaml(defaultTaskYaml(), "<default program>") : parseTaskYaml(text, source);
+  if (!task) return tl::unexpected(task.error());
+  return planProgram(*task, options);
+}
+
+}  // namespace pickplace

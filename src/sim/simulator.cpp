@@ -1,0 +1,365 @@
+#include "pickplace/sim/simulator.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <tuple>
+
+#include "pickplace/core/units.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
+#include "pickplace/program/world.hpp"
+
+namespace pickplace {
+namespace {
+
+std::string mm(double metres) {
+  return fmt::format("{:.1f} mm", metres * 1e3);
+}
+
+struct Box {
+  Vector3 centre;
+  Rotation axes;
+  Vector3 half;
+};
+
+Box boxOf(const ObjectSpec& object, const Pose& X_WG, double shrink) {
+  Box box;
+  box.centre = X_WG * Vector3(0, 0, object.size.z() / 2);
+  box.axes = X_WG.linear();
+  box.half = (object.size / 2 - Vector3::Constant(shrink)).cwiseMax(0.0);
+  return box;
+}
+
+/// Separating-axis test of two oriented boxes (Gottschalk et al., "OBBTree", 1996).
+bool overlap(const Box& a, const Box& b) {
+  const Rotation R = a.axes.transpose() * b.axes;
+  const Vector3 t = a.axes.transpose() * (b.centre - a.centre);
+  Rotation absR;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) absR(i, j) = std::abs(R(i, j)) + 1e-12;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const double ra = a.half[i];
+    const double rb = b.half.dot(absR.row(i));
+    if (std::abs(t[i]) > ra + rb) return false;
+  }
+  for (int j = 0; j < 3; ++j) {
+    const double ra = a.half.dot(absR.col(j));
+    const double rb = b.half[j];
+    if (std::abs(t.dot(R.col(j))) > ra + rb) return false;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = a.half[i1] * absR(i2, j) + a.half[i2] * absR(i1, j);
+      const double rb = b.half[j1] * absR(i, j2) + b.half[j2] * absR(i, j1);
+      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb) return false;
+    }
+  }
+  return true;
+}
+
+bool inside(const Box& box, const Vector3& p_W) {
+  const Vector3 p = box.axes.transpose() * (p_W - box.centre);
+  return (p.cwiseAbs() - box.half).maxCoeff() < 0;
+}
+
+class Simulator {
+ public:
+  Simulator(const Plan& plan, const SimOptions& options)
+      : plan_(plan),
+        model_(plan.task.robot),
+        checks_(plan.task.checks),
+        world_(plan.task.objects, plan.task.checks, plan.task.table_z) {
+    run_.dt = options.dt > 0 ? options.dt : plan.dt;
+    record_ = options.record_samples;
+  }
+
+  Run run();
+
+ private:
+  void add(SimEvent::Kind kind, double t, int stage, std::string object, std::string message) {
+    SimEvent event{t, kind, std::move(object), std::move(message), stage};
+    if (kind == SimEvent::Kind::Violation) run_.violations.push_back(event);
+    if (kind == SimEvent::Kind::Warning) ++run_.warnings;
+    run_.events.push_back(std::move(event));
+  }
+  /// A violation once per kind, object and stage (not on every step it lasts).
+  void violation(const std::string& kind, double t, int stage, const std::string& object,
+                 std::string message) {
+    if (!reported_.insert({kind, object, stage}).second) return;
+    add(SimEvent::Kind::Violation, t, stage, object, std::move(message));
+  }
+  std::string where(int stage) const {
+    const Stage& s = plan_.stages[static_cast<size_t>(stage)];
+    return fmt::format("{}, stage '{}'", s.context, s.name);
+  }
+  void close(const GripperEvent& event, double t, const Pose& X_WT);
+  void open(const GripperEvent& event, double t, const Pose& X_WT);
+  void checkStep(double t, int stage, const Pose& X_WT);
+
+  const Plan& plan_;
+  const RobotModel& model_;
+  CheckSettings checks_;
+  World world_;
+  Run run_;
+  bool record_ = true;
+  int held_ = -1;
+  Pose X_TO_ = Pose::Identity();  ///< the held object's grasp frame in the tool frame
+  std::set<std::tuple<std::string, std::string, int>> reported_;
+};
+
+void Simulator::close(const GripperEvent& event, double t, const Pose& X_WT) {
+  const int stage = event.stage;
+  if (held_ >= 0) {
+    add(SimEvent::Kind::Warning, t, stage, world_.object(held_).name,
+        fmt::format("{}: the gripper closes again while holding '{}'", where(stage),
+                    world_.object(held_).name));
+    return;
+  }
+  int found = -1;
+  if (!event.object.empty()) {
+    const int named = world_.find(event.object);
+    if (named >= 0 && world_.distance(named, X_WT) <= checks_.attach_distance &&
+        world_.angle(named, X_WT) <= checks_.attach_angle) {
+      found = named;
+    } else if (named >= 0) {
+      violation("grip", t, stage, event.object,
+                fmt::format("{}: the gripper closes on nothing: '{}' is {} from the TCP and "
+                            "turned {:.1f} deg from it (tolerance {}, {:.1f} deg)",
+                            where(stage), event.object, mm(world_.distance(named, X_WT)),
+                            world_.angle(named, X_WT) * kRadToDeg, mm(checks_.attach_distance),
+                            checks_.attach_angle * kRadToDeg));
+      return;
+    }
+  } else {
+    found = world_.objectAtTcp(X_WT);
+  }
+  if (found < 0) {
+    const int nearest = world_.nearestObject(X_WT);
+    violation("grip", t, stage, "",
+              nearest < 0 ? fmt::format("{}: the gripper closes on nothing: there are no objects",
+                                        where(stage))
+                          : fmt::format("{}: the gripper closes on nothing: the nearest object, "
+                                        "'{}', is {} from the TCP",
+                                        where(stage), world_.object(nearest).name,
+                                        mm(world_.distance(nearest, X_WT))));
+    return;
+  }
+  for (int above : world_.objectsOn(found)) {
+    add(SimEvent::Kind::Warning, t, stage, world_.object(above).name,
+        fmt::format("{}: '{}' is picked from under '{}', which is left unsupported", where(stage),
+                    world_.object(found).name, world_.object(above).name));
+  }
+  held_ = found;
+  X_TO_ = X_WT.inverse() * world_.pose(found);
+  add(SimEvent::Kind::Attach, t, stage, world_.object(found).name,
+      fmt::format("'{}' attached to the tool ({} from the TCP)", world_.object(found).name,
+                  mm(world_.distance(found, X_WT))));
+}
+
+void Simulator::open(const GripperEvent& event, double t, const Pose& X_WT) {
+  const int stage = event.stage;
+  if (held_ < 0) {
+    add(SimEvent::Kind::Warning, t, stage, event.object,
+        fmt::format("{}: the gripper opens with nothing held", where(stage)));
+    return;
+  }
+  const int i = held_;
+  world_.setPose(i, X_WT * X_TO_);
+  held_ = -1;
+  const std::string& name = world_.object(i).name;
+  const Support support = world_.supportOf(i);
+  switch (support.kind) {
+    case Support::Kind::Table:
+      add(SimEvent::Kind::Release, t, stage, name, fmt::format("'{}' released on the table", name));
+      break;
+    case Support::Kind::Object:
+      add(SimEvent::Kind::Release, t, stage, name,
+          fmt::format("'{}' released on '{}'", name, world_.object(support.object).name));
+      break;
+    case Support::Kind::None:
+      add(SimEvent::Kind::Release, t, stage, name, fmt::format("'{}' released", name));
+      add(SimEvent::Kind::Warning, t, stage, name,
+          support.tilted ? fmt::format("{}: '{}' is released tilted: it does not stand level",
+                                       where(stage), name)
+          : std::isinf(support.gap)
+              ? fmt::format("{}: '{}' is released with nothing under it", where(stage), name)
+              : fmt::format("{}: '{}' is released unsupported: its bottom is {} {} the surface "
+                            "below it",
+                            where(stage), name, mm(std::abs(support.gap)),
+                            support.gap > 0 ? "above" : "inside"));
+      break;
+  }
+}
+
+void Simulator::checkStep(double t, int stage, const Pose& X_WT) {
+  const double clearance = 1e-6;
+  const double margin = checks_.support_distance;
+  if (plan_.task.table_z) {
+    const double table = *plan_.task.table_z;
+    if (X_WT.translation().z() < table - clearance) {
+      violation("table", t, stage, "",
+                fmt::format("{}: the TCP is {} below the table top at t = {:.3f} s", where(stage),
+                            mm(table - X_WT.translation().z()), t));
+    }
+    if (held_ >= 0) {
+      double low = std::numeric_limits<double>::infinity();
+      for (const Vector3& p : boxCorners(world_.object(held_), world_.pose(held_))) {
+        low = std::min(low, p.z());
+      }
+      if (low < table - clearance) {
+        violation("table", t, stage, world_.object(held_).name,
+                  fmt::format("{}: the held object '{}' is {} below the table top at t = {:.3f} s",
+                              where(stage), world_.object(held_).name, mm(table - low), t));
+      }
+    }
+  }
+  std::optional<Box> held_box;
+  if (held_ >= 0) held_box = boxOf(world_.object(held_), world_.pose(held_), margin);
+  for (int j = 0; j < world_.size(); ++j) {
+    if (j == held_) continue;
+    const Box box = boxOf(world_.object(j), world_.pose(j), margin);
+    if (inside(box, X_WT.translation())) {
+      violation("tcp-collision", t, stage, world_.object(j).name,
+                fmt::format("{}: the TCP is inside '{}' at t = {:.3f} s", where(stage),
+                            world_.object(j).name, t));
+    }
+    if (held_box && overlap(*held_box, box)) {
+      violation("collision", t, stage, world_.object(j).name,
+                fmt::format("{}: the held object '{}' collides with '{}' at t = {:.3f} s",
+                            where(stage), world_.object(held_).name, world_.object(j).name, t));
+    }
+  }
+}
+
+Run Simulator::run() {
+  // The step grid, plus every stage boundary.
+  std::vector<double> times;
+  const double duration = plan_.trajectory.duration();
+  const double dt = run_.dt;
+  for (long k = 0;; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (t > duration + 1e-12) break;
+    times.push_back(t);
+  }
+  for (const Stage& stage : plan_.stages) {
+    times.push_back(stage.start_s);
+    times.push_back(stage.end_s);
+  }
+  std::sort(times.begin(), times.end());
+  std::vector<double> unique;
+  for (double t : times) {
+    if (unique.empty() || t - unique.back() > 1e-9) unique.push_back(t);
+  }
+  if (record_) run_.samples.reserve(unique.size());
+
+  add(SimEvent::Kind::Start, 0, 0, "",
+      fmt::format("{} objects, {} stages, cycle {:.3f} s", world_.size(), plan_.stages.size(),
+                  duration));
+  size_t next_event = 0;
+  bool started = false;  // the current gripper event has begun
+  double gripper = 0;
+  size_t stage = 0;
+  for (double t : unique) {
+    // The stage t falls in: the later one at a boundary.
+    while (stage + 1 < plan_.stages.size() && plan_.stages[stage + 1].start_s <= t + 1e-12) {
+      ++stage;
+    }
+    const TrajectoryState state = plan_.trajectory.at(t);
+    const Pose X_WT = forwardKinematics(model_, state.joints.q);
+    // Gripper events: "close"/"open" when they begin, attach/release once complete.
+    while (next_event < plan_.events.size()) {
+      const GripperEvent& event = plan_.events[next_event];
+      const bool closing = event.kind == GripperEvent::Kind::Close;
+      if (!started && event.start_s <= t + 1e-12) {
+        add(closing ? SimEvent::Kind::Close : SimEvent::Kind::Open, event.start_s, event.stage,
+            event.object, closing ? "the gripper closes" : "the gripper opens");
+        started = true;
+      }
+      if (!started || event.end_s > t + 1e-12) break;
+      if (closing) {
+        close(event, event.end_s, X_WT);
+      } else {
+        open(event, event.end_s, X_WT);
+      }
+      gripper = closing ? 1.0 : 0.0;
+      started = false;
+      ++next_event;
+    }
+    double g = gripper;
+    if (started) {
+      const GripperEvent& event = plan_.events[next_event];
+      const double u = std::clamp((t - event.start_s) / (event.end_s - event.start_s), 0.0, 1.0);
+      g = event.kind == GripperEvent::Kind::Close ? u : 1 - u;
+    }
+    if (held_ >= 0) world_.setPose(held_, X_WT * X_TO_);
+    const int stage_index = static_cast<int>(stage);
+    checkStep(t, stage_index, X_WT);
+    if (record_) {
+      run_.samples.push_back({t, state.joints.q, X_WT, g, held_, stage_index});
+    }
+  }
+  const int last_stage = std::max(0, static_cast<int>(plan_.stages.size()) - 1);
+  if (held_ >= 0) {
+    add(SimEvent::Kind::Warning, duration, last_stage, world_.object(held_).name,
+        fmt::format("'{}' is still held at the end of the run", world_.object(held_).name));
+  }
+  for (int i = 0; i < world_.size(); ++i) {
+    ObjectResult result;
+    result.name = world_.object(i).name;
+    result.size = world_.object(i).size;
+    result.initial_pose = world_.object(i).X_WG;
+    result.final_pose = world_.pose(i);
+    if (i == held_) {
+      result.resting_on = "held";
+    } else {
+      const Support support = world_.supportOf(i);
+      result.resting_on = support.kind == Support::Kind::Table ? "table"
+                          : support.kind == Support::Kind::Object
+                              ? world_.object(support.object).name
+                              : "";
+    }
+    run_.objects.push_back(result);
+  }
+  add(SimEvent::Kind::End, duration, last_stage, "",
+      run_.violations.empty() ? fmt::format("the run completes: {} warning{}", run_.warnings,
+                                            run_.warnings == 1 ? "" : "s")
+                              : fmt::format("the run fails: {} violation{}", run_.violations.size(),
+                                            run_.violations.size() == 1 ? "" : "s"));
+  return std::move(run_);
+}
+
+}  // namespace
+
+std::string_view simEventName(SimEvent::Kind kind) {
+  switch (kind) {
+    case SimEvent::Kind::Start:
+      return "start";
+    case SimEvent::Kind::Close:
+      return "close";
+    case SimEvent::Kind::Attach:
+      return "attach";
+    case SimEvent::Kind::Open:
+      return "open";
+    case SimEvent::Kind::Release:
+      return "release";
+    case SimEvent::Kind::Warning:
+      return "warning";
+    case SimEvent::Kind::Violation:
+      return "violation";
+    case SimEvent::Kind::End:
+      return "end";
+  }
+  return "end";
+}
+
+Run simulate(const Plan& plan, const SimOptions& options) {
+  Simulator simulator(plan, options);
+  return simulator.run();
+}
+
+}  // namespace pickplace
