@@ -8,3 +8,12 @@ target_include_directories(pickplace_bench PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMA
                            ${CMAKE_CURRENT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(pickplace_bench PRIVATE pickplace_lib benchmark::benchmark_main
                       ${orocos_kdl_LIBRARIES} nlohmann_json::nlohmann_json)
+
+# studio_bench.cpp: the studio's POST /api/plan round trip needs app/studio and the web bundle.
+if(PICKPLACE_BUILD_APPS)
+  file(GLOB bench_studio_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/studio/*.cpp)
+  target_sources(pickplace_bench PRIVATE ${bench_studio_sources} ${PICKPLACE_WEB_BUNDLE_CPP})
+  target_link_libraries(pickplace_bench PRIVATE yaml-cpp PkgConfig::HTTPLIB)
+else()
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/studio_bench.cpp PROPERTIES HEADER_FILE_ONLY ON)
+endif()

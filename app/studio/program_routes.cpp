@@ -22,6 +22,12 @@ bool isBuiltinRobot(const std::string& name) {
   return false;
 }
 
+/// The document as (unordered) json; invalid UTF-8 from a request is replaced, not thrown on.
+nlohmann::json plainJson(const nlohmann::ordered_json& document) {
+  return nlohmann::json::parse(
+      document.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
 std::string trimmed(const std::string& text) {
   const auto first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) return "";
@@ -119,7 +125,7 @@ ApiResult<nlohmann::json> taskRoute(const TaskSource& startup, bool want_default
   nlohmann::json j;
   j["source"] = source;
   j["yaml"] = yaml;
-  j["document"] = nlohmann::json::parse(document->dump());
+  j["document"] = plainJson(*document);
   return j;
 }
 
@@ -139,7 +145,7 @@ ApiResult<nlohmann::json> taskParseRoute(const StudioConfig& config, const TaskS
     return apiFail(kBadRequest, "a task must be a mapping (robot, objects, tasks, ...)");
   }
   nlohmann::json j;
-  j["document"] = nlohmann::json::parse(document->dump());
+  j["document"] = plainJson(*document);
   j["yaml"] = body;
   auto parsed = readTaskBody(config, startup, body);
   j["valid"] = parsed.has_value();

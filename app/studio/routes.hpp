@@ -43,8 +43,10 @@ ApiResult<nlohmann::json> taskParseRoute(const StudioConfig& config, const TaskS
 /// POST /api/task/yaml: a document -> its YAML text (for "save").
 ApiResult<nlohmann::json> taskYamlRoute(const std::string& body);
 /// POST /api/plan: the plan: cycle_time_s, samples, stages, the report, the resolved scene.
+/// max_samples > 0 (?max_samples=N) thins the samples to about N (every k-th plus every stage
+/// boundary); 0 sends all of them.
 ApiResult<nlohmann::json> planRoute(const StudioConfig& config, const TaskSource& startup,
-                                    const std::string& body);
+                                    const std::string& body, std::size_t max_samples = 0);
 /// POST /api/simulate: the simulated run of the same task.
 ApiResult<nlohmann::json> simulateRoute(const StudioConfig& config, const TaskSource& startup,
                                         const std::string& body);

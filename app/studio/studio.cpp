@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -213,7 +214,17 @@ Response Studio::Impl::api(const Request& request) const {
     const auto wants_default = request.query.find("default");
     answer = taskRoute(task, wants_default != request.query.end() && wants_default->second != "0");
   } else if (path == "/api/plan") {
-    answer = planRoute(config, task, request.body);
+    std::size_t max_samples = 0;
+    if (auto it = request.query.find("max_samples"); it != request.query.end()) {
+      char* end = nullptr;
+      const unsigned long long value = std::strtoull(it->second.c_str(), &end, 10);
+      if (it->second.empty() || *end != '\0' || it->second.front() == '-') {
+        return errorResponse(kBadRequest,
+                             fmt::format("max_samples: '{}' is not a count", it->second));
+      }
+      max_samples = static_cast<std::size_t>(value);
+    }
+    answer = planRoute(config, task, request.body, max_samples);
   } else if (path == "/api/simulate") {
     answer = simulateRoute(config, task, request.body);
   } else if (path == "/api/task/yaml") {

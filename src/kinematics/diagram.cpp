@@ -615,7 +615,7 @@ Diagram kinematicDiagram(const RobotModel& model, const JointVector& q,
                                                 mm(dh.d), theta}
                    : std::array<std::string, 5>{std::to_string(r + 1), theta, mm(dh.d), mm(dh.a),
                                                 deg(dh.alpha)};
-      svg.beginGroup({{"class", "dh-row"}, {"id", fmt::format("dh-row-{}", r + 1)}});
+      svg.beginGroup({{"id", fmt::format("dh-row-{}", r + 1)}, {"class", "dh-row"}});
       for (size_t c = 0; c < 5; ++c) {
         svg.text({col[c], y}, cells[c], {{"font-size", "12.5"}, {"text-anchor", "middle"}});
       }

@@ -92,6 +92,11 @@ ProfileState CartesianMove::pathAt(double t) const {
   auto it = std::upper_bound(time_knots_.begin(), time_knots_.end(), t);
   const size_t k = static_cast<size_t>(std::distance(time_knots_.begin(), it)) - 1;
   const double tau = t - time_knots_[k];
+  if (follows_nominal_[k]) {
+    ProfileState s = nominal_.at(knots_[k].t_nominal + tau);
+    s.position = std::min(1.0, s.position);
+    return s;
+  }
   const double dt = time_knots_[k + 1] - time_knots_[k];
   const double r0 = rate_knots_[k], r1 = rate_knots_[k + 1];
   const double u = (r1 - r0) / dt;
@@ -294,6 +299,7 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   };
 
   const int n = std::max(2, static_cast<int>(std::ceil(T_nominal / r.sample_period - 1e-9)));
+  const double h_min = std::min(1e-4, 0.25 / n);
   std::vector<Knot>& knots = m.knots_;
   knots.reserve(static_cast<size_t>(n) + 16);
   knots.push_back({0, r.start, JointVector::Zero(), JointVector::Zero()});
@@ -312,7 +318,12 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   while (!stack.empty()) {
     Pending next = stack.back();
     const Knot& prev = knots.back();
-    if (!(next.sigma > prev.sigma)) {  // repeated sigma (flat start of an S-curve in doubles)
+    // Knots of the time grid closer than h_min (the slow start and end of the profile) are
+    // skipped: the interpolation covers them, and finite differences over tiny steps would only
+    // amplify rounding noise. Inserted midpoints and the end are always kept.
+    const bool is_grid = !std::isnan(next.t) && next.sigma < 1.0;
+    if (!(next.sigma > prev.sigma) ||
+        (is_grid && (next.sigma - prev.sigma < h_min || 1.0 - next.sigma < h_min))) {
       stack.pop_back();
       continue;
     }
@@ -480,13 +491,19 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   // Times from the piecewise constant path acceleration.
   m.time_knots_.assign(N, 0.0);
   m.rate_knots_.assign(N, 0.0);
+  m.follows_nominal_.assign(N, 0);
+  nominal_x[0] = nominal_x[N - 1] = 0;
   double slowest = INFINITY, slow_from = 1, slow_to = 0;
   for (size_t k = 0; k < N; ++k) {
     m.rate_knots_[k] = std::sqrt(std::max(0.0, x[k]));
     if (k > 0) {
       const double D = knots[k].sigma - knots[k - 1].sigma;
       const double r_sum = m.rate_knots_[k] + m.rate_knots_[k - 1];
-      const double dt = r_sum > 0 ? 2 * D / r_sum : 2 * std::sqrt(D / a_s);
+      double dt = r_sum > 0 ? 2 * D / r_sum : 2 * std::sqrt(D / a_s);
+      const bool nominal =
+          x[k - 1] >= nominal_x[k - 1] * (1 - 1e-9) && x[k] >= nominal_x[k] * (1 - 1e-9);
+      m.follows_nominal_[k - 1] = nominal ? 1 : 0;
+      if (nominal) dt = knots[k].t_nominal - knots[k - 1].t_nominal;
       m.time_knots_[k] = m.time_knots_[k - 1] + dt;
     }
     if (k > 0 && k + 1 < N) {

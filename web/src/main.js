@@ -279,6 +279,12 @@ window.studio = {
   ready: false,
   get renderCount() { return scene?.renderCount ?? 0; },
   setJoints: (q) => setJoints(q),
+  /// World position [m] of an object's grasp frame as drawn, and of the TCP.
+  objectPosition: (name) => {
+    const m = scene?.objectMeshes?.get(name)?.matrix.elements;
+    return m ? [m[12], m[13], m[14]] : null;
+  },
+  tcpPosition: () => { const e = state.kin.tcp.elements; return [e[12], e[13], e[14]]; },
   get program() { return program; },
   get playback() { return playback; },
 };

@@ -322,7 +322,7 @@ export class Program {
     const seq = ++this.planSeq;
     setStatus('planning…');
     try {
-      const answer = await api('/api/plan', this.doc);
+      const answer = await api('/api/plan?max_samples=3000', this.doc);
       if (seq !== this.planSeq) return; // a newer edit is on its way
       this.clearErrors();
       clearBanner();
@@ -376,8 +376,13 @@ export class Program {
     }
   }
 
+  /// The full answer of /api/plan (every sample), as the plan the studio shows.
   async exportJson() {
-    if (!this.plan) { showBanner('export JSON: nothing planned'); return; }
-    download('plan.json', JSON.stringify(this.plan.answer, null, 1), 'application/json');
+    try {
+      const text = await api('/api/plan', this.doc, { text: true });
+      download('plan.json', text, 'application/json');
+    } catch (e) {
+      showBanner(`export JSON: ${e.message}`);
+    }
   }
 }

@@ -97,6 +97,8 @@ class CartesianMove {
   Profile nominal_;
   std::vector<double> time_knots_;  ///< t at each knot (re-timed only)
   std::vector<double> rate_knots_;  ///< dsigma/dt at each knot (re-timed only)
+  /// Per interval (re-timed only): 1 where the re-timed law is the nominal one (not slowed).
+  std::vector<unsigned char> follows_nominal_;
   std::vector<Knot> knots_;
   Pose from_ = Pose::Identity(), to_ = Pose::Identity();
   Vector3 p_from_ = Vector3::Zero(), p_to_ = Vector3::Zero();

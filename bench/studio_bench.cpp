@@ -1,0 +1,79 @@
+// The studio's edit round trip: POST /api/plan of the default program, the answer parsed, as
+// the browser does on every edit (target: under 20 ms). Over HTTP on loopback (the real server
+// on an ephemeral port) and through Studio::handle alone (no sockets), to tell the two apart.
+#include <benchmark/benchmark.h>
+
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "studio/server.hpp"
+#include "studio/studio.hpp"
+// Last: httplib.h brings <resolv.h>, whose `_res` macro breaks Eigen's headers.
+#include <httplib.h>
+
+namespace {
+
+using pickplace::studio::Request;
+using pickplace::studio::Server;
+using pickplace::studio::ServerOptions;
+using pickplace::studio::Studio;
+using pickplace::studio::StudioConfig;
+
+const Studio& benchStudio() {
+  static const Studio studio = *Studio::create(StudioConfig{});
+  return studio;
+}
+
+void checkAnswer(benchmark::State& state, int status, const std::string& body) {
+  if (status != 200) {
+    state.SkipWithError("POST /api/plan failed");
+    return;
+  }
+  const nlohmann::json answer = nlohmann::json::parse(body);
+  benchmark::DoNotOptimize(answer["cycle_time_s"].get<double>());
+}
+
+void BM_StudioPlanRoundTripHttp(benchmark::State& state) {
+  Server server(benchStudio(), ServerOptions{"127.0.0.1", 0, false, 2});
+  if (!server.bind()) {
+    state.SkipWithError("cannot bind a loopback port");
+    return;
+  }
+  std::thread thread([&] { server.run(); });
+  httplib::Client client("127.0.0.1", server.port());
+  client.set_keep_alive(true);
+  client.set_read_timeout(30);
+  httplib::Result warm;
+  for (int attempt = 0; attempt < 200 && !warm; ++attempt) {
+    warm = client.Get("/api/health");
+    if (!warm) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    auto response = client.Post("/api/plan", "{}", "application/json");
+    if (!response) {
+      state.SkipWithError("no answer");
+      break;
+    }
+    bytes = response->body.size();
+    checkAnswer(state, response->status, response->body);
+  }
+  state.counters["answer_bytes"] = static_cast<double>(bytes);
+  server.stop();
+  thread.join();
+}
+BENCHMARK(BM_StudioPlanRoundTripHttp)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+void BM_StudioPlanHandle(benchmark::State& state) {
+  Request request;
+  request.method = "POST";
+  request.path = "/api/plan";
+  request.body = "{}";
+  for (auto _ : state) {
+    const auto response = benchStudio().handle(request);
+    checkAnswer(state, response.status, response.body);
+  }
+}
+BENCHMARK(BM_StudioPlanHandle)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+}  // namespace
