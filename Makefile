@@ -40,10 +40,9 @@ bench: setup
 	cmake --build $(BENCH_BUILD) -j $(JOBS)
 	$(BENCH_BUILD)/bin/pickplace_bench --benchmark_min_time=0.2
 
+# The studio with the default program: prints its URL (http://127.0.0.1:8080/); Ctrl-C stops.
 run: build
-	$(BUILD)/bin/pickplace robot show
-	@echo
-	$(BUILD)/bin/pickplace fk 0 0 0 0 0 0
+	$(BUILD)/bin/pickplace serve --port $(or $(PORT),8080)
 
 docs: build
 	bash scripts/make_docs.sh

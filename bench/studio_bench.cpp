@@ -43,10 +43,10 @@ void BM_StudioPlanRoundTripHttp(benchmark::State& state) {
   httplib::Client client("127.0.0.1", server.port());
   client.set_keep_alive(true);
   client.set_read_timeout(30);
-  httplib::Result warm;
+  auto warm = client.Get("/api/health");
   for (int attempt = 0; attempt < 200 && !warm; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
     warm = client.Get("/api/health");
-    if (!warm) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   std::size_t bytes = 0;
   for (auto _ : state) {

@@ -18,6 +18,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/LU>
+
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 
@@ -29,7 +31,7 @@ constexpr double kLineTolerance = 1e-7;    ///< m: TCP off the line between knot
 constexpr double kAngleTolerance = 1e-6;   ///< rad
 constexpr double kStartTolerance = 1e-6;   ///< m and rad: start configuration vs `from`
 constexpr double kMinSigmaStep = 1e-12;    ///< bisection floor
-constexpr double kRetimeMargin = 0.999;    ///< of each joint limit used by the re-timing
+constexpr double kRetimeMargin = 0.995;    ///< of each joint limit used by the re-timing
 constexpr double kSlowestFraction = 1e-4;  ///< of the nominal speed: slower is "singular"
 
 /// Quintic Hermite on s in [0, 1]: position and derivatives of the polynomial with values,
@@ -354,27 +356,52 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   }
   knots.back().q = knots.back().q;  // the IK of `to` exactly (sigma == 1)
 
-  // 3. Derivatives in sigma (non-uniform three-point differences; one-sided at the ends).
+  // 3. Derivatives in sigma: dq/dsigma exactly from the Jacobian (J dq = the line's twist per
+  // unit sigma, constant in the world frame), d2q/dsigma2 by three-point differences of it
+  // (second order). Where J is singular, dq falls back to differences of q.
+  Eigen::Matrix<double, 6, 1> twist;
+  {
+    Vector3 omega = Vector3::Zero();
+    if (m.angle_ > 0) {
+      const Eigen::AngleAxisd rel(m.quat_from_.conjugate() * m.quat_to_);
+      omega = m.from_.linear() * rel.axis() * rel.angle();
+    }
+    twist << m.p_to_ - m.p_from_, omega;
+  }
+  auto lagrange = [](double x, double x0, double x1, double x2, double& d0, double& d1,
+                     double& d2) {
+    d0 = (2 * x - x1 - x2) / ((x0 - x1) * (x0 - x2));
+    d1 = (2 * x - x0 - x2) / ((x1 - x0) * (x1 - x2));
+    d2 = (2 * x - x0 - x1) / ((x2 - x0) * (x2 - x1));
+  };
   auto differentiate = [&]() {
     const size_t N = knots.size();
     for (size_t k = 0; k < N; ++k) {
-      const size_t a = k == 0 ? 0 : (k == N - 1 ? N - 3 : k - 1);
-      const size_t N3 = std::min<size_t>(N, 3);
-      if (N3 < 3) {
-        const JointVector d = (knots[N - 1].q - knots[0].q) / (knots[N - 1].sigma - knots[0].sigma);
-        knots[k].dq = d;
-        knots[k].ddq.setZero();
+      const Jacobian J = jacobian(model, knots[k].q);
+      Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(J);
+      JointVector dq = lu.solve(twist);
+      const bool ok = dq.allFinite() && (J * dq - twist).norm() <= 1e-9 * (1 + twist.norm()) &&
+                      std::abs(lu.determinant()) > 1e-14;
+      if (!ok && N >= 3) {
+        const size_t a = k == 0 ? 0 : (k == N - 1 ? N - 3 : k - 1);
+        double d0, d1, d2;
+        lagrange(knots[k].sigma, knots[a].sigma, knots[a + 1].sigma, knots[a + 2].sigma, d0, d1,
+                 d2);
+        dq = d0 * knots[a].q + d1 * knots[a + 1].q + d2 * knots[a + 2].q;
+      } else if (!ok) {
+        dq = (knots[N - 1].q - knots[0].q) / (knots[N - 1].sigma - knots[0].sigma);
+      }
+      knots[k].dq = dq;
+    }
+    for (size_t k = 0; k < N; ++k) {
+      if (N < 3) {
+        knots[k].ddq = (knots[N - 1].dq - knots[0].dq) / (knots[N - 1].sigma - knots[0].sigma);
         continue;
       }
-      const Knot &k0 = knots[a], &k1 = knots[a + 1], &k2 = knots[a + 2];
-      const double h1 = k1.sigma - k0.sigma, h2 = k2.sigma - k1.sigma, x = knots[k].sigma;
-      // Lagrange through the three points: first and second derivative at x.
-      const double x0 = k0.sigma, x1 = k1.sigma, x2 = k2.sigma;
-      const double d0 = (2 * x - x1 - x2) / ((x0 - x1) * (x0 - x2));
-      const double d1 = (2 * x - x0 - x2) / ((x1 - x0) * (x1 - x2));
-      const double d2 = (2 * x - x0 - x1) / ((x2 - x0) * (x2 - x1));
-      knots[k].dq = d0 * k0.q + d1 * k1.q + d2 * k2.q;
-      knots[k].ddq = 2 * ((k2.q - k1.q) / h2 - (k1.q - k0.q) / h1) / (h1 + h2);
+      const size_t a = k == 0 ? 0 : (k == N - 1 ? N - 3 : k - 1);
+      double d0, d1, d2;
+      lagrange(knots[k].sigma, knots[a].sigma, knots[a + 1].sigma, knots[a + 2].sigma, d0, d1, d2);
+      knots[k].ddq = d0 * knots[a].dq + d1 * knots[a + 1].dq + d2 * knots[a + 2].dq;
     }
   };
   differentiate();
@@ -465,8 +492,24 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
     if (k > 0 && k + 1 < N) xm = std::min(xm, nominal_x[k]);
     x_max[k] = xm;
   }
+  // Backward pass first (TOPP-RA style controllable sets): the largest x at each knot from
+  // which the end can still be reached at rest; the path acceleration may have to be positive
+  // (a joint's d2q/dsigma2 term) or negative.
+  std::vector<double> xb(N);
+  xb[N - 1] = 0;
+  for (size_t k = N - 1; k-- > 0;) {
+    const double D = knots[k + 1].sigma - knots[k].sigma;
+    double u = -INFINITY;
+    for (const Band& b : bands[k + 1]) u = std::max(u, b.alpha + b.beta * xb[k + 1]);
+    for (const Band& b : bands[k]) {
+      const double c = 1 + 2 * D * b.beta;
+      if (c > 0 && std::isfinite(b.alpha)) u = std::max(u, (b.alpha + b.beta * xb[k + 1]) / c);
+    }
+    xb[k] = std::clamp(xb[k + 1] - 2 * D * u, 0.0, x_max[k]);
+  }
+  // Forward pass: the fastest acceleration that stays within the controllable bound.
   x[0] = 0;
-  for (size_t k = 0; k + 1 < N; ++k) {  // forward: fastest acceleration
+  for (size_t k = 0; k + 1 < N; ++k) {
     const double D = knots[k + 1].sigma - knots[k].sigma;
     double u = INFINITY;
     for (const Band& b : bands[k]) u = std::min(u, b.gamma + b.delta * x[k]);
@@ -474,18 +517,7 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
       const double c = 1 - 2 * D * b.delta;
       if (c > 0 && std::isfinite(b.gamma)) u = std::min(u, (b.gamma + b.delta * x[k]) / c);
     }
-    x[k + 1] = std::clamp(x[k] + 2 * D * std::max(u, 0.0), 0.0, x_max[k + 1]);
-  }
-  x[N - 1] = 0;
-  for (size_t k = N - 1; k-- > 0;) {  // backward: hardest deceleration
-    const double D = knots[k + 1].sigma - knots[k].sigma;
-    double u = -INFINITY;
-    for (const Band& b : bands[k + 1]) u = std::max(u, b.alpha + b.beta * x[k + 1]);
-    for (const Band& b : bands[k]) {
-      const double c = 1 + 2 * D * b.beta;
-      if (c > 0 && std::isfinite(b.alpha)) u = std::max(u, (b.alpha + b.beta * x[k + 1]) / c);
-    }
-    x[k] = std::min(x[k], std::max(0.0, x[k + 1] - 2 * D * std::min(u, 0.0)));
+    x[k + 1] = std::clamp(x[k] + 2 * D * u, 0.0, xb[k + 1]);
   }
   x[0] = 0;
   // Times from the piecewise constant path acceleration.
@@ -507,7 +539,7 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
       m.time_knots_[k] = m.time_knots_[k - 1] + dt;
     }
     if (k > 0 && k + 1 < N) {
-      if (x[k] < nominal_x[k] * (1 - 1e-3)) {
+      if (x[k] < nominal_x[k] * (1 - 1e-6)) {
         slow_from = std::min(slow_from, knots[k].sigma);
         slow_to = std::max(slow_to, knots[k].sigma);
       }
@@ -528,8 +560,8 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   m.time_scaled_ = true;
   if (slow_to < slow_from) slow_from = 0, slow_to = 1;
   m.warnings_.push_back(fmt::format(
-      "lin slowed down for the joint limits between {:.3f} and {:.3f} mm along the line: {:.4f} "
-      "s instead of {:.4f} s",
+      "lin slowed down for the joint limits between {:.3f} and {:.3f} mm along the line: {:.6f} "
+      "s instead of {:.6f} s",
       slow_from * m.length_ * 1e3, slow_to * m.length_ * 1e3, m.duration_, T_nominal));
   if (r.profile == ProfileType::SCurve)
     m.warnings_.push_back(

@@ -255,20 +255,8 @@ Result<JointMove> planJointMove(const RobotModel& model, const JointMoveRequest&
   double T = times[static_cast<size_t>(lead)];
   if (r.profile == ProfileType::Lspb && r.blend) T = std::max(T, 2 * *r.blend);
 
-  if (T == 0 && !has_velocity) {  // nothing moves
+  if (T == 0 && !has_velocity) {  // nothing moves: the minimum-time profiles are at rest
     move.duration = 0;
-    for (int i = 0; i < kDof; ++i) {
-      auto c = CubicProfile::create(r.from[i], r.to[i], 0);
-      if (r.profile == ProfileType::Lspb)
-        move.joints[static_cast<size_t>(i)] =
-            LspbProfile::withBlend(r.from[i], r.to[i], 0, 0).value();
-      else if (r.profile == ProfileType::SCurve)
-        move.joints[static_cast<size_t>(i)] = SCurveProfile{};
-      else if (r.profile == ProfileType::Quintic)
-        move.joints[static_cast<size_t>(i)] = QuinticProfile::create(r.from[i], r.to[i], 0).value();
-      else
-        move.joints[static_cast<size_t>(i)] = *c;
-    }
     return move;
   }
   move.leading_joint = lead;

@@ -269,7 +269,7 @@ TEST(StudioApi, HandlersNeverThrowOnGarbage) {
       EXPECT_TRUE(response.status == 200 || response.status == 400 || response.status == 422)
           << path << " " << response.status << " " << response.body.substr(0, 300);
       if (response.content_type == "application/json") {
-        EXPECT_NO_THROW((void)json::parse(response.body)) << path;
+        EXPECT_TRUE(json::accept(response.body)) << path;
       }
     }
   }
@@ -518,10 +518,10 @@ TEST(StudioServer, ServesOverHttpWithJsonErrors) {
   client.set_connection_timeout(5);
   client.set_read_timeout(20);
   // Wait until it accepts connections (bounded by count, not by time).
-  httplib::Result health;
+  auto health = client.Get("/api/health");
   for (int attempt = 0; attempt < 200 && !health; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
     health = client.Get("/api/health");
-    if (!health) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_TRUE(health);
   EXPECT_EQ(health->status, 200);

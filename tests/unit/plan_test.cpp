@@ -1,5 +1,6 @@
 // The planner and the simulator: the report's example end to end, multi-object, pallet and
 // stacking programs, the explicit program form, and every check's failure.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -56,7 +57,9 @@ void expectWithinLimits(const Plan& plan) {
       ASSERT_LE(std::abs(s.qd[i]), model.limits(i).max_velocity * (1 + 1e-9)) << "t = " << s.t;
       ASSERT_LE(std::abs(s.qdd[i]), model.limits(i).max_acceleration * (1 + 1e-9));
     }
-    if (k > 0) ASSERT_GT(s.t, plan.samples[k - 1].t);
+    if (k > 0) {
+      ASSERT_GT(s.t, plan.samples[k - 1].t);
+    }
   }
 }
 
@@ -68,7 +71,9 @@ TEST(Plan, ReportExampleEndToEnd) {
                                         StageKind::Lin,     StageKind::Ptp, StageKind::Lin,
                                         StageKind::Release, StageKind::Lin, StageKind::Ptp};
   ASSERT_EQ(plan.stages.size(), kinds.size());
-  for (size_t i = 0; i < kinds.size(); ++i) EXPECT_EQ(plan.stages[i].kind, kinds[i]) << i;
+  for (size_t i = 0; i < kinds.size(); ++i) {
+    EXPECT_EQ(plan.stages[i].kind, kinds[i]) << i;
+  }
   EXPECT_EQ(plan.stages[0].name, "above pick");
   EXPECT_EQ(plan.stages[8].name, "home");
   EXPECT_EQ(plan.stages[8].task, -1);
@@ -84,7 +89,9 @@ TEST(Plan, ReportExampleEndToEnd) {
     const Stage& s = plan.stages[i];
     EXPECT_DOUBLE_EQ(plan.samples[static_cast<size_t>(s.first_sample)].t, s.start_s);
     EXPECT_DOUBLE_EQ(plan.samples[static_cast<size_t>(s.last_sample)].t, s.end_s);
-    if (i > 0) EXPECT_DOUBLE_EQ(s.start_s, plan.stages[i - 1].end_s);
+    if (i > 0) {
+      EXPECT_DOUBLE_EQ(s.start_s, plan.stages[i - 1].end_s);
+    }
   }
 
   // The TCP reaches the pick and place poses exactly (grasp frames: tool pointing down).
@@ -139,7 +146,7 @@ TEST(Plan, ReportExampleEndToEnd) {
   }
 
   // The simulation: the cube ends at the place pose, resting on the table.
-  const Run run = simulate(plan);
+  const pickplace::Run run = simulate(plan);
   EXPECT_TRUE(run.ok());
   EXPECT_EQ(run.warnings, 0);
   const ObjectResult& cube = objectNamed(run, "cube");
@@ -241,7 +248,7 @@ motion:
       const Plan plan = planOk(task);
       SCOPED_TRACE(std::string(joint) + "/" + linear);
       expectWithinLimits(plan);
-      const Run run = simulate(plan, {0, false});
+      const pickplace::Run run = simulate(plan, SimOptions{0, false});
       EXPECT_TRUE(run.ok());
       EXPECT_LT((objectNamed(run, "cube").final_pose.translation() - Vector3(0, 0.170, 0)).norm(),
                 1e-9);
@@ -283,7 +290,7 @@ tasks:
   EXPECT_EQ(plan.stages.size(), 3 * 8 + 1u);
   EXPECT_EQ(plan.stages[8].context, "task 2 (pick blue)");
   expectWithinLimits(plan);
-  const Run run = simulate(plan);
+  const pickplace::Run run = simulate(plan);
   EXPECT_TRUE(run.ok());
   EXPECT_EQ(run.warnings, 0);
   EXPECT_EQ(objectNamed(run, "red").resting_on, "table");
@@ -312,7 +319,7 @@ tasks:
   ASSERT_EQ(task.tasks.size(), 4u);
   const Plan plan = planOk(task);
   expectWithinLimits(plan);
-  const Run run = simulate(plan);
+  const pickplace::Run run = simulate(plan);
   EXPECT_TRUE(run.ok()) << (run.violations.empty() ? "" : run.violations[0].message);
   EXPECT_EQ(run.warnings, 0);
   const Vector3 slots[] = {
@@ -335,7 +342,7 @@ tasks:
   - {pick: box2, place: {xyz: [0, 170, 0]}}
 )");
   const Plan plan = planOk(task);
-  const Run run = simulate(plan);
+  const pickplace::Run run = simulate(plan);
   // box1 sits on box2: the LIN down to box2 runs the TCP into box1.
   EXPECT_FALSE(run.ok());
   EXPECT_TRUE(hasEvent(run, SimEvent::Kind::Violation, "the TCP is inside 'box1'"));
@@ -368,7 +375,7 @@ program:
   // 50 mm at 50 mm/s takes longer than 1 s.
   EXPECT_GT(plan.stages[1].duration(), 1.0);
   expectWithinLimits(plan);
-  const Run run = simulate(plan);
+  const pickplace::Run run = simulate(plan);
   EXPECT_TRUE(run.ok());
   EXPECT_EQ(objectNamed(run, "cube").resting_on, "table");
 }
@@ -381,7 +388,7 @@ program:
   - movej: home
 )");
   const Plan plan = planOk(task);
-  const Run run = simulate(plan);
+  const pickplace::Run run = simulate(plan);
   EXPECT_FALSE(run.ok());
   ASSERT_EQ(run.violations.size(), 1u);
   EXPECT_NE(run.violations[0].message.find("the gripper closes on nothing: the nearest object, "
@@ -401,7 +408,7 @@ program:
   - release
   - movej: home
 )");
-  const Run run = simulate(planOk(task));
+  const pickplace::Run run = simulate(planOk(task));
   EXPECT_TRUE(run.ok());
   EXPECT_EQ(run.warnings, 1);
   EXPECT_TRUE(hasEvent(run, SimEvent::Kind::Warning,

@@ -231,21 +231,34 @@ async function solveTarget() {
     if (answer.reachable) {
       const inside = answer.solutions.filter((s) => s.within_limits).length;
       status.className = 'good';
-      status.textContent = `branch ${answer.branch} (${answer.solutions.length} solutions, ${inside} within limits)`;
+      status.textContent = `branch ${answer.branch} (${answer.solutions.length} solutions incl. ±360° variants, ${inside} within limits)`;
       playback?.detach();
       setJoints(answer.q);
     } else {
       status.className = 'bad';
       status.textContent = `unreachable: ${answer.message}`;
     }
+    // One button per branch: of its 2 pi variants the one nearest to the arm (within limits
+    // first); the nearest overall is marked.
+    const byBranch = new Map();
+    const distance = (s) => s.q.reduce((sum, v, j) => sum + (v - state.q[j]) ** 2, 0);
     answer.solutions.forEach((s, i) => {
+      const best = byBranch.get(s.branch);
+      const better = !best || (s.within_limits && !best.s.within_limits)
+        || (s.within_limits === best.s.within_limits && distance(s) < distance(best.s));
+      if (better) byBranch.set(s.branch, { s, i, variants: (best?.variants ?? 0) + 1 });
+      else best.variants++;
+    });
+    for (const { s, i, variants } of byBranch.values()) {
       list.append(el('button', {
         class: `${i === answer.nearest ? 'nearest' : ''} ${s.within_limits ? '' : 'outside'}`,
-        title: s.q.map((v) => fmt(v * DEG, 1)).join(', ') + (s.within_limits ? '' : ' (outside the limits)'),
+        title: s.q.map((v) => fmt(v * DEG, 1)).join(', ') + (s.within_limits ? '' : ' (outside the limits)')
+          + (variants > 1 ? ` (${variants} variants ±360°)` : ''),
         text: s.branch,
+        dataset: { branch: s.branch },
         onclick: () => { playback?.detach(); setJoints(s.q); },
       }));
-    });
+    }
   } catch (err) {
     status.className = 'bad';
     status.textContent = err.message;

@@ -1,0 +1,146 @@
+#!/usr/bin/env bash
+# pickplace plan | simulate | new: the contract of issue 5 and docs/task-file.md, end to end:
+# the default program, --json/--csv keys and columns, the simulation's final poses, the
+# examples, errors with file:line:col, exit codes, and atomic outputs.
+source "$(dirname "$0")/lib.sh"
+cd "$WORK"
+
+# The default program: the report's example, summary for people.
+"$PICKPLACE" plan >summary.txt
+check "plan prints the stages and the cycle time" python3 - <<'PY'
+text = open("summary.txt").read()
+for word in ["above pick", "approach pick", "grip", "depart pick", "above place",
+             "approach place", "release", "depart place", "home", "cycle time:",
+             "peak joint speed", "lowest manipulability"]:
+    assert word in text, (word, text)
+PY
+
+"$PICKPLACE" plan --json plan.json --csv plan.csv >/dev/null
+check "plan --json: cycle_time_s and stages {name, kind, start_s, end_s}" python3 - <<'PY'
+import json
+d = json.load(open("plan.json"))
+assert d["cycle_time_s"] > 0
+kinds = [s["kind"] for s in d["stages"]]
+assert kinds == ["ptp", "lin", "grip", "lin", "ptp", "lin", "release", "lin", "ptp"], kinds
+for a, b in zip(d["stages"], d["stages"][1:]):
+    assert set(a) >= {"name", "kind", "start_s", "end_s"}
+    assert abs(a["end_s"] - b["start_s"]) < 1e-12 and a["start_s"] <= a["end_s"]
+assert abs(d["stages"][-1]["end_s"] - d["cycle_time_s"]) < 1e-12
+assert len(d["peak_speed_fraction"]) == 6 and max(d["peak_speed_fraction"]) <= 1 + 1e-9
+assert d["min_manipulability"] > 0
+PY
+check "plan --csv: the trajectory columns, then TCP x, y, z and the gripper" python3 - <<'PY'
+import csv, json
+rows = list(csv.reader(open("plan.csv")))
+head = rows[0]
+q = lambda p: [f"{p}{i}" for i in range(1, 7)]
+assert head == ["t"] + q("q") + q("qd") + q("qdd") + ["tcp_x", "tcp_y", "tcp_z", "gripper"], head
+data = [[float(x) for x in r] for r in rows[1:]]
+d = json.load(open("plan.json"))
+assert len(data) == d["sample_count"]
+t = [r[0] for r in data]
+assert t[0] == 0 and all(b > a for a, b in zip(t, t[1:]))
+assert abs(t[-1] - d["cycle_time_s"]) < 1e-12
+# Every stage boundary is a sample; the TCP is at the pick at the end of "approach pick".
+for s in d["stages"]:
+    assert min(abs(x - s["end_s"]) for x in t) < 1e-12
+pick_end = d["stages"][1]["end_s"]
+row = min(data, key=lambda r: abs(r[0] - pick_end))
+assert max(abs(a - b) for a, b in zip(row[19:22], [0.17, 0, 0])) < 1e-9, row[19:22]
+assert {r[22] for r in data} >= {0.0, 1.0} and all(0 <= r[22] <= 1 for r in data)
+PY
+
+"$PICKPLACE" simulate --json run.json >sim.txt
+check "simulate --json: the cube ends at the place pose, events logged" python3 - <<'PY'
+import json
+d = json.load(open("run.json"))
+cube = d["objects"][0]
+assert cube["name"] == "cube"
+m = cube["final_pose"]["matrix"]
+want = [[1, 0, 0, 0], [0, -1, 0, 0.17], [0, 0, -1, 0], [0, 0, 0, 1]]
+assert max(abs(a - b) for ra, rb in zip(m, want) for a, b in zip(ra, rb)) < 1e-9, m
+events = [e["event"] for e in d["events"]]
+assert "attach" in events and "release" in events, events
+assert d["ok"] is True and d["violations"] == []
+assert cube["resting_on"] == "table"
+PY
+
+# Every example plans and simulates cleanly.
+for example in "$SOURCE_DIR"/examples/*.yaml; do
+  check "example $(basename "$example") plans and simulates" \
+    "$PICKPLACE" simulate "$example" --json "$(basename "$example").run.json"
+done
+check "the pallet example puts the four boxes on the pallet" python3 - <<'PY'
+import json
+d = json.load(open("pallet.yaml.run.json"))
+assert sorted(o["name"] for o in d["objects"]) == ["box1", "box2", "box3", "box4"]
+assert all(o["resting_on"] == "table" for o in d["objects"]), d["objects"]
+assert d["warnings"] == 0
+PY
+
+# pickplace new: a commented task that plans; never overwrites without --force.
+"$PICKPLACE" new cell.yaml >/dev/null
+check "new writes a commented task file that plans" "$PICKPLACE" plan cell.yaml
+check "the new file is commented" grep -q "^# A pickplace task file" cell.yaml
+echo "mine" >keep.yaml
+expect_fail "new refuses to overwrite" "exists already" "$PICKPLACE" new keep.yaml
+check "the refused file is untouched" grep -qx "mine" keep.yaml
+check "new --force replaces it" "$PICKPLACE" new keep.yaml --force
+
+# Errors: the file, line, column and key; exit 2 for bad input, 1 for a failed plan or run.
+cat >bad.yaml <<'EOF'
+objects:
+  - {name: cube, size: [20, 20, 20], at: {xyz: [170, 0, 0]}}
+tasks:
+  - pick: cube
+    plaec: {xyz: [0, 170, 0]}
+EOF
+expect_fail "an unknown key names file:line:col and suggests" \
+  "bad.yaml:5:5: tasks\[0\].plaec: unknown key 'plaec' \(did you mean 'place'\?\)" \
+  "$PICKPLACE" plan bad.yaml
+"$PICKPLACE" plan bad.yaml >/dev/null 2>&1 && rc=0 || rc=$?
+check "bad input exits 2" test "$rc" = 2
+cat >far.yaml <<'EOF'
+objects:
+  - {name: cube, size: [20, 20, 20], at: {xyz: [600, 0, 0]}}
+tasks:
+  - {pick: cube, place: {xyz: [0, 170, 0]}}
+EOF
+expect_fail "an unreachable pick names the task, the stage and the distance" \
+  "task 1 \(pick cube\), stage 'above pick': the approach point above the pick is out of reach by [0-9.]+ mm" \
+  "$PICKPLACE" plan far.yaml
+"$PICKPLACE" plan far.yaml >/dev/null 2>&1 && rc=0 || rc=$?
+check "a failed plan exits 1" test "$rc" = 1
+cat >nothing.yaml <<'EOF'
+objects:
+  - {name: cube, size: [20, 20, 20], at: {xyz: [170, 0, 0]}}
+program:
+  - movej: {xyz: [150, 50, 30]}
+  - grip
+  - movej: home
+EOF
+expect_fail "a grip with nothing there fails the run" "the gripper closes on nothing" \
+  "$PICKPLACE" simulate nothing.yaml --json nothing.json
+check "the failed run still writes its JSON, ok false" python3 -c '
+import json; d = json.load(open("nothing.json")); assert d["ok"] is False and d["violations"]'
+
+# Atomic outputs: a failed run leaves existing outputs as they were, and no temporary files.
+echo "OLD" >out.json
+echo "OLD" >out.csv
+"$PICKPLACE" plan far.yaml --json out.json --csv out.csv >/dev/null 2>&1 || true
+"$PICKPLACE" plan bad.yaml --json out.json --csv out.csv >/dev/null 2>&1 || true
+check "failed plans leave existing outputs untouched" test "$(cat out.json out.csv)" = "$(printf 'OLD\nOLD')"
+"$PICKPLACE" plan --json out.json --csv out.csv >/dev/null
+check "a good plan replaces them completely" python3 -c '
+import json; json.load(open("out.json")); assert open("out.csv").readline().startswith("t,q1")'
+check "no temporary files are left behind" test "$(ls -A | grep -c -v -E '\.(json|csv|yaml|txt)$')" = 0
+mkdir -p ro && chmod 555 ro
+if [ "$(id -u)" != 0 ]; then
+  expect_fail "an unwritable output is an error" "ro/" "$PICKPLACE" plan --json ro/plan.json
+fi
+
+# JSON on stdout keeps the summary off it.
+"$PICKPLACE" plan --json - 2>/dev/null | python3 -c 'import json, sys; json.load(sys.stdin)'
+check "--json - writes only JSON to stdout" test $? = 0
+
+finish

@@ -1,0 +1,262 @@
+// Straight-line Cartesian moves (LIN).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "pickplace/core/rotation.hpp"
+#include "pickplace/core/units.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
+#include "pickplace/motion/cartesian_move.hpp"
+#include "test_helpers.hpp"
+
+namespace pickplace {
+namespace {
+
+// The report's pick pose: (170, 0, 0) mm, tool z straight down.
+Pose pickPose() {
+  return poseFromXyzRpy(Vector3(0.17, 0, 0), Rpy{kPi, 0, 0});
+}
+
+struct LineCheck {
+  double max_off_line = 0;     // m
+  double max_orientation = 0;  // rad, against an independent SLERP
+  double max_speed = 0;        // m/s, TCP
+  double max_joint_velocity_ratio = 0;
+  double max_joint_acceleration_ratio = 0;
+  double max_step = 0;  // rad between consecutive 0.5 ms samples
+};
+
+// Samples every 0.5 ms (the planner's knots and the points between them).
+LineCheck checkLine(const RobotModel& model, const CartesianMove& m) {
+  LineCheck c;
+  const Vector3 p0 = m.from().translation(), p1 = m.to().translation();
+  Quaternion q0(m.from().linear()), q1(m.to().linear());
+  const double dt = 0.5e-3;
+  JointVector prev = m.start();
+  Vector3 prev_p = p0;
+  for (double t = 0; t <= m.duration() + 1e-12; t += dt) {
+    const JointState s = m.at(t);
+    const Pose X = forwardKinematics(model, s.q);
+    const Vector3 p = X.translation();
+    // Distance from the segment p0-p1.
+    const Vector3 d = p1 - p0;
+    const double len2 = d.squaredNorm();
+    const double u = len2 > 0 ? std::clamp((p - p0).dot(d) / len2, 0.0, 1.0) : 0.0;
+    c.max_off_line = std::max(c.max_off_line, (p - (p0 + u * d)).norm());
+    const double sigma = m.pathAt(t).position;
+    const Quaternion expected = q0.slerp(sigma, q1);
+    c.max_orientation =
+        std::max(c.max_orientation, rotationAngleBetween(X.linear(), expected.toRotationMatrix()));
+    if (t > 0) c.max_speed = std::max(c.max_speed, (p - prev_p).norm() / dt);
+    for (int i = 0; i < kDof; ++i) {
+      c.max_joint_velocity_ratio =
+          std::max(c.max_joint_velocity_ratio, std::abs(s.qd[i]) / model.limits(i).max_velocity);
+      c.max_joint_acceleration_ratio = std::max(
+          c.max_joint_acceleration_ratio, std::abs(s.qdd[i]) / model.limits(i).max_acceleration);
+    }
+    c.max_step = std::max(c.max_step, (s.q - prev).cwiseAbs().maxCoeff());
+    prev = s.q;
+    prev_p = p;
+  }
+  return c;
+}
+
+CartesianMoveRequest request(const RobotModel& model, const IkSolver& ik, const Pose& from,
+                             const Pose& to, const JointVector& near) {
+  CartesianMoveRequest r;
+  r.from = from;
+  r.to = to;
+  r.start = ik.solveNearest(from, near)->q;
+  (void)model;
+  return r;
+}
+
+TEST(Lin, ApproachPoseIsBackAlongToolZ) {
+  const Pose X = pickPose();
+  const Pose up = approachPose(X, 0.05);
+  EXPECT_NEAR((up.translation() - Vector3(0.17, 0, 0.05)).norm(), 0, 1e-15);  // tool z is down
+  EXPECT_TRUE(up.linear().isApprox(X.linear()));
+  EXPECT_TRUE(departPose(X, 0.05).isApprox(up));
+}
+
+TEST(Lin, ApproachStaysOnTheLineWithinTheLimits) {
+  const RobotModel model = test::robot("seed6r");
+  const IkSolver ik(model);
+  for (ProfileType profile : {ProfileType::Lspb, ProfileType::SCurve}) {
+    CartesianMoveRequest r =
+        request(model, ik, approachPose(pickPose(), 0.1), pickPose(), model.home());
+    r.profile = profile;
+    auto m = planCartesianMove(model, ik, r);
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_NEAR(m->length(), 0.1, 1e-12);
+    const LineCheck c = checkLine(model, *m);
+    EXPECT_LT(c.max_off_line, 1e-6);
+    EXPECT_LT(c.max_orientation, 1e-6);
+    EXPECT_LE(c.max_speed, r.limits.speed * (1 + 1e-3));
+    EXPECT_GT(c.max_speed, r.limits.speed * 0.95);  // it does reach the requested speed
+    EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-6);
+    EXPECT_LE(c.max_joint_acceleration_ratio, 1.01);
+    EXPECT_EQ(m->at(0).q, r.start);
+    const Pose end = forwardKinematics(model, m->at(m->duration()).q);
+    EXPECT_LT((end.translation() - pickPose().translation()).norm(), 1e-9);
+    // The IK ran at every 1 ms of the line (at least).
+    EXPECT_GE(m->ikSolves(), static_cast<int>(0.9 * m->duration() / 1e-3));
+    EXPECT_FALSE(m->timeScaled());
+  }
+}
+
+TEST(Lin, OrientationFollowsTheSlerpOnTheSameParameter) {
+  const RobotModel model = test::robot("seed6r");
+  const IkSolver ik(model);
+  std::mt19937_64 rng(5);
+  int planned = 0;
+  for (int c = 0; c < test::caseCount(200); ++c) {
+    const JointVector qa = test::randomConfiguration(model, rng, 2.0);
+    JointVector qb = qa;
+    std::uniform_real_distribution<double> d(-0.25, 0.25);
+    for (int i = 0; i < kDof; ++i) qb[i] += d(rng);
+    CartesianMoveRequest r;
+    r.from = forwardKinematics(model, qa);
+    r.to = forwardKinematics(model, qb);
+    r.start = qa;
+    r.profile = c % 2 ? ProfileType::SCurve : ProfileType::Lspb;
+    CartesianFailure why;
+    auto m = planCartesianMove(model, ik, r, &why);
+    if (!m) {  // random lines may leave the workspace or cross a singularity: then say where
+      EXPECT_GE(why.distance, 0);
+      EXPECT_LE(why.distance, (r.to.translation() - r.from.translation()).norm() + 1e-9);
+      EXPECT_FALSE(why.reason.empty());
+      EXPECT_NE(m.error().message.find("mm along the line"), std::string::npos);
+      continue;
+    }
+    ++planned;
+    const LineCheck lc = checkLine(model, *m);
+    EXPECT_LT(lc.max_off_line, 1e-6) << "case " << c;
+    EXPECT_LT(lc.max_orientation, 1e-6) << "case " << c;
+    EXPECT_LE(lc.max_speed, r.limits.speed * (1 + 1e-3)) << "case " << c;
+    EXPECT_LE(lc.max_joint_velocity_ratio, 1 + 1e-3) << "case " << c;
+    EXPECT_LE(lc.max_joint_acceleration_ratio, 1.05) << "case " << c;
+    EXPECT_LT(lc.max_step, 0.05) << "case " << c;  // no branch switch, no 2 pi jump
+    const Pose end = forwardKinematics(model, m->end());
+    EXPECT_LT((end.translation() - r.to.translation()).norm(), 1e-9);
+    EXPECT_LT(rotationAngleBetween(end.linear(), r.to.linear()), 1e-9);
+  }
+  EXPECT_GT(planned, test::caseCount(200) / 2);
+}
+
+TEST(Lin, OutOfReachFailsAndSaysWhere) {
+  const RobotModel model = test::robot("seed6r");
+  const IkSolver ik(model);
+  const Pose from = approachPose(pickPose(), 0.05);
+  Pose to = from;
+  to.translation().x() = 0.5;  // far beyond the 232 mm reach at this height
+  CartesianMoveRequest r = request(model, ik, from, to, model.home());
+  CartesianFailure why;
+  auto m = planCartesianMove(model, ik, r, &why);
+  ASSERT_FALSE(m);
+  EXPECT_NE(why.reason.find("reach"), std::string::npos) << why.reason;
+  EXPECT_GT(why.distance, 0.0);
+  EXPECT_LT(why.distance, 0.33);
+  // Just before the reported point the pose is reachable, just after it is not.
+  Pose before = from, after = from;
+  before.translation().x() += why.distance - 1e-4;
+  after.translation().x() += why.distance + 1e-4;
+  EXPECT_TRUE(ik.solveNearest(before, r.start));
+  EXPECT_FALSE(ik.solveNearest(after, r.start));
+}
+
+TEST(Lin, AcrossTheWristSingularity) {
+  // seed6r's axes 4 and 6 align at q5 = -pi/2 (theta5 = 0).
+  const RobotModel model = test::robot("seed6r");
+  const IkSolver ik(model);
+  JointVector qs;
+  qs << 0.2, 0.3, 0.6, 0.0, -kPi / 2, 0.0;
+  EXPECT_LT(manipulability(model, qs), 1e-9);
+  // A line whose midpoint is exactly singular: from one side of it to the other.
+  JointVector qa = qs, qb = qs;
+  qa[4] += 0.3;
+  qb[4] -= 0.3;
+  CartesianMoveRequest r;
+  r.from = forwardKinematics(model, qa);
+  r.to = forwardKinematics(model, qb);
+  r.start = qa;
+  CartesianFailure why;
+  auto through = planCartesianMove(model, ik, r, &why);
+  if (through) {
+    // If it is planned, it must stay on one branch, continuous and on the line.
+    const LineCheck c = checkLine(model, *through);
+    EXPECT_LT(c.max_off_line, 1e-6);
+    EXPECT_LT(c.max_step, 0.05);
+    EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-3);
+  } else {
+    EXPECT_NE(why.reason.find("singular"), std::string::npos) << why.reason;
+    EXPECT_GT(why.fraction, 0.05);
+    EXPECT_LT(why.fraction, 0.95);
+  }
+  // Passing near it (not through): the line slows down instead of failing.
+  qa = qs, qb = qs;
+  qa[4] += 0.3;
+  qb[4] += 0.3;
+  qa[3] = -0.4;
+  qb[3] = 0.4;
+  r.from = forwardKinematics(model, qa);
+  r.to = forwardKinematics(model, qb);
+  r.start = qa;
+  r.limits.rotation_speed = 3.0;
+  auto near = planCartesianMove(model, ik, r, &why);
+  ASSERT_TRUE(near) << near.error().message << " / through: "
+                    << (through ? std::string("planned") : why.reason);
+  const LineCheck c = checkLine(model, *near);
+  EXPECT_LT(c.max_off_line, 1e-6);
+  EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-3);
+  EXPECT_LT(c.max_step, 0.05);
+}
+
+TEST(Lin, SlowsDownWhereTheJointsWouldExceedTheirLimits) {
+  // Close to axis 1 a fast horizontal line needs a high joint 1 speed.
+  const RobotModel model = test::robot("seed6r");
+  const IkSolver ik(model);
+  const Pose from = poseFromXyzRpy(Vector3(0.12, -0.1, 0.05), Rpy{kPi, 0, 0});
+  const Pose to = poseFromXyzRpy(Vector3(0.12, 0.1, 0.05), Rpy{kPi, 0, 0});
+  CartesianMoveRequest r = request(model, ik, from, to, model.home());
+  r.limits.speed = 0.5;
+  r.limits.acceleration = 5;
+  auto m = planCartesianMove(model, ik, r);
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_TRUE(m->timeScaled());
+  ASSERT_FALSE(m->warnings().empty());
+  EXPECT_NE(m->warnings()[0].find("slowed down"), std::string::npos);
+  const LineCheck c = checkLine(model, *m);
+  EXPECT_LT(c.max_off_line, 1e-6);
+  EXPECT_LE(c.max_speed, 0.5 * (1 + 1e-3));
+  EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-3);
+  EXPECT_LE(c.max_joint_acceleration_ratio, 1.05);
+  EXPECT_GT(c.max_joint_velocity_ratio, 0.95);  // the limiting joint is at its limit
+}
+
+TEST(Lin, BadInput) {
+  const RobotModel model = test::robot("seed6r");
+  const IkSolver ik(model);
+  CartesianMoveRequest r =
+      request(model, ik, approachPose(pickPose(), 0.05), pickPose(), model.home());
+  CartesianMoveRequest bad = r;
+  bad.start[0] += 0.1;  // not at `from`
+  EXPECT_FALSE(planCartesianMove(model, ik, bad));
+  bad = r;
+  bad.profile = ProfileType::Cubic;
+  EXPECT_FALSE(planCartesianMove(model, ik, bad));
+  bad = r;
+  bad.limits.speed = 0;
+  EXPECT_FALSE(planCartesianMove(model, ik, bad));
+  bad = r;
+  bad.to.translation().x() = std::nan("");
+  EXPECT_FALSE(planCartesianMove(model, ik, bad));
+  bad = r;
+  bad.to = bad.from;
+  auto zero = planCartesianMove(model, ik, bad);
+  ASSERT_TRUE(zero);
+  EXPECT_EQ(zero->duration(), 0);
+}
+
+}  // namespace
+}  // namespace pickplace
