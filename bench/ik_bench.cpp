@@ -3,7 +3,8 @@
 // on the same seeded poses and the same random seeds, in the same run.
 //
 // Counters: success = the solver says so AND the pose is met to 1e-5 m and 1e-4 rad (checked by
-// our FK); median_us = median time per call, measured per call. BM_Ik_SideBySide gives the
+// our FK); solver_ok = the solver says so (KDL: return code >= 0); median_us = median time per
+// call, measured per call. BM_Ik_SideBySide gives the
 // ratios in one place (kdl_lma_over_analytic, kdl_lma_over_numeric).
 #include <benchmark/benchmark.h>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -148,7 +149,7 @@ void BM_Ik_Numeric(benchmark::State& state, const std::string& robot, int kind) 
   NumericIkOptions options;
   if (kind == 1) options.position_tolerance = options.orientation_tolerance = 1e-5;
   std::vector<double> times;
-  size_t i = 0, success = 0;
+  size_t i = 0, success = 0, says_ok = 0;
   long iterations = 0;
   for (auto _ : state) {
     const size_t k = i % kPoses;
@@ -161,6 +162,7 @@ void BM_Ik_Numeric(benchmark::State& state, const std::string& robot, int kind) 
       const auto t1 = Clock::now();
       times.push_back(microseconds(t0, t1));
       ok = r.success && meets(p.model, r.q, X);
+      says_ok += r.success ? 1 : 0;
       iterations += r.iterations;
     } else {
       for (unsigned j = 0; j < kDof; ++j) seed(j) = p.seeds[k][static_cast<int>(j)];
@@ -169,12 +171,14 @@ void BM_Ik_Numeric(benchmark::State& state, const std::string& robot, int kind) 
       const auto t1 = Clock::now();
       times.push_back(microseconds(t0, t1));
       ok = rc >= 0 && meets(p.model, fromKdl(out), X);
+      says_ok += rc >= 0 ? 1 : 0;
     }
     success += ok ? 1 : 0;
     ++i;
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["success"] = static_cast<double>(success) / n;
+  state.counters["solver_ok"] = static_cast<double>(says_ok) / n;  // by its own criterion
   state.counters["median_us"] = median(times);
   if (kind <= 1) state.counters["iterations"] = static_cast<double>(iterations) / n;
 }

@@ -86,7 +86,7 @@ GP
 
 # --- Joint space versus task space between the same two poses ----------------------------
 "$PICKPLACE" traj lin --from-pose 170,0,60,180,0,0 --to-pose 0,170,60,180,0,0 --mm --deg \
-  --speed 100 --dt 0.005 --csv "$DATA/lin.csv" 2>/dev/null
+  --speed 0.3 --dt 0.005 --csv "$DATA/lin.csv" 2>/dev/null
 from=$(sed -n 2p "$DATA/lin.csv" | cut -d, -f2-7)
 to=$(tail -1 "$DATA/lin.csv" | cut -d, -f2-7)
 "$PICKPLACE" traj ptp --from "$from" --to "$to" --profile lspb --dt 0.005 --csv "$DATA/ptp.csv" 2>/dev/null
@@ -120,7 +120,7 @@ gnuplot <<GP
 $GP_TERM
 set output '$FIG/lin-time-scaling.svg'
 $GP_STYLE
-set multiplot layout 2,1 title "LIN with an LSPB path profile: constant TCP speed on the line, joint speeds vary"
+set multiplot layout 2,1 title "LIN (170, 0, 60) to (0, 170, 60) mm, TCP speed limit 300 mm/s: slowed where joint 1 reaches its 120 deg/s"
 set lmargin 12
 set ylabel '|v_{TCP}| [mm/s]'
 plot '$DATA/lin-speed.csv' using 1:2 with lines lw 2 title 'TCP speed'

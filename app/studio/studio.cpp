@@ -46,8 +46,12 @@ Response jsonResponse(const nlohmann::json& j, int status = kOk) {
   return response;
 }
 
+/// The error answer: {"error", "status"} and the error's details (stage, section, ...).
 Response fromError(const ApiError& error) {
-  return errorResponse(error.status, error.message);
+  nlohmann::json j = error.details.is_object() ? error.details : nlohmann::json::object();
+  j["error"] = error.message;
+  j["status"] = error.status;
+  return jsonResponse(j, error.status);
 }
 
 }  // namespace
@@ -157,11 +161,11 @@ Response Studio::Impl::api(const Request& request) const {
     const char* path;
     const char* method;
   };
-  static constexpr Route kRoutes[] = {{"/api/health", "GET"},    {"/api/robot", "GET"},
-                                      {"/api/robots", "GET"},    {"/api/task", "GET"},
-                                      {"/api/fk", "POST"},       {"/api/ik", "POST"},
-                                      {"/api/plan", "POST"},     {"/api/plan/csv", "POST"},
-                                      {"/api/simulate", "POST"}, {"/api/task/yaml", "POST"}};
+  static constexpr Route kRoutes[] = {
+      {"/api/health", "GET"},     {"/api/robot", "GET"},      {"/api/robots", "GET"},
+      {"/api/task", "GET"},       {"/api/fk", "POST"},        {"/api/ik", "POST"},
+      {"/api/plan", "POST"},      {"/api/plan/csv", "POST"},  {"/api/simulate", "POST"},
+      {"/api/task/yaml", "POST"}, {"/api/task/parse", "POST"}};
   const Route* route = nullptr;
   for (const Route& r : kRoutes) {
     if (path == r.path) route = &r;

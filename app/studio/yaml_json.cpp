@@ -86,7 +86,14 @@ void emit(YAML::Emitter& out, const nlohmann::ordered_json& j) {
     const double v = j.get<double>();
     out << fmt::format("{}", v);
   } else if (j.is_string()) {
-    out << j.get<std::string>();
+    // A string that would read back as a number, boolean or null is quoted.
+    const std::string text = j.get<std::string>();
+    YAML::Node plain(text);
+    if (!scalarJson(plain).is_string() || text.empty()) {
+      out << YAML::DoubleQuoted << text;
+    } else {
+      out << text;
+    }
   } else if (j.is_array()) {
     out << (flowable(j) ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
     for (const auto& item : j) emit(out, item);

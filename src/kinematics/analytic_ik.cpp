@@ -207,7 +207,7 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
       c1 = (alpha1 * g.beta - sigma * alpha2 * S) / rho2;
       s1 = (alpha2 * g.beta + sigma * alpha1 * S) / rho2;
       q1 = std::atan2(s1, c1);
-      const double n = std::hypot(c1, s1);
+      const double n = std::sqrt(c1 * c1 + s1 * s1);
       c1 /= n;
       s1 /= n;
     }
@@ -243,7 +243,7 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
       const double ex = g.a_x + k3 * (cth * g.a_x - st * g.a_y);
       const double ey = g.a_y + k3 * (st * g.a_x + cth * g.a_y);
       const double cr = ex * ty - ey * tx, dt = ex * tx + ey * ty;
-      const double nn = std::hypot(cr, dt);
+      const double nn = std::sqrt(cr * cr + dt * dt);
       double q2, c2, s2;
       if (nn < 1e-24) {
         // Wrist centre on axis 2 (upper arm = forearm, folded): joint 2 from the reference.
@@ -305,7 +305,7 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
           const double a = g.w4.dot(wp.cross(vp));
           const double b = wp.dot(vp);
           q4 = std::atan2(a, b);
-          const double n = std::hypot(a, b);
+          const double n = std::sqrt(a * a + b * b);
           c4 = b / n;
           s4 = a / n;
         }

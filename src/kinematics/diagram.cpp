@@ -359,9 +359,8 @@ Diagram kinematicDiagram(const RobotModel& model, const JointVector& q,
   svg.beginGroup({{"id", "title"}});
   svg.text({24, 30}, title, {{"font-size", "20"}, {"font-weight", "bold"}});
   svg.text({24, 52},
-           fmt::format("q = ({})° · {} DH · lengths in mm, angles in degrees · orthographic, {}",
-                       fmt::join(q_deg, ", "), modified ? "modified (Craig)" : "standard",
-                       kViewNote.at(options.view)),
+           fmt::format("q = ({})° · {} DH · lengths in mm, angles in degrees",
+                       fmt::join(q_deg, ", "), modified ? "modified (Craig)" : "standard"),
            {{"font-size", "12.5"}, {"fill", "#444"}});
   if (!model.withinLimits(q)) {
     svg.text({24, 68}, "q is outside the joint limits",
@@ -583,7 +582,9 @@ Diagram kinematicDiagram(const RobotModel& model, const JointVector& q,
   svg.line({24, by - 5}, {24, by + 5}, {{"stroke", "#222"}, {"stroke-width", "1.5"}});
   svg.line({24 + bar_px, by - 5}, {24 + bar_px, by + 5},
            {{"stroke", "#222"}, {"stroke-width", "1.5"}});
-  svg.text({30 + bar_px, by}, fmt::format("{} mm (drawn to scale)", mm(bar_m)),
+  svg.text({30 + bar_px, by},
+           fmt::format("{} mm (drawn to scale) · orthographic {} view, {}", mm(bar_m), view_name,
+                       kViewNote.at(options.view)),
            {{"font-size", "12"}, {"dy", "0.35em"}});
   svg.endGroup();
 
@@ -644,7 +645,8 @@ Diagram kinematicDiagram(const RobotModel& model, const JointVector& q,
              fmt::format("tool z: ({}, {}, {})", human(a.x(), 3), human(a.y(), 3), human(a.z(), 3)),
              {{"font-size", "12.5"}});
     y += row;
-    svg.text({tx + 12, y}, fmt::format("manipulability: {:.4g}", manipulability(model, q)),
+    svg.text({tx + 12, y},
+             fmt::format("manipulability: {:.4g} m³ (= |det J|)", manipulability(model, q)),
              {{"font-size", "12.5"}});
     svg.endGroup();
   }

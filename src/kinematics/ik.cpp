@@ -31,23 +31,23 @@ int representatives(double q, double lo, double hi, double ref,
   int n = 0;
   if (k_lo <= k_hi) {
     inside = true;
+    // A range of 2 pi or less (seed6r's +-180 deg) holds one representative: -pi and +pi at its
+    // ends are the same angle. Wider ranges list every representative.
+    const int max_reps = hi - lo > two_pi + kLimitTolerance ? kMaxRepresentatives : 1;
     // Start at the representative nearest to ref, then widen.
     const double k_ref = std::clamp(std::round((ref - q) / two_pi), k_lo, k_hi);
     out[0] = q + two_pi * k_ref;
     n = 1;
-    for (double step = 1; n < kMaxRepresentatives && (k_ref - step >= k_lo || k_ref + step <= k_hi);
-         ++step) {
+    for (double step = 1; n < max_reps && (k_ref - step >= k_lo || k_ref + step <= k_hi); ++step) {
       const double below = k_ref - step, above = k_ref + step;
       const double d_below = std::abs(q + two_pi * below - ref);
       const double d_above = std::abs(q + two_pi * above - ref);
       if (below >= k_lo && (above > k_hi || d_below <= d_above)) {
         out[static_cast<size_t>(n++)] = q + two_pi * below;
-        if (n < kMaxRepresentatives && above <= k_hi)
-          out[static_cast<size_t>(n++)] = q + two_pi * above;
+        if (n < max_reps && above <= k_hi) out[static_cast<size_t>(n++)] = q + two_pi * above;
       } else {
         out[static_cast<size_t>(n++)] = q + two_pi * above;
-        if (n < kMaxRepresentatives && below >= k_lo)
-          out[static_cast<size_t>(n++)] = q + two_pi * below;
+        if (n < max_reps && below >= k_lo) out[static_cast<size_t>(n++)] = q + two_pi * below;
       }
     }
     for (int i = 0; i < n; ++i) {
@@ -314,6 +314,7 @@ struct IkSolver::Impl {
           q0[i] = u(rng);
         }
       }
+      no.free_of_limits = start % 2 == 1;  // every other restart free of the limits
       const NumericIkResult r = solveNumericIkOnce(model, X_WT, q0, no);
       out.iterations += r.iterations;
       out.restarts = start;

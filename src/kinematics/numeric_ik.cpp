@@ -44,11 +44,31 @@ JointVector projectToLimits(const RobotModel& model, const JointVector& q) {
   return out;
 }
 
-NumericIkResult solveNumericIkOnce(const RobotModel& model, const Pose& X_WT,
-                                   const JointVector& start, const NumericIkOptions& options) {
+namespace {
+
+/// Joint values moved by multiples of 2 pi into the limits where that is possible (no clamp).
+JointVector wrapIntoLimits(const RobotModel& model, const JointVector& q) {
+  JointVector out = q;
+  for (int i = 0; i < kDof; ++i) {
+    const JointLimits& lim = model.limits(i);
+    out[i] = std::remainder(q[i], 2 * kPi);
+    while (out[i] < lim.min && out[i] + 2 * kPi <= lim.max + 1e-12) out[i] += 2 * kPi;
+    while (out[i] > lim.max && out[i] - 2 * kPi >= lim.min - 1e-12) out[i] -= 2 * kPi;
+  }
+  return out;
+}
+
+/// One run. Without limits (respect_limits false) the run is free, and its answer counts only
+/// when its 2 pi representatives fall within the limits: from a random start this finds
+/// solutions that lie against a limit, where the projected run tends to stall.
+NumericIkResult solveOnce(const RobotModel& model, const Pose& X_WT, const JointVector& start,
+                          const NumericIkOptions& options, bool respect_limits) {
   NumericIkResult result;
   const bool position_only = options.position_only;
-  JointVector q = projectToLimits(model, start);
+  const auto project = [&](const JointVector& v) {
+    return respect_limits ? projectToLimits(model, v) : JointVector(v);
+  };
+  JointVector q = project(start);
   LinkFrames frames;
   computeLinkFrames(model, q, frames);
   Vector6 e = poseError(X_WT, frames.tcp());
@@ -86,7 +106,7 @@ NumericIkResult solveNumericIkOnce(const RobotModel& model, const Pose& X_WT,
         for (int i = 0; i < kDof; ++i) {
           const JointLimits& lim = model.limits(i);
           const auto k = static_cast<size_t>(i);
-          if (held[k] || lim.max - lim.min >= 2 * kPi) continue;
+          if (!respect_limits || held[k] || lim.max - lim.min >= 2 * kPi) continue;
           if ((q[i] <= lim.min + 1e-12 && dq[i] < 0) || (q[i] >= lim.max - 1e-12 && dq[i] > 0)) {
             held[k] = true;
             changed = true;
@@ -94,7 +114,7 @@ NumericIkResult solveNumericIkOnce(const RobotModel& model, const Pose& X_WT,
         }
         if (!changed) break;
       }
-      const JointVector q_new = projectToLimits(model, q + dq);
+      const JointVector q_new = project(q + dq);
       LinkFrames frames_new;
       computeLinkFrames(model, q_new, frames_new);
       const Vector6 e_new = poseError(X_WT, frames_new.tcp());
@@ -116,11 +136,27 @@ NumericIkResult solveNumericIkOnce(const RobotModel& model, const Pose& X_WT,
       (position_only || e.tail<3>().norm() <= options.orientation_tolerance)) {
     result.success = true;
   }
+  if (!respect_limits) {
+    q = wrapIntoLimits(model, q);
+    if (!model.withinLimits(q)) {
+      result.success = false;
+      q = projectToLimits(model, q);
+      computeLinkFrames(model, q, frames);
+      e = poseError(X_WT, frames.tcp());
+    }
+  }
   result.q = q;
   result.position_error = e.head<3>().norm();
   result.orientation_error =
       position_only ? 0.0 : rotationAngleBetween(X_WT.linear(), frames.tcp().linear());
   return result;
+}
+
+}  // namespace
+
+NumericIkResult solveNumericIkOnce(const RobotModel& model, const Pose& X_WT,
+                                   const JointVector& start, const NumericIkOptions& options) {
+  return solveOnce(model, X_WT, start, options, !options.free_of_limits);
 }
 
 NumericIkResult solveNumericIk(const RobotModel& model, const Pose& X_WT, const JointVector& seed,
@@ -138,7 +174,8 @@ NumericIkResult solveNumericIk(const RobotModel& model, const Pose& X_WT, const 
       std::uniform_real_distribution<double> u(std::max(lim.min, -kPi), std::min(lim.max, kPi));
       start[i] = u(rng);
     }
-    NumericIkResult attempt = solveNumericIkOnce(model, X_WT, start, options);
+    // Every other restart runs free of the limits (see solveOnce).
+    NumericIkResult attempt = solveOnce(model, X_WT, start, options, restart % 2 == 0);
     iterations += attempt.iterations;
     const auto score = [](const NumericIkResult& r) {
       return r.position_error + 0.1 * r.orientation_error;

@@ -17,10 +17,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/LU>
 
 #include "pickplace/core/rotation.hpp"
+#include "pickplace/core/units.hpp"
+#include "pickplace/kinematics/analytic_ik.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 
 namespace pickplace {
@@ -279,9 +282,41 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
 
   // 2. Geometric pass.
   int solves = 0;
+  // The hot path: the closed-form solver for the one branch, the 2 pi representative nearest
+  // to the previous knot. Anything unusual (no solution, limits) goes through the IkSolver
+  // facade, which also words the reason.
+  std::optional<AnalyticIk> raw;
+  if (analytic) {
+    auto a = AnalyticIk::create(model);
+    if (a) raw = std::move(*a);
+  }
+  const Pose X_BW = model.baseFrame().inverse();
+  const Pose X_TF = model.toolFrame().inverse();
+  const int branch_index = branchIndex(m.branch_);
+  const JointVector q_min = model.minPositions(), q_max = model.maxPositions();
+  AnalyticIkSolutions scratch;
   auto solveAt = [&](double sigma, const JointVector& reference) -> Result<IkSolution> {
     ++solves;
     const Pose X = m.poseAtFraction(sigma);
+    if (raw) {
+      raw->solve(X_BW * X * X_TF, reference, scratch);
+      if (scratch.valid[static_cast<size_t>(branch_index)]) {
+        IkSolution sol = scratch.solutions[static_cast<size_t>(branch_index)];
+        for (int i = 0; i < kDof; ++i) {
+          // The 2 pi representative nearest to the previous knot; another one within the
+          // limits would be a 2 pi jump, so a nearest one outside them ends the line.
+          const double q = sol.q[i] + 2 * kPi * std::round((reference[i] - sol.q[i]) / (2 * kPi));
+          if (q < q_min[i] || q > q_max[i])
+            return fail(
+                fmt::format("joint {} reaches its limit ({:.2f} deg, range [{:.1f}, "
+                            "{:.1f}] deg)",
+                            i + 1, q * kRadToDeg, q_min[i] * kRadToDeg, q_max[i] * kRadToDeg));
+          sol.q[i] = q;
+        }
+        sol.within_limits = true;
+        return sol;
+      }
+    }
     if (analytic) return ik.solveBranch(X, m.branch_, reference);
     return ik.solveNearest(X, reference);
   };

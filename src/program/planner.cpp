@@ -363,22 +363,37 @@ Result<void> Planner::check() {
       report.peak_acceleration_fraction[ui] = std::max(report.peak_acceleration_fraction[ui], a);
     }
 
-    // The table: the TCP and every corner of the held object stay above it.
-    const double tcp_z = s.X_WT.translation().z();
+    // The table: the TCP and every corner of the held object stay above it. A failure says
+    // how deep the stage goes, from when.
+    const auto heldLowest = [&](const Pose& X_WT) {
+      double low = std::numeric_limits<double>::infinity();
+      for (const Vector3& p : boxCorners(objects[static_cast<size_t>(held)], X_WT * X_TO)) {
+        low = std::min(low, p.z());
+      }
+      return low;
+    };
+    const auto tcpHeight = [](const Pose& X_WT) { return X_WT.translation().z(); };
+    const auto deepest = [&](auto&& height) {
+      double low = height(s.X_WT);
+      const Stage& stage = plan.stages[static_cast<size_t>(plan.stage_of_sample[k])];
+      for (size_t j = k; j <= static_cast<size_t>(stage.last_sample); ++j) {
+        low = std::min(low, height(forwardKinematics(model, plan.samples[j].q)));
+      }
+      return table - low;
+    };
+    const double tcp_z = tcpHeight(s.X_WT);
     double lowest = tcp_z;
     if (tcp_z < table - task.checks.table_clearance) {
-      return fail(fmt::format("{}: the TCP goes {} below the table top at t = {:.3f} s",
-                              where(step), mm(table - tcp_z), s.t));
+      return fail(fmt::format("{}: the TCP goes {} below the table top (from t = {:.3f} s)",
+                              where(step), mm(deepest(tcpHeight)), s.t));
     }
     if (held >= 0) {
-      const auto& object = objects[static_cast<size_t>(held)];
-      double low = std::numeric_limits<double>::infinity();
-      for (const Vector3& p : boxCorners(object, s.X_WT * X_TO)) low = std::min(low, p.z());
+      const double low = heldLowest(s.X_WT);
       if (low < table - task.checks.table_clearance) {
-        return fail(
-            fmt::format("{}: the held object '{}' goes {} below the table top at t = "
-                        "{:.3f} s",
-                        where(step), object.name, mm(table - low), s.t));
+        return fail(fmt::format(
+            "{}: the held object '{}' goes {} below the table top (from t = "
+            "{:.3f} s)",
+            where(step), objects[static_cast<size_t>(held)].name, mm(deepest(heldLowest)), s.t));
       }
       lowest = std::min(lowest, low);
     }

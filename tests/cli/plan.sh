@@ -4,6 +4,7 @@
 # examples, errors with file:line:col, exit codes, and atomic outputs.
 source "$(dirname "$0")/lib.sh"
 cd "$WORK"
+quiet() { "$@" >/dev/null; }
 
 # The default program: the report's example, summary for people.
 "$PICKPLACE" plan >summary.txt
@@ -68,7 +69,7 @@ PY
 # Every example plans and simulates cleanly.
 for example in "$SOURCE_DIR"/examples/*.yaml; do
   check "example $(basename "$example") plans and simulates" \
-    "$PICKPLACE" simulate "$example" --json "$(basename "$example").run.json"
+    quiet "$PICKPLACE" simulate "$example" --json "$(basename "$example").run.json"
 done
 check "the pallet example puts the four boxes on the pallet" python3 - <<'PY'
 import json
@@ -80,12 +81,12 @@ PY
 
 # pickplace new: a commented task that plans; never overwrites without --force.
 "$PICKPLACE" new cell.yaml >/dev/null
-check "new writes a commented task file that plans" "$PICKPLACE" plan cell.yaml
+check "new writes a commented task file that plans" quiet "$PICKPLACE" plan cell.yaml
 check "the new file is commented" grep -q "^# A pickplace task file" cell.yaml
 echo "mine" >keep.yaml
 expect_fail "new refuses to overwrite" "exists already" "$PICKPLACE" new keep.yaml
 check "the refused file is untouched" grep -qx "mine" keep.yaml
-check "new --force replaces it" "$PICKPLACE" new keep.yaml --force
+check "new --force replaces it" quiet "$PICKPLACE" new keep.yaml --force
 
 # Errors: the file, line, column and key; exit 2 for bad input, 1 for a failed plan or run.
 cat >bad.yaml <<'EOF'
@@ -133,7 +134,7 @@ check "failed plans leave existing outputs untouched" test "$(cat out.json out.c
 "$PICKPLACE" plan --json out.json --csv out.csv >/dev/null
 check "a good plan replaces them completely" python3 -c '
 import json; json.load(open("out.json")); assert open("out.csv").readline().startswith("t,q1")'
-check "no temporary files are left behind" test "$(ls -A | grep -c -v -E '\.(json|csv|yaml|txt)$')" = 0
+check "no temporary files are left behind" test "$(ls -A | grep -c -v -E '\.(json|csv|yaml|txt)$|^(out|err)$')" = 0
 mkdir -p ro && chmod 555 ro
 if [ "$(id -u)" != 0 ]; then
   expect_fail "an unwritable output is an error" "ro/" "$PICKPLACE" plan --json ro/plan.json

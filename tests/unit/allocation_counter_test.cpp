@@ -39,9 +39,10 @@ namespace {
 
 TEST(AllocationCounter, SeesAnAllocation) {
   test::ScopedAllocationCount counter;
-  // A direct call of operator new cannot be elided the way a new-expression can.
-  void* p = ::operator new(64);
-  ::operator delete(p);
+  // The pointer escapes through a volatile, so the compiler cannot elide the pair.
+  static void* volatile escaped = nullptr;
+  escaped = ::operator new(64);
+  ::operator delete(escaped);
   EXPECT_EQ(counter.count(), 1);
 }
 

@@ -170,7 +170,7 @@ TEST(Lin, AcrossTheWristSingularity) {
   const RobotModel model = test::robot("seed6r");
   const IkSolver ik(model);
   JointVector qs;
-  qs << 0.2, 0.3, 0.6, 0.0, -kPi / 2, 0.0;
+  qs << 0.2, 0.25, 2.2, 0.0, -kPi / 2, 0.0;  // elbow well bent, wrist singular
   EXPECT_LT(manipulability(model, qs), 1e-9);
   // A line whose midpoint is exactly singular: from one side of it to the other.
   JointVector qa = qs, qb = qs;
@@ -182,30 +182,25 @@ TEST(Lin, AcrossTheWristSingularity) {
   r.start = qa;
   CartesianFailure why;
   auto through = planCartesianMove(model, ik, r, &why);
-  if (through) {
-    // If it is planned, it must stay on one branch, continuous and on the line.
-    const LineCheck c = checkLine(model, *through);
-    EXPECT_LT(c.max_off_line, 1e-6);
-    EXPECT_LT(c.max_step, 0.05);
-    EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-3);
-  } else {
-    EXPECT_NE(why.reason.find("singular"), std::string::npos) << why.reason;
-    EXPECT_GT(why.fraction, 0.05);
-    EXPECT_LT(why.fraction, 0.95);
-  }
+  ASSERT_FALSE(through);
+  EXPECT_NE(why.reason.find("singularity"), std::string::npos) << why.reason;
+  EXPECT_GT(why.fraction, 0.3);
+  EXPECT_LT(why.fraction, 0.7);
+  EXPECT_NE(through.error().message.find("mm along the line"), std::string::npos);
   // Passing near it (not through): the line slows down instead of failing.
   qa = qs, qb = qs;
-  qa[4] += 0.3;
-  qb[4] += 0.3;
+  qa[4] += 0.03;
+  qb[4] += 0.03;
   qa[3] = -0.4;
   qb[3] = 0.4;
   r.from = forwardKinematics(model, qa);
   r.to = forwardKinematics(model, qb);
   r.start = qa;
-  r.limits.rotation_speed = 3.0;
+  r.limits.rotation_speed = 20.0;
+  r.limits.rotation_acceleration = 200.0;
   auto near = planCartesianMove(model, ik, r, &why);
-  ASSERT_TRUE(near) << near.error().message << " / through: "
-                    << (through ? std::string("planned") : why.reason);
+  ASSERT_TRUE(near) << near.error().message;
+  EXPECT_TRUE(near->timeScaled());
   const LineCheck c = checkLine(model, *near);
   EXPECT_LT(c.max_off_line, 1e-6);
   EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-3);

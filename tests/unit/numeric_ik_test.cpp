@@ -53,7 +53,7 @@ TEST(NumericIk, Seed6rSuccessRateFromRandomSeeds) {
 }
 TEST(NumericIk, Puma560SuccessRateFromRandomSeeds) {
   // Narrow joint limits (joint 2: +-110 deg, joint 5: +-100 deg): poses whose only solution
-  // within the limits lies next to one have small basins; measured 99.4%.
+  // within the limits lies next to one have small basins; measured 99.95% (2000 cases).
   successRate(robot("puma560"), test::caseCount(2000), 13, 0.99);
 }
 

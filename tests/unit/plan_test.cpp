@@ -265,12 +265,12 @@ motion:
 )");
   const Plan plan = planOk(task);
   expectWithinLimits(plan);
-  // The joint that sets the time accelerates for exactly 0.2 of the move.
+  // Every joint accelerates for 0.2 of the move and decelerates for 0.2.
   const Stage& ptp = plan.stages[0];
   int accelerating = 0, total = 0;
   for (int k = ptp.first_sample; k < ptp.last_sample; ++k) {
     ++total;
-    if (std::abs(plan.samples[static_cast<size_t>(k)].qdd[0]) > 1e-9) ++accelerating;
+    if (plan.samples[static_cast<size_t>(k)].qdd.norm() > 1e-9) ++accelerating;
   }
   EXPECT_NEAR(static_cast<double>(accelerating) / total, 0.4, 0.01);  // two blends of 0.2
 }

@@ -74,6 +74,7 @@ export class Program {
     $('#export-csv').addEventListener('click', () => this.exportCsv());
     $('#export-json').addEventListener('click', () => this.exportJson());
     $('#reset-program').addEventListener('click', () => this.loadDefault());
+    $('#simulate').addEventListener('click', () => this.simulate());
     $('#teach-pick').addEventListener('click', () => this.teach('pick'));
     $('#teach-place').addEventListener('click', () => this.teach('place'));
   }
@@ -355,6 +356,33 @@ export class Program {
     for (const li of $$('#stages li.current')) li.classList.remove('current');
     const li = $(`#stages li[data-stage="${index}"]`);
     li?.classList.add('current');
+  }
+
+  /// Runs the plan on the simulated arm and lists what happened: attach, release, warnings,
+  /// violations, and where each object ends.
+  async simulate() {
+    const box = $('#run-summary');
+    box.textContent = 'simulating…';
+    box.className = '';
+    try {
+      const answer = await api('/api/simulate', this.doc);
+      const run = answer.run;
+      box.textContent = '';
+      box.className = run.ok ? 'good' : 'bad';
+      box.append(el('div', { text: run.ok ? `run ok: ${run.events.length} events, ${run.warnings} warnings` : `run failed: ${run.violations.map((v) => v.message).join('; ')}` }));
+      const list = el('ul');
+      for (const e of run.events.filter((e) => e.event !== 'start' && e.event !== 'end')) {
+        list.append(el('li', { class: e.event === 'violation' ? 'bad' : '', text: `${fmt(e.t, 3)} s ${e.event}${e.object ? ` ${e.object}` : ''}${e.message ? `: ${e.message}` : ''}` }));
+      }
+      for (const o of run.objects) {
+        const p = o.final_pose.position.map((v) => fmt(v * 1000, 1)).join(', ');
+        list.append(el('li', { text: `${o.name} ends at (${p}) mm, on ${o.resting_on ?? 'nothing'}` }));
+      }
+      box.append(list);
+    } catch (e) {
+      box.className = 'bad';
+      box.textContent = `not simulated: ${e.message}`;
+    }
   }
 
   async saveYaml() {

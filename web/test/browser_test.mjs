@@ -210,6 +210,19 @@ try {
   check('IK moves the TCP to the target', Math.abs(tcp[0] - 0.170) < 1e-6 && Math.abs(tcp[2] - 0.050) < 1e-6, JSON.stringify(tcp));
   await shot('06-ik-target.png');
 
+  // 7. Teach: the arm's TCP becomes the place pose of task 1; the plan follows.
+  const cycle2 = await cycleTime();
+  await page.click('#teach-place');
+  await page.waitForFunction((c) => Number(document.querySelector('#plan-summary').dataset.cycleTime) !== c
+    && document.querySelector('input[data-path="tasks.0.place.xyz.2"]').value === '50', cycle2, WAIT);
+  const taught = await page.$$eval('input[data-path^="tasks.0.place.xyz."]', (es) => es.map((e) => Number(e.value)));
+  check('teach place takes the TCP pose and replans', Math.abs(taught[0] - 170) < 1e-3 && Math.abs(taught[2] - 50) < 1e-3, JSON.stringify(taught));
+  // Simulate: the run's checks and where the cube ends.
+  await page.click('#simulate');
+  await page.waitForFunction(() => /run (ok|failed)/.test(document.querySelector('#run-summary').textContent), null, WAIT);
+  check('simulate reports the run', (await page.textContent('#run-summary')).includes('cube ends at'));
+  await shot('07-taught-simulated.png');
+
   check('no console errors', consoleErrors.length === 0, consoleErrors.join(' | '));
 } catch (e) {
   failures++;

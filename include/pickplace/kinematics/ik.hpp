@@ -35,12 +35,13 @@ std::string branchLabel(const Branch& branch);
 /// Parses a label back; error for anything else.
 Result<Branch> parseBranch(const std::string& label);
 
-/// How far a configuration is from each singularity (0 = exactly singular).
-/// Thresholds below which the analytic solver treats a configuration as exactly singular.
+/// How far a configuration is from each singularity (0 = exactly singular). Computed by the
+/// analytic solver; zero (not computed) in solutions of the numeric solver (has_branch false).
 struct SingularityDistances {
   double wrist = 0;  ///< |sin| of the angle between axes 4 and 6 [-]
-  /// Distance of the wrist centre from the plane through axis 1 parallel to axes 2 and 3,
-  /// shifted by the shoulder offset; with no shoulder offset, its distance from axis 1 [m].
+  /// Distance of the wrist centre from the plane spanned by axis 1 and the direction of axis 2,
+  /// sqrt(rho^2 - b^2) for a wrist centre rho from axis 1 and a shoulder offset b; with no
+  /// shoulder offset, the wrist centre's distance from axis 1 [m].
   double shoulder = 0;
   double elbow = 0;  ///< |sin| of the elbow angle away from fully stretched/folded [-]
 };

@@ -16,6 +16,9 @@ struct NumericIkOptions {
   double orientation_tolerance = 1e-10;  ///< rad
   bool position_only = false;            ///< solve for the TCP position only
   std::uint64_t seed = 1;                ///< of the restart generator (reproducible)
+  /// Iterate free of the joint limits and accept the answer only when its 2 pi representatives
+  /// lie within them (solveNumericIk does this on every other restart).
+  bool free_of_limits = false;
 };
 
 struct NumericIkResult {
