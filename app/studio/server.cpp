@@ -67,6 +67,12 @@ Server::Server(const Studio& studio, ServerOptions options)
   impl.http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   // httplib refuses larger bodies with 413 before the handler runs; handle() checks again.
   impl.http.set_payload_max_length(studio.config().max_body_bytes);
+  // SO_REUSEADDR only: httplib's default also sets SO_REUSEPORT, with which a second studio on
+  // the same port would start without an error and share the port with the first.
+  impl.http.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof(yes));
+  });
   impl.http.set_read_timeout(10, 0);
   impl.http.set_write_timeout(10, 0);
   impl.http.set_keep_alive_timeout(5);

@@ -71,8 +71,6 @@ ProfilePeaks polyPeaks(const double* c, int n, double T) {
   return p;
 }
 
-
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------

@@ -513,6 +513,11 @@ TEST(StudioServer, ServesOverHttpWithJsonErrors) {
   Server server(small, ServerOptions{"127.0.0.1", 0, false, 2});
   ASSERT_TRUE(server.bind());
   ASSERT_GT(server.port(), 0);
+  // A second server on the same port is refused (no SO_REUSEPORT sharing).
+  Server second(small, ServerOptions{"127.0.0.1", server.port(), false, 1});
+  const auto refused = second.bind();
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("cannot listen on 127.0.0.1:"), std::string::npos);
   std::thread thread([&] { server.run(); });
   httplib::Client client("127.0.0.1", server.port());
   client.set_connection_timeout(5);

@@ -39,8 +39,9 @@ export class Playback {
     this.robot = plan.robot;
     this.buildObjectTimeline();
     this.time = Math.min(this.time, this.duration());
-    this.attached = true;
-    this.emit();
+    // A replan while the user jogs or solves IK leaves the arm where the user put it.
+    if (this.attached) this.emit();
+    else this.updateControls();
   }
 
   /// Object poses over time: every object starts where the task puts it; at the end of a grip

@@ -120,7 +120,7 @@ Result<std::string> samplesToCsv(const std::vector<TrajectorySample>& samples,
 /// {"units": {"t": "s", "q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "position": "m"},
 ///  "duration": T, "dt": dt, "count": n,
 ///  "segments": [{"kind": "joint"|"cartesian"|"hold", "label", "start", "duration"}],
-///  "t": [...], "q": [[6]...], "qd": [[6]...], "qdd": [[6]...],
+///  "t": [...], "q": [[6]...], "qd": [[6]...], "qdd": [[6]...], "segment": [index...],
 ///  "tcp": {"position": [[3]...], "quaternion": [[w,x,y,z]...]}}
 std::string samplesToJson(const Trajectory& trajectory,
                           const std::vector<TrajectorySample>& samples, double dt);
