@@ -33,7 +33,9 @@ void checkAnswer(benchmark::State& state, int status, const std::string& body) {
   benchmark::DoNotOptimize(answer["cycle_time_s"].get<double>());
 }
 
-void BM_StudioPlanRoundTripHttp(benchmark::State& state) {
+/// path: "/api/plan" (every sample, 1 ms apart) or "/api/plan?max_samples=3000" (what the
+/// studio's page asks for on every edit).
+void planRoundTripHttp(benchmark::State& state, const char* path) {
   Server server(benchStudio(), ServerOptions{"127.0.0.1", 0, false, 2});
   if (!server.bind()) {
     state.SkipWithError("cannot bind a loopback port");
@@ -50,7 +52,7 @@ void BM_StudioPlanRoundTripHttp(benchmark::State& state) {
   }
   std::size_t bytes = 0;
   for (auto _ : state) {
-    auto response = client.Post("/api/plan", "{}", "application/json");
+    auto response = client.Post(path, "{}", "application/json");
     if (!response) {
       state.SkipWithError("no answer");
       break;
@@ -62,7 +64,15 @@ void BM_StudioPlanRoundTripHttp(benchmark::State& state) {
   server.stop();
   thread.join();
 }
+void BM_StudioPlanRoundTripHttp(benchmark::State& state) {
+  planRoundTripHttp(state, "/api/plan");
+}
 BENCHMARK(BM_StudioPlanRoundTripHttp)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+void BM_StudioPlanRoundTripHttpAsThePage(benchmark::State& state) {
+  planRoundTripHttp(state, "/api/plan?max_samples=3000");
+}
+BENCHMARK(BM_StudioPlanRoundTripHttpAsThePage)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 void BM_StudioPlanHandle(benchmark::State& state) {
   Request request;

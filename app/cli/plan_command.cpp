@@ -1,6 +1,7 @@
 // pickplace plan | simulate | new: pick-and-place programs from task files.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -67,7 +68,8 @@ std::string summary(const Plan& plan) {
     out += fmt::format(
         "table top at z = {:.1f} mm; lowest TCP or held-object point {:.1f} mm "
         "above it\n",
-        *task.table_z * 1e3, r.min_table_clearance * 1e3);
+        *task.table_z * 1e3,
+        std::abs(r.min_table_clearance) < 5e-8 ? 0.0 : r.min_table_clearance * 1e3);
   }
   for (const auto& warning : r.warnings) out += fmt::format("warning: {}\n", warning);
   return out;

@@ -336,7 +336,7 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   };
 
   const int n = std::max(2, static_cast<int>(std::ceil(T_nominal / r.sample_period - 1e-9)));
-  const double h_min = std::min(1e-4, 0.25 / n);
+  const double h_min = std::min(1e-7, 0.25 / n);
   std::vector<Knot>& knots = m.knots_;
   knots.reserve(static_cast<size_t>(n) + 16);
   knots.push_back({0, r.start, JointVector::Zero(), JointVector::Zero()});

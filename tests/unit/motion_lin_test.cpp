@@ -135,7 +135,7 @@ TEST(Lin, OrientationFollowsTheSlerpOnTheSameParameter) {
     EXPECT_LT(lc.max_orientation, 1e-6) << "case " << c;
     EXPECT_LE(lc.max_speed, r.limits.speed * (1 + 1e-3)) << "case " << c;
     EXPECT_LE(lc.max_joint_velocity_ratio, 1 + 1e-3) << "case " << c;
-    EXPECT_LE(lc.max_joint_acceleration_ratio, 1.05) << "case " << c;
+    EXPECT_LE(lc.max_joint_acceleration_ratio, 1.05) << "case " << c;  // see docs/motion.md
     EXPECT_LT(lc.max_step, 0.05) << "case " << c;  // no branch switch, no 2 pi jump
     const Pose end = forwardKinematics(model, m->end());
     EXPECT_LT((end.translation() - r.to.translation()).norm(), 1e-9);
