@@ -33,7 +33,7 @@ void checkAnswer(benchmark::State& state, int status, const std::string& body) {
   benchmark::DoNotOptimize(answer["cycle_time_s"].get<double>());
 }
 
-/// path: "/api/plan" (every sample, 1 ms apart) or "/api/plan?max_samples=3000" (what the
+/// path: "/api/plan" (every sample, 1 ms apart) or "/api/plan?max_samples=1000" (what the
 /// studio's page asks for on every edit).
 void planRoundTripHttp(benchmark::State& state, const char* path) {
   Server server(benchStudio(), ServerOptions{"127.0.0.1", 0, false, 2});
@@ -70,7 +70,7 @@ void BM_StudioPlanRoundTripHttp(benchmark::State& state) {
 BENCHMARK(BM_StudioPlanRoundTripHttp)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 void BM_StudioPlanRoundTripHttpAsThePage(benchmark::State& state) {
-  planRoundTripHttp(state, "/api/plan?max_samples=3000");
+  planRoundTripHttp(state, "/api/plan?max_samples=1000");
 }
 BENCHMARK(BM_StudioPlanRoundTripHttpAsThePage)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 

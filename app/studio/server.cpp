@@ -76,6 +76,8 @@ Server::Server(const Studio& studio, ServerOptions options)
   impl.http.set_read_timeout(10, 0);
   impl.http.set_write_timeout(10, 0);
   impl.http.set_keep_alive_timeout(5);
+  // Small answers on a kept-alive connection must not wait for Nagle's algorithm.
+  impl.http.set_tcp_nodelay(true);
 
   const auto handler = [&impl](const httplib::Request& req, httplib::Response& res) {
     apply(impl.studio.handle(toStudioRequest(req)), res);

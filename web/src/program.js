@@ -323,7 +323,7 @@ export class Program {
     const seq = ++this.planSeq;
     setStatus('planning…');
     try {
-      const answer = await api('/api/plan?max_samples=3000', this.doc);
+      const answer = await api('/api/plan?max_samples=1000', this.doc);
       if (seq !== this.planSeq) return; // a newer edit is on its way
       this.clearErrors();
       clearBanner();

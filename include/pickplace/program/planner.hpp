@@ -59,7 +59,7 @@ struct PlanOptions {
 };
 
 struct Plan {
-  TaskFile task;            ///< the program it came from (robot, objects, table, settings)
+  TaskFile task;              ///< the program it came from (robot, objects, table, settings)
   std::vector<Step> steps{};  ///< the expanded program, one per stage
   Trajectory trajectory{};
   double dt = 0.001;
