@@ -66,10 +66,14 @@ std::string deg(double rad) {
 
 /// theta_i as a function of q_i: "q₂ − 90°".
 std::string thetaText(int i, double offset) {
-  std::string s = "q" + subscript(i);
+  // Built by append: GCC 12 at -O3 reports a false -Wrestrict for "literal" + std::string.
+  std::string s("q");
+  s.append(subscript(i));
   if (std::abs(offset) < 1e-12) return s;
-  const std::string magnitude = human(std::abs(offset) * kRadToDeg);
-  return s + (offset > 0 ? " + " : " − ") + magnitude + "°";
+  s.append(offset > 0 ? " + " : " − ");
+  s.append(human(std::abs(offset) * kRadToDeg));
+  s.append("°");
+  return s;
 }
 
 /// A DH length drawn as part of the link: a along x, d along z.
@@ -520,7 +524,10 @@ Diagram kinematicDiagram(const RobotModel& model, const JointVector& q,
       if (i + 1 < chain.points.size()) rays.push_back(paint.at(chain.points[i + 1]) - o);
     }
     std::string label;
-    for (int k : g.members) label += (label.empty() ? "" : " ") + frameName(k);
+    for (int k : g.members) {
+      if (!label.empty()) label.append(" ");
+      label.append(frameName(k));
+    }
     const Vec2 d = freeDirection(rays, Vec2(-1, -1));
     const double half_width = 3.9 * static_cast<double>(label.size());
     const Vec2 at = o + 15 * d + Vec2(d.x() * half_width, 0);
