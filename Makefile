@@ -42,6 +42,8 @@ bench: setup
 
 # The studio with the default program: prints its URL (http://127.0.0.1:8080/); Ctrl-C stops.
 run: build
+	$(BUILD)/bin/pickplace plan
+	@echo
 	$(BUILD)/bin/pickplace serve --port $(or $(PORT),8080)
 
 docs: build
