@@ -70,24 +70,6 @@ Result<JointVector> parseJointVector(const std::string& text, double scale,
   return q;
 }
 
-nlohmann::json matrixJson(const Pose& X) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int c = 0; c < 4; ++c) row.push_back(X.matrix()(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-nlohmann::json vectorJson(const JointVector& v) {
-  return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size()));
-}
-
-nlohmann::json vectorJson(const Vector3& v) {
-  return nlohmann::json({v.x(), v.y(), v.z()});
-}
-
 void writeOutput(const std::string& path, const std::string& contents) {
   if (path == "-") {
     std::cout << contents;

@@ -9,6 +9,7 @@
 
 #include "pickplace/core/error.hpp"
 #include "pickplace/core/types.hpp"
+#include "pickplace/io/json.hpp"
 #include "pickplace/robot/robot_model.hpp"
 
 namespace pickplace::cli {
@@ -38,10 +39,6 @@ Result<std::vector<double>> parseNumberList(const std::string& text, size_t n,
                                             const std::string& what);
 Result<JointVector> parseJointVector(const std::string& text, double scale,
                                      const std::string& what);
-
-nlohmann::json matrixJson(const Pose& X);
-nlohmann::json vectorJson(const JointVector& v);
-nlohmann::json vectorJson(const Vector3& v);
 
 /// Writes to a file atomically, or to stdout when path is "-".
 void writeOutput(const std::string& path, const std::string& contents);

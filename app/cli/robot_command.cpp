@@ -13,38 +13,6 @@
 namespace pickplace::cli {
 namespace {
 
-nlohmann::json robotJson(const RobotModel& model) {
-  nlohmann::json j;
-  j["name"] = model.name();
-  j["convention"] = model.convention() == DhConvention::Modified ? "modified" : "standard";
-  j["units"] = {{"length", "m"},
-                {"angle", "rad"},
-                {"velocity", "rad/s"},
-                {"acceleration", "rad/s^2"},
-                {"jerk", "rad/s^3"}};
-  j["joints"] = nlohmann::json::array();
-  for (int i = 0; i < kDof; ++i) {
-    const JointSpec& joint = model.joint(i);
-    j["joints"].push_back({{"name", joint.name},
-                           {"alpha", joint.dh.alpha},
-                           {"a", joint.dh.a},
-                           {"d", joint.dh.d},
-                           {"offset", joint.dh.theta_offset},
-                           {"min", joint.limits.min},
-                           {"max", joint.limits.max},
-                           {"max_velocity", joint.limits.max_velocity},
-                           {"max_acceleration", joint.limits.max_acceleration},
-                           {"max_jerk", joint.limits.max_jerk}});
-  }
-  j["base"] = {{"matrix", matrixJson(model.baseFrame())}};
-  j["tool"] = {{"matrix", matrixJson(model.toolFrame())}};
-  j["home"] = vectorJson(model.home());
-  j["poses"] = nlohmann::json::object();
-  for (const auto& [name, q] : model.namedPoses()) j["poses"][name] = vectorJson(q);
-  j["home_tcp"] = {{"matrix", matrixJson(forwardKinematics(model, model.home()))}};
-  return j;
-}
-
 std::string robotText(const RobotModel& model) {
   const bool modified = model.convention() == DhConvention::Modified;
   std::string out =

@@ -107,31 +107,4 @@ ApiResult<Pose> readPose(const nlohmann::json& j, const std::string& what) {
   return X;
 }
 
-nlohmann::json matrixJson(const Pose& X) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int c = 0; c < 4; ++c) row.push_back(X.matrix()(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-nlohmann::json vectorJson(const JointVector& v) {
-  return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size()));
-}
-
-nlohmann::json vectorJson(const Vector3& v) {
-  return nlohmann::json({v.x(), v.y(), v.z()});
-}
-
-nlohmann::json poseJson(const Pose& X) {
-  const Rpy rpy = rpyFromRotation(X.linear());
-  const Quaternion quat = quaternionFromRotation(X.linear());
-  return {{"matrix", matrixJson(X)},
-          {"position", vectorJson(Vector3(X.translation()))},
-          {"rpy", {rpy.roll, rpy.pitch, rpy.yaw}},
-          {"quaternion", {quat.w(), quat.x(), quat.y(), quat.z()}}};
-}
-
 }  // namespace pickplace::studio

@@ -2,7 +2,9 @@
 // JSON helpers of the studio's API: reading typed values out of request bodies with messages
 // that name the field, and writing poses and joint vectors.
 #include <nlohmann/json.hpp>
+
 #include <string>
+#include "pickplace/io/json.hpp"
 
 #include "pickplace/core/error.hpp"
 #include "pickplace/core/types.hpp"
@@ -48,10 +50,6 @@ ApiResult<JointVector> readJointVector(const nlohmann::json& j, const std::strin
 /// {"position": [...], "quaternion": [w,x,y,z]}. Lengths in metres, angles in radians.
 ApiResult<Pose> readPose(const nlohmann::json& j, const std::string& what);
 
-nlohmann::json matrixJson(const Pose& X);
-nlohmann::json vectorJson(const JointVector& v);
-nlohmann::json vectorJson(const Vector3& v);
 /// {"matrix", "position", "rpy", "quaternion"} in m and rad.
-nlohmann::json poseJson(const Pose& X);
 
 }  // namespace pickplace::studio

@@ -47,36 +47,7 @@ ApiResult<JointVector> readJoints(const RobotEntry& robot, const nlohmann::json&
 }  // namespace
 
 nlohmann::json robotJson(const RobotEntry& robot) {
-  const RobotModel& model = robot.model;
-  nlohmann::json j;
-  j["name"] = model.name();
-  j["convention"] = model.convention() == DhConvention::Modified ? "modified" : "standard";
-  j["units"] = {{"length", "m"},
-                {"angle", "rad"},
-                {"velocity", "rad/s"},
-                {"acceleration", "rad/s^2"},
-                {"jerk", "rad/s^3"}};
-  j["joints"] = nlohmann::json::array();
-  for (int i = 0; i < kDof; ++i) {
-    const JointSpec& joint = model.joint(i);
-    j["joints"].push_back({{"index", i + 1},
-                           {"name", joint.name},
-                           {"alpha", joint.dh.alpha},
-                           {"a", joint.dh.a},
-                           {"d", joint.dh.d},
-                           {"offset", joint.dh.theta_offset},
-                           {"min", joint.limits.min},
-                           {"max", joint.limits.max},
-                           {"max_velocity", joint.limits.max_velocity},
-                           {"max_acceleration", joint.limits.max_acceleration},
-                           {"max_jerk", joint.limits.max_jerk}});
-  }
-  j["base"] = poseJson(model.baseFrame());
-  j["tool"] = poseJson(model.toolFrame());
-  j["home"] = vectorJson(model.home());
-  j["poses"] = nlohmann::json::object();
-  for (const auto& [name, q] : model.namedPoses()) j["poses"][name] = vectorJson(q);
-  j["home_tcp"] = poseJson(forwardKinematics(model, model.home()));
+  nlohmann::json j = pickplace::robotJson(robot.model);
   j["ik"] = {{"analytic", robot.ik.isAnalytic()}, {"why_not_analytic", robot.ik.whyNotAnalytic()}};
   j["builtin_robots"] = builtinRobotNames();
   return j;

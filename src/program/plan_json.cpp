@@ -1,5 +1,7 @@
 #include "pickplace/program/plan_json.hpp"
 
+#include "pickplace/io/json.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -27,13 +29,7 @@ json number(double x) {
 }  // namespace
 
 json poseToJson(const Pose& X) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r) {
-    json row = json::array();
-    for (int c = 0; c < 4; ++c) row.push_back(X.matrix()(r, c));
-    rows.push_back(row);
-  }
-  return {{"matrix", rows}, {"position", vec(Vector3(X.translation()))}};
+  return {{"matrix", matrixJson(X)}, {"position", vectorJson(Vector3(X.translation()))}};
 }
 
 json planToJson(const Plan& plan, bool with_samples) {

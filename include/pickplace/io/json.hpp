@@ -1,0 +1,21 @@
+#pragma once
+// JSON forms shared by the CLI, the studio and the planner's reports. SI units; doubles are
+// written in their shortest round-trip form by nlohmann-json.
+#include <nlohmann/json.hpp>
+
+#include "pickplace/core/types.hpp"
+#include "pickplace/robot/robot_model.hpp"
+
+namespace pickplace {
+
+/// 4x4 row-major, metres.
+nlohmann::json matrixJson(const Pose& X);
+nlohmann::json vectorJson(const JointVector& v);
+nlohmann::json vectorJson(const Vector3& v);
+/// {"matrix", "position" [m], "rpy" [rad], "quaternion" (w, x, y, z)}.
+nlohmann::json poseJson(const Pose& X);
+/// The model: name, convention, units, joints (DH row and limits), base, tool, home, named
+/// poses and the home TCP pose. `robot show --json` and `GET /api/robot` print it.
+nlohmann::json robotJson(const RobotModel& model);
+
+}  // namespace pickplace
