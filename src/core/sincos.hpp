@@ -38,13 +38,16 @@ inline void sincosReduced(double x, double& s, double& c) {
                 z * (2.48015872894767294178e-05 +
                      z * (-2.75573143513906633035e-07 +
                           z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
-  const auto quadrant = static_cast<std::int64_t>(kd) & 3;
-  // quadrant 0: (s, c); 1: (c, -s); 2: (-s, -c); 3: (-c, s)
-  const bool swap = (quadrant & 1) != 0;
-  const double sin_sign = (quadrant & 2) != 0 ? -1.0 : 1.0;
-  const double cos_sign = ((quadrant + 1) & 2) != 0 ? -1.0 : 1.0;
-  s = sin_sign * (swap ? cos_r : sin_r);
-  c = cos_sign * (swap ? sin_r : cos_r);
+  // Quadrant m = kd mod 4 without branches or integer conversion, so that a loop over several
+  // angles vectorises: floor(kd / 4) by the same rounding trick (kd / 4 - 0.375 is never within
+  // 0.125 of a half-integer). Then (A, B) = (cos, sin)(m pi / 2), each in {-1, 0, 1}, from the
+  // cubic through the four quadrants; the numerators are multiples of 3, so the division is exact.
+  const double m = kd - 4.0 * ((kd * 0.25 - 0.375 + kShifter) - kShifter);
+  const double m1 = m - 1.0;
+  const double A = (3.0 - m - 3.0 * m * m + m * m * m) / 3.0;
+  const double B = (3.0 - m1 - 3.0 * m1 * m1 + m1 * m1 * m1) / 3.0;
+  s = sin_r * A + cos_r * B;
+  c = cos_r * A - sin_r * B;
 }
 
 inline void sincos(double x, double& s, double& c) {

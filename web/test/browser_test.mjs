@@ -205,6 +205,14 @@ try {
   await page.fill('input[data-target="pitch"]', '0');
   await page.fill('input[data-target="yaw"]', '0');
   await page.click('#solve');
+  // Each filled field may solve on its own, so the status reads 'branch' before the last solve
+  // lands: wait for the arm itself (the check below still asserts where it went).
+  await page
+    .waitForFunction(() => {
+      const p = window.studio.tcpPosition();
+      return Math.abs(p[0] - 0.170) < 1e-6 && Math.abs(p[2] - 0.050) < 1e-6;
+    }, null, WAIT)
+    .catch(() => {});
   await page.waitForFunction(() => document.querySelector('#ik-status').textContent.startsWith('branch'), null, WAIT);
   const tcp = await page.evaluate(() => window.studio.tcpPosition());
   check('IK moves the TCP to the target', Math.abs(tcp[0] - 0.170) < 1e-6 && Math.abs(tcp[2] - 0.050) < 1e-6, JSON.stringify(tcp));
