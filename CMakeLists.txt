@@ -44,12 +44,20 @@ pickplace_warnings(pickplace_lib)
 
 if(PICKPLACE_BUILD_APPS)
   include(cmake/web_bundle.cmake)
-  file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/cli/*.cpp
-       ${CMAKE_SOURCE_DIR}/app/studio/*.cpp)
-  add_executable(pickplace ${app_sources} ${PICKPLACE_WEB_BUNDLE_CPP})
+  # The studio server and its embedded web bundle, compiled once for the CLI, the route tests
+  # and the benchmarks.
+  file(GLOB studio_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/studio/*.cpp)
+  add_library(pickplace_studio STATIC ${studio_sources} ${PICKPLACE_WEB_BUNDLE_CPP})
+  target_include_directories(pickplace_studio PUBLIC ${CMAKE_SOURCE_DIR}/app)
+  target_link_libraries(pickplace_studio PUBLIC pickplace_lib nlohmann_json::nlohmann_json yaml-cpp
+                        PkgConfig::HTTPLIB)
+  target_compile_definitions(pickplace_studio PRIVATE PICKPLACE_VERSION="${PROJECT_VERSION}")
+  pickplace_warnings(pickplace_studio)
+
+  file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/cli/*.cpp)
+  add_executable(pickplace ${app_sources})
   target_include_directories(pickplace PRIVATE ${CMAKE_SOURCE_DIR}/app)
-  target_link_libraries(pickplace PRIVATE pickplace_lib CLI11::CLI11 nlohmann_json::nlohmann_json
-                        yaml-cpp PkgConfig::HTTPLIB)
+  target_link_libraries(pickplace PRIVATE pickplace_studio CLI11::CLI11)
   target_compile_definitions(pickplace PRIVATE PICKPLACE_VERSION="${PROJECT_VERSION}")
   pickplace_warnings(pickplace)
 endif()

@@ -11,9 +11,7 @@ target_link_libraries(pickplace_bench PRIVATE pickplace_lib benchmark::benchmark
 
 # studio_bench.cpp: the studio's POST /api/plan round trip needs app/studio and the web bundle.
 if(PICKPLACE_BUILD_APPS)
-  file(GLOB bench_studio_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/studio/*.cpp)
-  target_sources(pickplace_bench PRIVATE ${bench_studio_sources} ${PICKPLACE_WEB_BUNDLE_CPP})
-  target_link_libraries(pickplace_bench PRIVATE yaml-cpp PkgConfig::HTTPLIB)
+  target_link_libraries(pickplace_bench PRIVATE pickplace_studio)
 else()
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/studio_bench.cpp PROPERTIES HEADER_FILE_ONLY ON)
 endif()
