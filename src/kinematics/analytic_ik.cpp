@@ -4,7 +4,8 @@
 //   R_BF(q) = Rot(z1, q1) Rot(u, q2 + s3 q3) Rot(w4, q4) Rot(w5, q5) Rot(w6, q6) R_home.
 // Joint 1 keeps the wrist centre's component along axis 2 (the shoulder offset); joints 2 and 3
 // are a planar two-link arm in the plane (f, z1); joints 4, 5, 6 a three-axis wrist.
-// Angles come from atan2 of exact sines and cosines; no trigonometric call but atan2.
+// Angles come from atan2 of exact sines and cosines (the inline atan2 of core/atan2.hpp); no
+// other trigonometric call. Every raw angle is in [-pi, pi]: IkSolver relies on it.
 #include "pickplace/kinematics/analytic_ik.hpp"
 
 #include <fmt/format.h>
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <utility>
 
+#include "core/atan2.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 
@@ -198,7 +200,7 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
     double c1, s1, q1;
     if (rho2 < kShoulderSingularTolerance * kShoulderSingularTolerance) {
       // Wrist centre on axis 1 (and no shoulder offset): joint 1 from the reference.
-      q1 = wrap(reference[0] + (shoulder == 0 ? 0.0 : kPi));
+      q1 = std::remainder(reference[0] + (shoulder == 0 ? 0.0 : kPi), 2 * kPi);
       c1 = std::cos(q1);
       s1 = std::sin(q1);
     } else {
@@ -206,7 +208,7 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
       const double sigma = -front * g.forward_sign;
       c1 = (alpha1 * g.beta - sigma * alpha2 * S) / rho2;
       s1 = (alpha2 * g.beta + sigma * alpha1 * S) / rho2;
-      q1 = std::atan2(s1, c1);
+      q1 = detail::atan2Fast(s1, c1);
       const double n = std::sqrt(c1 * c1 + s1 * s1);
       c1 /= n;
       s1 /= n;
@@ -247,18 +249,18 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
       double q2, c2, s2;
       if (nn < 1e-24) {
         // Wrist centre on axis 2 (upper arm = forearm, folded): joint 2 from the reference.
-        q2 = reference[1];
+        q2 = std::remainder(reference[1], 2 * kPi);
         c2 = std::cos(q2);
         s2 = std::sin(q2);
       } else {
-        q2 = std::atan2(cr, dt);
+        q2 = detail::atan2Fast(cr, dt);
         c2 = dt / nn;
         s2 = cr / nn;
       }
       // theta - psi: the joint 3 angle (times s3)
       const double c3 = cth * g.cos_psi + st * g.sin_psi;
       const double s3 = st * g.cos_psi - cth * g.sin_psi;
-      const double q3 = g.s3 * std::atan2(s3, c3);
+      const double q3 = g.s3 * detail::atan2Fast(s3, c3);
       const double c23 = c2 * c3 - s2 * s3, s23 = s2 * c3 + c2 * s3;
       const Vector3 v = rotate(g.u, c23, -s23, v1);  // R_w w6
       const Vector3 y = rotate(g.u, c23, -s23, y1);  // R_w x6
@@ -284,7 +286,7 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
         const double sw = wrist == 0 ? g.noflip_sign : -g.noflip_sign;
         const double c5 = g.cos_psi5 * cg - g.sin_psi5 * sw * sg;
         const double s5 = g.sin_psi5 * cg + g.cos_psi5 * sw * sg;
-        const double q5 = std::atan2(s5, c5);
+        const double q5 = detail::atan2Fast(s5, c5);
         const Vector3 wv = c5 * g.w6 + s5 * g.w5_x_w6 + ((1 - c5) * g.w5_dot_w6) * g.w5;
         const double wrist_distance = g.perpendicular_wrist ? sg : g.w4.cross(wv).norm();
         const bool singular = wrist_distance < kWristSingularTolerance;
@@ -293,9 +295,9 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
           // Only q4 + sigma q6 is defined: split it nearest to the reference.
           const double sigma = signOf(g.w4.dot(wv));
           const Vector3 z = applyRw(rotate(g.w5, c5, -s5, g.x4));
-          const double sum = std::atan2(g.w4.dot(g.x4.cross(z)), g.x4.dot(z));
-          const double e = wrap(sum - reference[3] - sigma * reference[5]);
-          q4 = wrap(reference[3] + 0.5 * e);
+          const double sum = detail::atan2Fast(g.w4.dot(g.x4.cross(z)), g.x4.dot(z));
+          const double e = std::remainder(sum - reference[3] - sigma * reference[5], 2 * kPi);
+          q4 = std::remainder(reference[3] + 0.5 * e, 2 * kPi);
           c4 = std::cos(q4);
           s4 = std::sin(q4);
         } else {
@@ -304,13 +306,13 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
           const Vector3 wp = wv - g.w4.dot(wv) * g.w4, vp = v - x * g.w4;
           const double a = g.w4.dot(wp.cross(vp));
           const double b = wp.dot(vp);
-          q4 = std::atan2(a, b);
+          q4 = detail::atan2Fast(a, b);
           const double n = std::sqrt(a * a + b * b);
           c4 = b / n;
           s4 = a / n;
         }
         const Vector3 y6 = rotate(g.w5, c5, -s5, rotate(g.w4, c4, -s4, y));
-        const double q6 = std::atan2(g.w6.dot(g.x6.cross(y6)), g.x6.dot(y6));
+        const double q6 = detail::atan2Fast(g.w6.dot(g.x6.cross(y6)), g.x6.dot(y6));
 
         sol.q << q1, q2, q3, q4, q5, q6;
         sol.branch = branchFromIndex(index);

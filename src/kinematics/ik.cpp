@@ -68,6 +68,73 @@ double limitViolation(double v, double lo, double hi) {
   return v < lo ? lo - v : (v > hi ? v - hi : 0.0);
 }
 
+/// Per joint, what `representatives` needs, worked out once: the raw closed form gives angles
+/// in [-pi, pi], so only a few multiples of 2 pi can land inside the limits, and for the usual
+/// range of exactly one turn around zero the angle itself is the one representative.
+struct JointRange {
+  double lo = 0, hi = 0;
+  bool one_turn_around_zero = false;  ///< lo <= -pi and hi >= pi and hi - lo <= 2 pi
+  int k_first = 0, k_last = 0;        ///< q + 2 pi k may lie inside only for k in [first, last]
+  int max_reps = 1;
+};
+
+JointRange jointRange(const JointLimits& lim) {
+  JointRange r;
+  r.lo = lim.min;
+  r.hi = lim.max;
+  const double two_pi = 2 * kPi;
+  const bool wide = lim.max - lim.min > two_pi + kLimitTolerance;
+  r.max_reps = wide ? kMaxRepresentatives : 1;
+  r.one_turn_around_zero = !wide && lim.min <= -kPi && lim.max >= kPi;
+  r.k_first = static_cast<int>(std::ceil((lim.min - kLimitTolerance - kPi) / two_pi));
+  r.k_last = static_cast<int>(std::floor((lim.max + kLimitTolerance + kPi) / two_pi));
+  return r;
+}
+
+/// representatives() for an angle in [-pi, pi], without a rounding call in the common cases.
+int representativesOfRaw(double q, const JointRange& r, double ref,
+                         std::array<double, kMaxRepresentatives>& out, bool& inside) {
+  const double two_pi = 2 * kPi;
+  if (r.one_turn_around_zero) {
+    inside = true;
+    // At +-pi both ends are the same angle: take the one nearer to ref.
+    if (std::abs(q) > kPi - kLimitTolerance && (q > 0) != (ref > 0)) {
+      const double other = q > 0 ? q - two_pi : q + two_pi;
+      if (other >= r.lo - kLimitTolerance && other <= r.hi + kLimitTolerance) q = other;
+    }
+    out[0] = std::clamp(q, r.lo, r.hi);
+    return 1;
+  }
+  std::array<double, kMaxRepresentatives + 4> found;
+  int n = 0;
+  for (int k = r.k_first; k <= r.k_last && n < static_cast<int>(found.size()); ++k) {
+    const double v = q + two_pi * k;
+    if (v >= r.lo - kLimitTolerance && v <= r.hi + kLimitTolerance)
+      found[static_cast<size_t>(n++)] = v;
+  }
+  if (n == 0) return representatives(q, r.lo, r.hi, ref, out, inside);
+  inside = true;
+  // Nearest to ref first, then outwards: the candidates are 2 pi apart in increasing order.
+  int near = 0;
+  for (int i = 1; i < n; ++i) {
+    if (std::abs(found[static_cast<size_t>(i)] - ref) <
+        std::abs(found[static_cast<size_t>(near)] - ref)) {
+      near = i;
+    }
+  }
+  const int count = std::min(n, r.max_reps);
+  int below = near - 1, above = near + 1;
+  out[0] = std::clamp(found[static_cast<size_t>(near)], r.lo, r.hi);
+  for (int i = 1; i < count; ++i) {
+    const bool take_below =
+        above >= n || (below >= 0 && std::abs(found[static_cast<size_t>(below)] - ref) <=
+                                         std::abs(found[static_cast<size_t>(above)] - ref));
+    const int k = take_below ? below-- : above++;
+    out[static_cast<size_t>(i)] = std::clamp(found[static_cast<size_t>(k)], r.lo, r.hi);
+  }
+  return count;
+}
+
 }  // namespace
 
 std::string branchLabel(const Branch& branch) {
@@ -171,10 +238,15 @@ struct IkSolver::Impl {
   std::optional<AnalyticIk> analytic;
   std::string why_not;
   Pose X_BW, X_TF;
+  bool base_is_identity = false, tool_is_identity = false;
+  std::array<JointRange, kDof> ranges;
 
   Impl(const RobotModel& m, const IkOptions& o) : model(m), options(o) {
     X_BW = model.baseFrame().inverse(Eigen::Isometry);
     X_TF = model.toolFrame().inverse(Eigen::Isometry);
+    base_is_identity = X_BW.matrix() == Eigen::Matrix4d::Identity();
+    tool_is_identity = X_TF.matrix() == Eigen::Matrix4d::Identity();
+    for (int j = 0; j < kDof; ++j) ranges[static_cast<size_t>(j)] = jointRange(model.limits(j));
     if (options.force_numeric) {
       why_not = "the numeric solver was requested";
       return;
@@ -208,7 +280,9 @@ struct IkSolver::Impl {
   }
 
   void solveAnalytic(const Pose& X_WT, const JointVector& reference, IkResult& out) const {
-    const Pose X_BF = X_BW * X_WT * X_TF;
+    Pose X_BF = X_WT;
+    if (!base_is_identity) X_BF = X_BW * X_BF;
+    if (!tool_is_identity) X_BF = X_BF * X_TF;
     AnalyticIkSolutions raw;
     analytic->solve(X_BF, reference, raw);
     if (raw.valid_count == 0) {
@@ -233,12 +307,12 @@ struct IkSolver::Impl {
       double worst = 0;
       for (int j = 0; j < kDof; ++j) {
         const auto ji = static_cast<size_t>(j);
-        const JointLimits& lim = model.limits(j);
+        const JointRange& range = ranges[ji];
         bool in = false;
-        nreps[bi][ji] = representatives(s.q[j], lim.min, lim.max, reference[j], reps[bi][ji], in);
+        nreps[bi][ji] = representativesOfRaw(s.q[j], range, reference[j], reps[bi][ji], in);
         if (!in) {
           inside[bi] = false;
-          const double v = limitViolation(reps[bi][ji][0], lim.min, lim.max);
+          const double v = limitViolation(reps[bi][ji][0], range.lo, range.hi);
           violation += v;
           if (v > worst) {
             worst = v;
