@@ -160,8 +160,11 @@ Result<AnalyticIk> AnalyticIk::create(const RobotModel& model) {
   return solver;
 }
 
-void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
-                       AnalyticIkSolutions& out) const {
+void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out,
+                       int only_branch) const {
+  const bool all = only_branch < 0 || only_branch >= kIkBranches;
+  const int only_shoulder = all ? -1 : only_branch / 4,
+            only_elbow = all ? -1 : (only_branch / 2) % 2;
   const AnalyticIkGeometry& g = g_;
   for (auto& v : out.valid) v = false;
   out.valid_count = 0;
@@ -196,6 +199,7 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
   bool arm_reached = false;
 
   for (int shoulder = 0; shoulder < 2; ++shoulder) {
+    if (!all && shoulder != only_shoulder) continue;
     const double front = shoulder == 0 ? 1.0 : -1.0;
     double c1, s1, q1;
     if (rho2 < kShoulderSingularTolerance * kShoulderSingularTolerance) {
@@ -241,6 +245,7 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference,
     const double up_sign = -g.forward_sign * front;
 
     for (int elbow = 0; elbow < 2; ++elbow) {
+      if (!all && elbow != only_elbow) continue;
       const double st = (elbow == 0 ? up_sign : -up_sign) * sth;
       const double ex = g.a_x + k3 * (cth * g.a_x - st * g.a_y);
       const double ey = g.a_y + k3 * (st * g.a_x + cth * g.a_y);

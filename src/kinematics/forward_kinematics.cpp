@@ -175,6 +175,29 @@ Jacobian jacobian(const RobotModel& model, const JointVector& q) {
   return jacobian(frames);
 }
 
+double jacobianDeterminant(const LinkFrames& frames) {
+  const auto& p = frames.axis_point;
+  const auto& z = frames.axis_direction;
+  // c: the point of axis 4 nearest to axis 5.
+  const Vector3 n = z[3].cross(z[4]);
+  const double n2 = n.squaredNorm();
+  if (n2 > 1e-12) {
+    const Vector3 c = p[3] + ((p[4] - p[3]).cross(z[4]).dot(n) / n2) * z[3];
+    const double scale = 1.0 + (c - p[0]).norm();
+    const double off5 = std::abs((c - p[4]).dot(n)) / std::sqrt(n2);
+    const double off6 = (c - p[5]).cross(z[5]).norm();
+    if (off5 < 1e-12 * scale && off6 < 1e-12 * scale) {
+      Eigen::Matrix3d A;
+      for (Eigen::Index i = 0; i < 3; ++i) {
+        const auto k = static_cast<size_t>(i);
+        A.col(i) = z[k].cross(c - p[k]);
+      }
+      return A.determinant() * z[3].dot(z[4].cross(z[5]));
+    }
+  }
+  return jacobian(frames).determinant();
+}
+
 double manipulability(const Jacobian& J) {
   const double det = (J * J.transpose()).determinant();
   return det > 0 ? std::sqrt(det) : 0.0;

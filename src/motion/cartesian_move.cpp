@@ -299,7 +299,7 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
     ++solves;
     const Pose X = m.poseAtFraction(sigma);
     if (raw) {
-      raw->solve(X_BW * X * X_TF, reference, scratch);
+      raw->solve(X_BW * X * X_TF, reference, scratch, branch_index);
       if (scratch.valid[static_cast<size_t>(branch_index)]) {
         IkSolution sol = scratch.solutions[static_cast<size_t>(branch_index)];
         for (int i = 0; i < kDof; ++i) {

@@ -400,7 +400,7 @@ Result<void> Planner::check() {
     report.min_table_clearance = std::min(report.min_table_clearance, lowest - table);
 
     // Manipulability: J is square, so sqrt(det(J J^T)) = |det J|.
-    const double w = std::abs(jacobian(frames).determinant());
+    const double w = std::abs(jacobianDeterminant(frames));
     if (w < report.min_manipulability) {
       report.min_manipulability = w;
       report.min_manipulability_t = s.t;

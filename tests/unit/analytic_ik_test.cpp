@@ -218,6 +218,32 @@ TEST(AnalyticIk, EightDistinctBranchesForAGenericPose) {
   for (int n : seen) EXPECT_GE(n, 1);
 }
 
+TEST(AnalyticIk, OneBranchEqualsThatBranchOfTheFullSolve) {
+  for (const char* name : {"seed6r", "puma560"}) {
+    const RobotModel model = robot(name);
+    const AnalyticIk solver = *AnalyticIk::create(model);
+    std::mt19937_64 rng(31);
+    for (int n = 0; n < 500; ++n) {
+      const JointVector q = test::randomConfiguration(model, rng);
+      const Pose X = chainPose(model, q);
+      AnalyticIkSolutions all, one;
+      solver.solve(X, q, all);
+      const int b = n % kIkBranches;
+      solver.solve(X, q, one, b);
+      ASSERT_EQ(one.valid[static_cast<size_t>(b)], all.valid[static_cast<size_t>(b)]) << n;
+      for (int i = 0; i < kIkBranches; ++i) {
+        const auto k = static_cast<size_t>(i);
+        if (i / 2 != b / 2) {
+          EXPECT_FALSE(one.valid[k]) << name << " case " << n << " branch " << i;
+        } else if (one.valid[k]) {
+          EXPECT_EQ(one.solutions[k].q, all.solutions[k].q) << name << " case " << n;
+          EXPECT_EQ(one.solutions[k].branch, all.solutions[k].branch);
+        }
+      }
+    }
+  }
+}
+
 // --- Singularities -------------------------------------------------------------------------
 
 void expectWristSingularity(const RobotModel& model, double q5_singular) {

@@ -55,6 +55,29 @@ TEST_P(JacobianTest, ManipulabilityIsSqrtDetJJt) {
   }
 }
 
+TEST_P(JacobianTest, DeterminantAgreesWithTheLuOfTheJacobian) {
+  // seed6r and puma560 take the spherical-wrist factorisation, ur5 the LU; with a base and tool
+  // frame so that the wrist point is not at a special place.
+  const RobotModel model =
+      *test::robot(GetParam())
+           .withFrames(poseFromXyzRpy(Vector3(0.1, -0.2, 0.3), {0.1, 0.2, 0.3}),
+                       poseFromXyzRpy(Vector3(0.01, 0.02, 0.05), {0.3, 0, 0}));
+  std::mt19937_64 rng(8);
+  for (int n = 0; n < 2000; ++n) {
+    const JointVector q = test::randomConfiguration(model, rng);
+    const LinkFrames frames = linkFrames(model, q);
+    const double expected = jacobian(frames).determinant();
+    ASSERT_NEAR(jacobianDeterminant(frames), expected, 1e-14 + 1e-12 * std::abs(expected))
+        << "case " << n << " q = " << q.transpose();
+  }
+  // At the wrist singularity of seed6r it is zero.
+  if (GetParam() == "seed6r") {
+    JointVector q;
+    q << 0.3, 0.2, -0.4, 0.5, -kPi / 2, 0.1;
+    EXPECT_NEAR(jacobianDeterminant(linkFrames(model, q)), 0.0, 1e-15);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Robots, JacobianTest, ::testing::Values("seed6r", "puma560", "ur5"));
 
 TEST(Manipulability, ZeroAtTheWristSingularityOfSeed6r) {

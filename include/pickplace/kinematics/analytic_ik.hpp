@@ -71,7 +71,11 @@ class AnalyticIk {
   /// All 8 branches for the flange pose in the base frame. `reference` resolves the
   /// singularities (joint 1 at the shoulder, the split of joints 4 and 6 at the wrist).
   /// No heap allocation. @pre X_BF is finite with an orthonormal rotation.
-  void solve(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out) const;
+  /// With `only_branch` in [0, 8) only the two branches of its shoulder and elbow are solved
+  /// (the other six stay invalid): the LIN planner follows one branch and needs a quarter of
+  /// the work.
+  void solve(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out,
+             int only_branch = -1) const;
 
   const AnalyticIkGeometry& geometry() const { return g_; }
 

@@ -37,6 +37,12 @@ LinkFrames linkFrames(const RobotModel& model, const JointVector& q);
 Jacobian jacobian(const RobotModel& model, const JointVector& q);
 Jacobian jacobian(const LinkFrames& frames);
 
+/// det J of the TCP Jacobian. For a spherical wrist (axes 4, 5, 6 through one point c) J taken
+/// about c is block triangular, so det J = det[z_i x (c - p_i)]_{i=1..3} * det[z4 z5 z6]
+/// (moving the reference point does not change det J): a few cross products instead of a 6x6
+/// LU. Any other arm gets the LU. |det J| = sqrt(det(J J^T)), Yoshikawa's measure.
+double jacobianDeterminant(const LinkFrames& frames);
+
 /// Yoshikawa's measure sqrt(det(J J^T)); zero at a singularity.
 double manipulability(const Jacobian& J);
 double manipulability(const RobotModel& model, const JointVector& q);
