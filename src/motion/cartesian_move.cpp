@@ -10,7 +10,8 @@
 //  3. dq/dsigma and d2q/dsigma2 at the knots by finite differences;
 //  4. the joint velocity/acceleration check under the nominal timing; where it fails, sigma is
 //     re-timed by forward/backward passes over the knots (x = sigma_dot^2, piecewise constant
-//     path acceleration) under every joint and TCP constraint.
+//     path acceleration) under every joint and TCP constraint;
+//  5. the final law checked between the knots as well; a uniform slow-down where it is over.
 #include "pickplace/motion/cartesian_move.hpp"
 
 #include <fmt/format.h>
@@ -29,13 +30,19 @@
 namespace pickplace {
 namespace {
 
-constexpr double kMaxKnotStep = 0.05;      ///< rad: joint change that triggers bisection
-constexpr double kLineTolerance = 1e-7;    ///< m: TCP off the line between knots
-constexpr double kAngleTolerance = 1e-6;   ///< rad
-constexpr double kStartTolerance = 1e-6;   ///< m and rad: start configuration vs `from`
-constexpr double kMinSigmaStep = 1e-12;    ///< bisection floor
-constexpr double kRetimeMargin = 0.995;    ///< of each joint limit used by the re-timing
-constexpr double kSlowestFraction = 1e-4;  ///< of the nominal speed: slower is "singular"
+constexpr double kMaxKnotStep = 0.05;       ///< rad: joint change that triggers bisection
+constexpr double kLineTolerance = 1e-7;     ///< m: TCP off the line between knots
+constexpr double kAngleTolerance = 1e-6;    ///< rad
+constexpr double kStartTolerance = 1e-6;    ///< m and rad: start configuration vs `from`
+constexpr double kMinSigmaStep = 1e-12;     ///< bisection floor
+constexpr double kRetimeMargin = 0.995;     ///< of each joint limit used by the re-timing
+constexpr double kSlowestFraction = 1e-4;   ///< of the nominal speed: slower is "singular"
+constexpr double kCheckedFraction = 0.999;  ///< of each joint limit, after the final check
+constexpr int kCheckPoints = 4;             ///< checked points per sample period
+constexpr double kRefineChange = 2e-3;      ///< of a limit between neighbouring points: bisect
+constexpr int kRefineDepth = 10;            ///< bisections at most (0.25 ms / 1024)
+constexpr double kHotFraction = 0.5;        ///< of a limit at an end: check inside the interval
+constexpr double kHotChange = 0.05;         ///< of a limit between the ends: check inside
 
 /// Quintic Hermite on s in [0, 1]: position and derivatives of the polynomial with values,
 /// first and second derivatives y0, d0, e0 at 0 and y1, d1, e1 at 1 (per joint).
@@ -43,27 +50,37 @@ struct Hermite {
   JointVector p, dp, ddp, dddp;
 };
 
+/// Which outputs a Hermite evaluation needs: the midpoint check only the position, the final
+/// limit check only the rates; each basis costs six 6-vector products.
+enum HermiteParts : unsigned { kPosition = 1, kRates = 2, kJerk = 4, kAll = 7 };
+
 Hermite hermite(double s, const JointVector& y0, const JointVector& d0, const JointVector& e0,
-                const JointVector& y1, const JointVector& d1, const JointVector& e1) {
+                const JointVector& y1, const JointVector& d1, const JointVector& e1,
+                unsigned parts = kAll) {
   const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
-  // Basis functions and their derivatives.
-  const double h0 = 1 - 10 * s3 + 15 * s4 - 6 * s5, h1 = s - 6 * s3 + 8 * s4 - 3 * s5,
-               h2 = 0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5, h3 = 0.5 * s3 - s4 + 0.5 * s5,
-               h4 = -4 * s3 + 7 * s4 - 3 * s5, h5 = 10 * s3 - 15 * s4 + 6 * s5;
-  const double g0 = -30 * s2 + 60 * s3 - 30 * s4, g1 = 1 - 18 * s2 + 32 * s3 - 15 * s4,
-               g2 = s - 4.5 * s2 + 6 * s3 - 2.5 * s4, g3 = 1.5 * s2 - 4 * s3 + 2.5 * s4,
-               g4 = -12 * s2 + 28 * s3 - 15 * s4, g5 = 30 * s2 - 60 * s3 + 30 * s4;
-  const double f0 = -60 * s + 180 * s2 - 120 * s3, f1 = -36 * s + 96 * s2 - 60 * s3,
-               f2 = 1 - 9 * s + 18 * s2 - 10 * s3, f3 = 3 * s - 12 * s2 + 10 * s3,
-               f4 = -24 * s + 84 * s2 - 60 * s3, f5 = 60 * s - 180 * s2 + 120 * s3;
-  const double k0 = -60 + 360 * s - 360 * s2, k1 = -36 + 192 * s - 180 * s2,
-               k2 = -9 + 36 * s - 30 * s2, k3 = 3 - 24 * s + 30 * s2, k4 = -24 + 168 * s - 180 * s2,
-               k5 = 60 - 360 * s + 360 * s2;
   Hermite h;
-  h.p = h0 * y0 + h1 * d0 + h2 * e0 + h3 * e1 + h4 * d1 + h5 * y1;
-  h.dp = g0 * y0 + g1 * d0 + g2 * e0 + g3 * e1 + g4 * d1 + g5 * y1;
-  h.ddp = f0 * y0 + f1 * d0 + f2 * e0 + f3 * e1 + f4 * d1 + f5 * y1;
-  h.dddp = k0 * y0 + k1 * d0 + k2 * e0 + k3 * e1 + k4 * d1 + k5 * y1;
+  if (parts & kPosition) {
+    const double h0 = 1 - 10 * s3 + 15 * s4 - 6 * s5, h1 = s - 6 * s3 + 8 * s4 - 3 * s5,
+                 h2 = 0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5, h3 = 0.5 * s3 - s4 + 0.5 * s5,
+                 h4 = -4 * s3 + 7 * s4 - 3 * s5, h5 = 10 * s3 - 15 * s4 + 6 * s5;
+    h.p = h0 * y0 + h1 * d0 + h2 * e0 + h3 * e1 + h4 * d1 + h5 * y1;
+  }
+  if (parts & kRates) {
+    const double g0 = -30 * s2 + 60 * s3 - 30 * s4, g1 = 1 - 18 * s2 + 32 * s3 - 15 * s4,
+                 g2 = s - 4.5 * s2 + 6 * s3 - 2.5 * s4, g3 = 1.5 * s2 - 4 * s3 + 2.5 * s4,
+                 g4 = -12 * s2 + 28 * s3 - 15 * s4, g5 = 30 * s2 - 60 * s3 + 30 * s4;
+    const double f0 = -60 * s + 180 * s2 - 120 * s3, f1 = -36 * s + 96 * s2 - 60 * s3,
+                 f2 = 1 - 9 * s + 18 * s2 - 10 * s3, f3 = 3 * s - 12 * s2 + 10 * s3,
+                 f4 = -24 * s + 84 * s2 - 60 * s3, f5 = 60 * s - 180 * s2 + 120 * s3;
+    h.dp = g0 * y0 + g1 * d0 + g2 * e0 + g3 * e1 + g4 * d1 + g5 * y1;
+    h.ddp = f0 * y0 + f1 * d0 + f2 * e0 + f3 * e1 + f4 * d1 + f5 * y1;
+  }
+  if (parts & kJerk) {
+    const double k0 = -60 + 360 * s - 360 * s2, k1 = -36 + 192 * s - 180 * s2,
+                 k2 = -9 + 36 * s - 30 * s2, k3 = 3 - 24 * s + 30 * s2,
+                 k4 = -24 + 168 * s - 180 * s2, k5 = 60 - 360 * s + 360 * s2;
+    h.dddp = k0 * y0 + k1 * d0 + k2 * e0 + k3 * e1 + k4 * d1 + k5 * y1;
+  }
   return h;
 }
 
@@ -91,6 +108,25 @@ Pose CartesianMove::poseAtFraction(double sigma) const {
 }
 
 ProfileState CartesianMove::pathAt(double t) const {
+  if (stretch_ == 1) return pathAtUnstretched(t);
+  ProfileState s = pathAtUnstretched(t >= duration() ? duration_ : t / stretch_);
+  s.velocity /= stretch_;
+  s.acceleration /= stretch_ * stretch_;
+  s.jerk /= stretch_ * stretch_ * stretch_;
+  return s;
+}
+
+JointState CartesianMove::at(double t) const {
+  if (stretch_ == 1) return atUnstretched(t);
+  JointState s =
+      atUnstretched(t > duration() ? 2 * duration_ : (t == duration() ? duration_ : t / stretch_));
+  s.qd /= stretch_;
+  s.qdd /= stretch_ * stretch_;
+  s.qddd /= stretch_ * stretch_ * stretch_;
+  return s;
+}
+
+ProfileState CartesianMove::pathAtUnstretched(double t) const {
   if (time_knots_.empty()) return nominal_.at(t);
   if (!(t > 0)) return {0, 0, 0, 0};
   if (t >= duration_) return {1, 0, 0, 0};
@@ -123,13 +159,13 @@ JointVector CartesianMove::end() const {
   return knots_.back().q;
 }
 
-JointState CartesianMove::at(double t) const {
+JointState CartesianMove::atUnstretched(double t) const {
   JointState out;
   if (!(t > 0) || knots_.size() < 2) {
     out.q = knots_.front().q;
     if (knots_.size() < 2) out.q = knots_.back().q;
     if (t == 0 && knots_.size() >= 2) {
-      const ProfileState s = pathAt(0);
+      const ProfileState s = pathAtUnstretched(0);
       out.qdd = knots_.front().dq * s.acceleration;
       out.qddd = knots_.front().dq * s.jerk;
     }
@@ -139,7 +175,7 @@ JointState CartesianMove::at(double t) const {
     out.q = knots_.back().q;
     return out;
   }
-  const ProfileState s = pathAt(t);
+  const ProfileState s = pathAtUnstretched(t);
   const double sigma = std::clamp(s.position, 0.0, 1.0);
   auto it = std::upper_bound(knots_.begin(), knots_.end(), sigma,
                              [](double v, const Knot& k) { return v < k.sigma; });
@@ -150,11 +186,12 @@ JointState CartesianMove::at(double t) const {
   const double h = b.sigma - a.sigma;
   const double u = (sigma - a.sigma) / h;
   const Hermite H = hermite(u, a.q, a.dq * h, a.ddq * h * h, b.q, b.dq * h, b.ddq * h * h);
-  const JointVector q1 = H.dp / h, q2 = H.ddp / (h * h), q3 = H.dddp / (h * h * h);
-  out.q = H.p;
-  if (t == duration_) out.q = knots_.back().q;
+  const JointVector q1 = H.dp / h, q2 = H.ddp / (h * h);
   out.qd = q1 * s.velocity;
   out.qdd = q1 * s.acceleration + q2 * s.velocity * s.velocity;
+  const JointVector q3 = H.dddp / (h * h * h);
+  out.q = H.p;
+  if (t == duration_) out.q = knots_.back().q;
   out.qddd = q1 * s.jerk + 3 * q2 * s.velocity * s.acceleration +
              q3 * s.velocity * s.velocity * s.velocity;
   return out;
@@ -451,7 +488,8 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
       const Knot& b = knots[k + 1];
       out.push_back(a);
       const double h = b.sigma - a.sigma;
-      const Hermite H = hermite(0.5, a.q, a.dq * h, a.ddq * h * h, b.q, b.dq * h, b.ddq * h * h);
+      const Hermite H =
+          hermite(0.5, a.q, a.dq * h, a.ddq * h * h, b.q, b.dq * h, b.ddq * h * h, kPosition);
       const double mid = 0.5 * (a.sigma + b.sigma);
       const Pose X = forwardKinematics(model, H.p), Xl = m.poseAtFraction(mid);
       const double dp = (X.translation() - Xl.translation()).norm();
@@ -473,6 +511,104 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   }
   m.ik_solves_ = solves;
 
+  // 5. The final check, between the knots too. The re-timing bounds every joint at the knots
+  // (kRetimeMargin to spare); between them the interpolant and the time law can ask a little
+  // more (up to 4.5 % of an acceleration limit was seen). The final law is evaluated at every
+  // knot and, in intervals near a limit or changing fast, at kCheckPoints - 1 points inside;
+  // anything above kCheckedFraction of a limit slows the whole line down uniformly: t -> s t
+  // divides velocities by s and accelerations by s^2.
+  auto checkBetweenKnots = [&]() {
+    const JointVector v_lim = model.maxVelocities() * r.joint_limit_fraction;
+    const JointVector a_lim = model.maxAccelerations() * r.joint_limit_fraction;
+    double worst_v = 0, worst_a = 0;
+    const auto record = [&](const JointVector& qd, const JointVector& qdd, double& rv, double& ra) {
+      rv = qd.cwiseAbs().cwiseQuotient(v_lim).maxCoeff();
+      ra = qdd.cwiseAbs().cwiseQuotient(a_lim).maxCoeff();
+      worst_v = std::max(worst_v, rv);
+      worst_a = std::max(worst_a, ra);
+    };
+    // At a knot the interpolant's dq/dsigma and d2q/dsigma2 are the knot's own: only the time
+    // law needs evaluating, on either side of the knot.
+    const auto atKnot = [&](size_t k, double t, double& rv, double& ra) {
+      const ProfileState p = m.pathAtUnstretched(t);
+      const Knot& knot = m.knots_[k];
+      record(knot.dq * p.velocity, knot.dq * p.acceleration + knot.ddq * p.velocity * p.velocity,
+             rv, ra);
+    };
+    // Inside the interval from knot k - 1 to knot k (no search: the interval is known).
+    const auto inside = [&](size_t k, double t) {
+      const ProfileState p = m.pathAtUnstretched(t);
+      const Knot& a = m.knots_[k - 1];
+      const Knot& b = m.knots_[k];
+      const double h = b.sigma - a.sigma;
+      const double u = std::clamp((p.position - a.sigma) / h, 0.0, 1.0);
+      const Hermite H =
+          hermite(u, a.q, a.dq * h, a.ddq * h * h, b.q, b.dq * h, b.ddq * h * h, kRates);
+      const JointVector q1 = H.dp / h, q2 = H.ddp / (h * h);
+      double rv = 0, ra = 0;
+      record(q1 * p.velocity, q1 * p.acceleration + q2 * p.velocity * p.velocity, rv, ra);
+      return std::max(rv, ra);
+    };
+    const auto knotTime = [&](size_t k) {
+      return m.time_knots_.empty() ? m.knots_[k].t_nominal : m.time_knots_[k];
+    };
+    // Per interval: the value at its start, the left limit at its end (the re-timed path
+    // acceleration jumps at the knots) and, when near a limit or changing, points inside.
+    const size_t N = m.knots_.size();
+    struct Piece {
+      double ta, fa, tb, fb;
+      int depth;
+    };
+    std::vector<Piece> pieces;
+    pieces.reserve(2 * kRefineDepth + 2);
+    double start_v = 0, start_a = 0;
+    atKnot(0, 0, start_v, start_a);
+    for (size_t k = 1; k < N; ++k) {
+      const double t0 = knotTime(k - 1), t1 = k + 1 == N ? m.duration_ : knotTime(k);
+      double end_v = 0, end_a = 0;
+      atKnot(k, t1 - 1e-9 * (t1 - t0), end_v, end_a);
+      const bool hot = std::max({start_v, start_a, end_v, end_a}) > kHotFraction ||
+                       std::abs(end_v - start_v) > kHotChange ||
+                       std::abs(end_a - start_a) > kHotChange;
+      if (hot) {
+        // kCheckPoints per sample period: the slow ends of a line can leave one interval that
+        // lasts many periods.
+        const int points = std::max(
+            kCheckPoints, static_cast<int>(std::ceil((t1 - t0) / r.sample_period * kCheckPoints)));
+        // Where neighbouring points differ by more than kRefineChange (a steep or spiky demand,
+        // next to a singularity), bisect further: a narrow peak is not missed between them.
+        double ta = t0, fa = std::max(start_v, start_a);
+        for (int j = 1; j <= points; ++j) {
+          const double tb = j == points ? t1 : t0 + (t1 - t0) * j / points;
+          const double fb = j == points ? std::max(end_v, end_a) : inside(k, tb);
+          pieces.clear();
+          pieces.push_back({ta, fa, tb, fb, 0});
+          while (!pieces.empty()) {
+            const Piece piece = pieces.back();
+            pieces.pop_back();
+            if (std::abs(piece.fb - piece.fa) <= kRefineChange || piece.depth >= kRefineDepth)
+              continue;
+            const double tm = 0.5 * (piece.ta + piece.tb), fm = inside(k, tm);
+            pieces.push_back({piece.ta, piece.fa, tm, fm, piece.depth + 1});
+            pieces.push_back({tm, fm, piece.tb, piece.fb, piece.depth + 1});
+          }
+          ta = tb;
+          fa = fb;
+        }
+      }
+      atKnot(k, t1, start_v, start_a);
+    }
+    const double s =
+        std::max({1.0, worst_v / kCheckedFraction, std::sqrt(worst_a / kCheckedFraction)});
+    if (s > 1) {
+      m.stretch_ = s;
+      m.warnings_.push_back(fmt::format(
+          "lin slowed down uniformly by {:.3f} % ({:.6f} s instead of {:.6f} s) to keep every "
+          "joint within its velocity and acceleration limits between the samples",
+          (s - 1) * 100, m.duration_ * s, m.duration_));
+    }
+  };
+
   // 4. Joint limits under the nominal timing.
   JointVector vmax = model.maxVelocities() * r.joint_limit_fraction;
   JointVector amax = model.maxAccelerations() * r.joint_limit_fraction;
@@ -487,6 +623,7 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   }
   if (!over) {
     m.duration_ = T_nominal;
+    checkBetweenKnots();
     return m;
   }
 
@@ -602,6 +739,7 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
     m.warnings_.push_back(
         "lin: the re-timed line is acceleration-limited; the jerk limit of the scurve profile "
         "is not kept where it slows down");
+  checkBetweenKnots();
   return m;
 }
 

@@ -23,15 +23,15 @@ struct LineCheck {
   double max_speed = 0;        // m/s, TCP
   double max_joint_velocity_ratio = 0;
   double max_joint_acceleration_ratio = 0;
-  double max_step = 0;  // rad between consecutive 0.5 ms samples
+  double max_step = 0;  // rad between consecutive 0.1 ms samples
 };
 
-// Samples every 0.5 ms (the planner's knots and the points between them).
+// Samples every 0.1 ms: the planner's 1 ms knots and ten points between each two of them.
 LineCheck checkLine(const RobotModel& model, const CartesianMove& m) {
   LineCheck c;
   const Vector3 p0 = m.from().translation(), p1 = m.to().translation();
   Quaternion q0(m.from().linear()), q1(m.to().linear());
-  const double dt = 0.5e-3;
+  const double dt = 0.1e-3;
   JointVector prev = m.start();
   Vector3 prev_p = p0;
   for (double t = 0; t <= m.duration() + 1e-12; t += dt) {
@@ -94,8 +94,8 @@ TEST(Lin, ApproachStaysOnTheLineWithinTheLimits) {
     EXPECT_LT(c.max_orientation, 1e-6);
     EXPECT_LE(c.max_speed, r.limits.speed * (1 + 1e-3));
     EXPECT_GT(c.max_speed, r.limits.speed * 0.95);  // it does reach the requested speed
-    EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-6);
-    EXPECT_LE(c.max_joint_acceleration_ratio, 1.01);
+    EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-9);
+    EXPECT_LE(c.max_joint_acceleration_ratio, 1 + 1e-9);
     EXPECT_EQ(m->at(0).q, r.start);
     const Pose end = forwardKinematics(model, m->at(m->duration()).q);
     EXPECT_LT((end.translation() - pickPose().translation()).norm(), 1e-9);
@@ -134,8 +134,9 @@ TEST(Lin, OrientationFollowsTheSlerpOnTheSameParameter) {
     EXPECT_LT(lc.max_off_line, 1e-6) << "case " << c;
     EXPECT_LT(lc.max_orientation, 1e-6) << "case " << c;
     EXPECT_LE(lc.max_speed, r.limits.speed * (1 + 1e-3)) << "case " << c;
-    EXPECT_LE(lc.max_joint_velocity_ratio, 1 + 1e-3) << "case " << c;
-    EXPECT_LE(lc.max_joint_acceleration_ratio, 1.05) << "case " << c;  // see docs/motion.md
+    // Within the limits between the planner's knots too (its final check, docs/motion.md).
+    EXPECT_LE(lc.max_joint_velocity_ratio, 1 + 1e-9) << "case " << c;
+    EXPECT_LE(lc.max_joint_acceleration_ratio, 1 + 1e-9) << "case " << c;
     EXPECT_LT(lc.max_step, 0.05) << "case " << c;  // no branch switch, no 2 pi jump
     const Pose end = forwardKinematics(model, m->end());
     EXPECT_LT((end.translation() - r.to.translation()).norm(), 1e-9);
@@ -203,7 +204,8 @@ TEST(Lin, AcrossTheWristSingularity) {
   EXPECT_TRUE(near->timeScaled());
   const LineCheck c = checkLine(model, *near);
   EXPECT_LT(c.max_off_line, 1e-6);
-  EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-3);
+  EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-9);
+  EXPECT_LE(c.max_joint_acceleration_ratio, 1 + 1e-9);
   EXPECT_LT(c.max_step, 0.05);
 }
 
@@ -224,9 +226,46 @@ TEST(Lin, SlowsDownWhereTheJointsWouldExceedTheirLimits) {
   const LineCheck c = checkLine(model, *m);
   EXPECT_LT(c.max_off_line, 1e-6);
   EXPECT_LE(c.max_speed, 0.5 * (1 + 1e-3));
-  EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-3);
-  EXPECT_LE(c.max_joint_acceleration_ratio, 1.05);
+  EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-9);
+  EXPECT_LE(c.max_joint_acceleration_ratio, 1 + 1e-9);
   EXPECT_GT(c.max_joint_velocity_ratio, 0.95);  // the limiting joint is at its limit
+}
+
+TEST(Lin, StaysWithinTheAccelerationLimitBetweenTheKnots) {
+  // A re-timed scurve line (case 193 of the random lines above) whose path acceleration jumps
+  // at the knots: before the final check, joint 3 was 0.3 % over its limit just before a knot.
+  const RobotModel model = test::robot("seed6r");
+  const IkSolver ik(model);
+  JointVector qa, qb;
+  qa << 1.9240356238194476, 1.5900601444298497, 0.40324416681231412, -1.6084254599889571,
+      0.66093481097496731, 1.7552090971385321;
+  qb << 1.8173404944787439, 1.8239672618543605, 0.58299548373944721, -1.7487123804922082,
+      0.576204464313538, 1.8171071470065494;
+  CartesianMoveRequest r;
+  r.from = forwardKinematics(model, qa);
+  r.to = forwardKinematics(model, qb);
+  r.start = qa;
+  r.profile = ProfileType::SCurve;
+  auto m = planCartesianMove(model, ik, r);
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_GT(m->stretch(), 1.0);
+  EXPECT_LT(m->stretch(), 1.01);
+  EXPECT_NE(m->warnings().back().find("slowed down uniformly"), std::string::npos);
+  // Every 10 us: nothing over any limit, and the stretched law still ends at the goal.
+  double worst = 0;
+  for (double t = 0; t <= m->duration(); t += 1e-5) {
+    const JointState s = m->at(t);
+    for (int i = 0; i < kDof; ++i) {
+      worst = std::max(worst, std::abs(s.qdd[i]) / model.limits(i).max_acceleration);
+      ASSERT_LE(std::abs(s.qd[i]), model.limits(i).max_velocity * (1 + 1e-9)) << t;
+    }
+  }
+  EXPECT_LE(worst, 1.0);
+  EXPECT_GT(worst, 0.99);  // the limiting joint is at its limit, not far below it
+  const Pose end = forwardKinematics(model, m->at(m->duration()).q);
+  EXPECT_LT((end.translation() - r.to.translation()).norm(), 1e-9);
+  EXPECT_EQ(m->pathAt(m->duration()).position, 1.0);
+  EXPECT_EQ(m->pathAt(m->duration() * 2).velocity, 0.0);
 }
 
 TEST(Lin, BadInput) {

@@ -61,7 +61,7 @@ struct CartesianFailure {
 
 class CartesianMove {
  public:
-  double duration() const { return duration_; }
+  double duration() const { return duration_ * stretch_; }
   /// Joint state at t (held outside [0, duration]).
   JointState at(double t) const;
   /// The commanded TCP pose on the line at t.
@@ -79,7 +79,10 @@ class CartesianMove {
   JointVector start() const;
   JointVector end() const;
   /// True when the profile was slowed down for joint limits somewhere along the line.
-  bool timeScaled() const { return time_scaled_; }
+  bool timeScaled() const { return time_scaled_ || stretch_ > 1; }
+  /// >= 1: how much the whole line was slowed down uniformly after the final check of every
+  /// joint's velocity and acceleration between the knots (1 when nothing was over).
+  double stretch() const { return stretch_; }
   /// Number of IK solutions computed while planning.
   int ikSolves() const { return ik_solves_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -87,6 +90,10 @@ class CartesianMove {
  private:
   friend Result<CartesianMove> planCartesianMove(const RobotModel&, const IkSolver&,
                                                  const CartesianMoveRequest&, CartesianFailure*);
+  /// The law before the uniform stretch: t in [0, duration_].
+  JointState atUnstretched(double t) const;
+  ProfileState pathAtUnstretched(double t) const;
+
   struct Knot {
     double sigma = 0;        ///< path parameter
     JointVector q, dq, ddq;  ///< q(sigma), dq/dsigma, d2q/dsigma2
@@ -103,7 +110,8 @@ class CartesianMove {
   Pose from_ = Pose::Identity(), to_ = Pose::Identity();
   Vector3 p_from_ = Vector3::Zero(), p_to_ = Vector3::Zero();
   Quaternion quat_from_ = Quaternion::Identity(), quat_to_ = Quaternion::Identity();
-  double length_ = 0, angle_ = 0, duration_ = 0;
+  double length_ = 0, angle_ = 0, duration_ = 0;  ///< duration_: before the stretch
+  double stretch_ = 1;
   Branch branch_;
   bool time_scaled_ = false;
   int ik_solves_ = 0;
