@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 
 namespace pickplace {
@@ -26,7 +28,198 @@ json number(double x) {
   return std::isfinite(x) ? json(x) : json(nullptr);
 }
 
+/// Writes numbers as JSON text: the shortest round-trip form (decimals < 0), or rounded to
+/// `decimals` places with trailing zeros dropped ("0.5", "-0.123457", "2"); null when not finite.
+class NumberWriter {
+ public:
+  NumberWriter(std::string& out, int decimals) : out_(out), decimals_(std::min(decimals, 17)) {}
+
+  void operator()(double x) {
+    if (!std::isfinite(x)) {
+      out_ += "null";
+      return;
+    }
+    if (decimals_ >= 0) {
+      // Rounded in integers: x * 10^d to the nearest integer, printed with a decimal point.
+      // |error| <= 0.5 * 10^-d (+ one rounding of the product, ~1e-16 |x|).
+      const double scaled = x * kPow10[decimals_];
+      if (std::abs(scaled) < 9e15) {
+        fixed(std::llround(scaled));
+        return;
+      }
+    }
+    char buffer[32];
+    out_.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, x).ptr);
+  }
+
+  template <class Vector>
+  void array(const Vector& v, int n) {
+    out_ += '[';
+    for (int i = 0; i < n; ++i) {
+      if (i > 0) out_ += ',';
+      (*this)(v[i]);
+    }
+    out_ += ']';
+  }
+
+ private:
+  static constexpr double kPow10[18] = {1e0, 1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,
+                                        1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17};
+
+  /// value * 10^-decimals_ as text.
+  void fixed(long long value) {
+    if (value == 0) {
+      out_ += '0';  // and never "-0"
+      return;
+    }
+    if (value < 0) out_ += '-';
+    unsigned long long magnitude = value < 0 ? 0ull - static_cast<unsigned long long>(value)
+                                             : static_cast<unsigned long long>(value);
+    unsigned long long scale = 1;
+    for (int i = 0; i < decimals_; ++i) scale *= 10;
+    char buffer[24];
+    out_.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, magnitude / scale).ptr);
+    unsigned long long fraction = magnitude % scale;
+    if (fraction == 0) return;
+    int digits = decimals_;
+    while (fraction % 10 == 0) {
+      fraction /= 10;
+      --digits;
+    }
+    buffer[0] = '.';
+    for (int i = digits; i > 0; --i) {
+      buffer[i] = static_cast<char>('0' + fraction % 10);
+      fraction /= 10;
+    }
+    out_.append(buffer, static_cast<std::size_t>(digits) + 1);
+  }
+
+  std::string& out_;
+  int decimals_;
+};
+
+/// `"name":[item(k) for every kept k]`, comma-separated.
+template <class Item>
+void writeColumn(std::string& out, const char* name, const std::vector<std::size_t>& kept,
+                 Item item) {
+  out += '"';
+  out += name;
+  out += "\":[";
+  bool first = true;
+  for (std::size_t k : kept) {
+    if (!first) out += ',';
+    first = false;
+    item(k);
+  }
+  out += ']';
+}
+
+/// The samples object {"t", "q", "qd", "qdd", "tcp", "gripper", "stage"} of the kept samples.
+void writeSamples(std::string& out, const Plan& plan, const std::vector<std::size_t>& kept,
+                  int decimals) {
+  NumberWriter number(out, decimals);
+  const auto& samples = plan.samples;
+  out += '{';
+  writeColumn(out, "t", kept, [&](std::size_t k) { number(samples[k].t); });
+  out += ',';
+  writeColumn(out, "q", kept, [&](std::size_t k) { number.array(samples[k].q, kDof); });
+  out += ',';
+  writeColumn(out, "qd", kept, [&](std::size_t k) { number.array(samples[k].qd, kDof); });
+  out += ',';
+  writeColumn(out, "qdd", kept, [&](std::size_t k) { number.array(samples[k].qdd, kDof); });
+  out += ',';
+  writeColumn(out, "tcp", kept, [&](std::size_t k) {
+    const Vector3 p = samples[k].X_WT.translation();
+    number.array(p, 3);
+  });
+  out += ",\"gripper\":[";
+  bool first = true;
+  for (std::size_t k : kept) {
+    if (k >= plan.gripper.size()) break;
+    if (!first) out += ',';
+    first = false;
+    number(plan.gripper[k]);
+  }
+  out += "],\"stage\":[";
+  first = true;
+  char buffer[16];
+  for (std::size_t k : kept) {
+    if (k >= plan.stage_of_sample.size()) break;
+    if (!first) out += ',';
+    first = false;
+    out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, plan.stage_of_sample[k]).ptr);
+  }
+  out += "]}";
+}
+
 }  // namespace
+
+std::vector<std::size_t> thinnedSampleIndices(const Plan& plan, std::size_t max_samples) {
+  const std::size_t n = plan.samples.size();
+  std::vector<std::size_t> kept;
+  if (max_samples == 0 || n <= max_samples) {
+    kept.resize(n);
+    for (std::size_t k = 0; k < n; ++k) kept[k] = k;
+    return kept;
+  }
+  const std::size_t stride = (n + max_samples - 1) / max_samples;
+  std::vector<char> keep(n, 0);
+  for (std::size_t k = 0; k < n; k += stride) keep[k] = 1;
+  keep[n - 1] = 1;
+  for (const Stage& stage : plan.stages) {
+    for (int index : {stage.first_sample, stage.last_sample}) {
+      if (index >= 0 && static_cast<std::size_t>(index) < n)
+        keep[static_cast<std::size_t>(index)] = 1;
+    }
+  }
+  kept.reserve(max_samples + 2 * plan.stages.size() + 1);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (keep[k]) kept.push_back(k);
+  }
+  return kept;
+}
+
+std::string planToJsonText(const Plan& plan, const PlanJsonOptions& options,
+                           const nlohmann::json& extra) {
+  json report = planToJson(plan, false);
+  std::vector<std::size_t> kept;
+  if (options.with_samples) {
+    kept = thinnedSampleIndices(plan, options.max_samples);
+    const std::size_t n = plan.samples.size();
+    // The stages index the kept samples (every stage boundary is one of them).
+    auto keptIndex = [&](const json& index) -> json {
+      if (!index.is_number_integer() || index.get<long long>() < 0) return index;
+      const auto at = std::lower_bound(kept.begin(), kept.end(), index.get<std::size_t>());
+      return at == kept.end() ? json(nullptr) : json(at - kept.begin());
+    };
+    for (json& stage : report["stages"]) {
+      stage["first_sample"] = keptIndex(stage["first_sample"]);
+      stage["last_sample"] = keptIndex(stage["last_sample"]);
+    }
+    report["sample_count"] = kept.size();
+    report["samples_total"] = n;
+    report["sample_stride"] = options.max_samples == 0 || n <= options.max_samples
+                                  ? std::size_t{1}
+                                  : (n + options.max_samples - 1) / options.max_samples;
+    report["sample_decimals"] =
+        options.sample_decimals < 0 ? json(nullptr) : json(std::min(options.sample_decimals, 17));
+  }
+  if (extra.is_object()) {
+    for (const auto& [key, value] : extra.items()) report[key] = value;
+  }
+  // Invalid UTF-8 in a name (say, from a request) must not make dump() throw.
+  std::string out = report.dump(-1, ' ', false, json::error_handler_t::replace);
+  if (!options.with_samples) return out;
+  // ~24 numbers a sample: 8..10 characters each rounded to 6 places, up to 24 at full precision.
+  const std::size_t per_number =
+      options.sample_decimals < 0 ? 24 : static_cast<std::size_t>(options.sample_decimals) + 5;
+  out.reserve(out.size() + kept.size() * (24 * per_number + 40) + 64);
+  out.pop_back();  // the report's closing brace
+  out += ",\"samples\":";
+  writeSamples(out, plan, kept, options.sample_decimals);
+  out += '}';
+  return out;
+}
 
 json poseToJson(const Pose& X) {
   return {{"matrix", matrixJson(X)}, {"position", vectorJson(Vector3(X.translation()))}};

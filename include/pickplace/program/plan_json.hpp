@@ -1,8 +1,10 @@
 #pragma once
 // Plans and runs as JSON (for the CLI's --json and the studio's /api/plan, /api/simulate) and a
 // plan's samples as CSV. SI units: s, rad, m. Poses as 4x4 matrices {"matrix": [[...]x4]}.
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "pickplace/core/error.hpp"
 #include "pickplace/program/planner.hpp"
@@ -18,6 +20,30 @@ nlohmann::json poseToJson(const Pose& X);
 /// "peak_acceleration_fraction" [6], "min_manipulability", "objects", "table_z", ...}; with
 /// samples also {"samples": {"t", "q", "qd", "qdd", "tcp", "gripper", "stage"}}.
 nlohmann::json planToJson(const Plan& plan, bool with_samples = false);
+
+/// How planToJsonText writes a plan.
+struct PlanJsonOptions {
+  bool with_samples = true;
+  /// Keep about this many samples: every k-th (k = ceil(count / max_samples)) plus the first
+  /// and last sample of every stage, so stage boundaries and gripper events stay exact. 0 = all.
+  std::size_t max_samples = 0;
+  /// Every sample value rounded to this many decimal places of its SI unit (6: 1e-6 s, rad,
+  /// rad/s, rad/s^2, m, gripper fraction); -1 = full precision (the shortest text that reads
+  /// back as the same double, as planToJson and the CSV write it).
+  int sample_decimals = -1;
+};
+
+/// The indices of the samples PlanJsonOptions::max_samples keeps, ascending (every index when
+/// max_samples is 0 or not below the sample count).
+std::vector<std::size_t> thinnedSampleIndices(const Plan& plan, std::size_t max_samples);
+
+/// planToJson(plan, with_samples) as JSON text, the samples written straight into the text (no
+/// JSON tree: a plan has ~10^4 samples of 24 numbers). With max_samples the stages'
+/// first_sample/last_sample index the kept samples, "sample_count" is the kept count and
+/// "samples_total", "sample_stride" say how they were thinned; "sample_decimals" is the
+/// precision (null: full). `extra`'s members (an object) are added at the top level.
+std::string planToJsonText(const Plan& plan, const PlanJsonOptions& options = {},
+                           const nlohmann::json& extra = nlohmann::json::object());
 
 /// The run: {"ok", "objects": [{"name", "size", "initial_pose", "final_pose", "resting_on"}],
 /// "events": [{"t", "event", "object", "message", "stage"}], "violations", "warnings"}; with
