@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "pickplace/program/plan_json.hpp"
+#include "pickplace/program/planner.hpp"
 #include "studio/server.hpp"
 #include "studio/studio.hpp"
 // Last: httplib.h brings <resolv.h>, whose `_res` macro breaks Eigen's headers.
@@ -33,8 +35,8 @@ void checkAnswer(benchmark::State& state, int status, const std::string& body) {
   benchmark::DoNotOptimize(answer["cycle_time_s"].get<double>());
 }
 
-/// path: "/api/plan" (every sample, 1 ms apart) or "/api/plan?max_samples=1000" (what the
-/// studio's page asks for on every edit).
+/// path: "/api/plan" (every sample, 1 ms apart) or "/api/plan?max_samples=1000&decimals=6" (what
+/// the studio's page asks for on every edit).
 void planRoundTripHttp(benchmark::State& state, const char* path) {
   Server server(benchStudio(), ServerOptions{"127.0.0.1", 0, false, 2});
   if (!server.bind()) {
@@ -43,7 +45,12 @@ void planRoundTripHttp(benchmark::State& state, const char* path) {
   }
   std::thread thread([&] { server.run(); });
   httplib::Client client("127.0.0.1", server.port());
+  // As a browser does: a kept-alive connection without Nagle's algorithm (Chromium and Firefox
+  // set TCP_NODELAY; without it httplib's client sends the body after the headers only once
+  // the server's delayed ACK comes, ~40 ms later), offering every encoding it can read.
   client.set_keep_alive(true);
+  client.set_tcp_nodelay(true);
+  client.set_default_headers({{"Accept-Encoding", "gzip, deflate, br"}});
   client.set_read_timeout(30);
   auto warm = client.Get("/api/health");
   for (int attempt = 0; attempt < 200 && !warm; ++attempt) {
@@ -70,7 +77,7 @@ void BM_StudioPlanRoundTripHttp(benchmark::State& state) {
 BENCHMARK(BM_StudioPlanRoundTripHttp)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 void BM_StudioPlanRoundTripHttpAsThePage(benchmark::State& state) {
-  planRoundTripHttp(state, "/api/plan?max_samples=1000");
+  planRoundTripHttp(state, "/api/plan?max_samples=1000&decimals=6");
 }
 BENCHMARK(BM_StudioPlanRoundTripHttpAsThePage)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
@@ -85,5 +92,47 @@ void BM_StudioPlanHandle(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_StudioPlanHandle)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+void BM_StudioPlanHandleAsThePage(benchmark::State& state) {
+  Request request;
+  request.method = "POST";
+  request.path = "/api/plan";
+  request.query = {{"max_samples", "1000"}, {"decimals", "6"}};
+  request.body = "{}";
+  for (auto _ : state) {
+    const auto response = benchStudio().handle(request);
+    checkAnswer(state, response.status, response.body);
+  }
+}
+BENCHMARK(BM_StudioPlanHandleAsThePage)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+/// The answer's text alone (report, thinned and rounded samples) of a plan made once: what
+/// POST /api/plan spends between planning and sending.
+void BM_StudioPlanAnswerTextAsThePage(benchmark::State& state) {
+  const pickplace::Plan plan = *pickplace::planTaskText("", "<default program>");
+  pickplace::PlanJsonOptions options;
+  options.max_samples = 1000;
+  options.sample_decimals = 6;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string text = pickplace::planToJsonText(plan, options);
+    bytes = text.size();
+    benchmark::DoNotOptimize(text.data());
+  }
+  state.counters["answer_bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_StudioPlanAnswerTextAsThePage)->Unit(benchmark::kMillisecond);
+
+void BM_StudioPlanAnswerTextFull(benchmark::State& state) {
+  const pickplace::Plan plan = *pickplace::planTaskText("", "<default program>");
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string text = pickplace::planToJsonText(plan);
+    bytes = text.size();
+    benchmark::DoNotOptimize(text.data());
+  }
+  state.counters["answer_bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_StudioPlanAnswerTextFull)->Unit(benchmark::kMillisecond);
 
 }  // namespace

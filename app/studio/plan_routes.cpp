@@ -73,41 +73,6 @@ ApiResult<Planned> planBody(const StudioConfig& config, const TaskSource& startu
   return Planned{std::move(*parsed), std::move(*plan), parse_ms, msSince(plan_start)};
 }
 
-/// Keeps at most about `max_samples` samples: every k-th, plus the first and last sample of
-/// every stage (so stage boundaries and gripper events stay exact); remaps the stages' sample
-/// indices. Returns the stride used (1 = all samples kept).
-std::size_t decimate(Plan& plan, std::size_t max_samples) {
-  const std::size_t n = plan.samples.size();
-  if (max_samples == 0 || n <= max_samples) return 1;
-  const std::size_t stride = (n + max_samples - 1) / max_samples;
-  std::vector<char> keep(n, 0);
-  for (std::size_t k = 0; k < n; k += stride) keep[k] = 1;
-  keep[n - 1] = 1;
-  for (const Stage& stage : plan.stages) {
-    keep[static_cast<std::size_t>(stage.first_sample)] = 1;
-    keep[static_cast<std::size_t>(stage.last_sample)] = 1;
-  }
-  std::vector<int> new_index(n, -1);
-  std::vector<TrajectorySample> samples;
-  std::vector<double> gripper;
-  std::vector<int> stage_of_sample;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!keep[k]) continue;
-    new_index[k] = static_cast<int>(samples.size());
-    samples.push_back(plan.samples[k]);
-    if (k < plan.gripper.size()) gripper.push_back(plan.gripper[k]);
-    if (k < plan.stage_of_sample.size()) stage_of_sample.push_back(plan.stage_of_sample[k]);
-  }
-  for (Stage& stage : plan.stages) {
-    stage.first_sample = new_index[static_cast<std::size_t>(stage.first_sample)];
-    stage.last_sample = new_index[static_cast<std::size_t>(stage.last_sample)];
-  }
-  plan.samples = std::move(samples);
-  plan.gripper = std::move(gripper);
-  plan.stage_of_sample = std::move(stage_of_sample);
-  return stride;
-}
-
 }  // namespace
 
 nlohmann::json sceneJson(const TaskFile& task) {
@@ -120,20 +85,19 @@ nlohmann::json sceneJson(const TaskFile& task) {
           {"table_z", task.table_z ? nlohmann::json(*task.table_z) : nlohmann::json(nullptr)}};
 }
 
-ApiResult<nlohmann::json> planRoute(const StudioConfig& config, const TaskSource& startup,
-                                    const std::string& body, std::size_t max_samples) {
+ApiResult<std::string> planRoute(const StudioConfig& config, const TaskSource& startup,
+                                 const std::string& body, const PlanAnswerOptions& options) {
   auto planned = planBody(config, startup, body);
   if (!planned) return tl::unexpected(planned.error());
-  const std::size_t all_samples = planned->plan.samples.size();
-  const std::size_t stride = decimate(planned->plan, max_samples);
-  nlohmann::json j = planToJson(planned->plan, true);
-  j["samples_total"] = all_samples;
-  j["sample_stride"] = stride;
-  j["scene"] = sceneJson(planned->plan.task);
-  j["robot_model"] = robotJson(RobotEntry(planned->plan.task.robot));
-  j["parse_time_ms"] = planned->parse_ms;
-  j["planning_time_ms"] = planned->plan_ms;
-  return j;
+  const Plan& plan = planned->plan;
+  PlanJsonOptions json_options;
+  json_options.max_samples = options.max_samples;
+  json_options.sample_decimals = options.decimals;
+  const nlohmann::json extra = {{"scene", sceneJson(plan.task)},
+                                {"robot_model", robotJson(RobotEntry(plan.task.robot))},
+                                {"parse_time_ms", planned->parse_ms},
+                                {"planning_time_ms", planned->plan_ms}};
+  return planToJsonText(plan, json_options, extra);
 }
 
 ApiResult<nlohmann::json> simulateRoute(const StudioConfig& config, const TaskSource& startup,

@@ -42,11 +42,17 @@ ApiResult<nlohmann::json> taskParseRoute(const StudioConfig& config, const TaskS
                                          const std::string& body);
 /// POST /api/task/yaml: a document -> its YAML text (for "save").
 ApiResult<nlohmann::json> taskYamlRoute(const std::string& body);
-/// POST /api/plan: the plan: cycle_time_s, samples, stages, the report, the resolved scene.
-/// max_samples > 0 (?max_samples=N) thins the samples to about N (every k-th plus every stage
-/// boundary); 0 sends all of them.
-ApiResult<nlohmann::json> planRoute(const StudioConfig& config, const TaskSource& startup,
-                                    const std::string& body, std::size_t max_samples = 0);
+/// What ?max_samples= and ?decimals= ask of POST /api/plan.
+struct PlanAnswerOptions {
+  /// > 0: thin the samples to about this many (every k-th plus every stage boundary); 0: all.
+  std::size_t max_samples = 0;
+  /// >= 0: every sample value rounded to this many decimals of its SI unit; -1: full precision.
+  int decimals = -1;
+};
+/// POST /api/plan: the plan as JSON text: cycle_time_s, samples, stages, the report, the
+/// resolved scene, the robot model (program/plan_json.hpp's planToJsonText).
+ApiResult<std::string> planRoute(const StudioConfig& config, const TaskSource& startup,
+                                 const std::string& body, const PlanAnswerOptions& options = {});
 /// POST /api/simulate: the simulated run of the same task.
 ApiResult<nlohmann::json> simulateRoute(const StudioConfig& config, const TaskSource& startup,
                                         const std::string& body);

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <memory>
 #include <mutex>
 
 // httplib.h pulls in <resolv.h>, whose `_res` macro breaks Eigen's headers: nothing that
@@ -23,10 +24,23 @@ Request toStudioRequest(const httplib::Request& in) {
   return out;
 }
 
-void apply(const Response& from, httplib::Response& to) {
+/// Sends the body as it is, never compressed. httplib compresses every JSON and text/* body
+/// for a client that accepts it, with brotli at its highest quality when the browser offers
+/// "br" (every browser does): 137 ms for the page's 142 KB plan, 6.4 s for the 4.5 MB full
+/// plan, 1 s for app.js, against well under a millisecond to send them over loopback. A sized
+/// content provider is what httplib sends without compressing.
+void apply(Response from, httplib::Response& to) {
   to.status = from.status;
   for (const auto& [key, value] : from.headers) to.set_header(key, value);
-  to.set_content(from.body, from.content_type.c_str());
+  if (from.body.empty()) {
+    to.set_content("", from.content_type.c_str());
+    return;
+  }
+  auto body = std::make_shared<const std::string>(std::move(from.body));
+  to.set_content_provider(body->size(), from.content_type,
+                          [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                            return sink.write(body->data() + offset, length);
+                          });
 }
 
 std::string statusMessage(int status) {
@@ -93,7 +107,10 @@ Server::Server(const Studio& studio, ServerOptions options)
   // JSON body like every other error; responses that have a body already keep it.
   impl.http.set_error_handler(
       httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
-        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        // Answers of Studio::handle have a Content-Type (and their body in a content provider).
+        if (!res.body.empty() || res.has_header("Content-Type")) {
+          return httplib::Server::HandlerResponse::Unhandled;
+        }
         apply(errorResponse(res.status, statusMessage(res.status)), res);
         return httplib::Server::HandlerResponse::Handled;
       }));
@@ -105,7 +122,7 @@ Server::Server(const Studio& studio, ServerOptions options)
     impl.http.set_logger([&impl](const httplib::Request& req, const httplib::Response& res) {
       std::lock_guard lock(impl.log_mutex);
       std::cerr << fmt::format("{} {} -> {} ({} bytes)\n", req.method, req.path, res.status,
-                               res.body.size());
+                               res.get_header_value("Content-Length"));
     });
   }
 }

@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "pickplace/io/embedded_files.hpp"
@@ -52,6 +55,23 @@ Response fromError(const ApiError& error) {
   j["error"] = error.message;
   j["status"] = error.status;
   return jsonResponse(j, error.status);
+}
+
+/// The count ?name=N (0..max), nothing when the query has no such key; 400 otherwise.
+ApiResult<std::optional<std::size_t>> queryCount(const Request& request, const char* name,
+                                                 std::size_t max) {
+  const auto it = request.query.find(name);
+  if (it == request.query.end()) return std::optional<std::size_t>{};
+  const std::string& text = it->second;
+  std::size_t value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || value > max) {
+    return apiFail(kBadRequest,
+                   max == SIZE_MAX
+                       ? fmt::format("{}: '{}' is not a count", name, text)
+                       : fmt::format("{}: '{}' is not a count from 0 to {}", name, text, max));
+  }
+  return std::optional<std::size_t>{value};
 }
 
 }  // namespace
@@ -218,17 +238,18 @@ Response Studio::Impl::api(const Request& request) const {
     const auto wants_default = request.query.find("default");
     answer = taskRoute(task, wants_default != request.query.end() && wants_default->second != "0");
   } else if (path == "/api/plan") {
-    std::size_t max_samples = 0;
-    if (auto it = request.query.find("max_samples"); it != request.query.end()) {
-      char* end = nullptr;
-      const unsigned long long value = std::strtoull(it->second.c_str(), &end, 10);
-      if (it->second.empty() || *end != '\0' || it->second.front() == '-') {
-        return errorResponse(kBadRequest,
-                             fmt::format("max_samples: '{}' is not a count", it->second));
-      }
-      max_samples = static_cast<std::size_t>(value);
-    }
-    answer = planRoute(config, task, request.body, max_samples);
+    PlanAnswerOptions options;
+    auto max_samples = queryCount(request, "max_samples", SIZE_MAX);
+    if (!max_samples) return fromError(max_samples.error());
+    if (*max_samples) options.max_samples = **max_samples;
+    auto decimals = queryCount(request, "decimals", 17);
+    if (!decimals) return fromError(decimals.error());
+    if (*decimals) options.decimals = static_cast<int>(**decimals);
+    auto text = planRoute(config, task, request.body, options);
+    if (!text) return fromError(text.error());
+    Response response;
+    response.body = std::move(*text);
+    return response;
   } else if (path == "/api/simulate") {
     answer = simulateRoute(config, task, request.body);
   } else if (path == "/api/task/yaml") {

@@ -321,6 +321,48 @@ TEST(StudioApi, PlanOfTheDefaultProgram) {
   EXPECT_DOUBLE_EQ(cycleTime(defaultDocument()), plan.report.cycle_time_s);
 }
 
+TEST(StudioApi, PlanAsThePageAsksForIt) {
+  // What web/src/program.js asks on every edit: about 1000 samples, rounded to 1e-6.
+  const Response response =
+      call("POST", "/api/plan", "{}", {{"max_samples", "1000"}, {"decimals", "6"}});
+  ASSERT_EQ(response.status, 200) << response.body.substr(0, 500);
+  const json j = parsed(response);
+  const Plan plan = *planTaskText("", "<default program>");
+  const std::vector<std::size_t> kept = thinnedSampleIndices(plan, 1000);
+  EXPECT_DOUBLE_EQ(j["cycle_time_s"].get<double>(), plan.report.cycle_time_s);
+  EXPECT_EQ(j["sample_decimals"], 6);
+  EXPECT_EQ(j["samples_total"], plan.samples.size());
+  EXPECT_EQ(j["sample_count"], kept.size());
+  ASSERT_EQ(j["samples"]["q"].size(), kept.size());
+  for (std::size_t row = 0; row < kept.size(); ++row) {
+    const TrajectorySample& s = plan.samples[kept[row]];
+    ASSERT_NEAR(j["samples"]["t"][row].get<double>(), s.t, 0.5e-6 + 1e-13);
+    for (std::size_t i = 0; i < std::size_t{kDof}; ++i) {
+      ASSERT_NEAR(j["samples"]["q"][row][i].get<double>(), s.q[static_cast<Eigen::Index>(i)],
+                  0.5e-6 + 1e-13)
+          << row;
+    }
+  }
+  EXPECT_EQ(j["stages"].size(), plan.stages.size());
+  EXPECT_EQ(j["scene"]["objects"][0]["name"], "cube");
+  EXPECT_EQ(j["robot_model"]["name"], "seed6r");
+  EXPECT_TRUE(j["planning_time_ms"].is_number());
+  // A fifth of the full answer's size, or less.
+  EXPECT_LT(response.body.size() * 5, call("POST", "/api/plan", "{}").body.size());
+  // Query errors.
+  expectError(call("POST", "/api/plan", "{}", {{"max_samples", "-3"}}), 400, "max_samples");
+  expectError(call("POST", "/api/plan", "{}", {{"max_samples", "ten"}}), 400, "not a count");
+  expectError(call("POST", "/api/plan", "{}", {{"decimals", "18"}}), 400, "from 0 to 17");
+  expectError(call("POST", "/api/plan", "{}", {{"decimals", ""}}), 400, "decimals");
+  // A failing plan is still a 422 with its stage, whatever the query.
+  json far = json::parse(defaultDocument());
+  far["tasks"][0]["place"]["xyz"] = {900, 0, 0};
+  const Response unreachable =
+      call("POST", "/api/plan", far.dump(), {{"max_samples", "1000"}, {"decimals", "6"}});
+  EXPECT_EQ(unreachable.status, 422);
+  EXPECT_TRUE(parsed(unreachable)["stage"].is_number_integer());
+}
+
 TEST(StudioApi, EditingThePlacePoseChangesTheCycleTime) {
   json document = json::parse(defaultDocument());
   const double before = cycleTime(document.dump());
@@ -552,6 +594,33 @@ TEST(StudioServer, ServesOverHttpWithJsonErrors) {
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);
   EXPECT_EQ(json::parse(missing->body)["status"], 404);
+  // The studio's own error answers keep their message (httplib's error handler leaves them).
+  EXPECT_NE(json::parse(missing->body)["error"].get<std::string>().find("no API route"),
+            std::string::npos)
+      << missing->body;
+  auto unplannable = client.Post("/api/plan", "{\"tasks\": 3}", "application/json");
+  ASSERT_TRUE(unplannable);
+  EXPECT_EQ(unplannable->status, 422);
+  EXPECT_EQ(json::parse(unplannable->body)["stage"], "task") << unplannable->body;
+
+  // Answers are never compressed, whatever the client accepts: a browser offers brotli, which
+  // httplib would run at its slowest quality (137 ms for the page's plan, 1 s for app.js).
+  const httplib::Headers browser = {{"Accept-Encoding", "gzip, deflate, br"}};
+  auto as_the_page =
+      client.Post("/api/plan?max_samples=1000&decimals=6", browser, "{}", "application/json");
+  ASSERT_TRUE(as_the_page);
+  EXPECT_EQ(as_the_page->status, 200);
+  EXPECT_FALSE(as_the_page->has_header("Content-Encoding"));
+  EXPECT_EQ(as_the_page->get_header_value("Content-Length"),
+            std::to_string(as_the_page->body.size()));
+  EXPECT_EQ(json::parse(as_the_page->body)["sample_decimals"], 6);
+  auto script = client.Get("/app.js", browser);
+  ASSERT_TRUE(script);
+  EXPECT_FALSE(script->has_header("Content-Encoding"));
+  auto head = client.Head("/api/health");
+  ASSERT_TRUE(head);
+  EXPECT_EQ(head->status, 200);
+  EXPECT_TRUE(head->body.empty());
 
   auto escape = client.Get("/%2e%2e/%2e%2e/etc/passwd");
   ASSERT_TRUE(escape);

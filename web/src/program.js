@@ -12,6 +12,10 @@ import { $, $$, el, fmt, setStatus, download, showBanner, clearBanner } from './
 const PROFILES = ['cubic', 'quintic', 'lspb', 'scurve'];
 const LINEAR_PROFILES = ['lspb', 'scurve', 'cubic', 'quintic'];
 const REPLAN_DELAY_MS = 120;
+// Every edit replans with about 1000 samples (every k-th and every stage boundary), each value
+// rounded to 1e-6 of its SI unit (rad, m, s): a seventh of the text of the full answer, which
+// only "export JSON" asks for. bench/studio_bench.cpp measures this request.
+const PLAN_PATH = '/api/plan?max_samples=1000&decimals=6';
 
 function getPath(doc, path) {
   return path.reduce((node, key) => (node === undefined || node === null ? undefined : node[key]), doc);
@@ -61,6 +65,7 @@ export class Program {
     this.getTcp = getTcp;
     this.seek = seek;
     this.doc = null;
+    this.planPath = PLAN_PATH;
     this.source = '';
     this.selectedTask = 0;
     this.plan = null;
@@ -323,7 +328,7 @@ export class Program {
     const seq = ++this.planSeq;
     setStatus('planning…');
     try {
-      const answer = await api('/api/plan?max_samples=1000', this.doc);
+      const answer = await api(this.planPath, this.doc);
       if (seq !== this.planSeq) return; // a newer edit is on its way
       this.clearErrors();
       clearBanner();

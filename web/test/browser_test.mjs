@@ -89,6 +89,25 @@ try {
   check('six joint sliders', (await page.$$('input[type=range][data-joint]')).length === 6);
   await shot('01-loaded.png');
 
+  // The edit round trip as the page makes it (fetch + JSON.parse), for the record: printed,
+  // not checked (no timing checks). The page asks for thinned, rounded samples.
+  const trip = await page.evaluate(async () => {
+    const { planPath, doc } = window.studio.program;
+    const body = JSON.stringify(doc);
+    const times = [];
+    let answer = null;
+    for (let i = 0; i < 15; i++) {
+      const t0 = performance.now();
+      const response = await fetch(planPath, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body });
+      answer = await response.json();
+      times.push(performance.now() - t0);
+    }
+    times.sort((a, b) => a - b);
+    return { planPath, median: times[7], min: times[0], decimals: answer.sample_decimals, count: answer.sample_count, total: answer.samples_total };
+  });
+  check('the page asks for thinned samples rounded to 1e-6', trip.decimals === 6 && trip.count <= 1100 && trip.total > trip.count, JSON.stringify(trip));
+  console.log(`info: edit round trip in chromium (${trip.planPath}): median ${trip.median.toFixed(1)} ms, min ${trip.min.toFixed(1)} ms over 15`);
+
   // No idle loop: nothing changes, nothing is drawn.
   const renders0 = await page.evaluate(() => window.studio.renderCount);
   await page.waitForTimeout(400);
