@@ -69,6 +69,7 @@ async function start() {
     },
     onSceneOnly: (tableZ, objects) => scene?.setScene(tableZ, objects),
     getTcp: () => state.kin.tcp.clone(),
+    getJoints: () => state.q.slice(),
     seek: (t) => playback.seek(t),
   });
   setJoints(robot.home);

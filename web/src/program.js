@@ -33,6 +33,31 @@ function setPath(doc, path, value) {
   node[path[path.length - 1]] = value;
 }
 
+function deletePath(doc, path) {
+  const parent = getPath(doc, path.slice(0, -1));
+  if (parent && typeof parent === 'object') delete parent[path[path.length - 1]];
+}
+
+const STEP_KINDS = ['movej', 'movel', 'grip', 'release', 'wait'];
+
+/// The step's action (docs/task-file.md: one of movej, movel, grip, release, wait).
+function stepKind(step) {
+  if (typeof step === 'string') return step;
+  return STEP_KINDS.find((k) => step && typeof step === 'object' && k in step) ?? 'wait';
+}
+
+/// "- grip" and "- release" as a mapping ({grip: null}), so the form can add a duration.
+function normalizeStep(step) {
+  if (step === 'grip' || step === 'release') return { [step]: null };
+  return step && typeof step === 'object' ? step : { wait: 0.5 };
+}
+
+function targetMode(target) {
+  if (typeof target === 'string') return 'pose name';
+  if (Array.isArray(target) || (target && typeof target === 'object' && 'joints' in target)) return 'joints';
+  return 'TCP pose';
+}
+
 /// The plan answer of /api/plan, normalised for playback, plots and the view.
 export function normalizePlan(answer, robot) {
   const samples = answer.samples ?? {};
@@ -58,11 +83,12 @@ export function normalizePlan(answer, robot) {
 }
 
 export class Program {
-  constructor({ robot, onPlanned, onSceneOnly, getTcp, seek }) {
+  constructor({ robot, onPlanned, onSceneOnly, getTcp, getJoints, seek }) {
     this.robot = robot;
     this.onPlanned = onPlanned;
     this.onSceneOnly = onSceneOnly;
     this.getTcp = getTcp;
+    this.getJoints = getJoints;
     this.seek = seek;
     this.doc = null;
     this.planPath = PLAN_PATH;
@@ -130,9 +156,6 @@ export class Program {
     form.textContent = '';
     const { length, angle } = this.units();
     const doc = this.doc;
-    if (doc.program) {
-      form.append(el('p', { class: 'field-error', text: 'This task file is an explicit program: its moves are planned as written. Edit them in the YAML (load/save); objects and motion are editable here.' }));
-    }
     // Objects
     const objects = Array.isArray(doc.objects) ? doc.objects : [];
     objects.forEach((o, i) => {
@@ -166,8 +189,15 @@ export class Program {
       fs.append(el('div', { class: 'field-error', dataset: { errorFor: `tasks.${i}` } }));
       form.append(fs);
     });
-    if (!doc.program) {
-      form.append(el('div', { class: 'row' }, el('button', { type: 'button', text: 'add task', onclick: () => this.addTask() })));
+    if (Array.isArray(doc.program)) {
+      this.renderProgram(form);
+    } else {
+      const row = el('div', { class: 'row' }, el('button', { type: 'button', text: 'add task', onclick: () => this.addTask() }));
+      // A file holds tasks or a program: an empty task list may become a program.
+      if (tasks.length === 0) {
+        row.append(el('button', { type: 'button', id: 'new-program', text: 'write moves instead', onclick: () => { delete this.doc.tasks; this.doc.program = []; this.changed(true); } }));
+      }
+      form.append(row);
     }
 
     // Motion
@@ -189,6 +219,150 @@ export class Program {
     form.append(general);
   }
 
+  // ------------------------------------------------------------------ the explicit program
+
+  /// The program form (docs/task-file.md): one fieldset per step (movej, movel, grip, release,
+  /// wait) with its target and per-move settings; steps are added, removed, moved up and down.
+  renderProgram(form) {
+    const program = this.doc.program;
+    program.forEach((raw, i) => {
+      const step = normalizeStep(raw);
+      if (step !== raw) program[i] = step;
+      const kind = stepKind(step);
+      const fs = el('fieldset', { class: 'step', dataset: { section: `program.${i}`, step: String(i) } });
+      const kindSelect = el('select', { dataset: { stepKind: String(i) } }, ...STEP_KINDS.map((k) => el('option', { value: k, selected: k === kind, text: k })));
+      kindSelect.addEventListener('change', () => { program[i] = this.newStep(kindSelect.value); this.changed(true); });
+      fs.append(el('legend', {}, `step ${i + 1} `, kindSelect));
+      const base = ['program', i];
+      if (kind === 'movej' || kind === 'movel') {
+        this.targetFields(fs, step, [...base, kind], kind);
+        const { length } = this.units();
+        const speedLabel = kind === 'movej' ? 'speed [0–1]' : `speed [${length}/s]`;
+        fs.append(this.numberField(speedLabel, [...base, 'speed'], 'default', kind === 'movej' ? 0.05 : 5, { optional: true }));
+        fs.append(this.optionalSelect('profile', [...base, 'profile'], kind === 'movej' ? PROFILES : LINEAR_PROFILES));
+      } else if (kind === 'grip' || kind === 'release') {
+        if (kind === 'grip') {
+          const names = (this.doc.objects ?? []).map((o) => o.name);
+          fs.append(this.optionalSelect('object', [...base, 'grip'], names, '(any)', null));
+        }
+        fs.append(this.numberField('duration [s]', [...base, 'duration'], 'default', 0.1, { optional: true }));
+      } else if (kind === 'wait') {
+        fs.append(this.numberField('wait [s]', [...base, 'wait'], 0.5, 0.1));
+      }
+      const move = (to) => { const [s0] = program.splice(i, 1); program.splice(to, 0, s0); this.changed(true); };
+      const row = el('div', { class: 'row' });
+      if (kind === 'movej' || kind === 'movel') {
+        row.append(el('button', { type: 'button', text: 'teach', title: kind === 'movej' ? 'the joints of the arm as it stands' : 'the TCP pose of the arm as it stands', dataset: { teachStep: String(i) }, onclick: () => this.teachStep(i) }));
+      }
+      row.append(
+        el('button', { type: 'button', text: '↑', title: 'move up', disabled: i === 0, dataset: { stepUp: String(i) }, onclick: () => move(i - 1) }),
+        el('button', { type: 'button', text: '↓', title: 'move down', disabled: i === program.length - 1, dataset: { stepDown: String(i) }, onclick: () => move(i + 1) }),
+        el('button', { type: 'button', text: 'remove', dataset: { stepRemove: String(i) }, onclick: () => { program.splice(i, 1); this.changed(true); } }),
+      );
+      fs.append(row);
+      fs.append(el('div', { class: 'field-error', dataset: { errorFor: `program.${i}` } }));
+      form.append(fs);
+    });
+    const add = el('div', { class: 'row' }, el('span', { text: 'add ' }));
+    for (const k of STEP_KINDS) {
+      add.append(el('button', { type: 'button', text: k, dataset: { addStep: k }, onclick: () => { program.push(this.newStep(k)); this.changed(true); } }));
+    }
+    form.append(add);
+  }
+
+  /// A move's target: a named pose, joints (movej) or a TCP pose {xyz, rpy, branch}.
+  targetFields(fs, step, path, kind) {
+    const { length, angle } = this.units();
+    const target = step[kind];
+    const mode = targetMode(target);
+    const modes = kind === 'movej' ? ['pose name', 'joints', 'TCP pose'] : ['pose name', 'TCP pose'];
+    const select = el('select', { dataset: { targetMode: path[1] } }, ...modes.map((m) => el('option', { value: m, selected: m === mode, text: m })));
+    select.addEventListener('change', () => { step[kind] = this.newTarget(select.value, kind); this.changed(true); });
+    fs.append(el('div', { class: 'field' }, el('label', { text: 'target' }), select));
+    if (mode === 'pose name') {
+      fs.append(this.selectField('pose', path, this.poseNames(), 'home'));
+    } else if (mode === 'joints') {
+      const jointsPath = Array.isArray(target) ? path : [...path, 'joints'];
+      fs.append(this.vectorField(`joints [${angle}]`, jointsPath, 6, [0, 0, 0, 0, 0, 0]));
+    } else {
+      fs.append(this.vectorField(`xyz [${length}]`, [...path, 'xyz'], 3, [0, 0, 0]));
+      fs.append(this.vectorField(`rpy [${angle}]`, [...path, 'rpy'], 3, [180, 0, 0]));
+      if (kind === 'movej') fs.append(this.textField('branch', [...path, 'branch'], { optional: true, placeholder: 'nearest' }));
+    }
+  }
+
+  /// Pose names a move may go to: the file's poses, home, the robot's named poses.
+  poseNames() {
+    const names = new Set(Object.keys(this.doc.poses ?? {}));
+    names.add('home');
+    for (const n of Object.keys((this.plan?.robot ?? this.robot)?.poses ?? {})) names.add(n);
+    return [...names];
+  }
+
+  /// The arm as it stands, in the file's units: joints, and the TCP pose {xyz, rpy}.
+  armJoints() {
+    const { angle } = this.units();
+    const as = angle === 'deg' ? DEG : 1;
+    const q = this.getJoints?.() ?? [0, 0, 0, 0, 0, 0];
+    return q.map((v) => Number((v * as).toFixed(4)));
+  }
+
+  armPose() {
+    const X = this.getTcp();
+    const { length, angle } = this.units();
+    const ls = length === 'mm' ? 1000 : 1;
+    const as = angle === 'deg' ? DEG : 1;
+    const e = X.elements;
+    const rpy = rpyFromMatrix(X);
+    return {
+      xyz: [e[12], e[13], e[14]].map((v) => Number((v * ls).toFixed(3))),
+      rpy: [rpy.roll, rpy.pitch, rpy.yaw].map((v) => Number((v * as).toFixed(3))),
+    };
+  }
+
+  newTarget(mode, kind) {
+    if (mode === 'pose name') return 'home';
+    if (mode === 'joints') return this.armJoints();
+    void kind;
+    return this.armPose();
+  }
+
+  newStep(kind) {
+    if (kind === 'movej') return { movej: 'home' };
+    if (kind === 'movel') return { movel: this.armPose() };
+    if (kind === 'grip') return { grip: null };
+    if (kind === 'release') return { release: null };
+    return { wait: 0.5 };
+  }
+
+  /// The arm as it stands becomes the step's target: joints for movej, the TCP pose for movel.
+  teachStep(i) {
+    const step = this.doc.program[i];
+    const kind = stepKind(step);
+    if (kind === 'movej') step.movej = this.armJoints();
+    else if (kind === 'movel') step.movel = this.armPose();
+    this.changed(true);
+  }
+
+  optionalSelect(label, path, options, none = '(motion)', noneValue = undefined) {
+    const value = getPath(this.doc, path);
+    const select = el('select', {}, el('option', { value: '', selected: value === undefined || value === null, text: none }),
+      ...options.map((o) => el('option', { value: o, selected: o === value, text: o })));
+    if (value !== undefined && value !== null && !options.includes(value)) select.append(el('option', { value, selected: true, text: value }));
+    const apply = () => {
+      if (select.value === '') {
+        if (noneValue === undefined) deletePath(this.doc, path);
+        else setPath(this.doc, path, noneValue);
+      } else {
+        setPath(this.doc, path, select.value);
+      }
+      this.changed(false);
+    };
+    select.addEventListener('change', apply);
+    select.dataset.path = path.join('.');
+    return el('div', { class: 'field' }, el('label', { text: label }), select);
+  }
+
   bindInput(input, path, parse) {
     const apply = () => {
       const value = parse(input.value);
@@ -202,16 +376,23 @@ export class Program {
     return input;
   }
 
-  textField(label, path) {
-    const input = el('input', { type: 'text', value: getPath(this.doc, path) ?? '' });
-    this.bindInput(input, path, (v) => v);
+  /// optional: an empty field removes the key (the file's default applies).
+  textField(label, path, { optional = false, placeholder = '' } = {}) {
+    const input = el('input', { type: 'text', value: getPath(this.doc, path) ?? '', placeholder });
+    this.bindInput(input, path, (v) => {
+      if (optional && v === '') { deletePath(this.doc, path); this.changed(false); return undefined; }
+      return v;
+    });
     return el('div', { class: 'field' }, el('label', { text: label }), input);
   }
 
-  numberField(label, path, fallback, step = 1) {
+  numberField(label, path, fallback, step = 1, { optional = false } = {}) {
     const value = getPath(this.doc, path);
     const input = el('input', { type: 'number', step: String(step), value: value ?? '', placeholder: String(fallback) });
-    this.bindInput(input, path, (v) => (v === '' || !Number.isFinite(Number(v)) ? undefined : Number(v)));
+    this.bindInput(input, path, (v) => {
+      if (optional && v === '' && getPath(this.doc, path) !== undefined) { deletePath(this.doc, path); this.changed(false); return undefined; }
+      return v === '' || !Number.isFinite(Number(v)) ? undefined : Number(v);
+    });
     return el('div', { class: 'field' }, el('label', { text: label }), input);
   }
 
@@ -297,8 +478,10 @@ export class Program {
   showError(error) {
     const message = error.message;
     let section = null;
-    const key = /(objects|tasks)\[(\d+)\]/.exec(message);
+    const key = /(objects|tasks|program)\[(\d+)\]/.exec(message);
+    const step = /^step (\d+) \(/.exec(message); // a program step the planner names
     if (key) section = `${key[1]}.${key[2]}`;
+    else if (step) section = `program.${Number(step[1]) - 1}`;
     else if (/\bmotion\b/.test(message)) section = 'motion';
     else if (/\b(home|tool)\b/.test(message)) section = 'general';
     const body = error.body ?? {};

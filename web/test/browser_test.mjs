@@ -3,7 +3,8 @@
 // Checks: the page loads without console errors, the canvas is drawn, a joint slider changes
 // the view and the TCP readout (against `pickplace fk`), editing a place pose replans and the
 // cycle time changes, playback reaches the end with the object carried, the exported CSV equals
-// `pickplace plan --csv` of the saved YAML. Screenshots go to ARTIFACT_DIR. No timing checks:
+// `pickplace plan --csv` of the saved YAML, the explicit program form edited step by step.
+// Screenshots go to ARTIFACT_DIR. No timing checks:
 // every wait is for a condition (with a generous limit for slow machines).
 import { chromium } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
@@ -249,6 +250,65 @@ try {
   await page.waitForFunction(() => /run (ok|failed)/.test(document.querySelector('#run-summary').textContent), null, WAIT);
   check('simulate reports the run', (await page.textContent('#run-summary')).includes('cube ends at'));
   await shot('07-taught-simulated.png');
+
+  // 8. The explicit program form (examples/explicit_program.yaml): every move is in the form;
+  // edit, reorder, retarget, remove and add steps; the saved YAML plans to the exported CSV.
+  const planned = () => page.waitForFunction(() => document.querySelector('#status').textContent.startsWith('planned')
+    && !document.querySelector('#plan-summary').classList.contains('bad'), null, WAIT);
+  const replanned = async (edit, changedFrom) => {
+    await page.evaluate(() => { document.querySelector('#status').textContent = 'edited'; });
+    await edit();
+    if (changedFrom !== undefined) {
+      await page.waitForFunction((c) => Number(document.querySelector('#plan-summary').dataset.cycleTime) !== c, changedFrom, WAIT);
+    }
+    await planned();
+    return cycleTime();
+  };
+  const example = new URL('../../examples/explicit_program.yaml', import.meta.url).pathname;
+  const c0 = await replanned(() => page.setInputFiles('#file', example));
+  const steps = await page.$$eval('fieldset.step', (fs) => fs.length);
+  check('the explicit program is in the form, one fieldset a step', steps === 10, `${steps} steps`);
+  const kinds = await page.$$eval('select[data-step-kind]', (ss) => ss.map((s) => s.value).join(','));
+  check('step kinds', kinds === 'movej,movel,grip,movel,movej,movel,release,wait,movel,movej', kinds);
+  const c1 = await replanned(() => page.fill('input[data-path="program.7.wait"]', '1.2'), c0);
+  check('editing a wait replans: cycle time + 1 s', Math.abs(c1 - c0 - 1.0) < 1e-6, `${c0} -> ${c1} s`);
+  const c2 = await replanned(() => page.click('button[data-step-up="7"]'));
+  const order = await page.evaluate(() => [window.studio.program.doc.program[6].wait, window.studio.program.plan.stages[6].name]);
+  check('moving a step up reorders the program and the stages', order[0] === 1.2 && order[1] === 'wait 1.2 s' && Math.abs(c2 - c1) < 1e-9, JSON.stringify(order));
+  await replanned(() => page.selectOption('select[data-target-mode="5"]', 'TCP pose'));
+  const c3 = await replanned(async () => {
+    await page.fill('input[data-path="program.5.movel.xyz.0"]', '0');
+    await page.fill('input[data-path="program.5.movel.xyz.1"]', '170');
+    await page.fill('input[data-path="program.5.movel.xyz.2"]', '10');
+    await page.fill('input[data-path="program.5.movel.rpy.0"]', '180');
+    await page.fill('input[data-path="program.5.movel.rpy.1"]', '0');
+    await page.fill('input[data-path="program.5.movel.rpy.2"]', '0');
+  });
+  const target = await page.evaluate(() => window.studio.program.doc.program[5].movel);
+  check('a move retargeted to a typed TCP pose', JSON.stringify(target) === JSON.stringify({ xyz: [0, 170, 10], rpy: [180, 0, 0] }) && c3 !== c2, `${JSON.stringify(target)}, ${c2} -> ${c3} s`);
+  expectHttpErrors = true;
+  await page.fill('input[data-path="program.5.movel.xyz.0"]', '900');
+  await page.waitForFunction(() => document.querySelector('#plan-summary').classList.contains('bad'), null, WAIT);
+  const stepError = await page.textContent('[data-error-for="program.5"]');
+  check('an unreachable move: the error is shown at its step', stepError.includes('step 6') || stepError.includes('program[5]'), stepError.slice(0, 120));
+  await replanned(() => page.fill('input[data-path="program.5.movel.xyz.0"]', '0'));
+  expectHttpErrors = false;
+  const c4 = await replanned(() => page.click('button[data-step-remove="6"]'), c3);
+  check('removing the wait: cycle time - 1.2 s', Math.abs(c3 - c4 - 1.2) < 1e-6 && (await page.$$('fieldset.step')).length === 9, `${c3} -> ${c4} s`);
+  await replanned(() => page.click('button[data-add-step="wait"]'));
+  const c5 = await replanned(() => page.fill('input[data-path="program.9.wait"]', '0.3'));
+  check('adding a wait step at the end', Math.abs(c5 - c4 - 0.3) < 1e-6, `${c4} -> ${c5} s`);
+  await shot('08-program-form.png');
+  const [programYaml] = await Promise.all([page.waitForEvent('download', WAIT), page.click('#save-yaml')]);
+  const programPath = join(work, 'program.yaml');
+  await programYaml.saveAs(programPath);
+  const [programCsv] = await Promise.all([page.waitForEvent('download', WAIT), page.click('#export-csv')]);
+  const programCsvPath = join(work, 'program-studio.csv');
+  await programCsv.saveAs(programCsvPath);
+  execFileSync(pickplace, ['plan', programPath, '--csv', join(work, 'program-cli.csv')], { stdio: ['ignore', 'ignore', 'inherit'] });
+  const pa = readFileSync(programCsvPath, 'utf8'), pb = readFileSync(join(work, 'program-cli.csv'), 'utf8');
+  check('the edited program: exported CSV equals `pickplace plan --csv` of the saved YAML', pa === pb && pa.length > 1000, `${pa.length} vs ${pb.length} bytes`);
+  writeFileSync(join(artifacts, 'studio-program.yaml'), readFileSync(programPath));
 
   check('no console errors', consoleErrors.length === 0, consoleErrors.join(' | '));
 } catch (e) {
