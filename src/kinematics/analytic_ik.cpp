@@ -133,6 +133,7 @@ Result<AnalyticIk> AnalyticIk::create(const RobotModel& model) {
   const double ab = g.upper_arm * g.forearm;
   g.cos_psi = (g.a_x * g.b_x + g.a_y * g.b_y) / ab;
   g.sin_psi = (g.a_x * g.b_y - g.a_y * g.b_x) / ab;
+  g.psi = std::atan2(g.sin_psi, g.cos_psi);
 
   const Pose& M = X[kDof];
   g.R_home = M.linear();
@@ -157,7 +158,57 @@ Result<AnalyticIk> AnalyticIk::create(const RobotModel& model) {
   g.perpendicular_wrist = std::abs(d45) < 1e-12 && std::abs(g.w5_dot_w6) < 1e-12;
   g.x4 = g.w4.unitOrthogonal();
   g.x6 = g.w6.unitOrthogonal();
+  if (g.perpendicular_wrist) {
+    Rotation Z, E;
+    Z << g.u, g.f, g.z1;  // f = z1 x u
+    E << g.w5, g.w4.cross(g.w5).normalized(), g.w4;
+    // K = Rx(-psi5) turns e_z to (0, sin psi5, cos psi5), which must be w6 in E.
+    const Vector3 w6_E = E.transpose() * g.w6;
+    const Rotation K = Eigen::AngleAxisd(-g.psi5, Vector3::UnitX()).toRotationMatrix();
+    if ((K.col(2) - w6_E).norm() < 1e-12) {
+      g.zxz_wrist = true;
+      g.Zt = Z.transpose();
+      g.Ct = E.transpose() * Z;
+      g.H = g.R_home.transpose() * E * K;
+    }
+  }
   return solver;
+}
+
+void AnalyticIk::solveWristZxz(const Rotation& N, double q1, double q2, double q3,
+                               const JointVector& reference, IkSolution& sol, bool flip) const {
+  const AnalyticIkGeometry& g = g_;
+  // N = Rz(a) Rx(b) Rz(c): column 2 = (sin a sin b, -cos a sin b, cos b), a = q4, b = q5 - psi5.
+  const double sw = flip ? -g.noflip_sign : g.noflip_sign;  // the sign of sin b
+  const double cb = N(2, 2);
+  const double sb_abs = std::sqrt(N(0, 2) * N(0, 2) + N(1, 2) * N(1, 2));
+  const double sb = sw * sb_abs;
+  double q4, ca, sa;
+  if (sb_abs < kWristSingularTolerance) {
+    // Axes 4 and 6 aligned: only q4 + sigma q6 is defined, from the top-left 2 x 2 block;
+    // split it nearest to the reference.
+    const double sigma = signOf(cb);
+    const double sum = detail::atan2Fast(N(1, 0), N(0, 0));
+    const double e = std::remainder(sum - reference[3] - sigma * reference[5], 2 * kPi);
+    q4 = std::remainder(reference[3] + 0.5 * e, 2 * kPi);
+    ca = std::cos(q4);
+    sa = std::sin(q4);
+  } else {
+    sa = N(0, 2) / sb;
+    ca = -N(1, 2) / sb;
+    q4 = detail::atan2Fast(sa, ca);
+  }
+  const double b = detail::atan2Fast(sb, cb);
+  // q6 from Rx(-b) Rz(-a) N = Rz(c), given q4 and q5 as computed: with the angles of the same
+  // rounding, the product reproduces N even next to the singularity, where sin b is tiny and
+  // a alone is known only to round-off / sin b.
+  const double c_cos = ca * N(0, 0) + sa * N(1, 0);
+  const double c_sin = cb * (ca * N(1, 0) - sa * N(0, 0)) + sb * N(2, 0);
+  const double q6 = detail::atan2Fast(c_sin, c_cos);
+  sol.q << q1, q2, q3, q4, wrap(g.psi5 + b), q6;
+  sol.within_limits = false;
+  sol.has_branch = true;
+  sol.singularity.wrist = sb_abs;
 }
 
 void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out,
@@ -190,10 +241,18 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticI
     S2 = 0;
   }
   const double S = std::sqrt(S2);
-  const Rotation Rp = R * g.R_home.transpose();
-  const Vector3 v0 = Rp * g.w6, y0 = Rp * g.x6;
+  // The ZXZ wrist needs Q = Zt R H; the general one Rp and the tool axes it turns.
+  Rotation Q = Rotation::Zero(), Rp = Rotation::Zero();
+  Vector3 v0 = Vector3::Zero(), y0 = Vector3::Zero();
+  if (g.zxz_wrist) {
+    Q.noalias() = g.Zt * (R * g.H);
+  } else {
+    Rp.noalias() = R * g.R_home.transpose();
+    v0 = Rp * g.w6;
+    y0 = Rp * g.x6;
+  }
   const double L2 = g.upper_arm, L3 = g.forearm;
-  const double k3 = L3 / L2;
+  const double k3 = L3 / L2, inv_2L2L3 = 1 / (2 * L2 * L3);
   double best_excess = INFINITY;
   ReachBound best_bound = ReachBound::None;
   bool arm_reached = false;
@@ -213,9 +272,9 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticI
       c1 = (alpha1 * g.beta - sigma * alpha2 * S) / rho2;
       s1 = (alpha2 * g.beta + sigma * alpha1 * S) / rho2;
       q1 = detail::atan2Fast(s1, c1);
-      const double n = std::sqrt(c1 * c1 + s1 * s1);
-      c1 /= n;
-      s1 /= n;
+      const double inv_n = 1 / std::sqrt(c1 * c1 + s1 * s1);
+      c1 *= inv_n;
+      s1 *= inv_n;
     }
     const double cf = c1 * alpha2 - s1 * alpha1;
     const double tx = cf - g.shoulder_x, ty = h - g.shoulder_y;
@@ -236,11 +295,21 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticI
       continue;
     }
     arm_reached = true;
-    const double cth = std::clamp((D2 - L2 * L2 - L3 * L3) / (2 * L2 * L3), -1.0, 1.0);
+    const double cth = std::clamp((D2 - L2 * L2 - L3 * L3) * inv_2L2L3, -1.0, 1.0);
     // |sin| of the elbow angle from the triangle's area (Kahan's form of Heron's formula):
     // sqrt(1 - cos^2) would lose half the digits next to the stretched and folded arm.
-    const double sth = std::min(1.0, triangleArea4(L2, L3, D) / (2 * L2 * L3));
-    const Vector3 v1 = rotate(g.z1, c1, -s1, v0), y1 = rotate(g.z1, c1, -s1, y0);
+    const double sth = std::min(1.0, triangleArea4(L2, L3, D) * inv_2L2L3);
+    const double theta0 = detail::atan2Fast(sth, cth);  // the elbow angle, in [0, pi]
+    Rotation Q1 = Q;                                    // Rz(-q1) Q
+    if (g.zxz_wrist) {
+      Q1.row(0) = c1 * Q.row(0) + s1 * Q.row(1);
+      Q1.row(1) = c1 * Q.row(1) - s1 * Q.row(0);
+    }
+    Vector3 v1 = v0, y1 = y0;
+    if (!g.zxz_wrist) {
+      v1 = rotate(g.z1, c1, -s1, v0);
+      y1 = rotate(g.z1, c1, -s1, y0);
+    }
     // Elbow up: the elbow above the shoulder-wrist line as seen from the side the arm reaches.
     const double up_sign = -g.forward_sign * front;
 
@@ -259,14 +328,46 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticI
         s2 = std::sin(q2);
       } else {
         q2 = detail::atan2Fast(cr, dt);
-        c2 = dt / nn;
-        s2 = cr / nn;
+        const double inv_nn = 1 / nn;
+        c2 = dt * inv_nn;
+        s2 = cr * inv_nn;
       }
       // theta - psi: the joint 3 angle (times s3)
       const double c3 = cth * g.cos_psi + st * g.sin_psi;
       const double s3 = st * g.cos_psi - cth * g.sin_psi;
-      const double q3 = g.s3 * detail::atan2Fast(s3, c3);
+      const double q3 = g.s3 * wrap((elbow == 0 ? up_sign : -up_sign) * theta0 - g.psi);
       const double c23 = c2 * c3 - s2 * s3, s23 = s2 * c3 + c2 * s3;
+      if (g.zxz_wrist) {
+        Rotation Q2;  // Rx(-(q2 + s3 q3)) Q1
+        Q2.row(0) = Q1.row(0);
+        Q2.row(1) = c23 * Q1.row(1) + s23 * Q1.row(2);
+        Q2.row(2) = c23 * Q1.row(2) - s23 * Q1.row(1);
+        Rotation N;
+        N.noalias() = g.Ct * Q2;
+        const int index = shoulder * 4 + elbow * 2;
+        IkSolution& sol = out.solutions[static_cast<size_t>(index)];
+        solveWristZxz(N, q1, q2, q3, reference, sol);
+        sol.branch = branchFromIndex(index);
+        sol.singularity.shoulder = S;
+        sol.singularity.elbow = sth;
+        out.valid[static_cast<size_t>(index)] = true;
+        IkSolution& flip = out.solutions[static_cast<size_t>(index + 1)];
+        if (sol.singularity.wrist < kWristSingularTolerance) {
+          solveWristZxz(N, q1, q2, q3, reference, flip, /*flip=*/true);
+        } else {
+          // The flipped wrist: (q4 + pi, 2 psi5 - q5, q6 + pi), exactly.
+          flip = sol;
+          flip.q[3] = wrap(sol.q[3] + kPi);
+          flip.q[4] = wrap(wrap(2 * g.psi5) - sol.q[4]);
+          flip.q[5] = wrap(sol.q[5] + kPi);
+        }
+        flip.branch = branchFromIndex(index + 1);
+        flip.singularity.shoulder = S;
+        flip.singularity.elbow = sth;
+        out.valid[static_cast<size_t>(index + 1)] = true;
+        out.valid_count += 2;
+        continue;
+      }
       const Vector3 v = rotate(g.u, c23, -s23, v1);  // R_w w6
       const Vector3 y = rotate(g.u, c23, -s23, y1);  // R_w x6
       const auto applyRw = [&](const Vector3& x) {

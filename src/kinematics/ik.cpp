@@ -293,26 +293,37 @@ struct IkSolver::Impl {
     }
     // Per branch and joint: the representatives within the limits. First pass: the one nearest
     // to the reference per joint (every branch once); second pass: the other combinations.
+    // A joint whose range is one turn around zero is its own representative (raw angles are in
+    // [-pi, pi]) unless it sits at +-pi: most joints of most arms cost one comparison.
     std::array<std::array<std::array<double, kMaxRepresentatives>, kDof>, kIkBranches> reps;
-    std::array<std::array<int, kDof>, kIkBranches> nreps{};
-    std::array<bool, kIkBranches> inside{};
+    std::array<std::array<int, kDof>, kIkBranches> nreps;
+    std::array<bool, kIkBranches> inside{}, several{};
     double best_violation = INFINITY;
-    for (int b = 0; b < kIkBranches; ++b) {
-      const auto bi = static_cast<size_t>(b);
-      if (!raw.valid[bi]) continue;
-      inside[bi] = true;
-      const IkSolution& s = raw.solutions[bi];
+    for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
+      if (!raw.valid[b]) continue;
+      if (out.count >= kMaxIkSolutions) {
+        out.truncated = true;
+        break;
+      }
+      IkSolution& sol = out.solutions[static_cast<size_t>(out.count++)];
+      sol = raw.solutions[b];
+      inside[b] = true;
       double violation = 0;
       int worst_joint = -1;
       double worst = 0;
       for (int j = 0; j < kDof; ++j) {
         const auto ji = static_cast<size_t>(j);
         const JointRange& range = ranges[ji];
+        nreps[b][ji] = 1;
+        reps[b][ji][0] = sol.q[j];
+        if (range.one_turn_around_zero && std::abs(sol.q[j]) < kPi - kLimitTolerance) continue;
         bool in = false;
-        nreps[bi][ji] = representativesOfRaw(s.q[j], range, reference[j], reps[bi][ji], in);
+        nreps[b][ji] = representativesOfRaw(sol.q[j], range, reference[j], reps[b][ji], in);
+        sol.q[j] = reps[b][ji][0];
+        several[b] = several[b] || nreps[b][ji] > 1;
         if (!in) {
-          inside[bi] = false;
-          const double v = limitViolation(reps[bi][ji][0], range.lo, range.hi);
+          inside[b] = false;
+          const double v = limitViolation(sol.q[j], range.lo, range.hi);
           violation += v;
           if (v > worst) {
             worst = v;
@@ -320,29 +331,15 @@ struct IkSolver::Impl {
           }
         }
       }
-      if (!inside[bi] && violation < best_violation) {
+      sol.within_limits = inside[b];
+      if (!inside[b] && violation < best_violation) {
         best_violation = violation;
         out.limit_joint = worst_joint;
         out.limit_violation = worst;
       }
     }
-    const auto emit = [&](size_t b, const std::array<int, kDof>& pick) {
-      if (out.count >= kMaxIkSolutions) {
-        out.truncated = true;
-        return;
-      }
-      IkSolution& sol = out.solutions[static_cast<size_t>(out.count++)];
-      sol = raw.solutions[b];
-      for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
-        sol.q[static_cast<Eigen::Index>(j)] = reps[b][j][static_cast<size_t>(pick[j])];
-      }
-      sol.within_limits = inside[b];
-    };
     for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
-      if (raw.valid[b]) emit(b, std::array<int, kDof>{});
-    }
-    for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
-      if (!raw.valid[b] || !inside[b]) continue;
+      if (!raw.valid[b] || !inside[b] || !several[b]) continue;
       std::array<int, kDof> pick{};
       // Mixed-radix count over the representatives, skipping the all-first combination.
       while (true) {
@@ -353,7 +350,16 @@ struct IkSolver::Impl {
           ++j;
         }
         if (j == static_cast<size_t>(kDof)) break;
-        emit(b, pick);
+        if (out.count >= kMaxIkSolutions) {
+          out.truncated = true;
+          break;
+        }
+        IkSolution& sol = out.solutions[static_cast<size_t>(out.count++)];
+        sol = raw.solutions[b];
+        for (size_t k = 0; k < static_cast<size_t>(kDof); ++k) {
+          sol.q[static_cast<Eigen::Index>(k)] = reps[b][k][static_cast<size_t>(pick[k])];
+        }
+        sol.within_limits = true;
       }
     }
     bool any_inside = false;

@@ -46,6 +46,9 @@ double distanceToSolutions(const IkResult& result, const JointVector& q) {
 TEST(AnalyticIk, ClassDetection) {
   EXPECT_TRUE(IkSolver(robot("seed6r")).isAnalytic());
   EXPECT_TRUE(IkSolver(robot("puma560")).isAnalytic());
+  // Both have perpendicular wrists: the ZXZ fast path.
+  EXPECT_TRUE(AnalyticIk::create(robot("seed6r"))->geometry().zxz_wrist);
+  EXPECT_TRUE(AnalyticIk::create(robot("puma560"))->geometry().zxz_wrist);
   const IkSolver ur5(robot("ur5"));
   EXPECT_FALSE(ur5.isAnalytic());
   EXPECT_NE(ur5.whyNotAnalytic().find("no spherical wrist"), std::string::npos)
@@ -127,6 +130,18 @@ TEST(AnalyticIk, Seed6rRoundTrips) {
 }
 TEST(AnalyticIk, Puma560RoundTrips) {
   roundTrips(robot("puma560"), test::caseCount(100000), 2);
+}
+
+TEST(AnalyticIk, ObliqueWristRoundTrips) {
+  // Axes 4 and 5 at 60 deg instead of 90: still spherical, but not a perpendicular wrist, so
+  // the general wrist solution (not the ZXZ one) with both wrist branches solved apart.
+  RobotSpec spec = robot("seed6r").spec();
+  spec.joints[4].dh.alpha = 60 * kDegToRad;
+  const RobotModel model = *RobotModel::create(spec);
+  ASSERT_TRUE(AnalyticIk::create(model));
+  EXPECT_FALSE(AnalyticIk::create(model)->geometry().perpendicular_wrist);
+  EXPECT_FALSE(AnalyticIk::create(model)->geometry().zxz_wrist);
+  roundTrips(model, test::caseCount(20000), 4);
 }
 
 TEST(AnalyticIk, BaseAndToolFramesRoundTrips) {

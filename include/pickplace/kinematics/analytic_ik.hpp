@@ -47,6 +47,7 @@ struct AnalyticIkGeometry {
   double upper_arm = 0;                   ///< |a| [m]
   double forearm = 0;                     ///< |b| [m]
   double cos_psi = 1, sin_psi = 0;        ///< angle from a to b at q = 0
+  double psi = 0;                         ///< that angle [rad]
   Vector3 c0;                             ///< wrist centre at q = 0 (base frame)
   Vector3 c_F;                            ///< wrist centre in the flange frame
   Rotation R_home;                        ///< flange rotation at q = 0 (base frame)
@@ -60,6 +61,12 @@ struct AnalyticIkGeometry {
   double noflip_sign = 1;           ///< noflip: q5 = psi5 + noflip_sign * gamma, gamma in [0, pi]
   bool perpendicular_wrist = true;  ///< w4 _|_ w5 _|_ w6: the flip is (q4+pi, 2 psi5-q5, q6+pi)
   Vector3 x4, x6;                   ///< unit vectors perpendicular to w4 and w6
+  /// The fast path of a perpendicular wrist: with Z = [u, z1 x u, z1] (turns about z1 and u are
+  /// Rz and Rx in Z), E = [w5, w4 x w5, w4] (turns about w4 and w5 are Rz and Rx in E) and
+  /// K = Rx(-psi5) (turns w4 onto w6), the wrist rotation in E is the ZXZ Euler product
+  /// N = Ct Rx(-(q2 + s3 q3)) Rz(-q1) Q = Rz(q4) Rx(q5 - psi5) Rz(q6), Q = Zt R_BF H.
+  bool zxz_wrist = false;
+  Rotation Zt, Ct, H;  ///< Z^T, E^T Z, R_home^T E K
 };
 
 class AnalyticIk {
@@ -81,6 +88,9 @@ class AnalyticIk {
 
  private:
   AnalyticIk() = default;
+  /// q4, q5, q6 of one wrist branch (flip or not) from the ZXZ matrix N (zxz_wrist only).
+  void solveWristZxz(const Rotation& N, double q1, double q2, double q3,
+                     const JointVector& reference, IkSolution& sol, bool flip = false) const;
   AnalyticIkGeometry g_;
 };
 
