@@ -81,4 +81,51 @@ inline double atan2Fast(double y, double x) {
   return std::copysign(a, y);
 }
 
+/// Two atan2 at once (y0, x0) and (y1, x1), the same operations on both lanes of an SSE2
+/// register: two independent angles for the price of about one.
+inline void atan2Fast2(double y0, double x0, double y1, double x1, double& a0, double& a1) {
+#if defined(__SSE2__)
+  const __m128d y = _mm_set_pd(y1, y0), x = _mm_set_pd(x1, x0);
+  const __m128d sign_bit = _mm_set1_pd(-0.0);
+  const __m128d ax = _mm_andnot_pd(sign_bit, x), ay = _mm_andnot_pd(sign_bit, y);
+  const auto select = [](__m128d m, __m128d a, __m128d b) {
+    return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b));
+  };
+  const __m128d y_major = _mm_cmpgt_pd(ay, ax);
+  const __m128d big = _mm_max_pd(ax, ay), small = _mm_min_pd(ax, ay);
+  const __m128d upper = _mm_cmpgt_pd(small, _mm_mul_pd(_mm_set1_pd(0.66), big));
+  const __m128d num = select(upper, _mm_sub_pd(small, big), small);
+  __m128d den = select(upper, _mm_add_pd(small, big), big);
+  den = select(_mm_cmpeq_pd(den, _mm_setzero_pd()), _mm_set1_pd(1.0), den);
+  const __m128d t = _mm_div_pd(num, den);
+  const __m128d z = _mm_mul_pd(t, t);
+  const auto madd = [](__m128d a, __m128d b, double c) {
+    return _mm_add_pd(_mm_mul_pd(a, b), _mm_set1_pd(c));
+  };
+  __m128d p = madd(_mm_set1_pd(-8.750608600031904122785e-01), z, -1.615753718733365076637e+01);
+  p = madd(p, z, -7.500855792314704667340e+01);
+  p = madd(p, z, -1.228866684490136173410e+02);
+  p = madd(p, z, -6.485021904942025371773e+01);
+  __m128d q = _mm_add_pd(z, _mm_set1_pd(2.485846490142306297962e+01));
+  q = madd(q, z, 1.650270098316988542046e+02);
+  q = madd(q, z, 4.328810604912902668951e+02);
+  q = madd(q, z, 4.853903996359136964868e+02);
+  q = madd(q, z, 1.945506571482613964425e+02);
+  constexpr double kPio4 = 7.85398163397448278999e-01, kPio2 = 1.57079632679489655800e+00,
+                   kPi = 3.14159265358979311600e+00, kPio2Low = 6.123233995736765886130e-17;
+  __m128d a = _mm_add_pd(t, _mm_mul_pd(t, _mm_div_pd(_mm_mul_pd(z, p), q)));
+  a = select(upper, _mm_add_pd(_mm_set1_pd(kPio4), _mm_add_pd(a, _mm_set1_pd(0.5 * kPio2Low))), a);
+  a = select(y_major, _mm_add_pd(_mm_sub_pd(_mm_set1_pd(kPio2), a), _mm_set1_pd(kPio2Low)), a);
+  const __m128d left = _mm_cmplt_pd(_mm_or_pd(_mm_and_pd(sign_bit, x), _mm_set1_pd(1.0)),
+                                    _mm_setzero_pd());  // x < 0 or x = -0
+  a = select(left, _mm_add_pd(_mm_sub_pd(_mm_set1_pd(kPi), a), _mm_set1_pd(2 * kPio2Low)), a);
+  a = _mm_or_pd(a, _mm_and_pd(sign_bit, y));  // a >= 0 here: copysign is an or
+  a0 = _mm_cvtsd_f64(a);
+  a1 = _mm_cvtsd_f64(_mm_unpackhi_pd(a, a));
+#else
+  a0 = atan2Fast(y0, x0);
+  a1 = atan2Fast(y1, x1);
+#endif
+}
+
 }  // namespace pickplace::detail

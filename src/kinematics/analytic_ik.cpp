@@ -183,7 +183,7 @@ void AnalyticIk::solveWristZxz(const Rotation& N, double q1, double q2, double q
   const double cb = N(2, 2);
   const double sb_abs = std::sqrt(N(0, 2) * N(0, 2) + N(1, 2) * N(1, 2));
   const double sb = sw * sb_abs;
-  double q4, ca, sa;
+  double q4, ca, sa, b;
   if (sb_abs < kWristSingularTolerance) {
     // Axes 4 and 6 aligned: only q4 + sigma q6 is defined, from the top-left 2 x 2 block;
     // split it nearest to the reference.
@@ -193,12 +193,13 @@ void AnalyticIk::solveWristZxz(const Rotation& N, double q1, double q2, double q
     q4 = std::remainder(reference[3] + 0.5 * e, 2 * kPi);
     ca = std::cos(q4);
     sa = std::sin(q4);
+    b = detail::atan2Fast(sb, cb);
   } else {
-    sa = N(0, 2) / sb;
-    ca = -N(1, 2) / sb;
-    q4 = detail::atan2Fast(sa, ca);
+    const double inv_sb = 1 / sb;
+    sa = N(0, 2) * inv_sb;
+    ca = -N(1, 2) * inv_sb;
+    detail::atan2Fast2(sa, ca, sb, cb, q4, b);
   }
-  const double b = detail::atan2Fast(sb, cb);
   // q6 from Rx(-b) Rz(-a) N = Rz(c), given q4 and q5 as computed: with the angles of the same
   // rounding, the product reproduces N even next to the singularity, where sin b is tiny and
   // a alone is known only to round-off / sin b.
@@ -257,21 +258,33 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticI
   ReachBound best_bound = ReachBound::None;
   bool arm_reached = false;
 
+  // Joint 1 of both shoulders at once: cf = -sigma S must be front * forward_sign * S.
+  const bool shoulder_singular = rho2 < kShoulderSingularTolerance * kShoulderSingularTolerance;
+  std::array<double, 2> c1s{}, s1s{}, q1s{};
+  if (!shoulder_singular) {
+    const double inv_rho2 = 1 / rho2;
+    for (size_t k = 0; k < 2; ++k) {
+      const double sigma = (k == 0 ? -1.0 : 1.0) * g.forward_sign;
+      c1s[k] = (alpha1 * g.beta - sigma * alpha2 * S) * inv_rho2;
+      s1s[k] = (alpha2 * g.beta + sigma * alpha1 * S) * inv_rho2;
+    }
+    detail::atan2Fast2(s1s[0], c1s[0], s1s[1], c1s[1], q1s[0], q1s[1]);
+  }
+
   for (int shoulder = 0; shoulder < 2; ++shoulder) {
     if (!all && shoulder != only_shoulder) continue;
     const double front = shoulder == 0 ? 1.0 : -1.0;
     double c1, s1, q1;
-    if (rho2 < kShoulderSingularTolerance * kShoulderSingularTolerance) {
+    if (shoulder_singular) {
       // Wrist centre on axis 1 (and no shoulder offset): joint 1 from the reference.
       q1 = std::remainder(reference[0] + (shoulder == 0 ? 0.0 : kPi), 2 * kPi);
       c1 = std::cos(q1);
       s1 = std::sin(q1);
     } else {
-      // cf = -sigma S must be front * forward_sign * S.
-      const double sigma = -front * g.forward_sign;
-      c1 = (alpha1 * g.beta - sigma * alpha2 * S) / rho2;
-      s1 = (alpha2 * g.beta + sigma * alpha1 * S) / rho2;
-      q1 = detail::atan2Fast(s1, c1);
+      const auto k = static_cast<size_t>(shoulder);
+      c1 = c1s[k];
+      s1 = s1s[k];
+      q1 = q1s[k];
       const double inv_n = 1 / std::sqrt(c1 * c1 + s1 * s1);
       c1 *= inv_n;
       s1 *= inv_n;
@@ -313,12 +326,23 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticI
     // Elbow up: the elbow above the shoulder-wrist line as seen from the side the arm reaches.
     const double up_sign = -g.forward_sign * front;
 
-    for (int elbow = 0; elbow < 2; ++elbow) {
-      if (!all && elbow != only_elbow) continue;
-      const double st = (elbow == 0 ? up_sign : -up_sign) * sth;
+    // Joint 2 of both elbows at once: the angle from the elbow-to-wrist direction (ex, ey) to
+    // the target direction (tx, ty).
+    std::array<double, 2> crs{}, dts{}, q2s{};
+    for (size_t e = 0; e < 2; ++e) {
+      const double st = (e == 0 ? up_sign : -up_sign) * sth;
       const double ex = g.a_x + k3 * (cth * g.a_x - st * g.a_y);
       const double ey = g.a_y + k3 * (st * g.a_x + cth * g.a_y);
-      const double cr = ex * ty - ey * tx, dt = ex * tx + ey * ty;
+      crs[e] = ex * ty - ey * tx;
+      dts[e] = ex * tx + ey * ty;
+    }
+    detail::atan2Fast2(crs[0], dts[0], crs[1], dts[1], q2s[0], q2s[1]);
+
+    for (int elbow = 0; elbow < 2; ++elbow) {
+      if (!all && elbow != only_elbow) continue;
+      const auto ei = static_cast<size_t>(elbow);
+      const double st = (elbow == 0 ? up_sign : -up_sign) * sth;
+      const double cr = crs[ei], dt = dts[ei];
       const double nn = std::sqrt(cr * cr + dt * dt);
       double q2, c2, s2;
       if (nn < 1e-24) {
@@ -327,7 +351,7 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticI
         c2 = std::cos(q2);
         s2 = std::sin(q2);
       } else {
-        q2 = detail::atan2Fast(cr, dt);
+        q2 = q2s[ei];
         const double inv_nn = 1 / nn;
         c2 = dt * inv_nn;
         s2 = cr * inv_nn;

@@ -21,49 +21,6 @@ namespace {
 constexpr double kLimitTolerance = 1e-9;  // rad: round-off at a limit still counts as inside
 constexpr int kMaxRepresentatives = 3;
 
-/// The values q + 2 pi k within [lo, hi] (up to 3, nearest to ref first); when none is, the
-/// single value nearest to the range. Returns how many; `inside` says which case.
-int representatives(double q, double lo, double hi, double ref,
-                    std::array<double, kMaxRepresentatives>& out, bool& inside) {
-  const double two_pi = 2 * kPi;
-  const double k_lo = std::ceil((lo - kLimitTolerance - q) / two_pi);
-  const double k_hi = std::floor((hi + kLimitTolerance - q) / two_pi);
-  int n = 0;
-  if (k_lo <= k_hi) {
-    inside = true;
-    // A range of 2 pi or less (seed6r's +-180 deg) holds one representative: -pi and +pi at its
-    // ends are the same angle. Wider ranges list every representative.
-    const int max_reps = hi - lo > two_pi + kLimitTolerance ? kMaxRepresentatives : 1;
-    // Start at the representative nearest to ref, then widen.
-    const double k_ref = std::clamp(std::round((ref - q) / two_pi), k_lo, k_hi);
-    out[0] = q + two_pi * k_ref;
-    n = 1;
-    for (double step = 1; n < max_reps && (k_ref - step >= k_lo || k_ref + step <= k_hi); ++step) {
-      const double below = k_ref - step, above = k_ref + step;
-      const double d_below = std::abs(q + two_pi * below - ref);
-      const double d_above = std::abs(q + two_pi * above - ref);
-      if (below >= k_lo && (above > k_hi || d_below <= d_above)) {
-        out[static_cast<size_t>(n++)] = q + two_pi * below;
-        if (n < max_reps && above <= k_hi) out[static_cast<size_t>(n++)] = q + two_pi * above;
-      } else {
-        out[static_cast<size_t>(n++)] = q + two_pi * above;
-        if (n < max_reps && below >= k_lo) out[static_cast<size_t>(n++)] = q + two_pi * below;
-      }
-    }
-    for (int i = 0; i < n; ++i) {
-      auto& v = out[static_cast<size_t>(i)];
-      v = std::clamp(v, lo, hi);
-    }
-    return n;
-  }
-  inside = false;
-  // Nearest to the range: the representative just below lo or just above hi.
-  const double below_lo = q + two_pi * (k_lo - 1);  // < lo
-  const double above_hi = q + two_pi * (k_hi + 1);  // > hi
-  out[0] = (lo - below_lo) <= (above_hi - hi) ? below_lo : above_hi;
-  return 1;
-}
-
 double limitViolation(double v, double lo, double hi) {
   return v < lo ? lo - v : (v > hi ? v - hi : 0.0);
 }
@@ -74,6 +31,7 @@ double limitViolation(double v, double lo, double hi) {
 struct JointRange {
   double lo = 0, hi = 0;
   bool one_turn_around_zero = false;  ///< lo <= -pi and hi >= pi and hi - lo <= 2 pi
+  bool narrow = false;                ///< hi - lo < 2 pi: at most one representative
   int k_first = 0, k_last = 0;        ///< q + 2 pi k may lie inside only for k in [first, last]
   int max_reps = 1;
 };
@@ -86,12 +44,16 @@ JointRange jointRange(const JointLimits& lim) {
   const bool wide = lim.max - lim.min > two_pi + kLimitTolerance;
   r.max_reps = wide ? kMaxRepresentatives : 1;
   r.one_turn_around_zero = !wide && lim.min <= -kPi && lim.max >= kPi;
+  r.narrow = lim.max - lim.min < two_pi - 4 * kLimitTolerance;
   r.k_first = static_cast<int>(std::ceil((lim.min - kLimitTolerance - kPi) / two_pi));
   r.k_last = static_cast<int>(std::floor((lim.max + kLimitTolerance + kPi) / two_pi));
   return r;
 }
 
-/// representatives() for an angle in [-pi, pi], without a rounding call in the common cases.
+/// The values q + 2 pi k within [lo, hi] for an angle q in [-pi, pi] (up to max_reps, nearest
+/// to ref first; a range of one turn or less holds one: -pi and +pi at its ends are the same
+/// angle); when none is, the single value nearest to the range. Returns how many; `inside`
+/// says which case. No rounding call: the candidates k were worked out once (JointRange).
 int representativesOfRaw(double q, const JointRange& r, double ref,
                          std::array<double, kMaxRepresentatives>& out, bool& inside) {
   const double two_pi = 2 * kPi;
@@ -105,6 +67,12 @@ int representativesOfRaw(double q, const JointRange& r, double ref,
     out[0] = std::clamp(q, r.lo, r.hi);
     return 1;
   }
+  if (r.narrow && q >= r.lo - kLimitTolerance && q <= r.hi + kLimitTolerance) {
+    // A range shorter than a turn holds at most one representative: this one.
+    inside = true;
+    out[0] = std::clamp(q, r.lo, r.hi);
+    return 1;
+  }
   std::array<double, kMaxRepresentatives + 4> found;
   int n = 0;
   for (int k = r.k_first; k <= r.k_last && n < static_cast<int>(found.size()); ++k) {
@@ -112,7 +80,20 @@ int representativesOfRaw(double q, const JointRange& r, double ref,
     if (v >= r.lo - kLimitTolerance && v <= r.hi + kLimitTolerance)
       found[static_cast<size_t>(n++)] = v;
   }
-  if (n == 0) return representatives(q, r.lo, r.hi, ref, out, inside);
+  if (n == 0) {
+    // None inside: the one nearest to the range (one of the candidates, or one turn beyond).
+    inside = false;
+    double best = INFINITY;
+    for (int k = r.k_first - 1; k <= r.k_last + 1; ++k) {
+      const double v = q + two_pi * k;
+      const double violation = limitViolation(v, r.lo, r.hi);
+      if (violation < best) {
+        best = violation;
+        out[0] = v;
+      }
+    }
+    return 1;
+  }
   inside = true;
   // Nearest to ref first, then outwards: the candidates are 2 pi apart in increasing order.
   int near = 0;

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 namespace pickplace {
@@ -57,6 +59,29 @@ TEST(Atan2, SignedZerosAndExactValuesAsLibm) {
   EXPECT_EQ(detail::atan2Fast(0.0, -1.0), std::atan2(0.0, -1.0));
   EXPECT_EQ(detail::atan2Fast(1.0, 0.0), std::atan2(1.0, 0.0));
   EXPECT_EQ(detail::atan2Fast(1.0, 1.0), std::atan2(1.0, 1.0));
+}
+
+TEST(Atan2, PairedGivesBitForBitTheScalarResults) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-2, 2);
+  const double special[] = {0.0, -0.0, 1.0, -1.0, 0.66, -0.66, 1e-300};
+  for (int n = 0; n < 200000; ++n) {
+    double y0 = u(rng), x0 = u(rng), y1 = u(rng), x1 = u(rng);
+    if (n < 49 * 49) {  // every pair of the special values, in both lanes
+      y0 = special[n % 7];
+      x0 = special[(n / 7) % 7];
+      y1 = special[(n / 49) % 7];
+      x1 = special[n % 5];
+    }
+    double a0 = 0, a1 = 0;
+    detail::atan2Fast2(y0, x0, y1, x1, a0, a1);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a0),
+              std::bit_cast<std::uint64_t>(detail::atan2Fast(y0, x0)))
+        << y0 << ", " << x0;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a1),
+              std::bit_cast<std::uint64_t>(detail::atan2Fast(y1, x1)))
+        << y1 << ", " << x1;
+  }
 }
 
 }  // namespace
