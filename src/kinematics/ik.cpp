@@ -25,6 +25,15 @@ double limitViolation(double v, double lo, double hi) {
   return v < lo ? lo - v : (v > hi ? v - hi : 0.0);
 }
 
+inline int floorInt(double x) {
+  const int t = static_cast<int>(x);
+  return t - (x < t ? 1 : 0);
+}
+inline int ceilInt(double x) {
+  const int t = static_cast<int>(x);
+  return t + (x > t ? 1 : 0);
+}
+
 /// Per joint, what `representatives` needs, worked out once: the raw closed form gives angles
 /// in [-pi, pi], so only a few multiples of 2 pi can land inside the limits, and for the usual
 /// range of exactly one turn around zero the angle itself is the one representative.
@@ -32,7 +41,6 @@ struct JointRange {
   double lo = 0, hi = 0;
   bool one_turn_around_zero = false;  ///< lo <= -pi and hi >= pi and hi - lo <= 2 pi
   bool narrow = false;                ///< hi - lo < 2 pi: at most one representative
-  int k_first = 0, k_last = 0;        ///< q + 2 pi k may lie inside only for k in [first, last]
   int max_reps = 1;
 };
 
@@ -45,15 +53,13 @@ JointRange jointRange(const JointLimits& lim) {
   r.max_reps = wide ? kMaxRepresentatives : 1;
   r.one_turn_around_zero = !wide && lim.min <= -kPi && lim.max >= kPi;
   r.narrow = lim.max - lim.min < two_pi - 4 * kLimitTolerance;
-  r.k_first = static_cast<int>(std::ceil((lim.min - kLimitTolerance - kPi) / two_pi));
-  r.k_last = static_cast<int>(std::floor((lim.max + kLimitTolerance + kPi) / two_pi));
   return r;
 }
 
 /// The values q + 2 pi k within [lo, hi] for an angle q in [-pi, pi] (up to max_reps, nearest
 /// to ref first; a range of one turn or less holds one: -pi and +pi at its ends are the same
 /// angle); when none is, the single value nearest to the range. Returns how many; `inside`
-/// says which case. No rounding call: the candidates k were worked out once (JointRange).
+/// says which case. No libm rounding call.
 int representativesOfRaw(double q, const JointRange& r, double ref,
                          std::array<double, kMaxRepresentatives>& out, bool& inside) {
   const double two_pi = 2 * kPi;
@@ -73,45 +79,30 @@ int representativesOfRaw(double q, const JointRange& r, double ref,
     out[0] = std::clamp(q, r.lo, r.hi);
     return 1;
   }
-  std::array<double, kMaxRepresentatives + 4> found;
-  int n = 0;
-  for (int k = r.k_first; k <= r.k_last && n < static_cast<int>(found.size()); ++k) {
-    const double v = q + two_pi * k;
-    if (v >= r.lo - kLimitTolerance && v <= r.hi + kLimitTolerance)
-      found[static_cast<size_t>(n++)] = v;
-  }
-  if (n == 0) {
-    // None inside: the one nearest to the range (one of the candidates, or one turn beyond).
+  // k with q + 2 pi k inside: [k_lo, k_hi], by integer conversion (libm's ceil and floor are
+  // calls; |q| <= pi and finite limits keep the quotients small).
+  constexpr double kInvTwoPi = 1 / (2 * kPi);
+  const int k_lo = ceilInt((r.lo - kLimitTolerance - q) * kInvTwoPi);
+  const int k_hi = floorInt((r.hi + kLimitTolerance - q) * kInvTwoPi);
+  if (k_lo > k_hi) {
+    // None inside: the one just below lo or just above hi, whichever is nearer to the range.
     inside = false;
-    double best = INFINITY;
-    for (int k = r.k_first - 1; k <= r.k_last + 1; ++k) {
-      const double v = q + two_pi * k;
-      const double violation = limitViolation(v, r.lo, r.hi);
-      if (violation < best) {
-        best = violation;
-        out[0] = v;
-      }
-    }
+    const double below_lo = q + two_pi * (k_lo - 1), above_hi = q + two_pi * (k_hi + 1);
+    out[0] = r.lo - below_lo <= above_hi - r.hi ? below_lo : above_hi;
     return 1;
   }
   inside = true;
-  // Nearest to ref first, then outwards: the candidates are 2 pi apart in increasing order.
-  int near = 0;
-  for (int i = 1; i < n; ++i) {
-    if (std::abs(found[static_cast<size_t>(i)] - ref) <
-        std::abs(found[static_cast<size_t>(near)] - ref)) {
-      near = i;
-    }
-  }
-  const int count = std::min(n, r.max_reps);
-  int below = near - 1, above = near + 1;
-  out[0] = std::clamp(found[static_cast<size_t>(near)], r.lo, r.hi);
+  // Nearest to ref first, then outwards by distance.
+  const int k_ref = std::clamp(floorInt((ref - q) * kInvTwoPi + 0.5), k_lo, k_hi);
+  const int count = std::min(k_hi - k_lo + 1, r.max_reps);
+  out[0] = std::clamp(q + two_pi * k_ref, r.lo, r.hi);
+  int below = k_ref - 1, above = k_ref + 1;
   for (int i = 1; i < count; ++i) {
     const bool take_below =
-        above >= n || (below >= 0 && std::abs(found[static_cast<size_t>(below)] - ref) <=
-                                         std::abs(found[static_cast<size_t>(above)] - ref));
+        above > k_hi ||
+        (below >= k_lo && std::abs(q + two_pi * below - ref) <= std::abs(q + two_pi * above - ref));
     const int k = take_below ? below-- : above++;
-    out[static_cast<size_t>(i)] = std::clamp(found[static_cast<size_t>(k)], r.lo, r.hi);
+    out[static_cast<size_t>(i)] = std::clamp(q + two_pi * k, r.lo, r.hi);
   }
   return count;
 }
