@@ -440,16 +440,7 @@ export class Program {
   teach(which) {
     const tasks = this.doc.tasks;
     if (!Array.isArray(tasks) || !tasks[this.selectedTask]) { showBanner('teach: no task selected (add a task first)'); return; }
-    const X = this.getTcp();
-    const { length, angle } = this.units();
-    const ls = length === 'mm' ? 1000 : 1;
-    const as = angle === 'deg' ? DEG : 1;
-    const e = X.elements;
-    const rpy = rpyFromMatrix(X);
-    const pose = {
-      xyz: [e[12], e[13], e[14]].map((v) => Number((v * ls).toFixed(3))),
-      rpy: [rpy.roll, rpy.pitch, rpy.yaw].map((v) => Number((v * as).toFixed(3))),
-    };
+    const pose = this.armPose();
     const task = tasks[this.selectedTask];
     if (which === 'place') {
       task.place = pose;
