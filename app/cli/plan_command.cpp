@@ -3,7 +3,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <initializer_list>
 #include <iostream>
+#include <utility>
+#include <vector>
 
 #include "cli/cli_util.hpp"
 #include "cli/commands.hpp"
@@ -101,49 +105,88 @@ void printSummary(const std::string& text, bool stdout_taken) {
   (stdout_taken ? std::cerr : std::cout) << text;
 }
 
+/// What plan and simulate say about their options in --help.
+struct ProgramCommandHelp {
+  const char* name;
+  const char* description;
+  const char* csv;  ///< nullptr: the command has no --csv
+  const char* json;
+  const char* samples;
+  const char* dt;
+};
+
+/// The subcommand with the options plan and simulate share, bound to args: the task file,
+/// [--csv], --json, --samples, --dt.
+CLI::App* addProgramCommand(CLI::App& app, PlanArgs& args, const ProgramCommandHelp& help) {
+  CLI::App* cmd = app.add_subcommand(help.name, help.description);
+  cmd->add_option("task", args.task, "task file (YAML or JSON)");
+  if (help.csv) cmd->add_option("--csv", args.csv, help.csv);
+  cmd->add_option("--json", args.json, help.json);
+  cmd->add_flag("--samples", args.samples, help.samples);
+  cmd->add_option("--dt", args.dt, help.dt)->check(CLI::Range(1e-5, 0.1));
+  return cmd;
+}
+
+/// One output of a command: where it goes (empty: not asked for; "-": stdout) and how to build it.
+struct Output {
+  const std::string& path;
+  std::function<std::string()> build;
+};
+
+/// Builds every output asked for, then writes them in order (atomically, or to stdout): a
+/// failure while building leaves no file touched. Returns whether one went to stdout.
+bool writeOutputs(std::initializer_list<Output> outputs) {
+  std::vector<std::pair<const std::string*, std::string>> built;
+  for (const Output& output : outputs) {
+    if (!output.path.empty()) built.emplace_back(&output.path, output.build());
+  }
+  bool stdout_taken = false;
+  for (const auto& [path, contents] : built) {
+    writeOutput(*path, contents);
+    stdout_taken = stdout_taken || *path == "-";
+  }
+  return stdout_taken;
+}
+
 void addPlan(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "plan", "Plan a pick-and-place program (a task file; without one the built-in default)");
-  cmd->add_option("task", args->task, "task file (YAML or JSON)");
-  cmd->add_option("--csv", args->csv,
-                  "write the trajectory as CSV: t,q1..q6,qd1..qd6,qdd1..qdd6,tcp_x,tcp_y,tcp_z,"
-                  "gripper (SI; '-' = stdout)");
-  cmd->add_option("--json", args->json, "write the plan report as JSON ('-' = stdout)");
-  cmd->add_flag("--samples", args->samples, "include every sample in the JSON");
-  cmd->add_option("--dt", args->dt, "sample time [s] (default: the task file's motion.dt)")
-      ->check(CLI::Range(1e-5, 0.1));
+  CLI::App* cmd = addProgramCommand(
+      app, *args,
+      {.name = "plan",
+       .description =
+           "Plan a pick-and-place program (a task file; without one the built-in default)",
+       .csv = "write the trajectory as CSV: t,q1..q6,qd1..qd6,qdd1..qdd6,tcp_x,tcp_y,tcp_z,"
+              "gripper (SI; '-' = stdout)",
+       .json = "write the plan report as JSON ('-' = stdout)",
+       .samples = "include every sample in the JSON",
+       .dt = "sample time [s] (default: the task file's motion.dt)"});
   cmd->callback([args] {
-    const TaskFile task = loadTaskOrDie(args->task);
-    const Plan plan = planOrDie(task, args->dt);
-    // Every output is built before any is written: a failure leaves no file touched.
-    std::string csv, json;
-    if (!args->csv.empty()) csv = orDie(planToCsv(plan), kExitFailure);
-    if (!args->json.empty()) json = planToJson(plan, args->samples).dump(2) + "\n";
-    if (!args->csv.empty()) writeOutput(args->csv, csv);
-    if (!args->json.empty()) writeOutput(args->json, json);
-    printSummary(summary(plan), args->csv == "-" || args->json == "-");
+    const Plan plan = planOrDie(loadTaskOrDie(args->task), args->dt);
+    const bool stdout_taken = writeOutputs(
+        {{args->csv, [&] { return orDie(planToCsv(plan), kExitFailure); }},
+         {args->json, [&] { return planToJson(plan, args->samples).dump(2) + "\n"; }}});
+    printSummary(summary(plan), stdout_taken);
   });
 }
 
 void addSimulate(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "simulate", "Plan a program and run it on the simulated arm: gripper, objects, checks");
-  cmd->add_option("task", args->task, "task file (YAML or JSON)");
-  cmd->add_option("--json", args->json,
-                  "write the run as JSON: objects with final poses, events ('-' = stdout)");
-  cmd->add_flag("--samples", args->samples, "include every step in the JSON");
-  cmd->add_option("--dt", args->dt, "step [s] (default: the task file's motion.dt)")
-      ->check(CLI::Range(1e-5, 0.1));
+  CLI::App* cmd = addProgramCommand(
+      app, *args,
+      {.name = "simulate",
+       .description = "Plan a program and run it on the simulated arm: gripper, objects, checks",
+       .csv = nullptr,
+       .json = "write the run as JSON: objects with final poses, events ('-' = stdout)",
+       .samples = "include every step in the JSON",
+       .dt = "step [s] (default: the task file's motion.dt)"});
   cmd->callback([args] {
-    const TaskFile task = loadTaskOrDie(args->task);
-    const Plan plan = planOrDie(task, args->dt);
+    const Plan plan = planOrDie(loadTaskOrDie(args->task), args->dt);
     SimOptions options;
     options.record_samples = args->samples;
     const Run run = simulate(plan, options);
-    if (!args->json.empty()) writeOutput(args->json, runToJson(run, args->samples).dump(2) + "\n");
-    printSummary(runSummary(plan, run), args->json == "-");
+    const bool stdout_taken =
+        writeOutputs({{args->json, [&] { return runToJson(run, args->samples).dump(2) + "\n"; }}});
+    printSummary(runSummary(plan, run), stdout_taken);
     if (!run.ok()) {
       for (const SimEvent& v : run.violations) std::cerr << "pickplace: " << v.message << "\n";
       std::exit(kExitFailure);

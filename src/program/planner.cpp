@@ -448,44 +448,41 @@ Result<std::vector<Step>> expandProgram(const TaskFile& task) {
       }
       X_place = where_is.at(t.on) * t.X_WG_place;
     }
-    auto add = [&](StageKind kind, const char* name) -> Step& {
-      steps.push_back(makeStep(kind, name, context, index));
+    auto add = [&](StageKind kind, std::string name) -> Step& {
+      steps.push_back(makeStep(kind, std::move(name), context, index));
       steps.back().joint = t.joint;
       steps.back().linear = t.linear;
       return steps.back();
     };
-    auto approachTarget = [&](const Pose& X, double distance, const char* what) {
-      return distance > 0 ? Target::pose(approachPose(X, distance),
-                                         fmt::format("the approach point above the {}", what))
-                          : Target::pose(X, fmt::format("the {} pose", what));
+    // One end of the task, `end` ("pick", "place") in the stage names and target labels: above
+    // the pose (the pose itself without an approach distance), down to it, the gripper step,
+    // back up.
+    auto addEnd = [&](const Pose& X, double approach, const char* end, StageKind gripper,
+                      const char* gripper_stage, double gripper_time) {
+      add(StageKind::Ptp, fmt::format("above {}", end)).target =
+          approach > 0 ? Target::pose(approachPose(X, approach),
+                                      fmt::format("the approach point above the {}", end))
+                       : Target::pose(X, fmt::format("the {} pose", end));
+      if (approach > 0) {
+        add(StageKind::Lin, fmt::format("approach {}", end)).target =
+            Target::pose(X, fmt::format("the {} pose", end));
+      }
+      Step& step = add(gripper, gripper_stage);
+      step.object = t.object;
+      step.duration = gripper_time;
+      if (approach > 0) {
+        add(StageKind::Lin, fmt::format("depart {}", end)).target = Target::pose(
+            approachPose(X, approach), fmt::format("the depart point above the {}", end));
+      }
     };
-    add(StageKind::Ptp, "above pick").target = approachTarget(X_pick, t.approach_pick, "pick");
-    if (t.approach_pick > 0) {
-      add(StageKind::Lin, "approach pick").target = Target::pose(X_pick, "the pick pose");
-    }
-    Step& grip = add(StageKind::Grip, "grip");
-    grip.object = t.object;
-    grip.duration = task.motion.gripper.close;
-    if (t.approach_pick > 0) {
-      add(StageKind::Lin, "depart pick").target =
-          Target::pose(approachPose(X_pick, t.approach_pick), "the depart point above the pick");
-    }
+    addEnd(X_pick, t.approach_pick, "pick", StageKind::Grip, "grip", task.motion.gripper.close);
     for (size_t v = 0; v < t.via.size(); ++v) {
       Step& via = add(StageKind::Ptp, "via");
       via.name = t.via.size() == 1 ? "via" : fmt::format("via {}", v + 1);
       via.target = t.via[v];
     }
-    add(StageKind::Ptp, "above place").target = approachTarget(X_place, t.approach_place, "place");
-    if (t.approach_place > 0) {
-      add(StageKind::Lin, "approach place").target = Target::pose(X_place, "the place pose");
-    }
-    Step& release = add(StageKind::Release, "release");
-    release.object = t.object;
-    release.duration = task.motion.gripper.open;
-    if (t.approach_place > 0) {
-      add(StageKind::Lin, "depart place").target =
-          Target::pose(approachPose(X_place, t.approach_place), "the depart point above the place");
-    }
+    addEnd(X_place, t.approach_place, "place", StageKind::Release, "release",
+           task.motion.gripper.open);
     where_is[t.object] = X_place;
   }
   Step home = makeStep(StageKind::Ptp, "home", "return home", -1);
