@@ -21,6 +21,7 @@ find_package(fmt REQUIRED)
 find_package(tl-expected REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
+find_package(fcl 0.7 REQUIRED)  # Debian libfcl-dev: the imported target `fcl`
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
@@ -39,7 +40,7 @@ file(GLOB_RECURSE library_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cp
 add_library(pickplace_lib STATIC ${library_sources} ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp)
 target_include_directories(pickplace_lib PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(pickplace_lib PUBLIC Eigen3::Eigen tl::expected fmt::fmt nlohmann_json::nlohmann_json
-                      PRIVATE yaml-cpp)
+                      PRIVATE yaml-cpp fcl)
 pickplace_warnings(pickplace_lib)
 
 if(PICKPLACE_BUILD_APPS)

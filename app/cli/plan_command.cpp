@@ -79,6 +79,21 @@ std::string summary(const Plan& plan) {
   return out;
 }
 
+/// runToJson plus the arm's clearance (sim/arm_collision.hpp): `arm_clearance_m`, the closest
+/// any link came to the table or an object [m] (null with nothing to hit), and where.
+nlohmann::json simulateJson(const Run& run, bool with_samples) {
+  nlohmann::json out = runToJson(run, with_samples);
+  const ArmClearance& c = run.arm_clearance;
+  const bool finite = std::isfinite(c.distance);
+  out["arm_clearance_m"] = finite ? nlohmann::json(c.distance) : nlohmann::json(nullptr);
+  out["arm_clearance_at"] = finite ? nlohmann::json{{"link", c.link},
+                                                    {"obstacle", c.obstacle},
+                                                    {"t", c.t},
+                                                    {"stage", c.stage}}
+                                   : nlohmann::json(nullptr);
+  return out;
+}
+
 std::string runSummary(const Plan& plan, const Run& run) {
   std::string out;
   for (const SimEvent& e : run.events) {
@@ -90,6 +105,12 @@ std::string runSummary(const Plan& plan, const Run& run) {
     const Vector3 p = o.final_pose.translation() * 1e3;
     out += fmt::format("  {:<12} ({:8.2f}, {:8.2f}, {:8.2f})  on {}\n", o.name, p.x(), p.y(), p.z(),
                        o.resting_on.empty() ? "nothing (unsupported)" : o.resting_on);
+  }
+  const ArmClearance& c = run.arm_clearance;
+  if (std::isfinite(c.distance)) {
+    out += fmt::format("closest link to an obstacle: {:.1f} mm, {} to {} at t = {:.3f} s\n",
+                       c.distance * 1e3, c.link, c.obstacle == "table" ? "the table" : c.obstacle,
+                       c.t);
   }
   out +=
       fmt::format("cycle time {:.3f} s: {}\n", plan.report.cycle_time_s,
@@ -184,8 +205,8 @@ void addSimulate(CLI::App& app) {
     SimOptions options;
     options.record_samples = args->samples;
     const Run run = simulate(plan, options);
-    const bool stdout_taken =
-        writeOutputs({{args->json, [&] { return runToJson(run, args->samples).dump(2) + "\n"; }}});
+    const bool stdout_taken = writeOutputs(
+        {{args->json, [&] { return simulateJson(run, args->samples).dump(2) + "\n"; }}});
     printSummary(runSummary(plan, run), stdout_taken);
     if (!run.ok()) {
       for (const SimEvent& v : run.violations) std::cerr << "pickplace: " << v.message << "\n";

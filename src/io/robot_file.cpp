@@ -66,7 +66,7 @@ Result<JointSpec> readJoint(const YAML::Node& node, size_t index, const yaml::Co
   const std::string field = child("joints", index);
   if (auto ok = ctx.checkKeys(node, field,
                               {"name", "alpha", "a", "d", "offset", "min", "max", "max_velocity",
-                               "max_acceleration", "max_jerk"});
+                               "max_acceleration", "max_jerk", "link_radius"});
       !ok) {
     return tl::unexpected(ok.error());
   }
@@ -93,6 +93,7 @@ Result<JointSpec> readJoint(const YAML::Node& node, size_t index, const yaml::Co
       {"max_velocity", &joint.limits.max_velocity, scale.angle, true},
       {"max_acceleration", &joint.limits.max_acceleration, scale.angle, true},
       {"max_jerk", &joint.limits.max_jerk, scale.angle, true},
+      {"link_radius", &joint.link_radius, scale.length, false},
   };
   for (const Field& f : fields) {
     const YAML::Node value = node[f.key];
@@ -115,6 +116,9 @@ Result<JointSpec> readJoint(const YAML::Node& node, size_t index, const yaml::Co
       if (std::string_view(f.key) == key) value = *f.target;
     }
     if (!(value > 0)) return ctx.error(node[key], child(field, key), "must be > 0");
+  }
+  if (node["link_radius"] && !(joint.link_radius > 0)) {
+    return ctx.error(node["link_radius"], child(field, "link_radius"), "must be > 0");
   }
   return joint;
 }

@@ -45,6 +45,11 @@ Result<void> checkJoint(size_t index, const JointSpec& joint) {
         std::pair{"max_acceleration", lim.max_acceleration}, std::pair{"max_jerk", lim.max_jerk}}) {
     if (auto ok = checkPositive(where, field, value); !ok) return ok;
   }
+  if (auto ok = checkFinite(where, "link_radius", joint.link_radius); !ok) return ok;
+  if (joint.link_radius < 0) {
+    return fail(fmt::format("{}: link_radius must be >= 0 (0: the default), got {}", where,
+                            joint.link_radius));
+  }
   return {};
 }
 

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <tuple>
 
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 #include "pickplace/program/world.hpp"
+#include "pickplace/sim/arm_collision.hpp"
 
 namespace pickplace {
 namespace {
@@ -73,7 +75,10 @@ class Simulator {
       : plan_(plan),
         model_(plan.task.robot),
         checks_(plan.task.checks),
-        world_(plan.task.objects, plan.task.checks, plan.task.table_z) {
+        world_(plan.task.objects, plan.task.checks, plan.task.table_z),
+        arm_(plan.task.robot, plan.task.table_z, plan.task.objects,
+             {.table_tolerance = plan.task.checks.table_clearance,
+              .object_tolerance = plan.task.checks.support_distance}) {
     run_.dt = options.dt > 0 ? options.dt : plan.dt;
     record_ = options.record_samples;
   }
@@ -100,6 +105,8 @@ class Simulator {
   void close(const GripperEvent& event, double t, const Pose& X_WT);
   void open(const GripperEvent& event, double t, const Pose& X_WT);
   void checkStep(double t, int stage, const Pose& X_WT);
+  void checkArm(double t, int stage, const LinkFrames& frames, const Pose& X_WT);
+  int linedUp(const Pose& X_WT) const;
 
   const Plan& plan_;
   const RobotModel& model_;
@@ -110,6 +117,14 @@ class Simulator {
   int held_ = -1;
   Pose X_TO_ = Pose::Identity();  ///< the held object's grasp frame in the tool frame
   std::set<std::tuple<std::string, std::string, int>> reported_;
+  ArmCollisionChecker arm_;
+  ArmCheckResult arm_result_;
+  /// A link hit once per link, obstacle and stage: where its events are and how deep it went.
+  struct LinkHit {
+    size_t event = 0, violation = 0;
+    double first_t = 0, deepest_t = 0, deepest = 0;
+  };
+  std::map<std::tuple<int, int, int>, LinkHit> link_hits_;
 };
 
 void Simulator::close(const GripperEvent& event, double t, const Pose& X_WT) {
@@ -170,6 +185,7 @@ void Simulator::open(const GripperEvent& event, double t, const Pose& X_WT) {
   }
   const int i = held_;
   world_.setPose(i, X_WT * X_TO_);
+  arm_.setObjectPose(i, world_.pose(i));
   held_ = -1;
   const std::string& name = world_.object(i).name;
   const Support support = world_.supportOf(i);
@@ -236,6 +252,70 @@ void Simulator::checkStep(double t, int stage, const Pose& X_WT) {
   }
 }
 
+/// The object the tool is lined up to grip (or has just let go of): the TCP on its grasp
+/// frame's z axis within checks.attach_distance, the tool within attach_angle of it, above its
+/// top face or at most attach_distance into it; the nearest if several, -1 for none. The flange
+/// end comes down onto that face, so it does not count as an obstacle for it.
+int Simulator::linedUp(const Pose& X_WT) const {
+  int best = -1;
+  double best_depth = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < world_.size(); ++j) {
+    const Pose& X_WG = world_.pose(j);
+    const Vector3 p_G = X_WG.linear().transpose() * (X_WT.translation() - X_WG.translation());
+    if (p_G.head<2>().norm() > checks_.attach_distance || p_G.z() > checks_.attach_distance) {
+      continue;
+    }
+    if (world_.angle(j, X_WT) > checks_.attach_angle) continue;
+    if (std::abs(p_G.z()) < best_depth) {
+      best_depth = std::abs(p_G.z());
+      best = j;
+    }
+  }
+  return best;
+}
+
+void Simulator::checkArm(double t, int stage, const LinkFrames& frames, const Pose& X_WT) {
+  if (held_ >= 0) arm_.setObjectPose(held_, world_.pose(held_));
+  ArmQuery query;
+  query.held = held_;
+  query.gripped = held_ >= 0 ? -1 : linedUp(X_WT);
+  query.distance_cutoff = run_.arm_clearance.distance;
+  arm_.check(frames, query, arm_result_);
+  const ArmCollisionModel& model = arm_.model();
+  auto obstacleName = [&](int object) {
+    return object < 0 ? std::string("table") : world_.object(object).name;
+  };
+  if (arm_result_.clearance < run_.arm_clearance.distance) {
+    run_.arm_clearance = {arm_result_.clearance, model.linkLabel(arm_result_.clearance_link),
+                          obstacleName(arm_result_.clearance_object), t, stage};
+  }
+  for (const ArmHit& hit : arm_result_.hits) {
+    const Stage& s = plan_.stages[static_cast<size_t>(stage)];
+    const std::string what = hit.object < 0 ? std::string("the table")
+                                            : fmt::format("object '{}'", obstacleName(hit.object));
+    auto [entry, first] = link_hits_.try_emplace({hit.link, hit.object, stage});
+    LinkHit& h = entry->second;
+    if (!first && hit.penetration <= h.deepest) continue;
+    if (first) h.first_t = t;
+    h.deepest = hit.penetration;
+    h.deepest_t = t;
+    std::string message =
+        fmt::format("{}: {} hits {} (penetration {}) at t = {:.3f} s in stage '{}'", s.context,
+                    model.linkLabel(hit.link), what, mm(h.deepest), h.deepest_t, s.name);
+    if (h.deepest_t > h.first_t)
+      message += fmt::format(" (in contact from t = {:.3f} s)", h.first_t);
+    if (first) {
+      h.event = run_.events.size();
+      h.violation = run_.violations.size();
+      add(SimEvent::Kind::Violation, t, stage, hit.object < 0 ? "" : obstacleName(hit.object),
+          std::move(message));
+    } else {
+      run_.events[h.event].message = message;
+      run_.violations[h.violation].message = std::move(message);
+    }
+  }
+}
+
 Run Simulator::run() {
   // The step grid, plus every stage boundary.
   std::vector<double> times;
@@ -264,13 +344,15 @@ Run Simulator::run() {
   bool started = false;  // the current gripper event has begun
   double gripper = 0;
   size_t stage = 0;
+  LinkFrames frames;
   for (double t : unique) {
     // The stage t falls in: the later one at a boundary.
     while (stage + 1 < plan_.stages.size() && plan_.stages[stage + 1].start_s <= t + 1e-12) {
       ++stage;
     }
     const TrajectoryState state = plan_.trajectory.at(t);
-    const Pose X_WT = forwardKinematics(model_, state.joints.q);
+    computeLinkFrames(model_, state.joints.q, frames);
+    const Pose& X_WT = frames.tcp();
     // Gripper events: "close"/"open" when they begin, attach/release once complete.
     while (next_event < plan_.events.size()) {
       const GripperEvent& event = plan_.events[next_event];
@@ -299,6 +381,7 @@ Run Simulator::run() {
     if (held_ >= 0) world_.setPose(held_, X_WT * X_TO_);
     const int stage_index = static_cast<int>(stage);
     checkStep(t, stage_index, X_WT);
+    checkArm(t, stage_index, frames, X_WT);
     if (record_) {
       run_.samples.push_back({t, state.joints.q, X_WT, g, held_, stage_index});
     }

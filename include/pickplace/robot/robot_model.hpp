@@ -40,6 +40,9 @@ struct JointSpec {
   std::string name;
   DhRow dh;
   JointLimits limits;
+  /// m: radius of link i's collision model (sim/arm_collision.hpp), the body joint i moves;
+  /// 0 = the default, 3 % of the arm's reach (the studio's drawing radius).
+  double link_radius = 0;
 };
 
 /// Everything that describes a robot, as plain fields. RobotModel validates it once.

@@ -53,6 +53,17 @@ struct ObjectResult {
   std::string resting_on;
 };
 
+/// The closest any arm link came to the table or an object over the run (the pairs the
+/// collision check measures: not the flange end and the object it grips or holds).
+struct ArmClearance {
+  /// m; 0 in contact; infinity when there is nothing to hit (no table, no objects).
+  double distance = std::numeric_limits<double>::infinity();
+  std::string link;      ///< "link 5 (j5)"
+  std::string obstacle;  ///< "table" or the object's name
+  double t = 0;          ///< s
+  int stage = 0;
+};
+
 struct Run {
   double dt = 0.001;
   std::vector<RunSample> samples;  ///< empty when SimOptions::record_samples is false
@@ -60,6 +71,7 @@ struct Run {
   std::vector<SimEvent> events;      ///< in time order, violations and warnings included
   std::vector<SimEvent> violations;  ///< the failures again, for a quick look
   int warnings = 0;
+  ArmClearance arm_clearance;
   bool ok() const { return violations.empty(); }
 };
 

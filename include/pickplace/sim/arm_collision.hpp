@@ -1,0 +1,150 @@
+#pragma once
+// The arm's collision model and its checks against the table and box-shaped objects, with FCL
+// (the Flexible Collision Library, Debian libfcl-dev 0.7).
+//
+// The model is the chain the studio draws (web/src/scene.js, StudioScene.setArm): for every DH
+// row the piece along a (x of one frame) and the piece along d (z of a joint axis), from the
+// base frame's origin through every frame origin to the flange, then the tool from the flange
+// to the TCP. A piece belongs to the link it is rigid in: link k is the body joint k moves,
+// between joint axis k and joint axis k + 1 (modified DH: row k + 1; standard DH: row k);
+// link 0 is the base up to joint 1's axis (modified DH only), the tool piece is link 6.
+// Pieces shorter than 1 um are dropped. Each piece is a capsule of the link's radius (the
+// rounded ends cover the joints between pieces), except the last piece, which ends at the TCP
+// with a flat face (a cylinder: the flange or the tool face touches the grasped object's top
+// face), and the first piece at the base, flat on its mount (a cylinder).
+//
+// Radius: the joint's `link_radius` in the robot file, otherwise 3 % of the arm's reach
+// (the sum of |a| + |d| over the DH rows), the radius the studio draws its links with; the tool
+// piece 60 % of that (the studio's tool), or joint 6's link_radius. Link 0 takes joint 1's.
+//
+// Exclusions, so that normal use does not count:
+// - the "flange end" (the last piece into the flange and the tool piece) is not checked against
+//   the object being gripped or held (the TCP touches its top face);
+// - the piece at the base is not checked against the table (it is the mount);
+// - a contact counts as a hit only when it is deeper than the tolerance: `table_tolerance` for
+//   the table, `object_tolerance` for objects (faces in contact do not count).
+//
+// The checks: against the table, the height of each piece's lowest point above the table top
+// (exact; FCL 0.7's fcl::distance takes no fcl::Halfspace) and, in contact, fcl::collide with
+// the fcl::Halfspace for the depth; against a box, fcl::distance between the piece (an
+// fcl::Capsule or fcl::Cylinder) and the fcl::Box and, in contact, FCL's signed distance (GJK
+// + EPA) for the depth. A cheap bound first (the piece's bounding box in the box's frame): a
+// pair it puts farther than the cutoff can neither touch nor come closer, so FCL runs only on
+// the near pairs.
+//
+// Use (src/sim/simulator.cpp does this every step; the planner can do it every sample):
+//   ArmCollisionChecker arm(task.robot, task.table_z, task.objects,
+//                           {task.checks.table_clearance, task.checks.support_distance});
+//   arm.setObjectPose(i, X_WG);  // whenever an object moves (held, released)
+//   computeLinkFrames(task.robot, q, frames);
+//   arm.check(frames, {.held = held, .gripped = lined_up}, result);  // result.hits, clearance
+#include <array>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pickplace/core/types.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
+#include "pickplace/program/task.hpp"
+#include "pickplace/robot/robot_model.hpp"
+
+namespace pickplace {
+
+/// One piece of the arm's collision model.
+struct ArmPiece {
+  enum class Shape : std::uint8_t { Capsule, Cylinder };
+  int link = 0;          ///< 0 base, 1..6: the body joint `link` moves
+  int from = 0, to = 0;  ///< indices into ArmCollisionModel::points
+  double radius = 0;     ///< m
+  double length = 0;     ///< m, constant: the links are rigid
+  Shape shape = Shape::Capsule;
+  bool flange_end = false;  ///< ignores the gripped or held object
+  bool base_mount = false;  ///< ignores the table
+};
+
+/// The arm as pieces between points of the chain: [0] the base frame origin, [2i - 1] the corner
+/// of DH row i (between its a and d pieces), [2i] frame i's origin, [13] the TCP.
+class ArmCollisionModel {
+ public:
+  static constexpr int kPoints = 2 * kDof + 2;
+  using Points = std::array<Vector3, kPoints>;
+
+  explicit ArmCollisionModel(const RobotModel& robot);
+
+  /// 3 % of the sum of |a| + |d| over the DH rows (as the studio draws links), m.
+  static double defaultLinkRadius(const RobotModel& robot);
+  /// Link k's radius: the robot file's link_radius, or the default.
+  double linkRadius(int link) const { return link_radius_[static_cast<size_t>(link)]; }
+  const std::vector<ArmPiece>& pieces() const { return pieces_; }
+  /// "link 3 (j3)", "link 0 (base)".
+  std::string linkLabel(int link) const;
+
+  /// The chain's points at a configuration.
+  void points(const LinkFrames& frames, Points& out) const;
+
+ private:
+  std::vector<ArmPiece> pieces_;
+  std::array<double, kDof + 1> link_radius_{};
+  std::array<std::string, kDof + 1> link_names_;
+  std::array<double, kDof> d_{};
+  bool modified_ = true;
+};
+
+struct ArmCheckOptions {
+  double table_tolerance = 1e-6;    ///< m: deeper into the table is a hit
+  double object_tolerance = 0.001;  ///< m: deeper into an object is a hit
+};
+
+/// What the flange end leaves out and how far distances are measured, for one check.
+struct ArmQuery {
+  int held = -1;  ///< the held object: the flange end ignores it
+  /// The object the tool is lined up on (coming down to grip it, or leaving it): likewise.
+  int gripped = -1;
+  /// Pairs farther than this are not measured (the result's clearance then stays above it).
+  double distance_cutoff = std::numeric_limits<double>::infinity();
+};
+
+/// One link in contact with an obstacle deeper than the tolerance.
+struct ArmHit {
+  int link = 0;
+  int object = -1;  ///< -1: the table
+  /// m: the least translation that separates them (FCL's signed distance, GJK + EPA; for the
+  /// table the half-space's contact depth)
+  double penetration = 0;
+};
+
+struct ArmCheckResult {
+  std::vector<ArmHit> hits;  ///< at most one per link and obstacle, deepest piece
+  /// The smallest distance of a checked link-obstacle pair, m (0 in contact), and that pair;
+  /// infinity when every pair lay beyond the cutoff.
+  double clearance = std::numeric_limits<double>::infinity();
+  int clearance_link = -1;
+  int clearance_object = -2;  ///< -1 table, -2 none
+};
+
+/// The model plus the obstacles (table top and boxes), FCL shapes built once.
+class ArmCollisionChecker {
+ public:
+  /// `objects` as in the task file: the grasp frame is the centre of the top face, z into the
+  /// box. The poses are the initial ones; setObjectPose moves them.
+  ArmCollisionChecker(const RobotModel& robot, std::optional<double> table_z,
+                      const std::vector<ObjectSpec>& objects, ArmCheckOptions options = {});
+  ~ArmCollisionChecker();
+  ArmCollisionChecker(ArmCollisionChecker&&) noexcept;
+  ArmCollisionChecker& operator=(ArmCollisionChecker&&) noexcept;
+
+  const ArmCollisionModel& model() const;
+  void setObjectPose(int object, const Pose& X_WG);
+
+  /// The arm at `frames` (computeLinkFrames) against the table and every object.
+  void check(const LinkFrames& frames, const ArmQuery& query, ArmCheckResult& out) const;
+  ArmCheckResult check(const LinkFrames& frames, const ArmQuery& query = {}) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pickplace
