@@ -14,23 +14,26 @@ namespace pickplace::detail {
 
 inline constexpr double kMaxReducible = 1e5;
 
-inline void sincosReduced(double x, double& s, double& c) {
+/// The same operations on a double or on a GCC vector of doubles (two angles per SSE2
+/// register): every step is plain arithmetic, so the lanes give bit-for-bit the scalar result.
+template <class T>
+inline void sincosReducedT(T x, T& s, T& c) {
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kPio2_1 = 1.57079632673412561417e+00;  // first 33 bits of pi/2
   constexpr double kPio2_2 = 6.07710050630396597660e-11;  // next 33 bits
   constexpr double kPio2_3 = 2.02226624879595063154e-21;  // the rest
   constexpr double kShifter = 6755399441055744.0;         // 1.5 * 2^52: rounds to integer
-  const double kd = (x * kTwoOverPi + kShifter) - kShifter;
-  const double r = ((x - kd * kPio2_1) - kd * kPio2_2) - kd * kPio2_3;
-  const double z = r * r;
-  const double sin_r =
+  const T kd = (x * kTwoOverPi + kShifter) - kShifter;
+  const T r = ((x - kd * kPio2_1) - kd * kPio2_2) - kd * kPio2_3;
+  const T z = r * r;
+  const T sin_r =
       r + r * z *
               (-1.66666666666666324348e-01 +
                z * (8.33333333332248946124e-03 +
                     z * (-1.98412698298579493134e-04 +
                          z * (2.75573137070700676789e-06 + z * (-2.50507602534068634195e-08 +
                                                                 z * 1.58969099521155010221e-10)))));
-  const double cos_r =
+  const T cos_r =
       1.0 - 0.5 * z +
       z * z *
           (4.16666666666666019037e-02 +
@@ -42,13 +45,36 @@ inline void sincosReduced(double x, double& s, double& c) {
   // angles vectorises: floor(kd / 4) by the same rounding trick (kd / 4 - 0.375 is never within
   // 0.125 of a half-integer). Then (A, B) = (cos, sin)(m pi / 2), each in {-1, 0, 1}, from the
   // cubic through the four quadrants; the numerators are multiples of 3, so the division is exact.
-  const double m = kd - 4.0 * ((kd * 0.25 - 0.375 + kShifter) - kShifter);
-  const double m1 = m - 1.0;
-  const double A = (3.0 - m - 3.0 * m * m + m * m * m) / 3.0;
-  const double B = (3.0 - m1 - 3.0 * m1 * m1 + m1 * m1 * m1) / 3.0;
+  const T m = kd - 4.0 * ((kd * 0.25 - 0.375 + kShifter) - kShifter);
+  const T m1 = m - 1.0;
+  const T A = (3.0 - m - 3.0 * m * m + m * m * m) / 3.0;
+  const T B = (3.0 - m1 - 3.0 * m1 * m1 + m1 * m1 * m1) / 3.0;
   s = sin_r * A + cos_r * B;
   c = cos_r * A - sin_r * B;
 }
+
+inline void sincosReduced(double x, double& s, double& c) {
+  sincosReducedT<double>(x, s, c);
+}
+
+#if defined(__GNUC__)
+using Double2 = double __attribute__((vector_size(16)));
+/// sin and cos of two angles at once (|x| < kMaxReducible).
+inline void sincosReduced2(double x0, double x1, double& s0, double& c0, double& s1, double& c1) {
+  const Double2 x = {x0, x1};
+  Double2 s, c;
+  sincosReducedT<Double2>(x, s, c);
+  s0 = s[0];
+  s1 = s[1];
+  c0 = c[0];
+  c1 = c[1];
+}
+#else
+inline void sincosReduced2(double x0, double x1, double& s0, double& c0, double& s1, double& c1) {
+  sincosReduced(x0, s0, c0);
+  sincosReduced(x1, s1, c1);
+}
+#endif
 
 inline void sincos(double x, double& s, double& c) {
   if (std::abs(x) < kMaxReducible) {

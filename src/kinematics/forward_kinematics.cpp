@@ -69,10 +69,10 @@ inline void applyRow(const RobotModel& model, int i, double ct, double st, Rotat
   }
 }
 
-// The chain X_B6 composed onto (R, p), with all six sines and cosines taken first.
-template <DhConvention kConvention>
-inline void composeChain(const RobotModel& model, const JointVector& q, Rotation& R, Vector3& p) {
-  std::array<double, kDof> theta{}, s{}, c{};
+// All six sines and cosines of theta = q + offset, two at a time.
+inline void jointSinCos(const RobotModel& model, const JointVector& q, std::array<double, kDof>& s,
+                        std::array<double, kDof>& c) {
+  std::array<double, kDof> theta{};
   bool reducible = true;
   for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
     theta[i] = q[static_cast<Eigen::Index>(i)] + model.packedRow(static_cast<int>(i)).theta_offset;
@@ -80,11 +80,19 @@ inline void composeChain(const RobotModel& model, const JointVector& q, Rotation
   }
   // One range check for all six keeps the sine-cosine loop branch-free.
   if (reducible) {
-    for (size_t i = 0; i < static_cast<size_t>(kDof); ++i)
-      detail::sincosReduced(theta[i], s[i], c[i]);
+    static_assert(kDof % 2 == 0);
+    for (size_t i = 0; i < static_cast<size_t>(kDof); i += 2)
+      detail::sincosReduced2(theta[i], theta[i + 1], s[i], c[i], s[i + 1], c[i + 1]);
   } else {
     for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) detail::sincos(theta[i], s[i], c[i]);
   }
+}
+
+// The chain X_B6 composed onto (R, p), with all six sines and cosines taken first.
+template <DhConvention kConvention>
+inline void composeChain(const RobotModel& model, const JointVector& q, Rotation& R, Vector3& p) {
+  std::array<double, kDof> s{}, c{};
+  jointSinCos(model, q, s, c);
   for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
     applyRow<kConvention>(model.packedRow(static_cast<int>(i)), c[i], s[i], R, p);
   }
@@ -133,10 +141,11 @@ void computeLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames
   out.X_W[0] = model.baseFrame();
   Rotation R = model.baseFrame().linear();
   Vector3 p = model.baseFrame().translation();
+  std::array<double, kDof> sines{}, cosines{};
+  jointSinCos(model, q, sines, cosines);
   for (int i = 0; i < kDof; ++i) {
-    double st = 0, ct = 1;
-    detail::sincos(q[i] + model.packedRow(i).theta_offset, st, ct);
-    applyRow(model, i, ct, st, R, p);
+    const auto k = static_cast<size_t>(i);
+    applyRow(model, i, cosines[k], sines[k], R, p);
     Pose& X = out.X_W[static_cast<size_t>(i) + 1];
     X.linear() = R;
     X.translation() = p;

@@ -34,5 +34,21 @@ TEST(Sincos, ExactAtSpecialAngles) {
   }
 }
 
+TEST(Sincos, PairedGivesBitForBitTheScalarResults) {
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(-50, 50);
+  for (int n = 0; n < 200000; ++n) {
+    const double x0 = n < 17 ? (n - 8) * 1.5707963267948966 : u(rng), x1 = u(rng);
+    double s0 = 0, c0 = 0, s1 = 0, c1 = 0, s = 0, c = 0;
+    detail::sincosReduced2(x0, x1, s0, c0, s1, c1);
+    detail::sincosReduced(x0, s, c);
+    ASSERT_EQ(s0, s) << x0;
+    ASSERT_EQ(c0, c) << x0;
+    detail::sincosReduced(x1, s, c);
+    ASSERT_EQ(s1, s) << x1;
+    ASSERT_EQ(c1, c) << x1;
+  }
+}
+
 }  // namespace
 }  // namespace pickplace
