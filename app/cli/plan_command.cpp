@@ -79,21 +79,6 @@ std::string summary(const Plan& plan) {
   return out;
 }
 
-/// runToJson plus the arm's clearance (sim/arm_collision.hpp): `arm_clearance_m`, the closest
-/// any link came to the table or an object [m] (null with nothing to hit), and where.
-nlohmann::json simulateJson(const Run& run, bool with_samples) {
-  nlohmann::json out = runToJson(run, with_samples);
-  const ArmClearance& c = run.arm_clearance;
-  const bool finite = std::isfinite(c.distance);
-  out["arm_clearance_m"] = finite ? nlohmann::json(c.distance) : nlohmann::json(nullptr);
-  out["arm_clearance_at"] = finite ? nlohmann::json{{"link", c.link},
-                                                    {"obstacle", c.obstacle},
-                                                    {"t", c.t},
-                                                    {"stage", c.stage}}
-                                   : nlohmann::json(nullptr);
-  return out;
-}
-
 std::string runSummary(const Plan& plan, const Run& run) {
   std::string out;
   for (const SimEvent& e : run.events) {
@@ -205,8 +190,8 @@ void addSimulate(CLI::App& app) {
     SimOptions options;
     options.record_samples = args->samples;
     const Run run = simulate(plan, options);
-    const bool stdout_taken = writeOutputs(
-        {{args->json, [&] { return simulateJson(run, args->samples).dump(2) + "\n"; }}});
+    const bool stdout_taken =
+        writeOutputs({{args->json, [&] { return runToJson(run, args->samples).dump(2) + "\n"; }}});
     printSummary(runSummary(plan, run), stdout_taken);
     if (!run.ok()) {
       for (const SimEvent& v : run.violations) std::cerr << "pickplace: " << v.message << "\n";

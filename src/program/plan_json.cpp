@@ -321,6 +321,14 @@ json runToJson(const Run& run, bool with_samples) {
   out["violations"] = violations;
   out["warnings"] = run.warnings;
   out["dt"] = run.dt;
+  // The closest any link came to the table or an object [m] (null with nothing to hit), and
+  // where (sim/arm_collision.hpp).
+  const ArmClearance& c = run.arm_clearance;
+  const bool finite = std::isfinite(c.distance);
+  out["arm_clearance_m"] = finite ? json(c.distance) : json(nullptr);
+  out["arm_clearance_at"] =
+      finite ? json{{"link", c.link}, {"obstacle", c.obstacle}, {"t", c.t}, {"stage", c.stage}}
+             : json(nullptr);
   if (with_samples) {
     json t = json::array(), q = json::array(), tcp = json::array(), gripper = json::array(),
          held = json::array();
