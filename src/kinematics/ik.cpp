@@ -25,15 +25,6 @@ double limitViolation(double v, double lo, double hi) {
   return v < lo ? lo - v : (v > hi ? v - hi : 0.0);
 }
 
-inline int floorInt(double x) {
-  const int t = static_cast<int>(x);
-  return t - (x < t ? 1 : 0);
-}
-inline int ceilInt(double x) {
-  const int t = static_cast<int>(x);
-  return t + (x > t ? 1 : 0);
-}
-
 /// Per joint, what `representatives` needs, worked out once: the raw closed form gives angles
 /// in [-pi, pi], so only a few multiples of 2 pi can land inside the limits, and for the usual
 /// range of exactly one turn around zero the angle itself is the one representative.
@@ -81,9 +72,17 @@ int representativesOfRaw(double q, const JointRange& r, double ref,
   }
   // k with q + 2 pi k inside: [k_lo, k_hi], by integer conversion (libm's ceil and floor are
   // calls; |q| <= pi and finite limits keep the quotients small).
+  // k with q + 2 pi k inside: [k_lo, k_hi], rounded in doubles by the 1.5 * 2^52 shift (libm's
+  // ceil and floor are calls, integer conversions a long chain; |q| <= pi and finite limits
+  // keep the quotients small).
   constexpr double kInvTwoPi = 1 / (2 * kPi);
-  const int k_lo = ceilInt((r.lo - kLimitTolerance - q) * kInvTwoPi);
-  const int k_hi = floorInt((r.hi + kLimitTolerance - q) * kInvTwoPi);
+  constexpr double kShifter = 6755399441055744.0;
+  const auto nearest = [](double x) { return (x + kShifter) - kShifter; };
+  const double x_lo = (r.lo - kLimitTolerance - q) * kInvTwoPi;
+  const double x_hi = (r.hi + kLimitTolerance - q) * kInvTwoPi;
+  const double n_lo = nearest(x_lo), n_hi = nearest(x_hi);
+  const double k_lo = n_lo < x_lo ? n_lo + 1 : n_lo;  // ceil
+  const double k_hi = n_hi > x_hi ? n_hi - 1 : n_hi;  // floor
   if (k_lo > k_hi) {
     // None inside: the one just below lo or just above hi, whichever is nearer to the range.
     inside = false;
@@ -93,15 +92,21 @@ int representativesOfRaw(double q, const JointRange& r, double ref,
   }
   inside = true;
   // Nearest to ref first, then outwards by distance.
-  const int k_ref = std::clamp(floorInt((ref - q) * kInvTwoPi + 0.5), k_lo, k_hi);
-  const int count = std::min(k_hi - k_lo + 1, r.max_reps);
+  const double k_ref = std::clamp(nearest((ref - q) * kInvTwoPi), k_lo, k_hi);
+  const int count = std::min(static_cast<int>(k_hi - k_lo) + 1, r.max_reps);
   out[0] = std::clamp(q + two_pi * k_ref, r.lo, r.hi);
-  int below = k_ref - 1, above = k_ref + 1;
+  double below = k_ref - 1, above = k_ref + 1;
   for (int i = 1; i < count; ++i) {
     const bool take_below =
         above > k_hi ||
         (below >= k_lo && std::abs(q + two_pi * below - ref) <= std::abs(q + two_pi * above - ref));
-    const int k = take_below ? below-- : above++;
+    double k = above;
+    if (take_below) {
+      k = below;
+      below -= 1;
+    } else {
+      above += 1;
+    }
     out[static_cast<size_t>(i)] = std::clamp(q + two_pi * k, r.lo, r.hi);
   }
   return count;
