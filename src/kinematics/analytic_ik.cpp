@@ -32,6 +32,15 @@ inline double wrap(double angle) {
   return angle;
 }
 
+/// The other wrist of a perpendicular wrist, exactly: (q4 + pi, 2 psi5 - q5, q6 + pi).
+inline IkSolution flippedWrist(const IkSolution& sol, double psi5) {
+  IkSolution flip = sol;
+  flip.q[3] = wrap(sol.q[3] + kPi);
+  flip.q[4] = wrap(wrap(2 * psi5) - sol.q[4]);
+  flip.q[5] = wrap(sol.q[5] + kPi);
+  return flip;
+}
+
 inline double signOf(double x) {
   return x < 0 ? -1.0 : 1.0;
 }
@@ -379,11 +388,7 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticI
         if (sol.singularity.wrist < kWristSingularTolerance) {
           solveWristZxz(N, q1, q2, q3, reference, flip, /*flip=*/true);
         } else {
-          // The flipped wrist: (q4 + pi, 2 psi5 - q5, q6 + pi), exactly.
-          flip = sol;
-          flip.q[3] = wrap(sol.q[3] + kPi);
-          flip.q[4] = wrap(wrap(2 * g.psi5) - sol.q[4]);
-          flip.q[5] = wrap(sol.q[5] + kPi);
+          flip = flippedWrist(sol, g.psi5);
         }
         flip.branch = branchFromIndex(index + 1);
         flip.singularity.shoulder = S;
@@ -455,12 +460,8 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticI
         ++out.valid_count;
 
         if (wrist == 0 && g.perpendicular_wrist && !singular) {
-          // The flipped wrist: (q4 + pi, 2 psi5 - q5, q6 + pi), exactly.
           IkSolution& flip = out.solutions[static_cast<size_t>(index + 1)];
-          flip = sol;
-          flip.q[3] = wrap(q4 + kPi);
-          flip.q[4] = wrap(wrap(2 * g.psi5) - q5);
-          flip.q[5] = wrap(q6 + kPi);
+          flip = flippedWrist(sol, g.psi5);
           flip.branch = branchFromIndex(index + 1);
           out.valid[static_cast<size_t>(index + 1)] = true;
           ++out.valid_count;
