@@ -203,6 +203,103 @@ Pose approachPose(const Pose& X_WT, double distance) {
   return X;
 }
 
+// 5. The final check, between the knots too. The re-timing bounds every joint at the knots
+// (kRetimeMargin to spare); between them the interpolant and the time law can ask a little
+// more (up to 4.5 % of an acceleration limit was seen). The final law is evaluated at every
+// knot from both sides and, in intervals near a limit or changing fast, at kCheckPoints points
+// per sample period, bisected where neighbours differ; anything above kCheckedFraction of a limit
+// slows the whole line down uniformly: t -> s t divides velocities by s and accelerations by s^2.
+void CartesianMove::checkBetweenKnots(const JointVector& v_lim, const JointVector& a_lim,
+                                      double sample_period) {
+  double worst_v = 0, worst_a = 0;
+  const auto record = [&](const JointVector& qd, const JointVector& qdd, double& rv, double& ra) {
+    rv = qd.cwiseAbs().cwiseQuotient(v_lim).maxCoeff();
+    ra = qdd.cwiseAbs().cwiseQuotient(a_lim).maxCoeff();
+    worst_v = std::max(worst_v, rv);
+    worst_a = std::max(worst_a, ra);
+  };
+  // At a knot the interpolant's dq/dsigma and d2q/dsigma2 are the knot's own: only the time
+  // law needs evaluating, on either side of the knot.
+  const auto atKnot = [&](size_t k, double t, double& rv, double& ra) {
+    const ProfileState p = pathAtUnstretched(t);
+    const Knot& knot = knots_[k];
+    record(knot.dq * p.velocity, knot.dq * p.acceleration + knot.ddq * p.velocity * p.velocity, rv,
+           ra);
+  };
+  // Inside the interval from knot k - 1 to knot k (no search: the interval is known).
+  const auto inside = [&](size_t k, double t) {
+    const ProfileState p = pathAtUnstretched(t);
+    const Knot& a = knots_[k - 1];
+    const Knot& b = knots_[k];
+    const double h = b.sigma - a.sigma;
+    const double u = std::clamp((p.position - a.sigma) / h, 0.0, 1.0);
+    const Hermite H =
+        hermite(u, a.q, a.dq * h, a.ddq * h * h, b.q, b.dq * h, b.ddq * h * h, kRates);
+    const JointVector q1 = H.dp / h, q2 = H.ddp / (h * h);
+    double rv = 0, ra = 0;
+    record(q1 * p.velocity, q1 * p.acceleration + q2 * p.velocity * p.velocity, rv, ra);
+    return std::max(rv, ra);
+  };
+  const auto knotTime = [&](size_t k) {
+    return time_knots_.empty() ? knots_[k].t_nominal : time_knots_[k];
+  };
+  // Per interval: the value at its start, the left limit at its end (the re-timed path
+  // acceleration jumps at the knots) and, when near a limit or changing, points inside.
+  const size_t N = knots_.size();
+  struct Piece {
+    double ta, fa, tb, fb;
+    int depth;
+  };
+  std::vector<Piece> pieces;
+  pieces.reserve(2 * kRefineDepth + 2);
+  double start_v = 0, start_a = 0;
+  atKnot(0, 0, start_v, start_a);
+  for (size_t k = 1; k < N; ++k) {
+    const double t0 = knotTime(k - 1), t1 = k + 1 == N ? duration_ : knotTime(k);
+    double end_v = 0, end_a = 0;
+    atKnot(k, t1 - 1e-9 * (t1 - t0), end_v, end_a);
+    const bool hot = std::max({start_v, start_a, end_v, end_a}) > kHotFraction ||
+                     std::abs(end_v - start_v) > kHotChange ||
+                     std::abs(end_a - start_a) > kHotChange;
+    if (hot) {
+      // kCheckPoints per sample period: the slow ends of a line can leave one interval that
+      // lasts many periods.
+      const int points = std::max(
+          kCheckPoints, static_cast<int>(std::ceil((t1 - t0) / sample_period * kCheckPoints)));
+      // Where neighbouring points differ by more than kRefineChange (a steep or spiky demand,
+      // next to a singularity), bisect further: a narrow peak is not missed between them.
+      double ta = t0, fa = std::max(start_v, start_a);
+      for (int j = 1; j <= points; ++j) {
+        const double tb = j == points ? t1 : t0 + (t1 - t0) * j / points;
+        const double fb = j == points ? std::max(end_v, end_a) : inside(k, tb);
+        pieces.clear();
+        pieces.push_back({ta, fa, tb, fb, 0});
+        while (!pieces.empty()) {
+          const Piece piece = pieces.back();
+          pieces.pop_back();
+          if (std::abs(piece.fb - piece.fa) <= kRefineChange || piece.depth >= kRefineDepth)
+            continue;
+          const double tm = 0.5 * (piece.ta + piece.tb), fm = inside(k, tm);
+          pieces.push_back({piece.ta, piece.fa, tm, fm, piece.depth + 1});
+          pieces.push_back({tm, fm, piece.tb, piece.fb, piece.depth + 1});
+        }
+        ta = tb;
+        fa = fb;
+      }
+    }
+    atKnot(k, t1, start_v, start_a);
+  }
+  const double s =
+      std::max({1.0, worst_v / kCheckedFraction, std::sqrt(worst_a / kCheckedFraction)});
+  if (s > 1) {
+    stretch_ = s;
+    warnings_.push_back(fmt::format(
+        "lin slowed down uniformly by {:.3f} % ({:.6f} s instead of {:.6f} s) to keep every "
+        "joint within its velocity and acceleration limits between the samples",
+        (s - 1) * 100, duration_ * s, duration_));
+  }
+}
+
 // --- planning ----------------------------------------------------------------------------------
 
 Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver& ik,
@@ -511,104 +608,6 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   }
   m.ik_solves_ = solves;
 
-  // 5. The final check, between the knots too. The re-timing bounds every joint at the knots
-  // (kRetimeMargin to spare); between them the interpolant and the time law can ask a little
-  // more (up to 4.5 % of an acceleration limit was seen). The final law is evaluated at every
-  // knot and, in intervals near a limit or changing fast, at kCheckPoints - 1 points inside;
-  // anything above kCheckedFraction of a limit slows the whole line down uniformly: t -> s t
-  // divides velocities by s and accelerations by s^2.
-  auto checkBetweenKnots = [&]() {
-    const JointVector v_lim = model.maxVelocities() * r.joint_limit_fraction;
-    const JointVector a_lim = model.maxAccelerations() * r.joint_limit_fraction;
-    double worst_v = 0, worst_a = 0;
-    const auto record = [&](const JointVector& qd, const JointVector& qdd, double& rv, double& ra) {
-      rv = qd.cwiseAbs().cwiseQuotient(v_lim).maxCoeff();
-      ra = qdd.cwiseAbs().cwiseQuotient(a_lim).maxCoeff();
-      worst_v = std::max(worst_v, rv);
-      worst_a = std::max(worst_a, ra);
-    };
-    // At a knot the interpolant's dq/dsigma and d2q/dsigma2 are the knot's own: only the time
-    // law needs evaluating, on either side of the knot.
-    const auto atKnot = [&](size_t k, double t, double& rv, double& ra) {
-      const ProfileState p = m.pathAtUnstretched(t);
-      const Knot& knot = m.knots_[k];
-      record(knot.dq * p.velocity, knot.dq * p.acceleration + knot.ddq * p.velocity * p.velocity,
-             rv, ra);
-    };
-    // Inside the interval from knot k - 1 to knot k (no search: the interval is known).
-    const auto inside = [&](size_t k, double t) {
-      const ProfileState p = m.pathAtUnstretched(t);
-      const Knot& a = m.knots_[k - 1];
-      const Knot& b = m.knots_[k];
-      const double h = b.sigma - a.sigma;
-      const double u = std::clamp((p.position - a.sigma) / h, 0.0, 1.0);
-      const Hermite H =
-          hermite(u, a.q, a.dq * h, a.ddq * h * h, b.q, b.dq * h, b.ddq * h * h, kRates);
-      const JointVector q1 = H.dp / h, q2 = H.ddp / (h * h);
-      double rv = 0, ra = 0;
-      record(q1 * p.velocity, q1 * p.acceleration + q2 * p.velocity * p.velocity, rv, ra);
-      return std::max(rv, ra);
-    };
-    const auto knotTime = [&](size_t k) {
-      return m.time_knots_.empty() ? m.knots_[k].t_nominal : m.time_knots_[k];
-    };
-    // Per interval: the value at its start, the left limit at its end (the re-timed path
-    // acceleration jumps at the knots) and, when near a limit or changing, points inside.
-    const size_t N = m.knots_.size();
-    struct Piece {
-      double ta, fa, tb, fb;
-      int depth;
-    };
-    std::vector<Piece> pieces;
-    pieces.reserve(2 * kRefineDepth + 2);
-    double start_v = 0, start_a = 0;
-    atKnot(0, 0, start_v, start_a);
-    for (size_t k = 1; k < N; ++k) {
-      const double t0 = knotTime(k - 1), t1 = k + 1 == N ? m.duration_ : knotTime(k);
-      double end_v = 0, end_a = 0;
-      atKnot(k, t1 - 1e-9 * (t1 - t0), end_v, end_a);
-      const bool hot = std::max({start_v, start_a, end_v, end_a}) > kHotFraction ||
-                       std::abs(end_v - start_v) > kHotChange ||
-                       std::abs(end_a - start_a) > kHotChange;
-      if (hot) {
-        // kCheckPoints per sample period: the slow ends of a line can leave one interval that
-        // lasts many periods.
-        const int points = std::max(
-            kCheckPoints, static_cast<int>(std::ceil((t1 - t0) / r.sample_period * kCheckPoints)));
-        // Where neighbouring points differ by more than kRefineChange (a steep or spiky demand,
-        // next to a singularity), bisect further: a narrow peak is not missed between them.
-        double ta = t0, fa = std::max(start_v, start_a);
-        for (int j = 1; j <= points; ++j) {
-          const double tb = j == points ? t1 : t0 + (t1 - t0) * j / points;
-          const double fb = j == points ? std::max(end_v, end_a) : inside(k, tb);
-          pieces.clear();
-          pieces.push_back({ta, fa, tb, fb, 0});
-          while (!pieces.empty()) {
-            const Piece piece = pieces.back();
-            pieces.pop_back();
-            if (std::abs(piece.fb - piece.fa) <= kRefineChange || piece.depth >= kRefineDepth)
-              continue;
-            const double tm = 0.5 * (piece.ta + piece.tb), fm = inside(k, tm);
-            pieces.push_back({piece.ta, piece.fa, tm, fm, piece.depth + 1});
-            pieces.push_back({tm, fm, piece.tb, piece.fb, piece.depth + 1});
-          }
-          ta = tb;
-          fa = fb;
-        }
-      }
-      atKnot(k, t1, start_v, start_a);
-    }
-    const double s =
-        std::max({1.0, worst_v / kCheckedFraction, std::sqrt(worst_a / kCheckedFraction)});
-    if (s > 1) {
-      m.stretch_ = s;
-      m.warnings_.push_back(fmt::format(
-          "lin slowed down uniformly by {:.3f} % ({:.6f} s instead of {:.6f} s) to keep every "
-          "joint within its velocity and acceleration limits between the samples",
-          (s - 1) * 100, m.duration_ * s, m.duration_));
-    }
-  };
-
   // 4. Joint limits under the nominal timing.
   JointVector vmax = model.maxVelocities() * r.joint_limit_fraction;
   JointVector amax = model.maxAccelerations() * r.joint_limit_fraction;
@@ -623,7 +622,8 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   }
   if (!over) {
     m.duration_ = T_nominal;
-    checkBetweenKnots();
+    m.checkBetweenKnots(model.maxVelocities() * r.joint_limit_fraction,
+                        model.maxAccelerations() * r.joint_limit_fraction, r.sample_period);
     return m;
   }
 
@@ -739,7 +739,8 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
     m.warnings_.push_back(
         "lin: the re-timed line is acceleration-limited; the jerk limit of the scurve profile "
         "is not kept where it slows down");
-  checkBetweenKnots();
+  m.checkBetweenKnots(model.maxVelocities() * r.joint_limit_fraction,
+                      model.maxAccelerations() * r.joint_limit_fraction, r.sample_period);
   return m;
 }
 

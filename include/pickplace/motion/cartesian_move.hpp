@@ -90,6 +90,9 @@ class CartesianMove {
  private:
   friend Result<CartesianMove> planCartesianMove(const RobotModel&, const IkSolver&,
                                                  const CartesianMoveRequest&, CartesianFailure*);
+  /// Step 5 of planning: the final law at and between the knots against the joint limits
+  /// [rad/s, rad/s^2]; sets stretch_ (and a warning) where anything is over.
+  void checkBetweenKnots(const JointVector& v_lim, const JointVector& a_lim, double sample_period);
   /// The law before the uniform stretch: t in [0, duration_].
   JointState atUnstretched(double t) const;
   ProfileState pathAtUnstretched(double t) const;
