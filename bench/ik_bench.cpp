@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "kdl_chain.hpp"
+#include "kinematics/analytic_ik_lanes.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/io/robot_file.hpp"
 #include "pickplace/kinematics/analytic_ik.hpp"
@@ -116,6 +117,36 @@ void BM_Ik_Analytic_Branches(benchmark::State& state, const std::string& robot) 
 }
 BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, seed6r, std::string("seed6r"));
 BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, puma560, std::string("puma560"));
+
+/// The same with the lane kernel for the baseline instruction set (SSE2), as on a processor
+/// without AVX2 and FMA.
+void BM_Ik_Analytic_Branches_Baseline(benchmark::State& state, const std::string& robot) {
+  const Problem& p = problem(robot);
+  const AnalyticIk solver = *AnalyticIk::create(p.model);
+  AnalyticIkSolutions out;
+  size_t i = 0;
+  for (auto _ : state) {
+    solver.solveWith(&detail::solveIkLanesBaseline, p.poses[i % kPoses], p.seeds[i % kPoses], out);
+    benchmark::DoNotOptimize(out);
+    ++i;
+  }
+}
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches_Baseline, seed6r, std::string("seed6r"));
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches_Baseline, puma560, std::string("puma560"));
+
+/// The general path alone (one branch after the other), which singular poses take.
+void BM_Ik_Analytic_Branches_General(benchmark::State& state, const std::string& robot) {
+  const Problem& p = problem(robot);
+  const AnalyticIk solver = *AnalyticIk::create(p.model);
+  AnalyticIkSolutions out;
+  size_t i = 0;
+  for (auto _ : state) {
+    solver.solveGeneral(p.poses[i % kPoses], p.seeds[i % kPoses], out);
+    benchmark::DoNotOptimize(out);
+    ++i;
+  }
+}
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches_General, seed6r, std::string("seed6r"));
 
 void BM_Ik_Nearest(benchmark::State& state, const std::string& robot) {
   const Problem& p = problem(robot);

@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "core/lanes.hpp"
+
 namespace pickplace::detail {
 
 inline constexpr double kMaxReducible = 1e5;
@@ -57,8 +59,7 @@ inline void sincosReduced(double x, double& s, double& c) {
   sincosReducedT<double>(x, s, c);
 }
 
-#if defined(__GNUC__)
-using Double2 = double __attribute__((vector_size(16)));
+#if defined(PICKPLACE_LANES)
 /// sin and cos of two angles at once (|x| < kMaxReducible).
 inline void sincosReduced2(double x0, double x1, double& s0, double& c0, double& s1, double& c1) {
   const Double2 x = {x0, x1};

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "core/atan2.hpp"
+#include "kinematics/analytic_ik_lanes.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 
@@ -179,6 +180,9 @@ Result<AnalyticIk> AnalyticIk::create(const RobotModel& model) {
       g.Zt = Z.transpose();
       g.Ct = E.transpose() * Z;
       g.H = g.R_home.transpose() * E * K;
+#if defined(PICKPLACE_LANES)
+      solver.lane_kernel_ = detail::bestIkLaneKernel();
+#endif
     }
   }
   return solver;
@@ -221,8 +225,84 @@ void AnalyticIk::solveWristZxz(const Rotation& N, double q1, double q2, double q
   sol.singularity.wrist = sb_abs;
 }
 
+namespace {
+
+/// The lane path (analytic_ik_lanes.hpp): false when the pose is not regular, for solveGeneral.
+bool solveRegular(const AnalyticIkGeometry& g, detail::IkLaneKernel kernel, const Pose& X_BF,
+                  AnalyticIkSolutions& out) {
+  const Rotation R = X_BF.linear();
+  const Vector3 r = X_BF.translation() + R * g.c_F - g.o1;
+  detail::IkLaneInput in;
+  in.alpha1 = g.u.dot(r);
+  in.alpha2 = g.f.dot(r);
+  in.h = g.z1.dot(r);
+  const double rho2 = in.alpha1 * in.alpha1 + in.alpha2 * in.alpha2;
+  if (rho2 < kShoulderSingularTolerance * kShoulderSingularTolerance) return false;
+  const double rho = std::sqrt(rho2);
+  const double S2 = (rho - std::abs(g.beta)) * (rho + std::abs(g.beta));
+  if (S2 < 0) return false;
+  in.S = std::sqrt(S2);
+  in.inv_rho2 = 1 / rho2;
+  const Vector3 q0 = g.Zt * (R * g.H.col(0)), q2 = g.Zt * (R * g.H.col(2));
+  in.Q_col0 = {q0.x(), q0.y(), q0.z()};
+  in.Q_col2 = {q2.x(), q2.y(), q2.z()};
+  detail::IkLaneOutput lanes;
+  kernel(g, in, lanes);
+  if (!lanes.regular || lanes.reached == 0) return false;
+
+  out.valid_count = 0;
+  out.failure = IkFailure::None;
+  out.reach_bound = ReachBound::None;
+  out.out_of_reach_by = 0;
+  for (size_t l = 0; l < static_cast<size_t>(detail::kIkLanes); ++l) {
+    const bool reached = (lanes.reached >> l & 1) != 0;
+    out.valid[2 * l] = out.valid[2 * l + 1] = reached;
+    if (!reached) continue;
+    out.valid_count += 2;
+    for (size_t w = 0; w < 2; ++w) {
+      IkSolution& sol = out.solutions[2 * l + w];
+      const auto* wrist = w == 0 ? &lanes.q[3] : &lanes.q_flip[0];
+      sol.q << lanes.q[0][l], lanes.q[1][l], lanes.q[2][l], wrist[0][l], wrist[1][l], wrist[2][l];
+      sol.branch = branchFromIndex(static_cast<int>(2 * l + w));
+      sol.within_limits = false;
+      sol.has_branch = true;
+      sol.singularity.wrist = lanes.wrist[l];
+      sol.singularity.shoulder = in.S;
+      sol.singularity.elbow = lanes.elbow[l];
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out,
                        int only_branch) const {
+  if (lane_kernel_ != nullptr && solveRegular(g_, lane_kernel_, X_BF, out)) {
+    // One branch wanted: the lanes solve all four arm solutions at the cost of about one, so
+    // keep the two of its shoulder and elbow (the same numbers as the full solve).
+    if (only_branch >= 0 && only_branch < kIkBranches) {
+      out.valid_count = 0;
+      for (int i = 0; i < kIkBranches; ++i) {
+        auto& valid = out.valid[static_cast<size_t>(i)];
+        valid = valid && i / 2 == only_branch / 2;
+        out.valid_count += valid ? 1 : 0;
+      }
+      if (out.valid_count == 0) solveGeneral(X_BF, reference, out, only_branch);
+    }
+    return;
+  }
+  solveGeneral(X_BF, reference, out, only_branch);
+}
+
+void AnalyticIk::solveWith(detail::IkLaneKernel kernel, const Pose& X_BF,
+                           const JointVector& reference, AnalyticIkSolutions& out) const {
+  if (g_.zxz_wrist && solveRegular(g_, kernel, X_BF, out)) return;
+  solveGeneral(X_BF, reference, out);
+}
+
+void AnalyticIk::solveGeneral(const Pose& X_BF, const JointVector& reference,
+                              AnalyticIkSolutions& out, int only_branch) const {
   const bool all = only_branch < 0 || only_branch >= kIkBranches;
   const int only_shoulder = all ? -1 : only_branch / 4,
             only_elbow = all ? -1 : (only_branch / 2) % 2;

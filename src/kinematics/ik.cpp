@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <optional>
 #include <random>
 
+#include "kinematics/joint_representatives.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/analytic_ik.hpp"
@@ -18,98 +20,8 @@
 namespace pickplace {
 namespace {
 
-constexpr double kLimitTolerance = 1e-9;  // rad: round-off at a limit still counts as inside
-constexpr int kMaxRepresentatives = 3;
-
 double limitViolation(double v, double lo, double hi) {
   return v < lo ? lo - v : (v > hi ? v - hi : 0.0);
-}
-
-/// Per joint, what `representatives` needs, worked out once: the raw closed form gives angles
-/// in [-pi, pi], so only a few multiples of 2 pi can land inside the limits, and for the usual
-/// range of exactly one turn around zero the angle itself is the one representative.
-struct JointRange {
-  double lo = 0, hi = 0;
-  bool one_turn_around_zero = false;  ///< lo <= -pi and hi >= pi and hi - lo <= 2 pi
-  bool narrow = false;                ///< hi - lo < 2 pi: at most one representative
-  int max_reps = 1;
-};
-
-JointRange jointRange(const JointLimits& lim) {
-  JointRange r;
-  r.lo = lim.min;
-  r.hi = lim.max;
-  const double two_pi = 2 * kPi;
-  const bool wide = lim.max - lim.min > two_pi + kLimitTolerance;
-  r.max_reps = wide ? kMaxRepresentatives : 1;
-  r.one_turn_around_zero = !wide && lim.min <= -kPi && lim.max >= kPi;
-  r.narrow = lim.max - lim.min < two_pi - 4 * kLimitTolerance;
-  return r;
-}
-
-/// The values q + 2 pi k within [lo, hi] for an angle q in [-pi, pi] (up to max_reps, nearest
-/// to ref first; a range of one turn or less holds one: -pi and +pi at its ends are the same
-/// angle); when none is, the single value nearest to the range. Returns how many; `inside`
-/// says which case. No libm rounding call.
-int representativesOfRaw(double q, const JointRange& r, double ref,
-                         std::array<double, kMaxRepresentatives>& out, bool& inside) {
-  const double two_pi = 2 * kPi;
-  if (r.one_turn_around_zero) {
-    inside = true;
-    // At +-pi both ends are the same angle: take the one nearer to ref.
-    if (std::abs(q) > kPi - kLimitTolerance && (q > 0) != (ref > 0)) {
-      const double other = q > 0 ? q - two_pi : q + two_pi;
-      if (other >= r.lo - kLimitTolerance && other <= r.hi + kLimitTolerance) q = other;
-    }
-    out[0] = std::clamp(q, r.lo, r.hi);
-    return 1;
-  }
-  if (r.narrow && q >= r.lo - kLimitTolerance && q <= r.hi + kLimitTolerance) {
-    // A range shorter than a turn holds at most one representative: this one.
-    inside = true;
-    out[0] = std::clamp(q, r.lo, r.hi);
-    return 1;
-  }
-  // k with q + 2 pi k inside: [k_lo, k_hi], by integer conversion (libm's ceil and floor are
-  // calls; |q| <= pi and finite limits keep the quotients small).
-  // k with q + 2 pi k inside: [k_lo, k_hi], rounded in doubles by the 1.5 * 2^52 shift (libm's
-  // ceil and floor are calls, integer conversions a long chain; |q| <= pi and finite limits
-  // keep the quotients small).
-  constexpr double kInvTwoPi = 1 / (2 * kPi);
-  constexpr double kShifter = 6755399441055744.0;
-  const auto nearest = [](double x) { return (x + kShifter) - kShifter; };
-  const double x_lo = (r.lo - kLimitTolerance - q) * kInvTwoPi;
-  const double x_hi = (r.hi + kLimitTolerance - q) * kInvTwoPi;
-  const double n_lo = nearest(x_lo), n_hi = nearest(x_hi);
-  const double k_lo = n_lo < x_lo ? n_lo + 1 : n_lo;  // ceil
-  const double k_hi = n_hi > x_hi ? n_hi - 1 : n_hi;  // floor
-  if (k_lo > k_hi) {
-    // None inside: the one just below lo or just above hi, whichever is nearer to the range.
-    inside = false;
-    const double below_lo = q + two_pi * (k_lo - 1), above_hi = q + two_pi * (k_hi + 1);
-    out[0] = r.lo - below_lo <= above_hi - r.hi ? below_lo : above_hi;
-    return 1;
-  }
-  inside = true;
-  // Nearest to ref first, then outwards by distance.
-  const double k_ref = std::clamp(nearest((ref - q) * kInvTwoPi), k_lo, k_hi);
-  const int count = std::min(static_cast<int>(k_hi - k_lo) + 1, r.max_reps);
-  out[0] = std::clamp(q + two_pi * k_ref, r.lo, r.hi);
-  double below = k_ref - 1, above = k_ref + 1;
-  for (int i = 1; i < count; ++i) {
-    const bool take_below =
-        above > k_hi ||
-        (below >= k_lo && std::abs(q + two_pi * below - ref) <= std::abs(q + two_pi * above - ref));
-    double k = above;
-    if (take_below) {
-      k = below;
-      below -= 1;
-    } else {
-      above += 1;
-    }
-    out[static_cast<size_t>(i)] = std::clamp(q + two_pi * k, r.lo, r.hi);
-  }
-  return count;
 }
 
 }  // namespace
@@ -149,6 +61,36 @@ const IkSolution* nearestSolution(const IkResult& result, const JointVector& ref
     }
   }
   return best;
+}
+
+IkResult::IkResult(const IkResult& other) {
+  *this = other;
+}
+
+IkResult& IkResult::operator=(const IkResult& other) {
+  if (this == &other) return *this;
+  for (int i = 0; i < other.count; ++i) {
+    new (&solutions[static_cast<size_t>(i)]) IkSolution(other.solutions[static_cast<size_t>(i)]);
+  }
+  count = other.count;
+  failure = other.failure;
+  out_of_reach_by = other.out_of_reach_by;
+  iterations = other.iterations;
+  position_error = other.position_error;
+  orientation_error = other.orientation_error;
+  analytic = other.analytic;
+  reach_bound = other.reach_bound;
+  invalid_reason = other.invalid_reason;
+  rotation_error = other.rotation_error;
+  limit_joint = other.limit_joint;
+  limit_violation = other.limit_violation;
+  restarts = other.restarts;
+  truncated = other.truncated;
+  return *this;
+}
+
+IkSolution& IkResult::add(const IkSolution& s) {
+  return *new (&solutions[static_cast<size_t>(count++)]) IkSolution(s);
 }
 
 std::string IkResult::describe() const {
@@ -216,14 +158,15 @@ struct IkSolver::Impl {
   std::string why_not;
   Pose X_BW, X_TF;
   bool base_is_identity = false, tool_is_identity = false;
-  std::array<JointRange, kDof> ranges;
+  std::array<detail::JointRange, kDof> ranges;
 
   Impl(const RobotModel& m, const IkOptions& o) : model(m), options(o) {
     X_BW = model.baseFrame().inverse(Eigen::Isometry);
     X_TF = model.toolFrame().inverse(Eigen::Isometry);
     base_is_identity = X_BW.matrix() == Eigen::Matrix4d::Identity();
     tool_is_identity = X_TF.matrix() == Eigen::Matrix4d::Identity();
-    for (int j = 0; j < kDof; ++j) ranges[static_cast<size_t>(j)] = jointRange(model.limits(j));
+    for (int j = 0; j < kDof; ++j)
+      ranges[static_cast<size_t>(j)] = detail::jointRange(model.limits(j));
     if (options.force_numeric) {
       why_not = "the numeric solver was requested";
       return;
@@ -268,61 +211,56 @@ struct IkSolver::Impl {
       out.out_of_reach_by = raw.out_of_reach_by;
       return;
     }
-    // Per branch and joint: the representatives within the limits. First pass: the one nearest
-    // to the reference per joint (every branch once); second pass: the other combinations.
-    // A joint whose range is one turn around zero is its own representative (raw angles are in
-    // [-pi, pi]) unless it sits at +-pi: most joints of most arms cost one comparison.
-    std::array<std::array<std::array<double, kMaxRepresentatives>, kDof>, kIkBranches> reps;
-    std::array<std::array<int, kDof>, kIkBranches> nreps;
-    std::array<bool, kIkBranches> inside{}, several{};
+    // Per joint, the representatives of all 8 branches at once. First pass: the one nearest to
+    // the reference per joint (every branch once); second pass: the other combinations.
+    std::array<double, kIkBranches> angles{};
+    std::array<detail::Representatives, kDof> reps;
+    for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
+      const auto ji = static_cast<Eigen::Index>(j);
+      for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
+        angles[b] = raw.valid[b] ? raw.solutions[b].q[ji] : 0.0;
+      }
+      detail::representatives(angles, ranges[j], reference[ji], reps[j]);
+    }
     double best_violation = INFINITY;
+    bool any_inside = false;
+    std::array<bool, kIkBranches> several{};
     for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
       if (!raw.valid[b]) continue;
-      if (out.count >= kMaxIkSolutions) {
-        out.truncated = true;
-        break;
-      }
-      IkSolution& sol = out.solutions[static_cast<size_t>(out.count++)];
-      sol = raw.solutions[b];
-      inside[b] = true;
-      double violation = 0;
+      IkSolution& sol = out.add(raw.solutions[b]);
+      bool inside = true;
+      double violation = 0, worst = 0;
       int worst_joint = -1;
-      double worst = 0;
-      for (int j = 0; j < kDof; ++j) {
-        const auto ji = static_cast<size_t>(j);
-        const JointRange& range = ranges[ji];
-        nreps[b][ji] = 1;
-        reps[b][ji][0] = sol.q[j];
-        if (range.one_turn_around_zero && std::abs(sol.q[j]) < kPi - kLimitTolerance) continue;
-        bool in = false;
-        nreps[b][ji] = representativesOfRaw(sol.q[j], range, reference[j], reps[b][ji], in);
-        sol.q[j] = reps[b][ji][0];
-        several[b] = several[b] || nreps[b][ji] > 1;
-        if (!in) {
-          inside[b] = false;
-          const double v = limitViolation(sol.q[j], range.lo, range.hi);
-          violation += v;
-          if (v > worst) {
-            worst = v;
-            worst_joint = j;
-          }
+      for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
+        const auto ji = static_cast<Eigen::Index>(j);
+        sol.q[ji] = reps[j].value[0][b];
+        several[b] = several[b] || reps[j].count[b] > 1;
+        if ((reps[j].inside >> b & 1) != 0) continue;
+        inside = false;
+        const double v = limitViolation(sol.q[ji], ranges[j].lo, ranges[j].hi);
+        violation += v;
+        if (v > worst) {
+          worst = v;
+          worst_joint = static_cast<int>(j);
         }
       }
-      sol.within_limits = inside[b];
-      if (!inside[b] && violation < best_violation) {
+      sol.within_limits = inside;
+      any_inside = any_inside || inside;
+      several[b] = several[b] && inside;
+      if (!inside && violation < best_violation) {
         best_violation = violation;
         out.limit_joint = worst_joint;
         out.limit_violation = worst;
       }
     }
     for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
-      if (!raw.valid[b] || !inside[b] || !several[b]) continue;
+      if (!several[b]) continue;
       std::array<int, kDof> pick{};
       // Mixed-radix count over the representatives, skipping the all-first combination.
       while (true) {
         size_t j = 0;
         while (j < static_cast<size_t>(kDof)) {
-          if (++pick[j] < nreps[b][j]) break;
+          if (++pick[j] < reps[j].count[b]) break;
           pick[j] = 0;
           ++j;
         }
@@ -331,16 +269,13 @@ struct IkSolver::Impl {
           out.truncated = true;
           break;
         }
-        IkSolution& sol = out.solutions[static_cast<size_t>(out.count++)];
-        sol = raw.solutions[b];
+        IkSolution& sol = out.add(raw.solutions[b]);
         for (size_t k = 0; k < static_cast<size_t>(kDof); ++k) {
-          sol.q[static_cast<Eigen::Index>(k)] = reps[b][k][static_cast<size_t>(pick[k])];
+          sol.q[static_cast<Eigen::Index>(k)] = reps[k].value[static_cast<size_t>(pick[k])][b];
         }
         sol.within_limits = true;
       }
     }
-    bool any_inside = false;
-    for (const IkSolution& s : out) any_inside = any_inside || s.within_limits;
     if (!any_inside) out.failure = IkFailure::OutsideLimits;
   }
 
@@ -385,7 +320,7 @@ struct IkSolver::Impl {
       bool duplicate = false;
       for (const IkSolution& s : out) duplicate = duplicate || (s.q - r.q).norm() < 1e-6;
       if (duplicate) continue;
-      IkSolution& sol = out.solutions[static_cast<size_t>(out.count++)];
+      IkSolution& sol = out.add(IkSolution{});
       sol.q = r.q;
       sol.has_branch = false;
       sol.within_limits = model.withinLimits(r.q);

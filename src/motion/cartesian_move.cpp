@@ -439,7 +439,14 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
         for (int i = 0; i < kDof; ++i) {
           // The 2 pi representative nearest to the previous knot; another one within the
           // limits would be a 2 pi jump, so a nearest one outside them ends the line.
-          const double q = sol.q[i] + 2 * kPi * std::round((reference[i] - sol.q[i]) / (2 * kPi));
+          double q = sol.q[i] + 2 * kPi * std::round((reference[i] - sol.q[i]) / (2 * kPi));
+          // A joint that jumps anyway (half a turn at a wrist singularity) is not stopped by
+          // its limit: take the representative within them and let the continuity check below
+          // name the jump, whichever way the rounding put the jump.
+          const double other = q < q_min[i] ? q + 2 * kPi : q - 2 * kPi;
+          if ((q < q_min[i] || q > q_max[i]) && std::abs(q - reference[i]) > kPi / 2 &&
+              other >= q_min[i] && other <= q_max[i])
+            q = other;
           if (q < q_min[i] || q > q_max[i])
             return fail(
                 fmt::format("joint {} reaches its limit ({:.2f} deg, range [{:.1f}, "

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "kinematics/analytic_ik_lanes.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/analytic_ik.hpp"
@@ -256,6 +257,67 @@ TEST(AnalyticIk, OneBranchEqualsThatBranchOfTheFullSolve) {
         }
       }
     }
+  }
+}
+
+/// The lane path (four arm solutions at once; baseline and AVX2 kernels) against the general
+/// one, branch by branch, on random poses and on poses moved in or out so that some arm
+/// solutions are out of reach. FMA in the AVX2 kernel changes the rounding, hence 1e-12 (more next
+/// to a singularity), and angles are compared modulo 2 pi (-pi and pi are the same angle).
+TEST(AnalyticIk, LanePathAgreesWithTheGeneralPath) {
+  std::vector<std::pair<const char*, detail::IkLaneKernel>> kernels = {
+      {"baseline", &detail::solveIkLanesBaseline}};
+  if (detail::cpuHasAvx2Fma()) kernels.emplace_back("avx2", detail::solveIkLanesAvx2);
+  for (const char* name : {"seed6r", "puma560"}) {
+    const RobotModel model = robot(name);
+    const AnalyticIk solver = *AnalyticIk::create(model);
+    std::mt19937_64 rng(41);
+    std::uniform_real_distribution<double> stretch(0.9, 1.3);
+    int regular = 0;
+    for (int n = 0; n < test::caseCount(50000); ++n) {
+      const JointVector q = test::randomConfiguration(model, rng);
+      Pose X = chainPose(model, q);
+      // Every third pose pushed outwards or inwards: some arm solutions out of reach.
+      if (n % 3 == 0) X.translation() *= stretch(rng);
+      AnalyticIkSolutions general;
+      solver.solveGeneral(X, q, general);
+      for (const auto& [kernel_name, kernel] : kernels) {
+        AnalyticIkSolutions lanes;
+        solver.solveWith(kernel, X, q, lanes);
+        ASSERT_EQ(lanes.valid_count, general.valid_count) << name << " " << kernel_name << " " << n;
+        ASSERT_EQ(lanes.failure, general.failure);
+        for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
+          ASSERT_EQ(lanes.valid[b], general.valid[b]) << name << " " << n << " branch " << b;
+          if (!lanes.valid[b]) continue;
+          const IkSolution &l = lanes.solutions[b], &g = general.solutions[b];
+          EXPECT_EQ(l.branch, g.branch);
+          // Rounding differences grow as 1 / sin of the elbow and wrist angles (the
+          // conditioning of the closed form next to its singularities).
+          const double tol = 1e-12 + 1e-14 / g.singularity.elbow + 1e-14 / g.singularity.wrist;
+          for (int j = 0; j < kDof; ++j) {
+            ASSERT_LT(angleDiff(l.q[j], g.q[j]), tol)
+                << name << " " << kernel_name << " case " << n << " branch " << b << " joint "
+                << j + 1 << ": " << l.q.transpose() << " vs " << g.q.transpose() << " (elbow "
+                << g.singularity.elbow << ", wrist " << g.singularity.wrist << ")";
+          }
+          EXPECT_NEAR(l.singularity.wrist, g.singularity.wrist, tol);
+          EXPECT_NEAR(l.singularity.shoulder, g.singularity.shoulder, 1e-15);
+          EXPECT_NEAR(l.singularity.elbow, g.singularity.elbow, tol);
+        }
+      }
+      // solve() takes this processor's kernel: the same numbers bit for bit.
+      AnalyticIkSolutions fast, best;
+      solver.solve(X, q, fast);
+      solver.solveWith(detail::bestIkLaneKernel(), X, q, best);
+      for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
+        ASSERT_EQ(fast.valid[b], best.valid[b]);
+        if (fast.valid[b]) {
+          ASSERT_EQ(fast.solutions[b].q, best.solutions[b].q);
+        }
+      }
+      regular += general.valid_count == kIkBranches ? 1 : 0;
+    }
+    EXPECT_GT(regular, test::caseCount(50000) / 3) << name;  // all 8 branches: lanes in use
   }
 }
 

@@ -18,6 +18,14 @@
 
 namespace pickplace {
 
+struct AnalyticIkGeometry;
+namespace detail {
+struct IkLaneInput;
+struct IkLaneOutput;
+/// The regular case of the closed form, four arm solutions at once (analytic_ik_lanes.hpp).
+using IkLaneKernel = void (*)(const AnalyticIkGeometry&, const IkLaneInput&, IkLaneOutput&);
+}  // namespace detail
+
 /// The 8 branches in their fixed order: index = 4 shoulder + 2 elbow + wrist.
 inline constexpr int kIkBranches = 8;
 Branch branchFromIndex(int index);
@@ -81,8 +89,17 @@ class AnalyticIk {
   /// With `only_branch` in [0, 8) only the two branches of its shoulder and elbow are solved
   /// (the other six stay invalid): the LIN planner follows one branch and needs a quarter of
   /// the work.
+  /// A regular pose of a ZXZ wrist is solved four arm solutions at a time in the lanes of one
+  /// vector (AVX2 where the processor has it); anything else takes solveGeneral.
   void solve(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out,
              int only_branch = -1) const;
+  /// The same answer one branch after the other, for every pose (singular, out of reach, any
+  /// spherical wrist).
+  void solveGeneral(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out,
+                    int only_branch = -1) const;
+  /// solve with a given lane kernel (tests compare the baseline and the AVX2 one).
+  void solveWith(detail::IkLaneKernel kernel, const Pose& X_BF, const JointVector& reference,
+                 AnalyticIkSolutions& out) const;
 
   const AnalyticIkGeometry& geometry() const { return g_; }
 
@@ -92,6 +109,7 @@ class AnalyticIk {
   void solveWristZxz(const Rotation& N, double q1, double q2, double q3,
                      const JointVector& reference, IkSolution& sol, bool flip = false) const;
   AnalyticIkGeometry g_;
+  detail::IkLaneKernel lane_kernel_ = nullptr;  ///< nullptr: no lane path for this geometry
 };
 
 }  // namespace pickplace

@@ -87,7 +87,11 @@ enum class IkFailure : std::uint8_t {
 inline constexpr int kMaxIkSolutions = 32;
 
 struct IkResult {
-  std::array<IkSolution, kMaxIkSolutions> solutions{};
+  /// The first `count` are the solutions; the rest are not even initialised (filling all 32
+  /// would cost as much as solving). Add with add().
+  union {
+    std::array<IkSolution, kMaxIkSolutions> solutions;
+  };
   int count = 0;
   IkFailure failure = IkFailure::None;
   double out_of_reach_by = 0;    ///< m, for OutOfReach
@@ -106,6 +110,13 @@ struct IkResult {
   int restarts = 0;        ///< numeric solver: random restarts used
   bool truncated = false;  ///< more 2 pi representatives than kMaxIkSolutions: some left out
 
+  IkResult() {}  // NOLINT(modernize-use-equals-default): leaves `solutions` unset on purpose
+  IkResult(const IkResult& other);
+  IkResult& operator=(const IkResult& other);
+  ~IkResult() = default;
+
+  /// Appends a copy of `s` and returns it. @pre count < kMaxIkSolutions
+  IkSolution& add(const IkSolution& s);
   const IkSolution* begin() const { return solutions.data(); }
   const IkSolution* end() const { return solutions.data() + count; }
   bool empty() const { return count == 0; }

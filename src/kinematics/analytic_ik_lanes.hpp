@@ -1,0 +1,45 @@
+#pragma once
+// The regular case of the closed form, four arm solutions at once: lane l = 2 shoulder + elbow
+// solves joints 1-3 of branches 2l and 2l + 1, and the wrist of both (the flip by its exact
+// formula). AnalyticIk::solve takes this path for a ZXZ wrist away from the shoulder
+// singularity and the general one (analytic_ik.cpp) for everything else, including every pose
+// where a lane turns out singular at the folded elbow or the wrist.
+//
+// The same steps, in the same order, as the general path: see analytic_ik.cpp for what each
+// means. Plain doubles in and out, so the kernel can be compiled for AVX2 and FMA and chosen
+// at run time on a processor that has them.
+#include <array>
+
+#include "pickplace/kinematics/analytic_ik.hpp"
+
+namespace pickplace::detail {
+
+inline constexpr int kIkLanes = 4;
+
+/// One pose, as the general path has it before joint 1.
+struct IkLaneInput {
+  double alpha1 = 0, alpha2 = 0, h = 0;      ///< wrist centre along u, f, z1 from axis 1 [m]
+  double S = 0;                              ///< sqrt(rho^2 - beta^2) [m]
+  double inv_rho2 = 0;                       ///< 1 / rho^2 [1/m^2]
+  std::array<double, 3> Q_col0{}, Q_col2{};  ///< columns 0 and 2 of Q = Zt R_BF H
+};
+
+struct IkLaneOutput {
+  alignas(32) std::array<std::array<double, kIkLanes>, 6> q{};       ///< q[joint][lane]: noflip
+  alignas(32) std::array<std::array<double, kIkLanes>, 3> q_flip{};  ///< q4, q5, q6 flipped
+  alignas(32) std::array<double, kIkLanes> wrist{};  ///< |sin| of the angle between axes 4, 6
+  alignas(32) std::array<double, kIkLanes> elbow{};  ///< |sin| of the elbow angle
+  int reached = 0;      ///< bit l: lane l's wrist centre is within the arm's reach
+  bool regular = true;  ///< false: a reached lane is singular, take the general path
+};
+
+/// The kernel for the baseline instruction set (SSE2 on x86-64).
+void solveIkLanesBaseline(const AnalyticIkGeometry& g, const IkLaneInput& in, IkLaneOutput& out);
+/// The kernel compiled for AVX2 and FMA, or nullptr where it is not built; call it only when
+/// cpuHasAvx2Fma().
+extern const IkLaneKernel solveIkLanesAvx2;
+bool cpuHasAvx2Fma();
+/// The best kernel for this processor.
+IkLaneKernel bestIkLaneKernel();
+
+}  // namespace pickplace::detail
