@@ -58,14 +58,6 @@ inline double triangleArea4(double x, double y, double z) {
 
 }  // namespace
 
-Branch branchFromIndex(int index) {
-  Branch b;
-  b.shoulder = (index & 4) != 0 ? Shoulder::Back : Shoulder::Front;
-  b.elbow = (index & 2) != 0 ? Elbow::Down : Elbow::Up;
-  b.wrist = (index & 1) != 0 ? Wrist::Flip : Wrist::NoFlip;
-  return b;
-}
-
 int branchIndex(const Branch& branch) {
   return (branch.shoulder == Shoulder::Back ? 4 : 0) + (branch.elbow == Elbow::Down ? 2 : 0) +
          (branch.wrist == Wrist::Flip ? 1 : 0);
@@ -229,7 +221,7 @@ namespace {
 
 /// The lane path (analytic_ik_lanes.hpp): false when the pose is not regular, for solveGeneral.
 bool solveRegular(const AnalyticIkGeometry& g, detail::IkLaneKernel kernel, const Pose& X_BF,
-                  AnalyticIkSolutions& out) {
+                  AnalyticIkLanes& out) {
   const Rotation R = X_BF.linear();
   const Vector3 r = X_BF.translation() + R * g.c_F - g.o1;
   detail::IkLaneInput in;
@@ -246,50 +238,69 @@ bool solveRegular(const AnalyticIkGeometry& g, detail::IkLaneKernel kernel, cons
   const Vector3 q0 = g.Zt * (R * g.H.col(0)), q2 = g.Zt * (R * g.H.col(2));
   in.Q_col0 = {q0.x(), q0.y(), q0.z()};
   in.Q_col2 = {q2.x(), q2.y(), q2.z()};
-  detail::IkLaneOutput lanes;
-  kernel(g, in, lanes);
-  if (!lanes.regular || lanes.reached == 0) return false;
-
-  out.valid_count = 0;
-  out.failure = IkFailure::None;
-  out.reach_bound = ReachBound::None;
-  out.out_of_reach_by = 0;
-  for (size_t l = 0; l < static_cast<size_t>(detail::kIkLanes); ++l) {
-    const bool reached = (lanes.reached >> l & 1) != 0;
-    out.valid[2 * l] = out.valid[2 * l + 1] = reached;
-    if (!reached) continue;
-    out.valid_count += 2;
-    for (size_t w = 0; w < 2; ++w) {
-      IkSolution& sol = out.solutions[2 * l + w];
-      const auto* wrist = w == 0 ? &lanes.q[3] : &lanes.q_flip[0];
-      sol.q << lanes.q[0][l], lanes.q[1][l], lanes.q[2][l], wrist[0][l], wrist[1][l], wrist[2][l];
-      sol.branch = branchFromIndex(static_cast<int>(2 * l + w));
-      sol.within_limits = false;
-      sol.has_branch = true;
-      sol.singularity.wrist = lanes.wrist[l];
-      sol.singularity.shoulder = in.S;
-      sol.singularity.elbow = lanes.elbow[l];
-    }
-  }
-  return true;
+  return kernel(g, in, out) && out.valid != 0;
 }
 
 }  // namespace
 
+void lanesToSolutions(const AnalyticIkLanes& lanes, AnalyticIkSolutions& out) {
+  out.valid_count = 0;
+  out.failure = IkFailure::None;
+  out.reach_bound = ReachBound::None;
+  out.out_of_reach_by = 0;
+  for (int b = 0; b < kIkBranches; ++b) {
+    const auto bi = static_cast<size_t>(b), l = static_cast<size_t>(laneOfBranch(b));
+    out.valid[bi] = (lanes.valid >> l & 1) != 0;
+    if (!out.valid[bi]) continue;
+    ++out.valid_count;
+    IkSolution& sol = out.solutions[bi];
+    for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
+      sol.q[static_cast<Eigen::Index>(j)] = lanes.q[j][l];
+    }
+    sol.branch = branchFromIndex(b);
+    sol.within_limits = false;
+    sol.has_branch = true;
+    sol.singularity = {lanes.wrist[l], lanes.shoulder, lanes.elbow[l]};
+  }
+}
+
+void solutionsToLanes(const AnalyticIkSolutions& solutions, AnalyticIkLanes& out) {
+  out.valid = 0;
+  out.shoulder = 0;
+  for (int b = 0; b < kIkBranches; ++b) {
+    const auto bi = static_cast<size_t>(b), l = static_cast<size_t>(laneOfBranch(b));
+    const bool valid = solutions.valid[bi];
+    const IkSolution& sol = solutions.solutions[bi];
+    for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
+      out.q[j][l] = valid ? sol.q[static_cast<Eigen::Index>(j)] : 0.0;
+    }
+    out.wrist[l] = valid ? sol.singularity.wrist : 0.0;
+    out.elbow[l] = valid ? sol.singularity.elbow : 0.0;
+    if (!valid) continue;
+    out.valid |= 1 << l;
+    out.shoulder = sol.singularity.shoulder;
+  }
+}
+
+bool AnalyticIk::solveLanes(const Pose& X_BF, AnalyticIkLanes& out) const {
+  return lane_kernel_ != nullptr && solveRegular(g_, lane_kernel_, X_BF, out);
+}
+
 void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out,
                        int only_branch) const {
-  if (lane_kernel_ != nullptr && solveRegular(g_, lane_kernel_, X_BF, out)) {
+  AnalyticIkLanes lanes;
+  if (solveLanes(X_BF, lanes)) {
     // One branch wanted: the lanes solve all four arm solutions at the cost of about one, so
     // keep the two of its shoulder and elbow (the same numbers as the full solve).
     if (only_branch >= 0 && only_branch < kIkBranches) {
-      out.valid_count = 0;
-      for (int i = 0; i < kIkBranches; ++i) {
-        auto& valid = out.valid[static_cast<size_t>(i)];
-        valid = valid && i / 2 == only_branch / 2;
-        out.valid_count += valid ? 1 : 0;
+      const int arm = only_branch / 2;
+      lanes.valid &= 1 << arm | 1 << (4 + arm);
+      if (lanes.valid == 0) {
+        solveGeneral(X_BF, reference, out, only_branch);
+        return;
       }
-      if (out.valid_count == 0) solveGeneral(X_BF, reference, out, only_branch);
     }
+    lanesToSolutions(lanes, out);
     return;
   }
   solveGeneral(X_BF, reference, out, only_branch);
@@ -297,7 +308,11 @@ void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticI
 
 void AnalyticIk::solveWith(detail::IkLaneKernel kernel, const Pose& X_BF,
                            const JointVector& reference, AnalyticIkSolutions& out) const {
-  if (g_.zxz_wrist && solveRegular(g_, kernel, X_BF, out)) return;
+  AnalyticIkLanes lanes;
+  if (g_.zxz_wrist && solveRegular(g_, kernel, X_BF, lanes)) {
+    lanesToSolutions(lanes, out);
+    return;
+  }
   solveGeneral(X_BF, reference, out);
 }
 

@@ -49,8 +49,8 @@ template <class V>
 /// Lanes first, first + 1, ... of the four (all four for a Double4, two for a Double2: a
 /// Double4 split into SSE2 halves goes through memory lane by lane).
 template <class V>
-[[gnu::always_inline]] inline void solveLanes(const AnalyticIkGeometry& g, const IkLaneInput& in,
-                                              IkLaneOutput& out, size_t first) {
+[[gnu::always_inline]] inline bool solveLanes(const AnalyticIkGeometry& g, const IkLaneInput& in,
+                                              AnalyticIkLanes& out, size_t first) {
   using Mask = LaneMask<V>;
   const double fs = g.forward_sign;
   // Lane l = 2 shoulder + elbow. Shoulder front (0) / back (1): the sign sigma of the general
@@ -109,41 +109,49 @@ template <class V>
   const V q6 = atan2Lanes(c_sin, c_cos);
   const V q5 = wrapLanes<V>(g.psi5 + b);
 
+  // Noflip in lanes first.., flip in 4 + first..; joints 1-3 are the same for both.
+  const size_t flip = first + 4;
   storeLanes(q1, out.q[0], first);
+  storeLanes(q1, out.q[0], flip);
   storeLanes(q2, out.q[1], first);
+  storeLanes(q2, out.q[1], flip);
   storeLanes(q3, out.q[2], first);
+  storeLanes(q3, out.q[2], flip);
   storeLanes(q4, out.q[3], first);
+  storeLanes(wrapLanes<V>(q4 + kPi), out.q[3], flip);
   storeLanes(q5, out.q[4], first);
+  storeLanes(wrapLanes<V>(wrapLanes<V>(broadcast<V>(2 * g.psi5)) - q5), out.q[4], flip);
   storeLanes(q6, out.q[5], first);
-  storeLanes(wrapLanes<V>(q4 + kPi), out.q_flip[0], first);
-  storeLanes(wrapLanes<V>(wrapLanes<V>(broadcast<V>(2 * g.psi5)) - q5), out.q_flip[1], first);
-  storeLanes(wrapLanes<V>(q6 + kPi), out.q_flip[2], first);
+  storeLanes(wrapLanes<V>(q6 + kPi), out.q[5], flip);
   storeLanes(sb_abs, out.wrist, first);
+  storeLanes(sb_abs, out.wrist, flip);
   storeLanes(sth, out.elbow, first);
-  out.reached |= laneBits<V>(reached) << first;
-  out.regular =
-      out.regular && !anyLane<V>(reached & ((nn < 1e-24) | (sb_abs < kWristSingularTolerance)));
+  storeLanes(sth, out.elbow, flip);
+  const int bits = laneBits<V>(reached) << first;
+  out.valid |= bits | bits << 4;
+  return !anyLane<V>(reached & ((nn < 1e-24) | (sb_abs < kWristSingularTolerance)));
 }
 #endif
 
 }  // namespace
 
 #if defined(PICKPLACE_LANES)
-void solveIkLanesBaseline(const AnalyticIkGeometry& g, const IkLaneInput& in, IkLaneOutput& out) {
-  out.reached = 0;
-  out.regular = true;
-  solveLanes<Double2>(g, in, out, 0);
-  solveLanes<Double2>(g, in, out, 2);
+bool solveIkLanesBaseline(const AnalyticIkGeometry& g, const IkLaneInput& in,
+                          AnalyticIkLanes& out) {
+  out.valid = 0;
+  out.shoulder = in.S;
+  const bool regular = solveLanes<Double2>(g, in, out, 0);
+  return solveLanes<Double2>(g, in, out, 2) && regular;
 }
 
 #if defined(__x86_64__)
 namespace {
-__attribute__((target("avx2,fma"))) void solveIkLanesAvx2Impl(const AnalyticIkGeometry& g,
+__attribute__((target("avx2,fma"))) bool solveIkLanesAvx2Impl(const AnalyticIkGeometry& g,
                                                               const IkLaneInput& in,
-                                                              IkLaneOutput& out) {
-  out.reached = 0;
-  out.regular = true;
-  solveLanes<Double4>(g, in, out, 0);
+                                                              AnalyticIkLanes& out) {
+  out.valid = 0;
+  out.shoulder = in.S;
+  return solveLanes<Double4>(g, in, out, 0);
 }
 }  // namespace
 const IkLaneKernel solveIkLanesAvx2 = &solveIkLanesAvx2Impl;

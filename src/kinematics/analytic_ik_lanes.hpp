@@ -1,9 +1,9 @@
 #pragma once
 // The regular case of the closed form, four arm solutions at once: lane l = 2 shoulder + elbow
 // solves joints 1-3 of branches 2l and 2l + 1, and the wrist of both (the flip by its exact
-// formula). AnalyticIk::solve takes this path for a ZXZ wrist away from the shoulder
-// singularity and the general one (analytic_ik.cpp) for everything else, including every pose
-// where a lane turns out singular at the folded elbow or the wrist.
+// formula), into AnalyticIkLanes (lanes l and 4 + l). AnalyticIk::solve takes this path for a ZXZ
+// wrist away from the shoulder singularity and the general one (analytic_ik.cpp) for everything
+// else, including every pose where a lane turns out singular at the folded elbow or the wrist.
 //
 // The same steps, in the same order, as the general path: see analytic_ik.cpp for what each
 // means. Plain doubles in and out, so the kernel can be compiled for AVX2 and FMA and chosen
@@ -24,17 +24,8 @@ struct IkLaneInput {
   std::array<double, 3> Q_col0{}, Q_col2{};  ///< columns 0 and 2 of Q = Zt R_BF H
 };
 
-struct IkLaneOutput {
-  alignas(32) std::array<std::array<double, kIkLanes>, 6> q{};       ///< q[joint][lane]: noflip
-  alignas(32) std::array<std::array<double, kIkLanes>, 3> q_flip{};  ///< q4, q5, q6 flipped
-  alignas(32) std::array<double, kIkLanes> wrist{};  ///< |sin| of the angle between axes 4, 6
-  alignas(32) std::array<double, kIkLanes> elbow{};  ///< |sin| of the elbow angle
-  int reached = 0;      ///< bit l: lane l's wrist centre is within the arm's reach
-  bool regular = true;  ///< false: a reached lane is singular, take the general path
-};
-
 /// The kernel for the baseline instruction set (SSE2 on x86-64).
-void solveIkLanesBaseline(const AnalyticIkGeometry& g, const IkLaneInput& in, IkLaneOutput& out);
+bool solveIkLanesBaseline(const AnalyticIkGeometry& g, const IkLaneInput& in, AnalyticIkLanes& out);
 /// The kernel compiled for AVX2 and FMA, or nullptr where it is not built; call it only when
 /// cpuHasAvx2Fma().
 extern const IkLaneKernel solveIkLanesAvx2;

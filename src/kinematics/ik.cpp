@@ -93,6 +93,10 @@ IkSolution& IkResult::add(const IkSolution& s) {
   return *new (&solutions[static_cast<size_t>(count++)]) IkSolution(s);
 }
 
+IkSolution& IkResult::append() {
+  return *new (&solutions[static_cast<size_t>(count++)]) IkSolution;
+}
+
 std::string IkResult::describe() const {
   switch (failure) {
     case IkFailure::None: {
@@ -203,80 +207,101 @@ struct IkSolver::Impl {
     Pose X_BF = X_WT;
     if (!base_is_identity) X_BF = X_BW * X_BF;
     if (!tool_is_identity) X_BF = X_BF * X_TF;
-    AnalyticIkSolutions raw;
-    analytic->solve(X_BF, reference, raw);
-    if (raw.valid_count == 0) {
-      out.failure = raw.failure;
-      out.reach_bound = raw.reach_bound;
-      out.out_of_reach_by = raw.out_of_reach_by;
-      return;
+    // The lanes of a regular pose straight from the vector kernel; anything else (singular,
+    // out of reach, an oblique wrist) from the general path, laid out the same way.
+    AnalyticIkLanes lanes;
+    if (!analytic->solveLanes(X_BF, lanes)) {
+      AnalyticIkSolutions raw;
+      analytic->solveGeneral(X_BF, reference, raw);
+      if (raw.valid_count == 0) {
+        out.failure = raw.failure;
+        out.reach_bound = raw.reach_bound;
+        out.out_of_reach_by = raw.out_of_reach_by;
+        return;
+      }
+      solutionsToLanes(raw, lanes);
     }
     // Per joint, the representatives of all 8 branches at once. First pass: the one nearest to
-    // the reference per joint (every branch once); second pass: the other combinations.
-    std::array<double, kIkBranches> angles{};
+    // the reference per joint (every branch once, in branch order); second pass: the other
+    // combinations.
     std::array<detail::Representatives, kDof> reps;
     for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
-      const auto ji = static_cast<Eigen::Index>(j);
-      for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
-        angles[b] = raw.valid[b] ? raw.solutions[b].q[ji] : 0.0;
-      }
-      detail::representatives(angles, ranges[j], reference[ji], reps[j]);
+      detail::representatives(lanes.q[j], ranges[j], reference[static_cast<Eigen::Index>(j)],
+                              reps[j]);
     }
+    int inside = lanes.valid, several = 0;  // bit lane: within the limits, several solutions
+    for (const detail::Representatives& r : reps) {
+      inside &= r.inside;
+      several |= r.several;
+    }
+    several &= inside;
+    // Each solution is filled in place: a local one copied in would be read back wide right
+    // after its narrow fields were written, which stalls the store buffer.
+    std::array<size_t, kIkBranches> first_of_lane{};  // where the first pass put each lane
     double best_violation = INFINITY;
-    bool any_inside = false;
-    std::array<bool, kIkBranches> several{};
-    for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
-      if (!raw.valid[b]) continue;
-      IkSolution& sol = out.add(raw.solutions[b]);
-      bool inside = true;
+    for (int b = 0; b < kIkBranches; ++b) {
+      const int lane = laneOfBranch(b);
+      const auto l = static_cast<size_t>(lane);
+      if ((lanes.valid >> lane & 1) == 0) continue;
+      first_of_lane[l] = static_cast<size_t>(out.count);
+      IkSolution& sol = out.append();
+      for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
+        sol.q[static_cast<Eigen::Index>(j)] = reps[j].value[0][l];
+      }
+      sol.branch = branchFromIndex(b);
+      sol.within_limits = (inside >> lane & 1) != 0;
+      sol.singularity = {lanes.wrist[l], lanes.shoulder, lanes.elbow[l]};
+      if (sol.within_limits) continue;
+      // Outside: by how much, for the reason given when no solution is inside.
       double violation = 0, worst = 0;
       int worst_joint = -1;
       for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
-        const auto ji = static_cast<Eigen::Index>(j);
-        sol.q[ji] = reps[j].value[0][b];
-        several[b] = several[b] || reps[j].count[b] > 1;
-        if ((reps[j].inside >> b & 1) != 0) continue;
-        inside = false;
-        const double v = limitViolation(sol.q[ji], ranges[j].lo, ranges[j].hi);
+        const double v =
+            limitViolation(sol.q[static_cast<Eigen::Index>(j)], ranges[j].lo, ranges[j].hi);
         violation += v;
         if (v > worst) {
           worst = v;
           worst_joint = static_cast<int>(j);
         }
       }
-      sol.within_limits = inside;
-      any_inside = any_inside || inside;
-      several[b] = several[b] && inside;
-      if (!inside && violation < best_violation) {
+      if (violation < best_violation) {
         best_violation = violation;
         out.limit_joint = worst_joint;
         out.limit_violation = worst;
       }
     }
-    for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
-      if (!several[b]) continue;
+    for (int b = 0; b < kIkBranches && several != 0; ++b) {
+      const int lane = laneOfBranch(b);
+      const auto l = static_cast<size_t>(lane);
+      if ((several >> lane & 1) == 0) continue;
+      // Mixed-radix count over the joints with several representatives, skipping the all-first
+      // combination (already listed): copies of that one with those joints changed.
+      std::array<size_t, kDof> multi{};
+      size_t m = 0;
+      for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
+        if (reps[j].count[l] > 1) multi[m++] = j;
+      }
+      const IkSolution& base = out.solutions[first_of_lane[l]];
       std::array<int, kDof> pick{};
-      // Mixed-radix count over the representatives, skipping the all-first combination.
       while (true) {
-        size_t j = 0;
-        while (j < static_cast<size_t>(kDof)) {
-          if (++pick[j] < reps[j].count[b]) break;
-          pick[j] = 0;
-          ++j;
+        size_t i = 0;
+        for (; i < m; ++i) {
+          if (++pick[i] < reps[multi[i]].count[l]) break;
+          pick[i] = 0;
         }
-        if (j == static_cast<size_t>(kDof)) break;
+        if (i == m) break;
         if (out.count >= kMaxIkSolutions) {
           out.truncated = true;
           break;
         }
-        IkSolution& sol = out.add(raw.solutions[b]);
-        for (size_t k = 0; k < static_cast<size_t>(kDof); ++k) {
-          sol.q[static_cast<Eigen::Index>(k)] = reps[k].value[static_cast<size_t>(pick[k])][b];
+        IkSolution& sol = out.add(base);
+        for (size_t k = 0; k < m; ++k) {
+          sol.q[static_cast<Eigen::Index>(multi[k])] =
+              reps[multi[k]].value[static_cast<size_t>(pick[k])][l];
         }
-        sol.within_limits = true;
       }
     }
-    if (!any_inside) out.failure = IkFailure::OutsideLimits;
+    if (inside == 0) out.failure = IkFailure::OutsideLimits;
   }
 
   void solveNumeric(const Pose& X_WT, const JointVector& reference, IkResult& out) const {

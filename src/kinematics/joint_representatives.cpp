@@ -21,6 +21,9 @@ JointRange jointRange(const JointLimits& limits) {
   r.max_reps = wide ? kMaxRepresentatives : 1;
   r.one_turn_around_zero = !wide && limits.min <= -kPi && limits.max >= kPi;
   r.narrow = limits.max - limits.min < two_pi - 4 * kLimitTolerance;
+  r.wide_around_zero = wide && limits.min <= -kPi && limits.max >= kPi &&
+                       limits.min > -3 * kPi + kLimitTolerance &&
+                       limits.max < 3 * kPi - kLimitTolerance;
   return r;
 }
 
@@ -39,8 +42,9 @@ constexpr size_t kWidth = 2;
 }
 
 /// Every case, branch-free: the k with q + 2 pi k inside are [k_lo, k_hi].
-[[gnu::always_inline]] inline void general(const V& q, const JointRange& r, double ref,
-                                           size_t first, Representatives& out) {
+/// Returns the inside bits of the lanes (from bit 0).
+[[gnu::always_inline]] inline int general(const V& q, const JointRange& r, double ref, size_t first,
+                                          Representatives& out) {
   constexpr double kTwoPi = 2 * kPi, kInvTwoPi = 1 / (2 * kPi);
   const V x_lo = (r.lo - kLimitTolerance - q) * kInvTwoPi;
   const V x_hi = (r.hi + kLimitTolerance - q) * kInvTwoPi;
@@ -58,8 +62,8 @@ constexpr size_t kWidth = 2;
   const V count =
       select<V>(inside, minLanes(k_hi - k_lo + 1, broadcast<V>(r.max_reps)), broadcast<V>(1.0));
   for (size_t i = 0; i < kWidth; ++i) out.count[first + i] = static_cast<int>(count[i]);
-  out.inside |= laneBits<V>(inside) << first;
-  if (r.max_reps == 1) return;
+  const int inside_bits = laneBits<V>(inside);
+  if (r.max_reps == 1) return inside_bits;
   V below = k_ref - 1, above = k_ref + 1;
   for (size_t k = 1; k < static_cast<size_t>(kMaxRepresentatives); ++k) {
     const Mask take_below =
@@ -70,30 +74,75 @@ constexpr size_t kWidth = 2;
     below = select<V>(take_below, below - 1, below);
     above = select<V>(take_below, above, above + 1);
   }
+  return inside_bits;
+}
+
+/// A range around zero wider than a turn but within +-3 pi: q itself is inside, q + 2 pi and
+/// q - 2 pi may be; ordered as general() orders them (nearest to ref, then outwards by
+/// distance, the lower first on a tie). Returns the inside bits (all set).
+[[gnu::always_inline]] inline int wideAroundZero(const V& q, const JointRange& r, double ref,
+                                                 size_t first, Representatives& out) {
+  constexpr double kTwoPi = 2 * kPi;
+  const V up = q + kTwoPi, down = q - kTwoPi;
+  const Mask up_in = up <= r.hi + kLimitTolerance, down_in = down >= r.lo - kLimitTolerance;
+  const V d_q = absLanes(q - ref), d_up = absLanes(up - ref), d_down = absLanes(down - ref);
+  // The nearest: k_ref = round((ref - q) / 2 pi) within the k that are inside.
+  const Mask take_up = up_in & (d_up < d_q), take_down = down_in & (d_down < d_q);
+  const V first_value = select<V>(take_up, up, select<V>(take_down, down, q));
+  // Then the others outwards: from q, the nearer of down and up (down on a tie); from up or
+  // down, q and then the far side.
+  const Mask down_first = down_in & (~up_in | (d_down <= d_up));
+  const V second_from_q = select<V>(down_first, down, up);
+  const V third_from_q = select<V>(down_first, up, down);
+  const V second = select<V>(take_up | take_down, q, second_from_q);
+  const V third = select<V>(take_up, down, select<V>(take_down, up, third_from_q));
+  storeLanes(clampLanes<V>(first_value, r.lo, r.hi), out.value[0], first);
+  storeLanes(clampLanes<V>(second, r.lo, r.hi), out.value[1], first);
+  storeLanes(clampLanes<V>(third, r.lo, r.hi), out.value[2], first);
+  const V count =
+      1.0 + select<V>(up_in, broadcast<V>(1.0), V{}) + select<V>(down_in, broadcast<V>(1.0), V{});
+  for (size_t i = 0; i < kWidth; ++i) out.count[first + i] = static_cast<int>(count[i]);
+  return (1 << kWidth) - 1;
 }
 
 }  // namespace
 
-void representatives(const std::array<double, kRepresentativeLanes>& q, const JointRange& r,
+void representatives(const std::array<double, kRepresentativeLanes>& q, const JointRange& range,
                      double ref, Representatives& out) {
-  out.inside = 0;
+  const JointRange r = range;  // a copy: the stores to `out` cannot change it
+  // The usual range of one turn around zero, every angle plainly inside (not at +-pi): the
+  // angle itself is the one representative.
+  if (r.one_turn_around_zero) {
+    V largest = V{};
+    for (size_t first = 0; first < kRepresentativeLanes; first += kWidth) {
+      largest = maxLanes(largest, absLanes(loadLanes<V>(q, first)));
+    }
+    if (!anyLane<V>(largest >= kPi - kLimitTolerance)) {
+      out.value[0] = q;
+      out.count.fill(1);
+      out.inside = (1 << kRepresentativeLanes) - 1;
+      out.several = 0;
+      return;
+    }
+  }
+  int inside = 0;
   for (size_t first = 0; first < kRepresentativeLanes; first += kWidth) {
     const V qg = loadLanes<V>(q, first);
-    // The usual ranges, plainly inside: the angle itself is the one representative.
-    bool plain = false;
-    if (r.one_turn_around_zero) {
-      plain = !anyLane<V>(absLanes(qg) >= kPi - kLimitTolerance);
-    } else if (r.narrow) {
-      plain = !anyLane<V>((qg < r.lo - kLimitTolerance) | (qg > r.hi + kLimitTolerance));
-    }
-    if (plain) {
-      storeLanes(r.one_turn_around_zero ? qg : clampLanes<V>(qg, r.lo, r.hi), out.value[0], first);
+    if (r.narrow && !anyLane<V>((qg < r.lo - kLimitTolerance) | (qg > r.hi + kLimitTolerance))) {
+      // A range shorter than a turn holds at most one representative: this one.
+      storeLanes(clampLanes<V>(qg, r.lo, r.hi), out.value[0], first);
       for (size_t i = 0; i < kWidth; ++i) out.count[first + i] = 1;
-      out.inside |= ((1 << kWidth) - 1) << first;
-      continue;
+      inside |= ((1 << kWidth) - 1) << first;
+    } else if (r.wide_around_zero) {
+      inside |= wideAroundZero(qg, r, ref, first, out) << first;
+    } else {
+      inside |= general(qg, r, ref, first, out) << first;
     }
-    general(qg, r, ref, first, out);
   }
+  out.inside = inside;
+  int several = 0;
+  for (size_t i = 0; i < kRepresentativeLanes; ++i) several |= out.count[i] > 1 ? 1 << i : 0;
+  out.several = several;
 }
 
 }  // namespace pickplace::detail

@@ -17,6 +17,9 @@ struct JointRange {
   double lo = 0, hi = 0;              ///< rad
   bool one_turn_around_zero = false;  ///< lo <= -pi and hi >= pi and hi - lo <= 2 pi
   bool narrow = false;                ///< hi - lo < 2 pi: at most one representative
+  /// lo <= -pi, hi >= pi, wider than a turn but within +-3 pi: q is always inside, q +- 2 pi
+  /// may be, nothing else.
+  bool wide_around_zero = false;
   int max_reps = 1;
 };
 
@@ -30,6 +33,7 @@ struct Representatives {
   std::array<std::array<double, kRepresentativeLanes>, kMaxRepresentatives> value;
   std::array<int, kRepresentativeLanes> count;  ///< how many (1 when none is inside)
   int inside;                                   ///< bit lane: value[0] is within the limits
+  int several;                                  ///< bit lane: count > 1
 };
 
 /// The representatives of q[lane] in [-pi, pi] within r, for every lane. A range of one turn

@@ -61,8 +61,10 @@ TEST(JointRepresentatives, AgreeWithEnumeration) {
                                           {-0.5, 1.2, 1, 1, 1},
                                           {0.5, 6.0, 1, 1, 1},
                                           {-4 * kPi, 4 * kPi, 1, 1, 1},
-                                          {-kPi / 2, 3 * kPi / 2, 1, 1, 1}};
-  int cases = 0, several = 0, outside = 0;
+                                          {-kPi / 2, 3 * kPi / 2, 1, 1, 1},
+                                          {-2 * kPi - 1, 2 * kPi + 1, 1, 1, 1},
+                                          {-8, 8.5, 1, 1, 1}};
+  int cases = 0, several = 0, outside = 0, wide_around_zero = 0, three = 0;
   for (int n = 0; n < test::caseCount(200000); ++n) {
     JointLimits lim = fixed[static_cast<size_t>(n) % fixed.size()];
     if (n % 2 == 1) {  // random limits, some wider than a turn, some off-centre
@@ -71,6 +73,7 @@ TEST(JointRepresentatives, AgreeWithEnumeration) {
       lim.max = lo + 0.1 + 12 * unit(rng);
     }
     const detail::JointRange range = detail::jointRange(lim);
+    wide_around_zero += range.wide_around_zero ? detail::kRepresentativeLanes : 0;
     std::array<double, detail::kRepresentativeLanes> q{};
     for (double& v : q) {
       const double u = unit(rng);
@@ -86,6 +89,7 @@ TEST(JointRepresentatives, AgreeWithEnumeration) {
       ++cases;
       const Expected e = enumerate(q[l], lim, ref, range.max_reps);
       const bool inside = (reps.inside >> l & 1) != 0;
+      ASSERT_EQ((reps.several >> l & 1) != 0, reps.count[l] > 1);
       ASSERT_EQ(inside, !e.inside.empty())
           << "q " << q[l] << " in [" << lim.min << ", " << lim.max << "] ref " << ref;
       if (!inside) {
@@ -97,6 +101,7 @@ TEST(JointRepresentatives, AgreeWithEnumeration) {
       ASSERT_EQ(reps.count[l], static_cast<int>(e.inside.size()))
           << "q " << q[l] << " in [" << lim.min << ", " << lim.max << "] ref " << ref;
       several += reps.count[l] > 1 ? 1 : 0;
+      three += reps.count[l] == 3 ? 1 : 0;
       for (size_t k = 0; k < e.inside.size(); ++k) {
         const double v = reps.value[k][l];
         EXPECT_GE(v, lim.min);
@@ -113,6 +118,8 @@ TEST(JointRepresentatives, AgreeWithEnumeration) {
     }
   }
   EXPECT_GT(several, cases / 20);
+  EXPECT_GT(wide_around_zero, cases / 10);
+  EXPECT_GT(three, cases / 100);
   EXPECT_GT(outside, cases / 50);
 }
 

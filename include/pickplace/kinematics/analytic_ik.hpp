@@ -18,17 +18,13 @@
 
 namespace pickplace {
 
-struct AnalyticIkGeometry;
-namespace detail {
-struct IkLaneInput;
-struct IkLaneOutput;
-/// The regular case of the closed form, four arm solutions at once (analytic_ik_lanes.hpp).
-using IkLaneKernel = void (*)(const AnalyticIkGeometry&, const IkLaneInput&, IkLaneOutput&);
-}  // namespace detail
-
 /// The 8 branches in their fixed order: index = 4 shoulder + 2 elbow + wrist.
 inline constexpr int kIkBranches = 8;
-Branch branchFromIndex(int index);
+constexpr Branch branchFromIndex(int index) {
+  return {(index & 4) != 0 ? Shoulder::Back : Shoulder::Front,
+          (index & 2) != 0 ? Elbow::Down : Elbow::Up,
+          (index & 1) != 0 ? Wrist::Flip : Wrist::NoFlip};
+}
 int branchIndex(const Branch& branch);
 
 /// The raw closed-form answer: one solution per branch, angles in [-pi, pi].
@@ -40,6 +36,33 @@ struct AnalyticIkSolutions {
   ReachBound reach_bound = ReachBound::None;
   double out_of_reach_by = 0;  ///< m: the smallest excess over the branches tried
 };
+
+/// The 8 branches of a regular pose joint by joint, a structure of arrays for vector code:
+/// lane 4 wrist + arm holds branch 2 arm + wrist (arm = 2 shoulder + elbow), so the four noflip
+/// branches come first. Scratch: left uninitialised until solved.
+struct AnalyticIkLanes {
+  alignas(32) std::array<std::array<double, kIkBranches>, kDof> q;  ///< [joint][lane], rad
+  alignas(32) std::array<double, kIkBranches> wrist;  ///< SingularityDistances::wrist per lane
+  alignas(32) std::array<double, kIkBranches> elbow;  ///< SingularityDistances::elbow per lane
+  double shoulder;                                    ///< SingularityDistances::shoulder [m]
+  int valid;  ///< bit lane: that branch has a solution (its arm reaches)
+};
+constexpr int laneOfBranch(int branch) {
+  return (branch & 1) * 4 + branch / 2;
+}
+
+/// From one layout to the other (invalid branches: zero in the lanes, untouched in the
+/// solutions).
+void lanesToSolutions(const AnalyticIkLanes& lanes, AnalyticIkSolutions& out);
+void solutionsToLanes(const AnalyticIkSolutions& solutions, AnalyticIkLanes& out);
+
+struct AnalyticIkGeometry;
+namespace detail {
+struct IkLaneInput;
+/// The regular case of the closed form, four arm solutions at once (analytic_ik_lanes.hpp);
+/// false when a lane that reaches is singular.
+using IkLaneKernel = bool (*)(const AnalyticIkGeometry&, const IkLaneInput&, AnalyticIkLanes&);
+}  // namespace detail
 
 /// Geometry of the class, in the base frame at q = 0 (all unit vectors; lengths in m).
 struct AnalyticIkGeometry {
@@ -97,6 +120,9 @@ class AnalyticIk {
   /// spherical wrist).
   void solveGeneral(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out,
                     int only_branch = -1) const;
+  /// A regular pose of a ZXZ wrist (at least one arm solution, none singular) solved in lanes;
+  /// false for anything else, which solve() gives. No heap allocation.
+  bool solveLanes(const Pose& X_BF, AnalyticIkLanes& out) const;
   /// solve with a given lane kernel (tests compare the baseline and the AVX2 one).
   void solveWith(detail::IkLaneKernel kernel, const Pose& X_BF, const JointVector& reference,
                  AnalyticIkSolutions& out) const;

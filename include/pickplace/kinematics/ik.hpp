@@ -117,6 +117,8 @@ struct IkResult {
 
   /// Appends a copy of `s` and returns it. @pre count < kMaxIkSolutions
   IkSolution& add(const IkSolution& s);
+  /// Appends a default solution to fill in place. @pre count < kMaxIkSolutions
+  IkSolution& append();
   const IkSolution* begin() const { return solutions.data(); }
   const IkSolution* end() const { return solutions.data() + count; }
   bool empty() const { return count == 0; }
