@@ -21,6 +21,7 @@ JointRange jointRange(const JointLimits& limits) {
   r.max_reps = wide ? kMaxRepresentatives : 1;
   r.one_turn_around_zero = !wide && limits.min <= -kPi && limits.max >= kPi;
   r.narrow = limits.max - limits.min < two_pi - 4 * kLimitTolerance;
+  r.within_one_turn = r.narrow && limits.min >= -kPi && limits.max <= kPi;
   r.wide_around_zero = wide && limits.min <= -kPi && limits.max >= kPi &&
                        limits.min > -3 * kPi + kLimitTolerance &&
                        limits.max < 3 * kPi - kLimitTolerance;
@@ -29,13 +30,15 @@ JointRange jointRange(const JointLimits& limits) {
 
 namespace {
 
-// Pairs: a Double2 is one SSE2 register, so nothing goes through memory lane by lane.
-using V = Double2;
-using Mask = LaneMask<V>;
-constexpr size_t kWidth = 2;
+// Written once on a vector type V: Double2 pairs for the baseline (one SSE2 register each, so
+// nothing goes through memory lane by lane), Double4 in a function compiled for AVX2 (no FMA:
+// the same rounding, so the same decisions at the limits, on every processor).
+template <class V>
+constexpr size_t kWidth = sizeof(V) / sizeof(double);
 
 /// Round to the nearest integer in doubles (the 1.5 * 2^52 shift: libm's ceil, floor and round
 /// are calls, integer conversions a long chain; |q| <= pi and finite limits keep it small).
+template <class V>
 [[gnu::always_inline]] inline V nearestInteger(const V& x) {
   constexpr double kShifter = 6755399441055744.0;
   return (x + kShifter) - kShifter;
@@ -43,12 +46,14 @@ constexpr size_t kWidth = 2;
 
 /// Every case, branch-free: the k with q + 2 pi k inside are [k_lo, k_hi].
 /// Returns the inside bits of the lanes (from bit 0).
+template <class V>
 [[gnu::always_inline]] inline int general(const V& q, const JointRange& r, double ref, size_t first,
                                           Representatives& out) {
+  using Mask = LaneMask<V>;
   constexpr double kTwoPi = 2 * kPi, kInvTwoPi = 1 / (2 * kPi);
   const V x_lo = (r.lo - kLimitTolerance - q) * kInvTwoPi;
   const V x_hi = (r.hi + kLimitTolerance - q) * kInvTwoPi;
-  const V n_lo = nearestInteger(x_lo), n_hi = nearestInteger(x_hi);
+  const V n_lo = nearestInteger<V>(x_lo), n_hi = nearestInteger<V>(x_hi);
   const V k_lo = select<V>(n_lo < x_lo, n_lo + 1, n_lo);  // ceil
   const V k_hi = select<V>(n_hi > x_hi, n_hi - 1, n_hi);  // floor
   const Mask inside = k_lo <= k_hi;
@@ -56,12 +61,12 @@ constexpr size_t kWidth = 2;
   const V below_lo = q + kTwoPi * (k_lo - 1), above_hi = q + kTwoPi * (k_hi + 1);
   const V outside = select<V>(r.lo - below_lo <= above_hi - r.hi, below_lo, above_hi);
   // Nearest to ref first, then outwards by distance.
-  const V k_ref = minLanes(maxLanes(nearestInteger((ref - q) * kInvTwoPi), k_lo), k_hi);
+  const V k_ref = minLanes(maxLanes(nearestInteger<V>((ref - q) * kInvTwoPi), k_lo), k_hi);
   storeLanes(select<V>(inside, clampLanes<V>(q + kTwoPi * k_ref, r.lo, r.hi), outside),
              out.value[0], first);
   const V count =
       select<V>(inside, minLanes(k_hi - k_lo + 1, broadcast<V>(r.max_reps)), broadcast<V>(1.0));
-  for (size_t i = 0; i < kWidth; ++i) out.count[first + i] = static_cast<int>(count[i]);
+  for (size_t i = 0; i < kWidth<V>; ++i) out.count[first + i] = static_cast<int>(count[i]);
   const int inside_bits = laneBits<V>(inside);
   if (r.max_reps == 1) return inside_bits;
   V below = k_ref - 1, above = k_ref + 1;
@@ -77,11 +82,36 @@ constexpr size_t kWidth = 2;
   return inside_bits;
 }
 
+/// A narrow range within [-pi, pi]: q is inside, or q -+ 2 pi is (only at an end at +-pi), or
+/// nothing is; then the nearer to the range of q and q -+ 2 pi beyond the other end. Returns the
+/// inside bits.
+template <class V>
+[[gnu::always_inline]] inline int withinOneTurn(const V& q, const JointRange& r, size_t first,
+                                                Representatives& out) {
+  using Mask = LaneMask<V>;
+  constexpr double kTwoPi = 2 * kPi;
+  const double lo = r.lo - kLimitTolerance, hi = r.hi + kLimitTolerance;
+  const Mask below = q<lo, above = q> hi;
+  // Below lo: q or q + 2 pi (above hi); above hi: q or q - 2 pi (below lo).
+  const V other = select<V>(below, q + kTwoPi, q - kTwoPi);
+  const Mask other_in = (below | above) & (other >= lo) & (other <= hi);
+  const V gap_q = select<V>(below, r.lo - q, q - r.hi);
+  const V gap_other = select<V>(below, other - r.hi, r.lo - other);
+  const V outside = select<V>(gap_other < gap_q, other, q);
+  const V in = select<V>(other_in, other, q);
+  const Mask out_of_range = (below | above) & ~other_in;
+  storeLanes(select<V>(out_of_range, outside, clampLanes<V>(in, r.lo, r.hi)), out.value[0], first);
+  for (size_t i = 0; i < kWidth<V>; ++i) out.count[first + i] = 1;
+  return ~laneBits<V>(out_of_range) & ((1 << kWidth<V>)-1);
+}
+
 /// A range around zero wider than a turn but within +-3 pi: q itself is inside, q + 2 pi and
 /// q - 2 pi may be; ordered as general() orders them (nearest to ref, then outwards by
 /// distance, the lower first on a tie). Returns the inside bits (all set).
+template <class V>
 [[gnu::always_inline]] inline int wideAroundZero(const V& q, const JointRange& r, double ref,
                                                  size_t first, Representatives& out) {
+  using Mask = LaneMask<V>;
   constexpr double kTwoPi = 2 * kPi;
   const V up = q + kTwoPi, down = q - kTwoPi;
   const Mask up_in = up <= r.hi + kLimitTolerance, down_in = down >= r.lo - kLimitTolerance;
@@ -101,20 +131,20 @@ constexpr size_t kWidth = 2;
   storeLanes(clampLanes<V>(third, r.lo, r.hi), out.value[2], first);
   const V count =
       1.0 + select<V>(up_in, broadcast<V>(1.0), V{}) + select<V>(down_in, broadcast<V>(1.0), V{});
-  for (size_t i = 0; i < kWidth; ++i) out.count[first + i] = static_cast<int>(count[i]);
-  return (1 << kWidth) - 1;
+  for (size_t i = 0; i < kWidth<V>; ++i) out.count[first + i] = static_cast<int>(count[i]);
+  return (1 << kWidth<V>)-1;
 }
 
-}  // namespace
-
-void representatives(const std::array<double, kRepresentativeLanes>& q, const JointRange& range,
-                     double ref, Representatives& out) {
+template <class V>
+[[gnu::always_inline]] inline void representativesLanes(
+    const std::array<double, kRepresentativeLanes>& q, const JointRange& range, double ref,
+    Representatives& out) {
   const JointRange r = range;  // a copy: the stores to `out` cannot change it
   // The usual range of one turn around zero, every angle plainly inside (not at +-pi): the
   // angle itself is the one representative.
   if (r.one_turn_around_zero) {
     V largest = V{};
-    for (size_t first = 0; first < kRepresentativeLanes; first += kWidth) {
+    for (size_t first = 0; first < kRepresentativeLanes; first += kWidth<V>) {
       largest = maxLanes(largest, absLanes(loadLanes<V>(q, first)));
     }
     if (!anyLane<V>(largest >= kPi - kLimitTolerance)) {
@@ -126,23 +156,57 @@ void representatives(const std::array<double, kRepresentativeLanes>& q, const Jo
     }
   }
   int inside = 0;
-  for (size_t first = 0; first < kRepresentativeLanes; first += kWidth) {
+  for (size_t first = 0; first < kRepresentativeLanes; first += kWidth<V>) {
     const V qg = loadLanes<V>(q, first);
-    if (r.narrow && !anyLane<V>((qg < r.lo - kLimitTolerance) | (qg > r.hi + kLimitTolerance))) {
+    if (r.within_one_turn) {
+      inside |= withinOneTurn<V>(qg, r, first, out) << first;
+    } else if (r.narrow &&
+               !anyLane<V>((qg < r.lo - kLimitTolerance) | (qg > r.hi + kLimitTolerance))) {
       // A range shorter than a turn holds at most one representative: this one.
       storeLanes(clampLanes<V>(qg, r.lo, r.hi), out.value[0], first);
-      for (size_t i = 0; i < kWidth; ++i) out.count[first + i] = 1;
-      inside |= ((1 << kWidth) - 1) << first;
+      for (size_t i = 0; i < kWidth<V>; ++i) out.count[first + i] = 1;
+      inside |= ((1 << kWidth<V>)-1) << first;
     } else if (r.wide_around_zero) {
-      inside |= wideAroundZero(qg, r, ref, first, out) << first;
+      inside |= wideAroundZero<V>(qg, r, ref, first, out) << first;
     } else {
-      inside |= general(qg, r, ref, first, out) << first;
+      inside |= general<V>(qg, r, ref, first, out) << first;
     }
   }
   out.inside = inside;
   int several = 0;
   for (size_t i = 0; i < kRepresentativeLanes; ++i) several |= out.count[i] > 1 ? 1 << i : 0;
   out.several = several;
+}
+
+void representativesBaseline(const std::array<double, kRepresentativeLanes>& q,
+                             const JointRange& range, double ref, Representatives& out) {
+  representativesLanes<Double2>(q, range, ref, out);
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) void representativesAvx2(
+    const std::array<double, kRepresentativeLanes>& q, const JointRange& range, double ref,
+    Representatives& out) {
+  representativesLanes<Double4>(q, range, ref, out);
+}
+
+using RepresentativesFn = void (*)(const std::array<double, kRepresentativeLanes>&,
+                                   const JointRange&, double, Representatives&);
+const RepresentativesFn kBestRepresentatives = [] {
+  __builtin_cpu_init();  // may run before the constructor that initialises the feature bits
+  return __builtin_cpu_supports("avx2") ? &representativesAvx2 : &representativesBaseline;
+}();
+#endif
+
+}  // namespace
+
+void representatives(const std::array<double, kRepresentativeLanes>& q, const JointRange& range,
+                     double ref, Representatives& out) {
+#if defined(__x86_64__)
+  kBestRepresentatives(q, range, ref, out);
+#else
+  representativesBaseline(q, range, ref, out);
+#endif
 }
 
 }  // namespace pickplace::detail

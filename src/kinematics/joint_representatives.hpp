@@ -17,6 +17,7 @@ struct JointRange {
   double lo = 0, hi = 0;              ///< rad
   bool one_turn_around_zero = false;  ///< lo <= -pi and hi >= pi and hi - lo <= 2 pi
   bool narrow = false;                ///< hi - lo < 2 pi: at most one representative
+  bool within_one_turn = false;       ///< narrow and -pi <= lo, hi <= pi
   /// lo <= -pi, hi >= pi, wider than a turn but within +-3 pi: q is always inside, q +- 2 pi
   /// may be, nothing else.
   bool wide_around_zero = false;

@@ -55,15 +55,19 @@ Expected enumerate(double q, const JointLimits& lim, double ref, int max_reps) {
 TEST(JointRepresentatives, AgreeWithEnumeration) {
   std::mt19937_64 rng(61);
   std::uniform_real_distribution<double> angle(-kPi, kPi), unit(0, 1);
-  const std::vector<JointLimits> fixed = {{-kPi, kPi, 1, 1, 1},
-                                          {-2 * kPi, 2 * kPi, 1, 1, 1},
-                                          {-266 * kDegToRad, 266 * kDegToRad, 1, 1, 1},
-                                          {-0.5, 1.2, 1, 1, 1},
-                                          {0.5, 6.0, 1, 1, 1},
-                                          {-4 * kPi, 4 * kPi, 1, 1, 1},
-                                          {-kPi / 2, 3 * kPi / 2, 1, 1, 1},
-                                          {-2 * kPi - 1, 2 * kPi + 1, 1, 1, 1},
-                                          {-8, 8.5, 1, 1, 1}};
+  const std::vector<JointLimits> fixed = {
+      {-kPi, kPi, 1, 1, 1},
+      {-2 * kPi, 2 * kPi, 1, 1, 1},
+      {-266 * kDegToRad, 266 * kDegToRad, 1, 1, 1},
+      {-0.5, 1.2, 1, 1, 1},
+      {0.5, 6.0, 1, 1, 1},
+      {-4 * kPi, 4 * kPi, 1, 1, 1},
+      {-kPi / 2, 3 * kPi / 2, 1, 1, 1},
+      {-2 * kPi - 1, 2 * kPi + 1, 1, 1, 1},
+      {-8, 8.5, 1, 1, 1},
+      // Narrow and ending at +-pi: -pi is inside as +pi (and the other way round).
+      {-kPi / 2, kPi, 1, 1, 1},
+      {-kPi, kPi / 3, 1, 1, 1}};
   int cases = 0, several = 0, outside = 0, wide_around_zero = 0, three = 0;
   for (int n = 0; n < test::caseCount(200000); ++n) {
     JointLimits lim = fixed[static_cast<size_t>(n) % fixed.size()];
