@@ -20,8 +20,9 @@
 namespace pickplace {
 namespace {
 
+/// By how much v leaves [lo, hi] (0 inside); max rather than ?: so that it does not branch.
 double limitViolation(double v, double lo, double hi) {
-  return v < lo ? lo - v : (v > hi ? v - hi : 0.0);
+  return std::max(lo - v, 0.0) + std::max(v - hi, 0.0);
 }
 
 }  // namespace

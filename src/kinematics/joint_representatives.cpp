@@ -44,6 +44,14 @@ template <class V>
   return (x + kShifter) - kShifter;
 }
 
+/// The counts of lanes first.. and their `several` bits (from the vector: reading the counts
+/// back wide right after writing them narrow would stall the store buffer).
+template <class V>
+[[gnu::always_inline]] inline void storeCounts(const V& count, size_t first, Representatives& out) {
+  for (size_t i = 0; i < kWidth<V>; ++i) out.count[first + i] = static_cast<int>(count[i]);
+  out.several |= laneBits<V>(count > 1.0) << first;
+}
+
 /// Every case, branch-free: the k with q + 2 pi k inside are [k_lo, k_hi].
 /// Returns the inside bits of the lanes (from bit 0).
 template <class V>
@@ -66,7 +74,7 @@ template <class V>
              out.value[0], first);
   const V count =
       select<V>(inside, minLanes(k_hi - k_lo + 1, broadcast<V>(r.max_reps)), broadcast<V>(1.0));
-  for (size_t i = 0; i < kWidth<V>; ++i) out.count[first + i] = static_cast<int>(count[i]);
+  storeCounts<V>(count, first, out);
   const int inside_bits = laneBits<V>(inside);
   if (r.max_reps == 1) return inside_bits;
   V below = k_ref - 1, above = k_ref + 1;
@@ -131,7 +139,7 @@ template <class V>
   storeLanes(clampLanes<V>(third, r.lo, r.hi), out.value[2], first);
   const V count =
       1.0 + select<V>(up_in, broadcast<V>(1.0), V{}) + select<V>(down_in, broadcast<V>(1.0), V{});
-  for (size_t i = 0; i < kWidth<V>; ++i) out.count[first + i] = static_cast<int>(count[i]);
+  storeCounts<V>(count, first, out);
   return (1 << kWidth<V>)-1;
 }
 
@@ -156,6 +164,7 @@ template <class V>
     }
   }
   int inside = 0;
+  out.several = 0;
   for (size_t first = 0; first < kRepresentativeLanes; first += kWidth<V>) {
     const V qg = loadLanes<V>(q, first);
     if (r.within_one_turn) {
@@ -173,9 +182,6 @@ template <class V>
     }
   }
   out.inside = inside;
-  int several = 0;
-  for (size_t i = 0; i < kRepresentativeLanes; ++i) several |= out.count[i] > 1 ? 1 << i : 0;
-  out.several = several;
 }
 
 void representativesBaseline(const std::array<double, kRepresentativeLanes>& q,
