@@ -41,8 +41,12 @@ Expected enumerate(double q, const JointLimits& lim, double ref, int max_reps) {
   }
   // Nearest to ref first; a range of one turn or less has max_reps 1 (-pi and pi at its ends
   // are one angle: the nearer to ref).
-  std::stable_sort(in.begin(), in.end(),
-                   [&](double a, double b) { return std::abs(a - ref) < std::abs(b - ref); });
+  // (std::sort with the lower first on a tie: stable_sort's nothrow buffer would meet the
+  // allocation counter's operator delete under ASan.)
+  std::sort(in.begin(), in.end(), [&](double a, double b) {
+    const double da = std::abs(a - ref), db = std::abs(b - ref);
+    return da < db || (da == db && a < b);
+  });
   std::vector<double> kept;
   for (double v : in) {
     if (static_cast<int>(kept.size()) < max_reps) kept.push_back(std::clamp(v, lim.min, lim.max));
