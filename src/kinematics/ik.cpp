@@ -280,9 +280,20 @@ struct IkSolver::Impl {
       std::array<size_t, kDof> multi{};
       size_t m = 0;
       for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
-        if (reps[j].count[l] > 1) multi[m++] = j;
+        if ((reps[j].several >> lane & 1) != 0) multi[m++] = j;
       }
       const IkSolution& base = out.solutions[first_of_lane[l]];
+      if (m == 1) {  // the usual case (one joint wider than a turn): no counting
+        const size_t j = multi[0];
+        for (size_t k = 1; k < static_cast<size_t>(reps[j].count[l]); ++k) {
+          if (out.count >= kMaxIkSolutions) {
+            out.truncated = true;
+            break;
+          }
+          out.add(base).q[static_cast<Eigen::Index>(j)] = reps[j].value[k][l];
+        }
+        continue;
+      }
       std::array<int, kDof> pick{};
       while (true) {
         size_t i = 0;
