@@ -239,7 +239,6 @@ struct IkSolver::Impl {
     // Each solution is filled in place: a local one copied in would be read back wide right
     // after its narrow fields were written, which stalls the store buffer.
     std::array<size_t, kIkBranches> first_of_lane{};  // where the first pass put each lane
-    double best_violation = INFINITY;
     for (int b = 0; b < kIkBranches; ++b) {
       const int lane = laneOfBranch(b);
       const auto l = static_cast<size_t>(lane);
@@ -252,24 +251,6 @@ struct IkSolver::Impl {
       sol.branch = branchFromIndex(b);
       sol.within_limits = (inside >> lane & 1) != 0;
       sol.singularity = {lanes.wrist[l], lanes.shoulder, lanes.elbow[l]};
-      if (sol.within_limits) continue;
-      // Outside: by how much, for the reason given when no solution is inside.
-      double violation = 0, worst = 0;
-      int worst_joint = -1;
-      for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
-        const double v =
-            limitViolation(sol.q[static_cast<Eigen::Index>(j)], ranges[j].lo, ranges[j].hi);
-        violation += v;
-        if (v > worst) {
-          worst = v;
-          worst_joint = static_cast<int>(j);
-        }
-      }
-      if (violation < best_violation) {
-        best_violation = violation;
-        out.limit_joint = worst_joint;
-        out.limit_violation = worst;
-      }
     }
     for (int b = 0; b < kIkBranches && several != 0; ++b) {
       const int lane = laneOfBranch(b);
@@ -313,7 +294,29 @@ struct IkSolver::Impl {
         }
       }
     }
-    if (inside == 0) out.failure = IkFailure::OutsideLimits;
+    if (inside == 0) {
+      // None within the limits: the one that leaves them least, and where, for the message.
+      out.failure = IkFailure::OutsideLimits;
+      double best_violation = INFINITY;
+      for (const IkSolution& sol : out) {
+        double violation = 0, worst = 0;
+        int worst_joint = -1;
+        for (size_t j = 0; j < static_cast<size_t>(kDof); ++j) {
+          const double v =
+              limitViolation(sol.q[static_cast<Eigen::Index>(j)], ranges[j].lo, ranges[j].hi);
+          violation += v;
+          if (v > worst) {
+            worst = v;
+            worst_joint = static_cast<int>(j);
+          }
+        }
+        if (violation < best_violation) {
+          best_violation = violation;
+          out.limit_joint = worst_joint;
+          out.limit_violation = worst;
+        }
+      }
+    }
   }
 
   void solveNumeric(const Pose& X_WT, const JointVector& reference, IkResult& out) const {
