@@ -103,50 +103,40 @@ void BM_Ik_Analytic_All(benchmark::State& state, const std::string& robot) {
 BENCHMARK_CAPTURE(BM_Ik_Analytic_All, seed6r, std::string("seed6r"));
 BENCHMARK_CAPTURE(BM_Ik_Analytic_All, puma560, std::string("puma560"));
 
-/// The raw closed form: 8 branches, no frames, limits or 2 pi representatives.
-void BM_Ik_Analytic_Branches(benchmark::State& state, const std::string& robot) {
+/// The raw closed form: 8 branches, no frames, limits or 2 pi representatives. `path`: what
+/// solve() picks on this processor, the lane kernel for the baseline instruction set (SSE2, as
+/// without AVX2 and FMA), or the general path alone (which singular poses take).
+enum class RawPath { Best, BaselineKernel, General };
+void BM_Ik_Analytic_Branches(benchmark::State& state, const std::string& robot, RawPath path) {
   const Problem& p = problem(robot);
   const AnalyticIk solver = *AnalyticIk::create(p.model);
   AnalyticIkSolutions out;
   size_t i = 0;
   for (auto _ : state) {
-    solver.solve(p.poses[i % kPoses], p.seeds[i % kPoses], out);
+    const Pose& X = p.poses[i % kPoses];
+    const JointVector& reference = p.seeds[i % kPoses];
+    switch (path) {
+      case RawPath::Best:
+        solver.solve(X, reference, out);
+        break;
+      case RawPath::BaselineKernel:
+        solver.solveWith(&detail::solveIkLanesBaseline, X, reference, out);
+        break;
+      case RawPath::General:
+        solver.solveGeneral(X, reference, out);
+        break;
+    }
     benchmark::DoNotOptimize(out);
     ++i;
   }
 }
-BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, seed6r, std::string("seed6r"));
-BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, puma560, std::string("puma560"));
-
-/// The same with the lane kernel for the baseline instruction set (SSE2), as on a processor
-/// without AVX2 and FMA.
-void BM_Ik_Analytic_Branches_Baseline(benchmark::State& state, const std::string& robot) {
-  const Problem& p = problem(robot);
-  const AnalyticIk solver = *AnalyticIk::create(p.model);
-  AnalyticIkSolutions out;
-  size_t i = 0;
-  for (auto _ : state) {
-    solver.solveWith(&detail::solveIkLanesBaseline, p.poses[i % kPoses], p.seeds[i % kPoses], out);
-    benchmark::DoNotOptimize(out);
-    ++i;
-  }
-}
-BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches_Baseline, seed6r, std::string("seed6r"));
-BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches_Baseline, puma560, std::string("puma560"));
-
-/// The general path alone (one branch after the other), which singular poses take.
-void BM_Ik_Analytic_Branches_General(benchmark::State& state, const std::string& robot) {
-  const Problem& p = problem(robot);
-  const AnalyticIk solver = *AnalyticIk::create(p.model);
-  AnalyticIkSolutions out;
-  size_t i = 0;
-  for (auto _ : state) {
-    solver.solveGeneral(p.poses[i % kPoses], p.seeds[i % kPoses], out);
-    benchmark::DoNotOptimize(out);
-    ++i;
-  }
-}
-BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches_General, seed6r, std::string("seed6r"));
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, seed6r, std::string("seed6r"), RawPath::Best);
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, puma560, std::string("puma560"), RawPath::Best);
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, baseline_seed6r, std::string("seed6r"),
+                  RawPath::BaselineKernel);
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, baseline_puma560, std::string("puma560"),
+                  RawPath::BaselineKernel);
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, general_seed6r, std::string("seed6r"), RawPath::General);
 
 void BM_Ik_Nearest(benchmark::State& state, const std::string& robot) {
   const Problem& p = problem(robot);
