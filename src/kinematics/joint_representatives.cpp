@@ -151,11 +151,13 @@ template <class V>
   // The usual range of one turn around zero, every angle plainly inside (not at +-pi): the
   // angle itself is the one representative.
   if (r.one_turn_around_zero) {
-    V largest = V{};
+    // (An or of masks, not a max of |q|: a lane of a branch without solution may hold NaN,
+    // which a max would let through in place of a value at +-pi.)
+    LaneMask<V> at_pi{};
     for (size_t first = 0; first < kRepresentativeLanes; first += kWidth<V>) {
-      largest = maxLanes(largest, absLanes(loadLanes<V>(q, first)));
+      at_pi |= absLanes(loadLanes<V>(q, first)) >= kPi - kLimitTolerance;
     }
-    if (!anyLane<V>(largest >= kPi - kLimitTolerance)) {
+    if (!anyLane<V>(at_pi)) {
       out.value[0] = q;
       out.count.fill(1);
       out.inside = (1 << kRepresentativeLanes) - 1;

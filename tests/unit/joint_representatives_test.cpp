@@ -131,5 +131,21 @@ TEST(JointRepresentatives, AgreeWithEnumeration) {
   EXPECT_GT(outside, cases / 50);
 }
 
+/// Lanes of branches without a solution may hold NaN; they must not change the other lanes'
+/// answers (here: +pi given as -pi, the same angle nearer to the reference).
+TEST(JointRepresentatives, NaNLanesLeaveTheOthersAlone) {
+  const detail::JointRange range = detail::jointRange({-kPi, kPi, 1, 1, 1});
+  for (size_t at = 0; at < detail::kRepresentativeLanes; ++at) {
+    std::array<double, detail::kRepresentativeLanes> q{};
+    q.fill(NAN);
+    q[at] = kPi;
+    detail::Representatives reps;
+    detail::representatives(q, range, -3.0, reps);
+    EXPECT_EQ(reps.value[0][at], -kPi) << "lane " << at;
+    EXPECT_EQ(reps.count[at], 1);
+    EXPECT_NE(reps.inside >> at & 1, 0);
+  }
+}
+
 }  // namespace
 }  // namespace pickplace
