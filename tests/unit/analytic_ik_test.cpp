@@ -100,6 +100,27 @@ double conditionedTolerance(const RobotModel& model, const JointVector& q) {
   return std::max(1e-9, 1e-15 / sigma_min);
 }
 
+/// How far two solutions of the same branch found by two computations that differ only in
+/// rounding (FMA, order of operations) may differ [rad]: both reproduce the pose to about 1e-15,
+/// which pins the joints down to 1e-15 / sigma_min(J); ten times that, and 1e-12.
+double agreementTolerance(const RobotModel& model, const JointVector& q) {
+  const Eigen::JacobiSVD<Jacobian> svd(jacobian(model, q));
+  return 1e-12 + 1e-14 / svd.singularValues()[kDof - 1];
+}
+
+/// a and b (angles modulo 2 pi) within agreementTolerance at b; the SVD only when 1e-12 is not
+/// enough, since one per solution would dominate the test.
+::testing::AssertionResult solutionsAgree(const RobotModel& model, const JointVector& a,
+                                          const JointVector& b) {
+  double worst = 0;
+  for (int j = 0; j < kDof; ++j) worst = std::max(worst, angleDiff(a[j], b[j]));
+  if (worst < 1e-12) return ::testing::AssertionSuccess();
+  const double tol = agreementTolerance(model, b);
+  if (worst < tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "joints differ by " << worst << " rad (tolerance " << tol
+                                       << "): " << a.transpose() << " vs " << b.transpose();
+}
+
 void roundTrips(const RobotModel& model, int cases, std::uint64_t seed) {
   const IkSolver solver(model);
   ASSERT_TRUE(solver.isAnalytic()) << solver.whyNotAnalytic();
@@ -143,6 +164,57 @@ TEST(AnalyticIk, ObliqueWristRoundTrips) {
   EXPECT_FALSE(AnalyticIk::create(model)->geometry().perpendicular_wrist);
   EXPECT_FALSE(AnalyticIk::create(model)->geometry().zxz_wrist);
   roundTrips(model, test::caseCount(20000), 4);
+}
+
+/// Arms of the class with random joint signs (alpha + pi: the axis reversed), joint offsets,
+/// link lengths, shoulder and elbow offsets, in both DH conventions: detected, solved in lanes
+/// where regular, and every round trip holds. The signs the solver reads from the geometry
+/// (axis 3 against axis 2, the forward side, the noflip side) must each come out both ways.
+TEST(AnalyticIk, RandomArmsOfTheClassRoundTrip) {
+  std::mt19937_64 rng(71);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), scale(0.5, 1.5), unit(0, 1);
+  std::array<int, 2> s3_seen{}, forward_seen{}, noflip_seen{};
+  for (int variant = 0; variant < 24; ++variant) {
+    RobotSpec spec = robot(variant % 2 == 0 ? "seed6r" : "puma560").spec();
+    for (size_t j = 0; j < spec.joints.size(); ++j) {
+      DhRow& dh = spec.joints[j].dh;
+      if (unit(rng) < 0.5) dh.alpha = std::remainder(dh.alpha + kPi, 2 * kPi);
+      dh.theta_offset = angle(rng);
+      if (j < 4 || j == 5) {  // the wrist's own rows stay spherical
+        dh.a *= scale(rng);
+        dh.d *= scale(rng);
+      }
+    }
+    if (variant % 3 == 0) spec.joints[2].dh.d += 0.05 * (unit(rng) - 0.5);  // shoulder offset
+    const RobotModel model = *RobotModel::create(spec);
+    const auto solver = AnalyticIk::create(model);
+    ASSERT_TRUE(solver) << "variant " << variant << ": " << solver.error().message;
+    const AnalyticIkGeometry& g = solver->geometry();
+    ASSERT_TRUE(g.zxz_wrist) << "variant " << variant;
+    ++s3_seen[g.s3 > 0 ? 1 : 0];
+    ++forward_seen[g.forward_sign > 0 ? 1 : 0];
+    ++noflip_seen[g.noflip_sign > 0 ? 1 : 0];
+    roundTrips(model, test::caseCount(4000), static_cast<std::uint64_t>(100 + variant));
+    // The lanes against the general path on this geometry.
+    std::mt19937_64 poses(static_cast<std::uint64_t>(200 + variant));
+    for (int n = 0; n < test::caseCount(2000); ++n) {
+      const JointVector q = test::randomConfiguration(model, poses);
+      const Pose X = chainPose(model, q);
+      AnalyticIkSolutions lanes, general;
+      solver->solve(X, q, lanes);
+      solver->solveGeneral(X, q, general);
+      ASSERT_EQ(lanes.valid, general.valid) << "variant " << variant << " case " << n;
+      for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
+        if (!lanes.valid[b]) continue;
+        ASSERT_TRUE(solutionsAgree(model, lanes.solutions[b].q, general.solutions[b].q))
+            << "variant " << variant << " case " << n << " branch " << b;
+      }
+    }
+  }
+  for (const auto& seen : {s3_seen, forward_seen, noflip_seen}) {
+    EXPECT_GT(seen[0], 0);
+    EXPECT_GT(seen[1], 0);
+  }
 }
 
 TEST(AnalyticIk, BaseAndToolFramesRoundTrips) {
@@ -262,8 +334,8 @@ TEST(AnalyticIk, OneBranchEqualsThatBranchOfTheFullSolve) {
 
 /// The lane path (four arm solutions at once; baseline and AVX2 kernels) against the general
 /// one, branch by branch, on random poses and on poses moved in or out so that some arm
-/// solutions are out of reach. FMA in the AVX2 kernel changes the rounding, hence 1e-12 (more next
-/// to a singularity), and angles are compared modulo 2 pi (-pi and pi are the same angle).
+/// solutions are out of reach. FMA in the AVX2 kernel changes the rounding, hence
+/// agreementTolerance, and angles are compared modulo 2 pi (-pi and pi are the same angle).
 TEST(AnalyticIk, LanePathAgreesWithTheGeneralPath) {
   std::vector<std::pair<const char*, detail::IkLaneKernel>> kernels = {
       {"baseline", &detail::solveIkLanesBaseline}};
@@ -291,15 +363,11 @@ TEST(AnalyticIk, LanePathAgreesWithTheGeneralPath) {
           if (!lanes.valid[b]) continue;
           const IkSolution &l = lanes.solutions[b], &g = general.solutions[b];
           EXPECT_EQ(l.branch, g.branch);
-          // Rounding differences grow as 1 / sin of the elbow and wrist angles (the
-          // conditioning of the closed form next to its singularities).
+          ASSERT_TRUE(solutionsAgree(model, l.q, g.q))
+              << name << " " << kernel_name << " case " << n << " branch " << b << " (elbow "
+              << g.singularity.elbow << ", wrist " << g.singularity.wrist << ")";
+          // Next to a singularity its distance is as sensitive as the angles.
           const double tol = 1e-12 + 1e-14 / g.singularity.elbow + 1e-14 / g.singularity.wrist;
-          for (int j = 0; j < kDof; ++j) {
-            ASSERT_LT(angleDiff(l.q[j], g.q[j]), tol)
-                << name << " " << kernel_name << " case " << n << " branch " << b << " joint "
-                << j + 1 << ": " << l.q.transpose() << " vs " << g.q.transpose() << " (elbow "
-                << g.singularity.elbow << ", wrist " << g.singularity.wrist << ")";
-          }
           EXPECT_NEAR(l.singularity.wrist, g.singularity.wrist, tol);
           EXPECT_NEAR(l.singularity.shoulder, g.singularity.shoulder, 1e-15);
           EXPECT_NEAR(l.singularity.elbow, g.singularity.elbow, tol);
