@@ -18,6 +18,15 @@
 
 namespace pickplace::detail {
 
+/// x rounded to the nearest integer (ties to even), in doubles: the 1.5 * 2^52 shift, for a
+/// double or any vector of them; |x| < 2^51. libm's rint and round are calls, and a conversion
+/// to an integer and back is a long chain. (Not under FMA contraction: there is no product.)
+template <class T>
+[[gnu::always_inline]] inline T roundToInteger(const T& x) {
+  constexpr double kShifter = 6755399441055744.0;
+  return (x + kShifter) - kShifter;
+}
+
 #if defined(__GNUC__)
 #define PICKPLACE_LANES 1
 using Double2 = double __attribute__((vector_size(16)));

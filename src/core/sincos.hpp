@@ -24,8 +24,7 @@ inline void sincosReducedT(T x, T& s, T& c) {
   constexpr double kPio2_1 = 1.57079632673412561417e+00;  // first 33 bits of pi/2
   constexpr double kPio2_2 = 6.07710050630396597660e-11;  // next 33 bits
   constexpr double kPio2_3 = 2.02226624879595063154e-21;  // the rest
-  constexpr double kShifter = 6755399441055744.0;         // 1.5 * 2^52: rounds to integer
-  const T kd = (x * kTwoOverPi + kShifter) - kShifter;
+  const T kd = roundToInteger<T>(x * kTwoOverPi);
   const T r = ((x - kd * kPio2_1) - kd * kPio2_2) - kd * kPio2_3;
   const T z = r * r;
   const T sin_r =
@@ -47,7 +46,7 @@ inline void sincosReducedT(T x, T& s, T& c) {
   // angles vectorises: floor(kd / 4) by the same rounding trick (kd / 4 - 0.375 is never within
   // 0.125 of a half-integer). Then (A, B) = (cos, sin)(m pi / 2), each in {-1, 0, 1}, from the
   // cubic through the four quadrants; the numerators are multiples of 3, so the division is exact.
-  const T m = kd - 4.0 * ((kd * 0.25 - 0.375 + kShifter) - kShifter);
+  const T m = kd - 4.0 * roundToInteger<T>(kd * 0.25 - 0.375);
   const T m1 = m - 1.0;
   const T A = (3.0 - m - 3.0 * m * m + m * m * m) / 3.0;
   const T B = (3.0 - m1 - 3.0 * m1 * m1 + m1 * m1 * m1) / 3.0;

@@ -8,6 +8,7 @@
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 #include "core/atan2.hpp"
+#include "core/cpu_features.hpp"
 #include "core/lanes.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/ik.hpp"
@@ -155,15 +156,8 @@ __attribute__((target("avx2,fma"))) bool solveIkLanesAvx2Impl(const AnalyticIkGe
 }
 }  // namespace
 const IkLaneKernel solveIkLanesAvx2 = &solveIkLanesAvx2Impl;
-
-bool cpuHasAvx2Fma() {
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-}
 #else
 const IkLaneKernel solveIkLanesAvx2 = nullptr;
-bool cpuHasAvx2Fma() {
-  return false;
-}
 #endif
 
 IkLaneKernel bestIkLaneKernel() {

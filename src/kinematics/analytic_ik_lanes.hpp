@@ -6,10 +6,12 @@
 // else, including every pose where a lane turns out singular at the folded elbow or the wrist.
 //
 // The same steps, in the same order, as the general path: see analytic_ik.cpp for what each
-// means. Plain doubles in and out, so the kernel can be compiled for AVX2 and FMA and chosen
-// at run time on a processor that has them.
+// means. Compiled twice (for the baseline and for AVX2 and FMA, chosen at run time by
+// cpuHasAvx2Fma, core/cpu_features.hpp); nothing but inline code and plain structs inside, so
+// no AVX instruction leaks into code that runs on a processor without it.
 #include <array>
 
+#include "core/cpu_features.hpp"
 #include "pickplace/kinematics/analytic_ik.hpp"
 
 namespace pickplace::detail {
@@ -29,7 +31,6 @@ bool solveIkLanesBaseline(const AnalyticIkGeometry& g, const IkLaneInput& in, An
 /// The kernel compiled for AVX2 and FMA, or nullptr where it is not built; call it only when
 /// cpuHasAvx2Fma().
 extern const IkLaneKernel solveIkLanesAvx2;
-bool cpuHasAvx2Fma();
 /// The best kernel for this processor.
 IkLaneKernel bestIkLaneKernel();
 

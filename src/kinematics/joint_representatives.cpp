@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/cpu_features.hpp"
 #include "core/lanes.hpp"
 #include "pickplace/core/units.hpp"
 
@@ -36,14 +37,6 @@ namespace {
 template <class V>
 constexpr size_t kWidth = sizeof(V) / sizeof(double);
 
-/// Round to the nearest integer in doubles (the 1.5 * 2^52 shift: libm's ceil, floor and round
-/// are calls, integer conversions a long chain; |q| <= pi and finite limits keep it small).
-template <class V>
-[[gnu::always_inline]] inline V nearestInteger(const V& x) {
-  constexpr double kShifter = 6755399441055744.0;
-  return (x + kShifter) - kShifter;
-}
-
 /// The counts of lanes first.. and their `several` bits (from the vector: reading the counts
 /// back wide right after writing them narrow would stall the store buffer).
 template <class V>
@@ -61,7 +54,7 @@ template <class V>
   constexpr double kTwoPi = 2 * kPi, kInvTwoPi = 1 / (2 * kPi);
   const V x_lo = (r.lo - kLimitTolerance - q) * kInvTwoPi;
   const V x_hi = (r.hi + kLimitTolerance - q) * kInvTwoPi;
-  const V n_lo = nearestInteger<V>(x_lo), n_hi = nearestInteger<V>(x_hi);
+  const V n_lo = roundToInteger<V>(x_lo), n_hi = roundToInteger<V>(x_hi);
   const V k_lo = select<V>(n_lo < x_lo, n_lo + 1, n_lo);  // ceil
   const V k_hi = select<V>(n_hi > x_hi, n_hi - 1, n_hi);  // floor
   const Mask inside = k_lo <= k_hi;
@@ -69,7 +62,7 @@ template <class V>
   const V below_lo = q + kTwoPi * (k_lo - 1), above_hi = q + kTwoPi * (k_hi + 1);
   const V outside = select<V>(r.lo - below_lo <= above_hi - r.hi, below_lo, above_hi);
   // Nearest to ref first, then outwards by distance.
-  const V k_ref = minLanes(maxLanes(nearestInteger<V>((ref - q) * kInvTwoPi), k_lo), k_hi);
+  const V k_ref = minLanes(maxLanes(roundToInteger<V>((ref - q) * kInvTwoPi), k_lo), k_hi);
   storeLanes(select<V>(inside, clampLanes<V>(q + kTwoPi * k_ref, r.lo, r.hi), outside),
              out.value[0], first);
   const V count =
@@ -200,10 +193,8 @@ __attribute__((target("avx2"))) void representativesAvx2(
 
 using RepresentativesFn = void (*)(const std::array<double, kRepresentativeLanes>&,
                                    const JointRange&, double, Representatives&);
-const RepresentativesFn kBestRepresentatives = [] {
-  __builtin_cpu_init();  // may run before the constructor that initialises the feature bits
-  return __builtin_cpu_supports("avx2") ? &representativesAvx2 : &representativesBaseline;
-}();
+const RepresentativesFn kBestRepresentatives =
+    cpuHasAvx2() ? &representativesAvx2 : &representativesBaseline;
 #endif
 
 }  // namespace
