@@ -4,7 +4,9 @@
 // closed-form IK solves its four arm solutions lane by lane, FK computes its sines two at a time.
 //
 // A Double4 is one AVX register where the caller is compiled for AVX (a function with
-// __attribute__((target("avx2,fma")))), two SSE2 registers elsewhere: the compiler splits it.
+// __attribute__((target("avx2,fma")))). Elsewhere the compiler splits it into SSE2 halves,
+// slowly (lane by lane through memory: measured 0.76 us for the IK kernel against 0.33 us in
+// Double2 pairs), so baseline code works in Double2.
 // Everything here is always inlined, so it takes the instruction set of its caller and a
 // vector never crosses a call (where AVX and SSE2 code pass them differently).
 #include <cmath>

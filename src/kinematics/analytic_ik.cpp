@@ -288,32 +288,26 @@ bool AnalyticIk::solveLanes(const Pose& X_BF, AnalyticIkLanes& out) const {
 
 void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out,
                        int only_branch) const {
+  solveWith(lane_kernel_, X_BF, reference, out, only_branch);
+}
+
+void AnalyticIk::solveWith(detail::IkLaneKernel kernel, const Pose& X_BF,
+                           const JointVector& reference, AnalyticIkSolutions& out,
+                           int only_branch) const {
   AnalyticIkLanes lanes;
-  if (solveLanes(X_BF, lanes)) {
+  if (kernel != nullptr && g_.zxz_wrist && solveRegular(g_, kernel, X_BF, lanes)) {
     // One branch wanted: the lanes solve all four arm solutions at the cost of about one, so
     // keep the two of its shoulder and elbow (the same numbers as the full solve).
     if (only_branch >= 0 && only_branch < kIkBranches) {
       const int arm = only_branch / 2;
       lanes.valid &= 1 << arm | 1 << (4 + arm);
-      if (lanes.valid == 0) {
-        solveGeneral(X_BF, reference, out, only_branch);
-        return;
-      }
     }
-    lanesToSolutions(lanes, out);
-    return;
+    if (lanes.valid != 0) {
+      lanesToSolutions(lanes, out);
+      return;
+    }
   }
   solveGeneral(X_BF, reference, out, only_branch);
-}
-
-void AnalyticIk::solveWith(detail::IkLaneKernel kernel, const Pose& X_BF,
-                           const JointVector& reference, AnalyticIkSolutions& out) const {
-  AnalyticIkLanes lanes;
-  if (g_.zxz_wrist && solveRegular(g_, kernel, X_BF, lanes)) {
-    lanesToSolutions(lanes, out);
-    return;
-  }
-  solveGeneral(X_BF, reference, out);
 }
 
 void AnalyticIk::solveGeneral(const Pose& X_BF, const JointVector& reference,

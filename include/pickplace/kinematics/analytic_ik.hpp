@@ -123,9 +123,10 @@ class AnalyticIk {
   /// A regular pose of a ZXZ wrist (at least one arm solution, none singular) solved in lanes;
   /// false for anything else, which solve() gives. No heap allocation.
   bool solveLanes(const Pose& X_BF, AnalyticIkLanes& out) const;
-  /// solve with a given lane kernel (tests compare the baseline and the AVX2 one).
+  /// solve with a given lane kernel (tests compare the baseline and the AVX2 one; nullptr: the
+  /// general path only). solve() passes this processor's kernel.
   void solveWith(detail::IkLaneKernel kernel, const Pose& X_BF, const JointVector& reference,
-                 AnalyticIkSolutions& out) const;
+                 AnalyticIkSolutions& out, int only_branch = -1) const;
 
   const AnalyticIkGeometry& geometry() const { return g_; }
 
