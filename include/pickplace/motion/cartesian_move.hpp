@@ -59,6 +59,29 @@ struct CartesianFailure {
   std::string reason;   ///< "out of reach by 12.3 mm", "passes through the wrist singularity", ...
 };
 
+namespace detail {
+/// The line of a LIN move: the TCP position from p_from to p_to, the orientation by SLERP from
+/// quat_from to quat_to (shortest arc), both on the path parameter sigma in [0, 1].
+struct LinLine {
+  Pose from = Pose::Identity(), to = Pose::Identity();
+  Vector3 p_from = Vector3::Zero(), p_to = Vector3::Zero();
+  Quaternion quat_from = Quaternion::Identity(), quat_to = Quaternion::Identity();
+  double length = 0;  ///< m
+  double angle = 0;   ///< rad
+
+  static LinLine between(const Pose& from, const Pose& to);
+  /// The TCP pose at sigma.
+  Pose at(double sigma) const;
+};
+
+/// A knot of the joint path in sigma (src/motion/lin_*.cpp plan them).
+struct LinKnot {
+  double sigma = 0;        ///< path parameter
+  JointVector q, dq, ddq;  ///< q(sigma), dq/dsigma, d2q/dsigma2
+  double t_nominal = 0;    ///< time of sigma under the nominal profile
+};
+}  // namespace detail
+
 class CartesianMove {
  public:
   double duration() const { return duration_ * stretch_; }
@@ -71,10 +94,10 @@ class CartesianMove {
   /// The TCP pose at path parameter sigma in [0, 1].
   Pose poseAtFraction(double sigma) const;
 
-  const Pose& from() const { return from_; }
-  const Pose& to() const { return to_; }
-  double length() const { return length_; }        ///< m
-  double rotationAngle() const { return angle_; }  ///< rad
+  const Pose& from() const { return line_.from; }
+  const Pose& to() const { return line_.to; }
+  double length() const { return line_.length; }        ///< m
+  double rotationAngle() const { return line_.angle; }  ///< rad
   const Branch& branch() const { return branch_; }
   JointVector start() const;
   JointVector end() const;
@@ -90,18 +113,15 @@ class CartesianMove {
  private:
   friend Result<CartesianMove> planCartesianMove(const RobotModel&, const IkSolver&,
                                                  const CartesianMoveRequest&, CartesianFailure*);
-  /// Step 5 of planning: the final law at and between the knots against the joint limits
-  /// [rad/s, rad/s^2]; sets stretch_ (and a warning) where anything is over.
+  /// The last pass of planning (src/motion/lin_between_knots.cpp): the final law at and between
+  /// the knots against the joint limits [rad/s, rad/s^2]; sets stretch_ (and a warning) where
+  /// anything is over.
   void checkBetweenKnots(const JointVector& v_lim, const JointVector& a_lim, double sample_period);
   /// The law before the uniform stretch: t in [0, duration_].
   JointState atUnstretched(double t) const;
   ProfileState pathAtUnstretched(double t) const;
 
-  struct Knot {
-    double sigma = 0;        ///< path parameter
-    JointVector q, dq, ddq;  ///< q(sigma), dq/dsigma, d2q/dsigma2
-    double t_nominal = 0;    ///< time of sigma under the nominal profile
-  };
+  using Knot = detail::LinKnot;
   /// Time law: sigma(t). Either the nominal profile (time_knots_ empty) or piecewise constant
   /// path acceleration over the knots (after re-timing).
   Profile nominal_;
@@ -110,10 +130,8 @@ class CartesianMove {
   /// Per interval (re-timed only): 1 where the re-timed law is the nominal one (not slowed).
   std::vector<unsigned char> follows_nominal_;
   std::vector<Knot> knots_;
-  Pose from_ = Pose::Identity(), to_ = Pose::Identity();
-  Vector3 p_from_ = Vector3::Zero(), p_to_ = Vector3::Zero();
-  Quaternion quat_from_ = Quaternion::Identity(), quat_to_ = Quaternion::Identity();
-  double length_ = 0, angle_ = 0, duration_ = 0;  ///< duration_: before the stretch
+  detail::LinLine line_;
+  double duration_ = 0;  ///< before the stretch
   double stretch_ = 1;
   Branch branch_;
   bool time_scaled_ = false;

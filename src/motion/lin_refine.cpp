@@ -1,0 +1,56 @@
+// The line planner's refinement: the TCP of the interpolated joints is checked at every
+// interval's midpoint, and a knot added there (IK on the branch) where it leaves the line by
+// more than kLineTolerance or kAngleTolerance; the derivatives are redone after each pass.
+#include <utility>
+
+#include "motion/hermite.hpp"
+#include "motion/lin_passes.hpp"
+#include "pickplace/core/rotation.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
+
+namespace pickplace::detail {
+namespace {
+
+constexpr double kLineTolerance = 1e-7;   ///< m: TCP off the line between knots
+constexpr double kAngleTolerance = 1e-6;  ///< rad
+constexpr int kRefinePasses = 8;
+
+}  // namespace
+
+Result<void> refineOnLine(const RobotModel& model, const LinLine& line, const Twist& twist,
+                          const Profile& nominal, LineIk& ik, const LinFailure& failure,
+                          LinKnots& knots) {
+  for (int pass = 0; pass < kRefinePasses; ++pass) {
+    bool refined = false;
+    LinKnots out;
+    out.reserve(knots.size() + 8);
+    for (size_t k = 0; k + 1 < knots.size(); ++k) {
+      const LinKnot& a = knots[k];
+      const LinKnot& b = knots[k + 1];
+      out.push_back(a);
+      const double h = b.sigma - a.sigma;
+      const Hermite H = hermiteBetween(a, b, 0.5, kPosition);
+      const double mid = 0.5 * (a.sigma + b.sigma);
+      const Pose X = forwardKinematics(model, H.p), Xl = line.at(mid);
+      const double dp = (X.translation() - Xl.translation()).norm();
+      const double da = rotationAngleBetween(X.linear(), Xl.linear());
+      if (dp > kLineTolerance || da > kAngleTolerance) {
+        if (h < kMinSigmaStep)
+          return failure.at(mid, "the joints cannot keep the TCP on the line (singular)",
+                            ErrorKind::Singularity);
+        auto s = ik.solveAt(mid, a.q);
+        if (!s) return ik.locateFailure(a.sigma, a.q, mid, s.error());
+        out.push_back({mid, s->q, JointVector::Zero(), JointVector::Zero(),
+                       nominalTime(nominal, mid, a.t_nominal, b.t_nominal)});
+        refined = true;
+      }
+    }
+    out.push_back(knots.back());
+    if (!refined) break;
+    knots = std::move(out);
+    differentiateKnots(model, twist, knots);
+  }
+  return {};
+}
+
+}  // namespace pickplace::detail
