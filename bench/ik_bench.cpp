@@ -13,6 +13,7 @@
 #include <kdl/chainiksolvervel_pinv.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <map>
 #include <random>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "kdl_chain.hpp"
+#include "kinematics/analytic_ik_general.hpp"
 #include "kinematics/analytic_ik_lanes.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/formats/robot_file.hpp"
@@ -93,7 +95,7 @@ void BM_Ik_Analytic_All(benchmark::State& state, const std::string& robot) {
   long solutions = 0;
   for (auto _ : state) {
     const IkResult r = solver.solveAll(p.poses[i % kPoses], p.seeds[i % kPoses]);
-    solutions += r.count;
+    solutions += static_cast<long>(r.solutions.size());
     benchmark::DoNotOptimize(r);
     ++i;
   }
@@ -120,10 +122,10 @@ void BM_Ik_Analytic_Branches(benchmark::State& state, const std::string& robot, 
         solver.solve(X, reference, out);
         break;
       case RawPath::BaselineKernel:
-        solver.solveWith(&detail::solveIkLanesBaseline, X, reference, out);
+        solveWith(&detail::solveIkLanesBaseline, solver.geometry(), X, reference, out);
         break;
       case RawPath::General:
-        solver.solveGeneral(X, reference, out);
+        solveGeneral(solver.geometry(), X, reference, out);
         break;
     }
     benchmark::DoNotOptimize(out);
@@ -137,6 +139,26 @@ BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, baseline_seed6r, std::string("seed6r"
 BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, baseline_puma560, std::string("puma560"),
                   RawPath::BaselineKernel);
 BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, general_seed6r, std::string("seed6r"), RawPath::General);
+
+/// What the empty IkResult that solveAll starts from costs: its kMaxIkSolutions slots are left
+/// uninitialised until used. The peer: the same slots default-constructed, as a std::array of
+/// solutions would have them.
+void BM_IkResult_Empty(benchmark::State& state) {
+  for (auto _ : state) {
+    IkResult r;
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_IkResult_Empty);
+void BM_IkResult_EverySlotInitialised(benchmark::State& state) {
+  for (auto _ : state) {
+    std::array<IkSolution, kMaxIkSolutions> slots;
+    IkDiagnostics diagnostics;
+    benchmark::DoNotOptimize(slots);
+    benchmark::DoNotOptimize(diagnostics);
+  }
+}
+BENCHMARK(BM_IkResult_EverySlotInitialised);
 
 void BM_Ik_Nearest(benchmark::State& state, const std::string& robot) {
   const Problem& p = problem(robot);

@@ -115,7 +115,7 @@ std::string label(const IkSolution& s) {
 nlohmann::json solvedJson(const IkSolver& solver, const Solved& s, bool all) {
   nlohmann::json j;
   j["robot"] = solver.model().name();
-  j["solver"] = s.result.analytic ? "analytic" : "numeric";
+  j["solver"] = s.result.diagnostics.analytic ? "analytic" : "numeric";
   j["solutions"] = nlohmann::json::array();
   j["chosen"] = nullptr;
   int index = 0;
@@ -134,30 +134,32 @@ nlohmann::json solvedJson(const IkSolver& solver, const Solved& s, bool all) {
     j["solutions"].push_back(js);
     ++index;
   }
-  j["count"] = s.result.count;
-  if (s.result.truncated) j["truncated"] = true;
-  if (!s.result.analytic) {
-    j["iterations"] = s.result.iterations;
-    j["restarts"] = s.result.restarts;
-    j["position_error_m"] = s.result.position_error;
-    j["orientation_error_rad"] = s.result.orientation_error;
+  const IkDiagnostics& d = s.result.diagnostics;
+  j["count"] = s.result.solutions.size();
+  if (d.truncated) j["truncated"] = true;
+  if (!d.analytic) {
+    j["iterations"] = d.iterations;
+    j["restarts"] = d.restarts;
+    j["position_error_m"] = d.position_error;
+    j["orientation_error_rad"] = d.orientation_error;
   }
   if (!s.chosen) {
     j["error"] = s.choice_error;
-    if (s.result.failure == IkFailure::OutOfReach)
-      j["out_of_reach_by_m"] = s.result.out_of_reach_by;
+    if (d.failure == IkFailure::OutOfReach) j["out_of_reach_by_m"] = d.out_of_reach_by;
   }
   return j;
 }
 
 std::string solvedText(const IkSolver& solver, const Pose& X, const Solved& s, bool all, bool deg) {
-  std::string out = fmt::format("robot {} ({} solver), TCP pose in the world:\n",
-                                solver.model().name(), s.result.analytic ? "analytic" : "numeric");
+  std::string out =
+      fmt::format("robot {} ({} solver), TCP pose in the world:\n", solver.model().name(),
+                  s.result.diagnostics.analytic ? "analytic" : "numeric");
   out += formatPose(X);
-  int inside = 0;
+  size_t inside = 0;
   for (const IkSolution& sol : s.result) inside += sol.within_limits ? 1 : 0;
   out += fmt::format("{}", s.result.describe());
-  if (!all && inside < s.result.count) out += " (--all lists those outside the limits too)";
+  if (!all && inside < s.result.solutions.size())
+    out += " (--all lists those outside the limits too)";
   out += "\n";
   if (s.result.empty()) return out;
   const double k = deg ? kRadToDeg : 1.0;
@@ -182,9 +184,9 @@ std::string solvedText(const IkSolver& solver, const Pose& X, const Solved& s, b
   } else {
     out += fmt::format("no solution chosen: {}\n", s.choice_error);
   }
-  if (!s.result.analytic) {
-    out += fmt::format("numeric solver: {} iterations, {} restarts\n", s.result.iterations,
-                       s.result.restarts);
+  if (!s.result.diagnostics.analytic) {
+    out += fmt::format("numeric solver: {} iterations, {} restarts\n",
+                       s.result.diagnostics.iterations, s.result.diagnostics.restarts);
   }
   return out;
 }
@@ -269,7 +271,8 @@ void addIkCommand(CLI::App& app) {
     const Pose X = o->matrix.empty() ? orDie(parsePose(o->pose, lengthScale(*o), angleScale(*o)))
                                      : orDie(parseMatrix(o->matrix, lengthScale(*o), "--matrix"));
     const Solved s = solve(solver, X, reference, branch);
-    if (s.result.failure == IkFailure::InvalidPose) die(s.result.describe(), kExitBadInput);
+    if (s.result.diagnostics.failure == IkFailure::InvalidPose)
+      die(s.result.describe(), kExitBadInput);
     if (o->json) {
       std::cout << solvedJson(solver, s, o->all).dump(2) << "\n";
     } else {

@@ -88,19 +88,20 @@ ApiResult<nlohmann::json> ikRoute(const RobotEntry& robot, const nlohmann::json&
   if (!reference) return tl::unexpected(reference.error());
 
   const IkResult result = robot.ik.solveAll(*X, *reference);
+  const IkDiagnostics& d = result.diagnostics;
   const IkSolution* nearest = nearestSolution(result, *reference);
   nlohmann::json j;
   j["pose"] = poseJson(*X);
   j["reference"] = vectorJson(*reference);
   j["analytic"] = robot.ik.isAnalytic();
   j["reachable"] = nearest != nullptr;
-  j["failure"] = nearest != nullptr ? "none" : failureName(result.failure);
+  j["failure"] = nearest != nullptr ? "none" : failureName(d.failure);
   if (nearest == nullptr) {
     j["message"] = result.describe();
-    if (result.failure == IkFailure::OutOfReach) j["out_of_reach_by"] = result.out_of_reach_by;
-    if (result.failure == IkFailure::OutsideLimits && result.limit_joint >= 0) {
-      j["limit_joint"] = result.limit_joint + 1;
-      j["limit_violation"] = result.limit_violation;
+    if (d.failure == IkFailure::OutOfReach) j["out_of_reach_by"] = d.out_of_reach_by;
+    if (d.failure == IkFailure::OutsideLimits && d.limit_joint >= 0) {
+      j["limit_joint"] = d.limit_joint + 1;
+      j["limit_violation"] = d.limit_violation;
     }
   }
   j["solutions"] = nlohmann::json::array();
@@ -123,9 +124,9 @@ ApiResult<nlohmann::json> ikRoute(const RobotEntry& robot, const nlohmann::json&
     j["branch"] = nearest->has_branch ? branchLabel(nearest->branch) : "numeric";
   }
   if (!robot.ik.isAnalytic()) {
-    j["iterations"] = result.iterations;
-    j["position_error"] = result.position_error;
-    j["orientation_error"] = result.orientation_error;
+    j["iterations"] = d.iterations;
+    j["position_error"] = d.position_error;
+    j["orientation_error"] = d.orientation_error;
   }
   return j;
 }

@@ -160,10 +160,15 @@ const IkLaneKernel solveIkLanesAvx2 = &solveIkLanesAvx2Impl;
 const IkLaneKernel solveIkLanesAvx2 = nullptr;
 #endif
 
+#endif
+
 IkLaneKernel bestIkLaneKernel() {
+#if defined(PICKPLACE_LANES)
   if (cpuHasAvx2Fma()) return solveIkLanesAvx2;
   return &solveIkLanesBaseline;
-}
+#else
+  return nullptr;
 #endif
+}
 
 }  // namespace pickplace::detail

@@ -91,7 +91,7 @@ Result<JointVector> Planner::solveTarget(const Step& step, const JointVector& q)
       if (best == nullptr || jointDistance(s.q, q) < jointDistance(best->q, q)) best = &s;
     }
     if (best == nullptr) {
-      const bool failed = result.failure != IkFailure::None;
+      const bool failed = result.diagnostics.failure != IkFailure::None;
       const std::string why =
           failed ? result.describe() : "not reachable within the joint limits on that branch";
       return failAt(failed ? result.errorKind() : ErrorKind::Limit, step, currentStage(),

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "kinematics/analytic_ik_general.hpp"
 #include "kinematics/analytic_ik_lanes.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
@@ -82,8 +83,8 @@ TEST(AnalyticIk, ReportChecks) {
     for (int i = 0; i < kDof; ++i) q[i] = row[i];
     const Pose X = forwardKinematics(model, q);
     const IkResult result = solver.solveAll(X, JointVector::Zero());
-    ASSERT_EQ(result.failure, IkFailure::None) << result.describe();
-    EXPECT_EQ(result.count, 16);  // 8 branches, joint 6 twice (+-360 deg)
+    ASSERT_EQ(result.diagnostics.failure, IkFailure::None) << result.describe();
+    EXPECT_EQ(result.solutions.size(), 16u);  // 8 branches, joint 6 twice (+-360 deg)
     EXPECT_LT(distanceToSolutions(result, q), 1e-9) << q.transpose();
     expectAllReproduce(model, result, X);
     const auto nearest = solver.solveNearest(X, q);
@@ -130,7 +131,7 @@ void roundTrips(const RobotModel& model, int cases, std::uint64_t seed) {
     const JointVector q = test::randomConfiguration(model, rng);
     const Pose X = forwardKinematics(model, q);
     const IkResult result = solver.solveAll(X, test::randomConfiguration(model, rng));
-    EXPECT_EQ(result.failure, IkFailure::None) << result.describe();
+    EXPECT_EQ(result.diagnostics.failure, IkFailure::None) << result.describe();
     const double d = distanceToSolutions(result, q);
     EXPECT_LT(d, conditionedTolerance(model, q)) << "case " << n << " q = " << q.transpose();
     for (const IkSolution& s : result) {
@@ -202,7 +203,7 @@ TEST(AnalyticIk, RandomArmsOfTheClassRoundTrip) {
       const Pose X = chainPose(model, q);
       AnalyticIkSolutions lanes, general;
       solver->solve(X, q, lanes);
-      solver->solveGeneral(X, q, general);
+      solveGeneral(solver->geometry(), X, q, general);
       ASSERT_EQ(lanes.valid, general.valid) << "variant " << variant << " case " << n;
       for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
         if (!lanes.valid[b]) continue;
@@ -352,10 +353,10 @@ TEST(AnalyticIk, LanePathAgreesWithTheGeneralPath) {
       // Every third pose pushed outwards or inwards: some arm solutions out of reach.
       if (n % 3 == 0) X.translation() *= stretch(rng);
       AnalyticIkSolutions general;
-      solver.solveGeneral(X, q, general);
+      solveGeneral(solver.geometry(), X, q, general);
       for (const auto& [kernel_name, kernel] : kernels) {
         AnalyticIkSolutions lanes;
-        solver.solveWith(kernel, X, q, lanes);
+        solveWith(kernel, solver.geometry(), X, q, lanes);
         ASSERT_EQ(lanes.valid_count, general.valid_count) << name << " " << kernel_name << " " << n;
         ASSERT_EQ(lanes.failure, general.failure);
         for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
@@ -376,7 +377,7 @@ TEST(AnalyticIk, LanePathAgreesWithTheGeneralPath) {
       // solve() takes this processor's kernel: the same numbers bit for bit.
       AnalyticIkSolutions fast, best;
       solver.solve(X, q, fast);
-      solver.solveWith(detail::bestIkLaneKernel(), X, q, best);
+      solveWith(detail::bestIkLaneKernel(), solver.geometry(), X, q, best);
       for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
         ASSERT_EQ(fast.valid[b], best.valid[b]);
         if (fast.valid[b]) {
@@ -398,7 +399,7 @@ void expectWristSingularity(const RobotModel& model, double q5_singular) {
     q << 0.3, -0.2, 0.4, 0.7, q5_singular + away, -0.5;
     const Pose X = forwardKinematics(model, q);
     const IkResult result = solver.solveAll(X, q);
-    ASSERT_EQ(result.failure, IkFailure::None) << result.describe();
+    ASSERT_EQ(result.diagnostics.failure, IkFailure::None) << result.describe();
     expectAllReproduce(model, result, X);
     EXPECT_LT(distanceToSolutions(result, q), away == 0 ? 1e-9 : 1e-6) << "away " << away;
     for (const IkSolution& s : result) {
@@ -443,8 +444,8 @@ TEST(AnalyticIk, ShoulderSingularityWristCentreOnAxis1) {
     JointVector ref;
     ref << 0.7, 0, 0, 0, 0, 0;
     const IkResult result = solver.solveAll(X, ref);
-    ASSERT_EQ(result.failure, IkFailure::None) << result.describe();
-    EXPECT_GE(result.count, 16);
+    ASSERT_EQ(result.diagnostics.failure, IkFailure::None) << result.describe();
+    EXPECT_GE(result.solutions.size(), 16u);
     expectAllReproduce(model, result, X);
     for (const IkSolution& s : result) EXPECT_NEAR(s.singularity.shoulder, away, 1e-12);
     if (away == 0) {
@@ -470,7 +471,7 @@ TEST(AnalyticIk, ShoulderSingularityWithShoulderOffset) {
     X.linear() = R;
     X.translation() = c - R * g.c_F;
     const IkResult result = solver.solveAll(X, JointVector::Zero());
-    ASSERT_GT(result.count, 0) << result.describe() << " away " << away;
+    ASSERT_GT(result.solutions.size(), 0u) << result.describe() << " away " << away;
     expectAllReproduce(model, result, X);
     for (const IkSolution& s : result) {
       // sqrt(rho^2 - beta^2): the wrist centre's distance from the plane of axis 1 and the
@@ -485,9 +486,9 @@ TEST(AnalyticIk, ShoulderSingularityWithShoulderOffset) {
   Pose X = Pose::Identity();
   X.translation() = c - g.c_F;
   const IkResult result = solver.solveAll(X, JointVector::Zero());
-  EXPECT_EQ(result.failure, IkFailure::OutOfReach);
-  EXPECT_EQ(result.reach_bound, ReachBound::ShoulderOffset);
-  EXPECT_NEAR(result.out_of_reach_by, 0.01, 1e-12);
+  EXPECT_EQ(result.diagnostics.failure, IkFailure::OutOfReach);
+  EXPECT_EQ(result.diagnostics.reach_bound, ReachBound::ShoulderOffset);
+  EXPECT_NEAR(result.diagnostics.out_of_reach_by, 0.01, 1e-12);
   EXPECT_NE(result.describe().find("out of reach by 10.000 mm"), std::string::npos)
       << result.describe();
 }
@@ -503,7 +504,7 @@ void expectElbowSingularity(const RobotModel& model, double theta) {
     if (!model.withinLimits(q)) continue;
     const Pose X = forwardKinematics(model, q);
     const IkResult result = solver.solveAll(X, q);
-    ASSERT_EQ(result.failure, IkFailure::None) << result.describe();
+    ASSERT_EQ(result.diagnostics.failure, IkFailure::None) << result.describe();
     expectAllReproduce(model, result, X);
     EXPECT_LT(distanceToSolutions(result, q), 1e-6) << "away " << away;
     for (const IkSolution& s : result) EXPECT_LT(s.singularity.elbow, 2e-6);
@@ -529,10 +530,10 @@ TEST(AnalyticIk, OutOfReachSaysByHowMuch) {
   Pose X = Pose::Identity();
   X.translation() = c - g.c_F;
   const IkResult far = solver.solveAll(X, JointVector::Zero());
-  EXPECT_EQ(far.failure, IkFailure::OutOfReach);
-  EXPECT_EQ(far.reach_bound, ReachBound::TooFar);
+  EXPECT_EQ(far.diagnostics.failure, IkFailure::OutOfReach);
+  EXPECT_EQ(far.diagnostics.reach_bound, ReachBound::TooFar);
   EXPECT_TRUE(far.empty());
-  EXPECT_NEAR(far.out_of_reach_by, 1.0 - (g.upper_arm + g.forearm), 1e-12);
+  EXPECT_NEAR(far.diagnostics.out_of_reach_by, 1.0 - (g.upper_arm + g.forearm), 1e-12);
   EXPECT_NE(far.describe().find("out of reach by"), std::string::npos);
   EXPECT_FALSE(solver.solveNearest(X, JointVector::Zero()));
   EXPECT_NE(solver.solveNearest(X, JointVector::Zero()).error().message.find("out of reach"),
@@ -540,13 +541,13 @@ TEST(AnalyticIk, OutOfReachSaysByHowMuch) {
   // On the shoulder: inside the folded arm (upper arm 150 mm, forearm 147.6 mm).
   X.translation() = Vector3(0, 0, 0.06) - g.c_F;
   const IkResult near = solver.solveAll(X, JointVector::Zero());
-  EXPECT_EQ(near.failure, IkFailure::OutOfReach);
-  EXPECT_EQ(near.reach_bound, ReachBound::TooNear);
-  EXPECT_NEAR(near.out_of_reach_by, g.upper_arm - g.forearm, 1e-12);
+  EXPECT_EQ(near.diagnostics.failure, IkFailure::OutOfReach);
+  EXPECT_EQ(near.diagnostics.reach_bound, ReachBound::TooNear);
+  EXPECT_NEAR(near.diagnostics.out_of_reach_by, g.upper_arm - g.forearm, 1e-12);
   // Just beyond the stretched arm but within the tolerance: solved at the boundary.
   X.translation() = Vector3(g.upper_arm + g.forearm + 0.5 * kReachTolerance, 0, 0.06) - g.c_F;
   const IkResult edge = solver.solveAll(X, JointVector::Zero());
-  EXPECT_EQ(edge.failure, IkFailure::None) << edge.describe();
+  EXPECT_EQ(edge.diagnostics.failure, IkFailure::None) << edge.describe();
 }
 
 TEST(AnalyticIk, InvalidPosesAreRefused) {
@@ -555,23 +556,23 @@ TEST(AnalyticIk, InvalidPosesAreRefused) {
   Pose bad = X;
   bad.matrix()(0, 3) = NAN;
   IkResult r = solver.solveAll(bad, JointVector::Zero());
-  EXPECT_EQ(r.failure, IkFailure::InvalidPose);
-  EXPECT_EQ(r.invalid_reason, InvalidPoseReason::NotFinite);
+  EXPECT_EQ(r.diagnostics.failure, IkFailure::InvalidPose);
+  EXPECT_EQ(r.diagnostics.invalid_reason, InvalidPoseReason::NotFinite);
   EXPECT_NE(r.describe().find("not finite"), std::string::npos);
   bad = X;
   bad.linear() *= 1.01;
   r = solver.solveAll(bad, JointVector::Zero());
-  EXPECT_EQ(r.failure, IkFailure::InvalidPose);
-  EXPECT_EQ(r.invalid_reason, InvalidPoseReason::NotOrthonormal);
+  EXPECT_EQ(r.diagnostics.failure, IkFailure::InvalidPose);
+  EXPECT_EQ(r.diagnostics.invalid_reason, InvalidPoseReason::NotOrthonormal);
   EXPECT_NE(r.describe().find("not orthonormal"), std::string::npos);
   bad = X;
   bad.linear().col(0) *= -1;  // a reflection
   r = solver.solveAll(bad, JointVector::Zero());
-  EXPECT_EQ(r.failure, IkFailure::InvalidPose);
+  EXPECT_EQ(r.diagnostics.failure, IkFailure::InvalidPose);
   // A NaN reference is not a crash either.
   JointVector nan_ref = JointVector::Constant(NAN);
   r = solver.solveAll(X, nan_ref);
-  EXPECT_EQ(r.failure, IkFailure::None);
+  EXPECT_EQ(r.diagnostics.failure, IkFailure::None);
   for (const IkSolution& s : r) EXPECT_TRUE(s.q.allFinite());
 }
 
@@ -584,10 +585,10 @@ TEST(AnalyticIk, OutsideLimitsNamesTheJoint) {
   JointVector q;
   q << -1.5, 0.3, 0.4, 0.5, 0.6, 0.7;  // joint 1 at -1.5 (or +1.64 for the back branches)
   const IkResult r = solver.solveAll(forwardKinematics(model, q), JointVector::Zero());
-  EXPECT_EQ(r.failure, IkFailure::OutsideLimits);
-  EXPECT_EQ(r.count, 8);
-  EXPECT_EQ(r.limit_joint, 0);
-  EXPECT_NEAR(r.limit_violation, kPi - 1.5 - 0.5, 1e-9);  // back: q1 = -1.5 + pi
+  EXPECT_EQ(r.diagnostics.failure, IkFailure::OutsideLimits);
+  EXPECT_EQ(r.solutions.size(), 8u);
+  EXPECT_EQ(r.diagnostics.limit_joint, 0);
+  EXPECT_NEAR(r.diagnostics.limit_violation, kPi - 1.5 - 0.5, 1e-9);  // back: q1 = -1.5 + pi
   for (const IkSolution& s : r) EXPECT_FALSE(s.within_limits);
   EXPECT_NE(r.describe().find("joint 1"), std::string::npos) << r.describe();
   const auto nearest = solver.solveNearest(forwardKinematics(model, q), JointVector::Zero());

@@ -124,14 +124,14 @@ TEST(NumericIk, IkSolverFallsBackForUr5) {
     const JointVector q = test::randomConfiguration(model, rng);
     const Pose X = forwardKinematics(model, q);
     const IkResult r = solver.solveAll(X, model.home());
-    ASSERT_EQ(r.failure, IkFailure::None) << r.describe();
-    EXPECT_FALSE(r.analytic);
-    ASSERT_GE(r.count, 1);
+    ASSERT_EQ(r.diagnostics.failure, IkFailure::None) << r.describe();
+    EXPECT_FALSE(r.diagnostics.analytic);
+    ASSERT_GE(r.solutions.size(), 1u);
     EXPECT_FALSE(r.solutions[0].has_branch);
     EXPECT_TRUE(r.solutions[0].within_limits);
-    EXPECT_GT(r.iterations, 0);
-    EXPECT_LT(r.position_error, 1e-10);
-    EXPECT_LT(r.orientation_error, 1e-10);
+    EXPECT_GT(r.diagnostics.iterations, 0);
+    EXPECT_LT(r.diagnostics.position_error, 1e-10);
+    EXPECT_LT(r.diagnostics.orientation_error, 1e-10);
     const auto nearest = solver.solveNearest(X, q);
     ASSERT_TRUE(nearest);
     EXPECT_LT((nearest->q - q).norm(), 1e-6);  // from q itself: q
@@ -149,7 +149,7 @@ TEST(NumericIk, IkSolverCollectsDistinctSolutions) {
   q << 0.3, -1.2, 1.4, -0.8, 1.1, 0.4;
   const Pose X = forwardKinematics(model, q);
   const IkResult r = solver.solveAll(X, q);
-  EXPECT_GE(r.count, 4) << r.describe();
+  EXPECT_GE(r.solutions.size(), 4u) << r.describe();
   for (const IkSolution& s : r) {
     const Pose Y = forwardKinematics(model, s.q);
     EXPECT_LT((Y.translation() - X.translation()).norm(), 1e-9);
@@ -161,9 +161,9 @@ TEST(NumericIk, IkSolverCollectsDistinctSolutions) {
   }
   // Reproducible: the same call gives the same answer.
   const IkResult again = solver.solveAll(X, q);
-  ASSERT_EQ(again.count, r.count);
-  for (int i = 0; i < r.count; ++i) {
-    EXPECT_EQ(again.solutions[static_cast<size_t>(i)].q, r.solutions[static_cast<size_t>(i)].q);
+  ASSERT_EQ(again.solutions.size(), r.solutions.size());
+  for (size_t i = 0; i < r.solutions.size(); ++i) {
+    EXPECT_EQ(again.solutions[i].q, r.solutions[i].q);
   }
 }
 
@@ -172,14 +172,14 @@ TEST(NumericIk, IkSolverFailuresExplainThemselves) {
   Pose X = Pose::Identity();
   X.translation() = Vector3(2.0, 0, 0);
   IkResult r = solver.solveAll(X, JointVector::Zero());
-  EXPECT_EQ(r.failure, IkFailure::OutOfReach);
+  EXPECT_EQ(r.diagnostics.failure, IkFailure::OutOfReach);
   EXPECT_NE(r.describe().find("out of reach by"), std::string::npos) << r.describe();
   X.translation() = Vector3(0.7, 0.7, 0.3);  // within the link-length bound, still unreachable
   r = solver.solveAll(X, JointVector::Zero());
-  EXPECT_EQ(r.failure, IkFailure::NoConvergence);
+  EXPECT_EQ(r.diagnostics.failure, IkFailure::NoConvergence);
   EXPECT_NE(r.describe().find("out of reach"), std::string::npos) << r.describe();
   X.matrix()(1, 1) = NAN;
-  EXPECT_EQ(solver.solveAll(X, JointVector::Zero()).failure, IkFailure::InvalidPose);
+  EXPECT_EQ(solver.solveAll(X, JointVector::Zero()).diagnostics.failure, IkFailure::InvalidPose);
 }
 
 TEST(NumericIk, FallbackForAnArmOutsideTheClass) {
@@ -226,7 +226,7 @@ TEST(AnalyticIk, NoHeapAllocation) {
     EXPECT_NE(best, nullptr);
     EXPECT_EQ(count.count(), 0);
   }
-  EXPECT_EQ(r.count, 16);
+  EXPECT_EQ(r.solutions.size(), 16u);
 }
 
 }  // namespace

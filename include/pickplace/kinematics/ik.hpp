@@ -9,11 +9,13 @@
 // noflip|flip (which side of the wrist singularity q5 lies on; noflip is the side of the model's
 // zero, or q5 > 0 when q5 = 0 is itself singular). Label text: "front/up/noflip". Solutions of
 // the numeric solver have no branch: their label is "numeric".
-#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "pickplace/core/error.hpp"
+#include "pickplace/core/fixed_vector.hpp"
 #include "pickplace/core/types.hpp"
 #include "pickplace/robot/robot_model.hpp"
 
@@ -86,42 +88,36 @@ enum class IkFailure : std::uint8_t {
 /// Up to 8 branches, more when a joint range beyond 2 pi gives q and q +- 2 pi.
 inline constexpr int kMaxIkSolutions = 32;
 
-struct IkResult {
-  /// The first `count` are the solutions; the rest are not even initialised (filling all 32
-  /// would cost as much as solving). Add with add().
-  union {
-    std::array<IkSolution, kMaxIkSolutions> solutions;
-  };
-  int count = 0;
+/// Everything a solve says beyond its solutions: why there are none, how far off, how hard the
+/// numeric solver worked.
+struct IkDiagnostics {
   IkFailure failure = IkFailure::None;
-  double out_of_reach_by = 0;    ///< m, for OutOfReach
-  int iterations = 0;            ///< numeric solver only
-  double position_error = 0;     ///< m, of the best solution (numeric solver)
-  double orientation_error = 0;  ///< rad, of the best solution (numeric solver)
-
   bool analytic = true;                                        ///< which solver produced the result
   ReachBound reach_bound = ReachBound::None;                   ///< for OutOfReach
+  double out_of_reach_by = 0;                                  ///< m, for OutOfReach
   InvalidPoseReason invalid_reason = InvalidPoseReason::None;  ///< for InvalidPose
   double rotation_error = 0;  ///< max |R^T R - I| of an InvalidPose that is not orthonormal
   /// For OutsideLimits: the joint (0-based) and by how much [rad] the solution nearest to the
   /// limits (smallest total violation) leaves them.
   int limit_joint = -1;
   double limit_violation = 0;
-  int restarts = 0;        ///< numeric solver: random restarts used
-  bool truncated = false;  ///< more 2 pi representatives than kMaxIkSolutions: some left out
+  int iterations = 0;            ///< numeric solver only
+  int restarts = 0;              ///< numeric solver: random restarts used
+  double position_error = 0;     ///< m, of the best solution (numeric solver)
+  double orientation_error = 0;  ///< rad, of the best solution (numeric solver)
+  bool truncated = false;        ///< more 2 pi representatives than kMaxIkSolutions: some left out
+};
 
-  IkResult() {}  // NOLINT(modernize-use-equals-default): leaves `solutions` unset on purpose
-  IkResult(const IkResult& other);
-  IkResult& operator=(const IkResult& other);
-  ~IkResult() = default;
+using IkSolutions = FixedVector<IkSolution, static_cast<std::size_t>(kMaxIkSolutions)>;
 
-  /// Appends a copy of `s` and returns it. @pre count < kMaxIkSolutions
-  IkSolution& add(const IkSolution& s);
-  /// Appends a default solution to fill in place. @pre count < kMaxIkSolutions
-  IkSolution& append();
-  const IkSolution* begin() const { return solutions.data(); }
-  const IkSolution* end() const { return solutions.data() + count; }
-  bool empty() const { return count == 0; }
+struct IkResult {
+  /// Up to kMaxIkSolutions, in place: the slots not in use are not even initialised.
+  IkSolutions solutions;
+  IkDiagnostics diagnostics;
+
+  const IkSolution* begin() const { return solutions.begin(); }
+  const IkSolution* end() const { return solutions.end(); }
+  bool empty() const { return solutions.empty(); }
   /// A sentence: "out of reach by 312.0 mm", "outside the joint limits (joint 2)", ...
   std::string describe() const;
   /// The failure as an error kind: unreachable, limit (OutsideLimits), bad input (InvalidPose).
@@ -144,8 +140,8 @@ struct IkOptions {
 class IkSolver {
  public:
   explicit IkSolver(const RobotModel& model, const IkOptions& options = {});
-  IkSolver(const IkSolver&);
-  IkSolver& operator=(const IkSolver&);
+  IkSolver(const IkSolver& other);
+  IkSolver& operator=(const IkSolver& other);
   ~IkSolver();
 
   bool isAnalytic() const;
@@ -169,7 +165,7 @@ class IkSolver {
 
  private:
   struct Impl;
-  Impl* impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Weighted squared joint distance sum_i w_i (a_i - b_i)^2 [rad^2].
