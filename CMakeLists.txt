@@ -25,16 +25,16 @@ find_package(fcl 0.7 REQUIRED)  # Debian libfcl-dev: the imported target `fcl`
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
+include(cmake/embedded.cmake)
 # Robot files compiled in, so --robot NAME works from any folder.
 file(GLOB robot_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/robots/*.yaml)
-string(REPLACE ";" "|" robot_files_joined "${robot_files}")
-add_custom_command(
-  OUTPUT ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp
-  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp
-          -DSYMBOL=robotFiles -DBASE=${CMAKE_SOURCE_DIR}/robots "-DFILES=${robot_files_joined}"
-          -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
-  DEPENDS ${robot_files} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "Embedding robot files" VERBATIM)
+pickplace_embed_files(OUT ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp SYMBOL robotFiles
+                      BASE ${CMAKE_SOURCE_DIR}/robots COMMENT "Embedding robot files"
+                      FILES ${robot_files})
+# The default program is examples/pick_place.yaml itself, compiled in the same way.
+pickplace_embed_files(OUT ${CMAKE_BINARY_DIR}/generated/embedded_examples.cpp SYMBOL exampleFiles
+                      BASE ${CMAKE_SOURCE_DIR}/examples COMMENT "Embedding the default program"
+                      FILES ${CMAKE_SOURCE_DIR}/examples/pick_place.yaml)
 
 include(cmake/modules.cmake)
 pickplace_module(core PUBLIC Eigen3::Eigen tl::expected fmt::fmt)
@@ -45,7 +45,8 @@ pickplace_module(collision PRIVATE fcl)
 pickplace_module(program)
 pickplace_module(sim)
 pickplace_module(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp
-                 SOURCES ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp)
+                 SOURCES ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp
+                         ${CMAKE_BINARY_DIR}/generated/embedded_examples.cpp)
 pickplace_module(viz)
 # Everything at once, for programs that use the whole library.
 add_library(pickplace_lib INTERFACE)

@@ -49,6 +49,10 @@ Result<void> writeFileAtomically(const std::string& path, std::string_view conte
 }
 
 Result<std::string> readTextFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    return ioError(path, fmt::format("{}: is a directory, not a file", path));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return ioError(path, fmt::format("{}: cannot open ({})", path, std::strerror(errno)));
   std::stringstream buffer;

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "formats/yaml_util.hpp"
+#include "formats/yaml_values.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/formats/atomic_file.hpp"
@@ -12,70 +12,20 @@ namespace pickplace {
 namespace {
 
 using yaml::child;
+using yaml::UnitScale;
 
-struct UnitScale {
-  double length = 1e-3;
-  double angle = kDegToRad;
-};
-
-Result<UnitScale> readUnits(const YAML::Node& root, const yaml::Context& ctx) {
-  UnitScale scale;
-  const YAML::Node units = root["units"];
-  if (!units) return scale;
-  if (auto ok = ctx.checkKeys(units, "units", {"length", "angle"}); !ok)
-    return tl::unexpected(ok.error());
-  if (units["length"]) {
-    auto text = ctx.string(units["length"], "units.length");
-    if (!text) return tl::unexpected(text.error());
-    auto unit = parseLengthUnit(*text);
-    if (!unit)
-      return ctx.error(units["length"], "units.length", fmt::format("'{}' is not mm or m", *text));
-    scale.length = toSi(*unit);
-  }
-  if (units["angle"]) {
-    auto text = ctx.string(units["angle"], "units.angle");
-    if (!text) return tl::unexpected(text.error());
-    auto unit = parseAngleUnit(*text);
-    if (!unit)
-      return ctx.error(units["angle"], "units.angle", fmt::format("'{}' is not deg or rad", *text));
-    scale.angle = toSi(*unit);
-  }
-  return scale;
-}
-
-Result<Pose> readFrame(const YAML::Node& node, std::string_view field, const yaml::Context& ctx,
-                       const UnitScale& scale) {
-  if (auto ok = ctx.checkKeys(node, field, {"xyz", "rpy"}); !ok) return tl::unexpected(ok.error());
-  Vector3 xyz = Vector3::Zero();
-  Rpy rpy;
-  if (node["xyz"]) {
-    auto v = ctx.numbers(node["xyz"], child(field, "xyz"), 3);
-    if (!v) return tl::unexpected(v.error());
-    xyz = Vector3((*v)[0], (*v)[1], (*v)[2]) * scale.length;
-  }
-  if (node["rpy"]) {
-    auto v = ctx.numbers(node["rpy"], child(field, "rpy"), 3);
-    if (!v) return tl::unexpected(v.error());
-    rpy = {(*v)[0] * scale.angle, (*v)[1] * scale.angle, (*v)[2] * scale.angle};
-  }
-  return poseFromXyzRpy(xyz, rpy);
-}
+constexpr std::string_view kFrameKeys[] = {"xyz", "rpy"};
 
 Result<JointSpec> readJoint(const YAML::Node& node, size_t index, const yaml::Context& ctx,
                             const UnitScale& scale) {
   const std::string field = child("joints", index);
-  if (auto ok = ctx.checkKeys(node, field,
-                              {"name", "alpha", "a", "d", "offset", "min", "max", "max_velocity",
-                               "max_acceleration", "max_jerk", "link_radius"});
-      !ok) {
-    return tl::unexpected(ok.error());
-  }
+  PICKPLACE_CHECK(ctx.checkKeys(node, field,
+                                {"name", "alpha", "a", "d", "offset", "min", "max", "max_velocity",
+                                 "max_acceleration", "max_jerk", "link_radius"}));
   JointSpec joint;
   joint.name = fmt::format("j{}", index + 1);
-  if (node["name"]) {
-    auto name = ctx.string(node["name"], child(field, "name"));
-    if (!name) return tl::unexpected(name.error());
-    joint.name = *name;
+  if (const YAML::Node name = node["name"]) {
+    PICKPLACE_TRY(joint.name, ctx.string(name, child(field, "name")));
   }
   struct Field {
     const char* key;
@@ -102,9 +52,8 @@ Result<JointSpec> readJoint(const YAML::Node& node, size_t index, const yaml::Co
       *f.target = 0;
       continue;
     }
-    auto number = ctx.number(value, child(field, f.key));
-    if (!number) return tl::unexpected(number.error());
-    *f.target = *number * f.factor;
+    PICKPLACE_TRY(const double number, ctx.number(value, child(field, f.key)));
+    *f.target = number * f.factor;
   }
   // Validate here too, so the message carries the line of the offending joint.
   if (joint.limits.min > joint.limits.max) {
@@ -123,80 +72,105 @@ Result<JointSpec> readJoint(const YAML::Node& node, size_t index, const yaml::Co
   return joint;
 }
 
+/// The named poses, each within the joint limits; a default home (every joint at 0) when the
+/// file has none, which must be within them too.
+Result<std::map<std::string, JointVector>> readPoses(const YAML::Node& root,
+                                                     const yaml::Context& ctx,
+                                                     const UnitScale& scale,
+                                                     const std::vector<JointSpec>& joints,
+                                                     const YAML::Node& joint_nodes) {
+  std::map<std::string, JointVector> poses;
+  if (const YAML::Node node = root["poses"]) {
+    PICKPLACE_CHECK(ctx.requireMap(node, "poses"));
+    for (const auto& item : node) {
+      const std::string name = item.first.Scalar();
+      const std::string field = child("poses", name);
+      PICKPLACE_TRY(const auto values, ctx.numbers(item.second, field, kDof));
+      JointVector q;
+      for (int i = 0; i < kDof; ++i) q[i] = values[static_cast<size_t>(i)] * scale.angle;
+      for (int i = 0; i < kDof; ++i) {
+        const auto index = static_cast<size_t>(i);
+        const std::string outside = yaml::outsideLimits(i, joints[index], q[i], scale);
+        if (!outside.empty()) {
+          return ctx.error(item.second[index], child(field, index),
+                           fmt::format("pose {}: {}", name, outside));
+        }
+      }
+      poses[name] = q;
+    }
+  }
+  if (!poses.contains("home")) {
+    // Then the limit that leaves 0 out is to blame.
+    for (int i = 0; i < kDof; ++i) {
+      const auto index = static_cast<size_t>(i);
+      const std::string outside = yaml::outsideLimits(i, joints[index], 0.0, scale);
+      if (outside.empty()) continue;
+      const char* key = joints[index].limits.min > 0 ? "min" : "max";
+      return ctx.error(
+          joint_nodes[index][key], child(child("joints", index), key),
+          fmt::format("pose home (every joint at 0: poses names no home): {}", outside));
+    }
+    poses["home"] = JointVector::Zero();
+  }
+  return poses;
+}
+
 }  // namespace
 
 Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& source) {
   const yaml::Context ctx(source);
-  auto parsed = yaml::parse(text, ctx);
-  if (!parsed) return tl::unexpected(parsed.error());
-  const YAML::Node root = *parsed;
-  if (auto ok = ctx.checkKeys(
-          root, "",
-          {"name", "units", "convention", "joints", "base", "tool", "poses", "description"});
-      !ok) {
-    return tl::unexpected(ok.error());
+  PICKPLACE_TRY(const YAML::Node root, yaml::parse(text, ctx));
+  if (!root || root.IsNull()) {
+    // An empty file, or one of comments only: its first line.
+    YAML::Mark first_line;
+    return ctx.error(root && !root.Mark().is_null() ? root.Mark() : first_line, "",
+                     "the robot file is empty");
   }
-  auto scale = readUnits(root, ctx);
-  if (!scale) return tl::unexpected(scale.error());
+  PICKPLACE_CHECK(ctx.checkKeys(
+      root, "", {"name", "units", "convention", "joints", "base", "tool", "poses", "description"}));
+  PICKPLACE_TRY(const UnitScale scale, yaml::readUnits(ctx, root));
 
   RobotSpec spec;
-  auto name = ctx.string(root["name"], "name");
-  if (!name) return tl::unexpected(name.error());
-  spec.name = *name;
+  PICKPLACE_TRY(const YAML::Node name, ctx.require(root, "name", "name"));
+  PICKPLACE_TRY(spec.name, ctx.string(name, "name"));
 
-  auto convention = ctx.string(root["convention"], "convention");
-  if (!convention) return tl::unexpected(convention.error());
-  if (*convention == "modified" || *convention == "craig") {
+  PICKPLACE_TRY(const YAML::Node convention_node, ctx.require(root, "convention", "convention"));
+  PICKPLACE_TRY(const std::string convention, ctx.string(convention_node, "convention"));
+  if (convention == "modified" || convention == "craig") {
     spec.convention = DhConvention::Modified;
-  } else if (*convention == "standard") {
+  } else if (convention == "standard") {
     spec.convention = DhConvention::Standard;
   } else {
-    return ctx.error(root["convention"], "convention",
-                     fmt::format("'{}' is not 'modified' or 'standard'", *convention));
+    return ctx.error(convention_node, "convention",
+                     fmt::format("'{}' is not 'modified' or 'standard'", convention));
   }
 
-  const YAML::Node joints = root["joints"];
-  if (!joints) return ctx.error(root, "joints", "missing");
-  if (auto ok = ctx.requireSequence(joints, "joints"); !ok) return tl::unexpected(ok.error());
+  PICKPLACE_TRY(const YAML::Node joints, ctx.require(root, "joints", "joints"));
+  PICKPLACE_CHECK(ctx.requireSequence(joints, "joints"));
   for (size_t i = 0; i < joints.size(); ++i) {
-    auto joint = readJoint(joints[i], i, ctx, *scale);
-    if (!joint) return tl::unexpected(joint.error());
-    spec.joints.push_back(*joint);
+    PICKPLACE_TRY(JointSpec joint, readJoint(joints[i], i, ctx, scale));
+    spec.joints.push_back(std::move(joint));
   }
   if (joints.size() != static_cast<size_t>(kDof)) {
     return ctx.error(joints, "joints",
                      fmt::format("expected {} joints, got {}", kDof, joints.size()));
   }
-  if (root["base"]) {
-    auto X = readFrame(root["base"], "base", ctx, *scale);
-    if (!X) return tl::unexpected(X.error());
-    spec.X_WB = *X;
+  if (const YAML::Node base = root["base"]) {
+    PICKPLACE_TRY(spec.X_WB, yaml::readXyzRpy(ctx, base, "base", scale, {.keys = kFrameKeys}));
   }
-  if (root["tool"]) {
-    auto X = readFrame(root["tool"], "tool", ctx, *scale);
-    if (!X) return tl::unexpected(X.error());
-    spec.X_FT = *X;
+  if (const YAML::Node tool = root["tool"]) {
+    PICKPLACE_TRY(spec.X_FT, yaml::readXyzRpy(ctx, tool, "tool", scale, {.keys = kFrameKeys}));
   }
-  if (const YAML::Node poses = root["poses"]) {
-    if (auto ok = ctx.requireMap(poses, "poses"); !ok) return tl::unexpected(ok.error());
-    for (const auto& item : poses) {
-      const std::string pose_name = item.first.Scalar();
-      auto values = ctx.numbers(item.second, child("poses", pose_name), kDof);
-      if (!values) return tl::unexpected(values.error());
-      JointVector q;
-      for (int i = 0; i < kDof; ++i) q[i] = (*values)[static_cast<size_t>(i)] * scale->angle;
-      spec.named_poses[pose_name] = q;
-    }
-  }
+  PICKPLACE_TRY(spec.named_poses, readPoses(root, ctx, scale, spec.joints, joints));
+  // The reader has checked everything RobotModel checks, each at its line; this is the net.
   auto model = RobotModel::create(std::move(spec));
-  if (!model) return fail(fmt::format("{}: {}", source, model.error().message));
+  if (!model) return ctx.error(root, "", model.error().message);
   return model;
 }
 
 Result<RobotModel> loadRobotFile(const std::string& path) {
-  auto text = readTextFile(path);
-  if (!text) return tl::unexpected(text.error());
-  return parseRobotYaml(*text, path);
+  PICKPLACE_TRY(const std::string text, readTextFile(path));
+  return parseRobotYaml(text, path);
 }
 
 std::vector<std::string> builtinRobotNames() {
@@ -214,13 +188,15 @@ Result<std::string> builtinRobotYaml(const std::string& name) {
                           fmt::join(builtinRobotNames(), ", ")));
 }
 
+bool namesRobotFile(std::string_view name_or_file) {
+  return name_or_file.find('/') != std::string_view::npos || name_or_file.ends_with(".yaml") ||
+         name_or_file.ends_with(".yml");
+}
+
 Result<RobotModel> loadRobot(const std::string& name_or_file) {
-  const bool is_file = name_or_file.find('/') != std::string::npos ||
-                       name_or_file.ends_with(".yaml") || name_or_file.ends_with(".yml");
-  if (is_file) return loadRobotFile(name_or_file);
-  auto text = builtinRobotYaml(name_or_file);
-  if (!text) return tl::unexpected(text.error());
-  return parseRobotYaml(*text, "robots/" + name_or_file + ".yaml");
+  if (namesRobotFile(name_or_file)) return loadRobotFile(name_or_file);
+  PICKPLACE_TRY(const std::string text, builtinRobotYaml(name_or_file));
+  return parseRobotYaml(text, "robots/" + name_or_file + ".yaml");
 }
 
 }  // namespace pickplace

@@ -51,8 +51,15 @@ Result<void> Context::requireSequence(const YAML::Node& node, std::string_view f
   return {};
 }
 
+Result<YAML::Node> Context::require(const YAML::Node& map, std::string_view key,
+                                    std::string_view field) const {
+  const YAML::Node value = map[std::string(key)];
+  if (!value) return error(map, field, "missing");
+  return value;
+}
+
 Result<void> Context::checkKeys(const YAML::Node& map, std::string_view field,
-                                std::initializer_list<std::string_view> allowed) const {
+                                std::span<const std::string_view> allowed) const {
   if (auto ok = requireMap(map, field); !ok) return ok;
   for (const auto& item : map) {
     const std::string key = item.first.Scalar();
@@ -113,9 +120,8 @@ Result<std::vector<double>> Context::numbers(const YAML::Node& node, std::string
   }
   std::vector<double> out;
   for (size_t i = 0; i < node.size(); ++i) {
-    auto value = number(node[i], child(field, i));
-    if (!value) return tl::unexpected(value.error());
-    out.push_back(*value);
+    PICKPLACE_TRY(const double value, number(node[i], child(field, i)));
+    out.push_back(value);
   }
   return out;
 }
@@ -145,7 +151,7 @@ size_t editDistance(std::string_view a, std::string_view b) {
 }
 }  // namespace
 
-std::string suggest(std::string_view word, std::initializer_list<std::string_view> candidates) {
+std::string suggest(std::string_view word, std::span<const std::string_view> candidates) {
   std::string best;
   size_t best_distance = std::numeric_limits<size_t>::max();
   for (auto candidate : candidates) {
@@ -159,16 +165,13 @@ std::string suggest(std::string_view word, std::initializer_list<std::string_vie
 }
 
 std::string suggest(std::string_view word, const std::vector<std::string>& candidates) {
-  std::string best;
-  size_t best_distance = std::numeric_limits<size_t>::max();
-  for (const auto& candidate : candidates) {
-    const size_t d = editDistance(word, candidate);
-    if (d < best_distance) {
-      best_distance = d;
-      best = candidate;
-    }
-  }
-  return best_distance <= std::max<size_t>(2, word.size() / 3) ? best : std::string();
+  const std::vector<std::string_view> views(candidates.begin(), candidates.end());
+  return suggest(word, std::span<const std::string_view>(views));
+}
+
+std::string didYouMean(std::string_view word, const std::vector<std::string>& candidates) {
+  const std::string near = suggest(word, candidates);
+  return near.empty() ? std::string() : fmt::format(" (did you mean '{}'?)", near);
 }
 
 std::string child(std::string_view field, std::string_view key) {

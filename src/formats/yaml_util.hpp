@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,7 +31,14 @@ class Context {
 
   /// Refuses keys outside `allowed`, suggesting the nearest allowed key for a misspelling.
   Result<void> checkKeys(const YAML::Node& map, std::string_view field,
-                         std::initializer_list<std::string_view> allowed) const;
+                         std::span<const std::string_view> allowed) const;
+  Result<void> checkKeys(const YAML::Node& map, std::string_view field,
+                         std::initializer_list<std::string_view> allowed) const {
+    return checkKeys(map, field, std::span(allowed.begin(), allowed.size()));
+  }
+  /// map[key], or a "missing" error at the map (its line) when the key is absent.
+  Result<YAML::Node> require(const YAML::Node& map, std::string_view key,
+                             std::string_view field) const;
   Result<void> requireMap(const YAML::Node& node, std::string_view field) const;
   Result<void> requireSequence(const YAML::Node& node, std::string_view field) const;
 
@@ -49,8 +57,14 @@ class Context {
 Result<YAML::Node> parse(std::string_view text, const Context& context);
 
 /// Nearest candidate within a small edit distance, or empty.
-std::string suggest(std::string_view word, std::initializer_list<std::string_view> candidates);
+std::string suggest(std::string_view word, std::span<const std::string_view> candidates);
+inline std::string suggest(std::string_view word,
+                           std::initializer_list<std::string_view> candidates) {
+  return suggest(word, std::span(candidates.begin(), candidates.size()));
+}
 std::string suggest(std::string_view word, const std::vector<std::string>& candidates);
+/// " (did you mean 'x'?)" for the nearest candidate, or "".
+std::string didYouMean(std::string_view word, const std::vector<std::string>& candidates);
 
 /// "field.sub" or "field[3]" paths for messages.
 std::string child(std::string_view field, std::string_view key);

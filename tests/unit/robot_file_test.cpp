@@ -129,6 +129,41 @@ TEST(RobotFile, NamedPoseOutsideLimits) {
   EXPECT_NE(message.find("joint 5"), std::string::npos) << message;
 }
 
+TEST(RobotFile, NamedPoseOutsideLimitsNamesItsLineAndValue) {
+  auto model = parseRobotYaml(validRobot() + "poses:\n  home: [0, 0, 0, 0, 200, 0]\n", "test.yaml");
+  ASSERT_FALSE(model);
+  EXPECT_EQ(model.error().message,
+            "test.yaml:12:22: poses.home[4]: pose home: joint 5 (j5) at 200 deg is outside its "
+            "limits [-180, 180] deg");
+  EXPECT_EQ(model.error().location.line, 12);
+  EXPECT_EQ(model.error().location.field, "poses.home[4]");
+}
+
+TEST(RobotFile, DefaultHomeOutsideLimitsPointsAtTheLimit) {
+  // Joint 1 from 10 deg: the default home (every joint at 0) is outside; the limit is to blame.
+  auto model =
+      parseRobotYaml(replaced(validRobot(), "d: 60, min: -180", "d: 60, min: 10"), "test.yaml");
+  ASSERT_FALSE(model);
+  EXPECT_EQ(model.error().message,
+            "test.yaml:5:34: joints[0].min: pose home (every joint at 0: poses names no home): "
+            "joint 1 (j1) at 0 deg is outside its limits [10, 180] deg");
+  // With a home within the limits the file is fine.
+  EXPECT_TRUE(parseRobotYaml(replaced(validRobot(), "d: 60, min: -180", "d: 60, min: 10") +
+                                 "poses:\n  home: [20, 0, 0, 0, 0, 0]\n",
+                             "test.yaml"));
+}
+
+TEST(RobotFile, MissingNameAndConventionHaveALine) {
+  auto model = parseRobotYaml(replaced(validRobot(), "name: test\n", ""), "test.yaml");
+  ASSERT_FALSE(model);
+  EXPECT_EQ(model.error().message, "test.yaml:1:1: name: missing");
+  model = parseRobotYaml("# a robot\n" + replaced(validRobot(), "convention: modified\n", ""),
+                         "test.yaml");
+  ASSERT_FALSE(model);
+  EXPECT_EQ(model.error().message, "test.yaml:2:1: convention: missing");
+  EXPECT_EQ(model.error().location.field, "convention");
+}
+
 TEST(RobotFile, ToolAndBaseFrames) {
   auto model = parseRobotYaml(
       validRobot() + "base: {xyz: [0, 0, 100]}\ntool: {xyz: [0, 0, 40], rpy: [0, 0, 90]}\n",

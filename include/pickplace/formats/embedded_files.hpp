@@ -1,5 +1,6 @@
 #pragma once
-// Files compiled into the binary at build time (robot files, the studio's web bundle).
+// Files compiled into the binary at build time (robot files, the default program, the studio's
+// web bundle).
 #include <optional>
 #include <span>
 #include <string_view>
@@ -13,6 +14,9 @@ struct EmbeddedFile {
 
 /// The robot files of `robots/`, e.g. path "seed6r.yaml".
 std::span<const EmbeddedFile> robotFiles();
+
+/// The example task files the library ships as text: "pick_place.yaml", the default program.
+std::span<const EmbeddedFile> exampleFiles();
 
 /// The studio's web bundle (web/dist), e.g. path "index.html"; empty when it was not built.
 /// Defined by the generated source compiled into the `pickplace` binary only.

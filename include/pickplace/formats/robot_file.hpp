@@ -16,8 +16,12 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
 Result<RobotModel> loadRobotFile(const std::string& path);
 
 /// A built-in robot by name ("seed6r", "puma560", "ur5", ...), or a robot file when the
-/// argument names a file (contains '/' or ends in .yaml/.yml).
+/// argument names a file (namesRobotFile).
 Result<RobotModel> loadRobot(const std::string& name_or_file);
+
+/// Whether a robot argument names a file (contains '/' or ends in .yaml/.yml) rather than a
+/// built-in robot.
+bool namesRobotFile(std::string_view name_or_file);
 
 /// The default robot everywhere: seed6r.
 inline constexpr const char* kDefaultRobot = "seed6r";

@@ -1,0 +1,40 @@
+// The robot of a task file: `robot` (a built-in robot or a robot file, relative to the task
+// file's folder) and `tool`, the TCP on its flange.
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "formats/task_reader.hpp"
+#include "pickplace/formats/robot_file.hpp"
+
+namespace pickplace::task_reader {
+
+Result<RobotModel> readRobot(const Draft& draft, const YAML::Node& root) {
+  const yaml::Context& ctx = draft.ctx;
+  std::string name = kDefaultRobot;
+  const YAML::Node node = root["robot"];
+  if (node) {
+    PICKPLACE_TRY(name, ctx.string(node, "robot"));
+  }
+  std::string path = name;
+  if (namesRobotFile(name) && !draft.options.base_dir.empty() &&
+      std::filesystem::path(name).is_relative()) {
+    path = (std::filesystem::path(draft.options.base_dir) / name).string();
+  }
+  auto model = loadRobot(path);
+  if (!model) {
+    std::string reason = model.error().message;
+    if (!namesRobotFile(name)) reason += yaml::didYouMean(name, builtinRobotNames());
+    return ctx.error(node, "robot", reason);
+  }
+  Pose X_FT = model->toolFrame();
+  if (const YAML::Node tool = root["tool"]) {
+    static constexpr std::string_view kKeys[] = {"xyz", "rpy"};
+    PICKPLACE_TRY(X_FT, yaml::readXyzRpy(ctx, tool, "tool", draft.scale, {.keys = kKeys}));
+  }
+  auto with_tool = model->withFrames(model->baseFrame(), X_FT);
+  if (!with_tool) return ctx.error(root["tool"], "tool", with_tool.error().message);
+  return with_tool;
+}
+
+}  // namespace pickplace::task_reader
