@@ -3,6 +3,7 @@
 // that name the field, and writing poses and joint vectors.
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include "pickplace/formats/json.hpp"
 
@@ -27,6 +28,10 @@ struct ApiError {
   std::string message;
   /// More fields of the error answer (e.g. the stage a plan failed at); an object.
   nlohmann::json details = nlohmann::json::object();
+  /// The library error's kind; none for the server's own errors (then "bad_input" for a 4xx,
+  /// null for a 500).
+  std::optional<ErrorKind> kind = std::nullopt;
+  ErrorLocation location = {};
 };
 
 template <class T>
@@ -34,6 +39,19 @@ using ApiResult = tl::expected<T, ApiError>;
 
 inline tl::unexpected<ApiError> apiFail(int status, std::string message) {
   return tl::unexpected<ApiError>(ApiError{status, std::move(message), nlohmann::json::object()});
+}
+/// A library error answered with `status`: its sentence, kind and location.
+inline ApiError apiError(int status, const Error& error) {
+  return ApiError{status, error.message, nlohmann::json::object(), error.kind, error.location};
+}
+inline tl::unexpected<ApiError> apiFail(int status, const Error& error) {
+  return tl::unexpected<ApiError>(apiError(status, error));
+}
+/// The answer's "kind": the library error's, else "bad_input" for a 4xx and null for a 500.
+inline nlohmann::json errorKindJson(const ApiError& error) {
+  if (error.kind) return std::string(errorKindName(*error.kind));
+  if (error.status >= kInternalError) return nullptr;
+  return std::string(errorKindName(ErrorKind::BadInput));
 }
 
 /// Parses a request body as a JSON object; an empty body is an empty object.

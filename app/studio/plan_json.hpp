@@ -17,13 +17,13 @@ struct ParsedTask {
 };
 
 /// Reads a task body (see routes.hpp). 400 for a malformed body or a robot the studio may not
-/// load; 422 when the task file is invalid, with "stage": "task" and the form "section" the
-/// message names ("tasks.0", "objects.1", "").
+/// load; 422 when the task file is invalid, with "stage": "task" and the form's "section".
 ApiResult<ParsedTask> readTaskBody(const StudioConfig& config, const TaskSource& startup,
                                    const std::string& body);
 
-/// "tasks.0" for a message naming tasks[0], likewise objects[i] and program[i]; else "".
-std::string sectionOf(const std::string& message);
+/// The part of the form an error belongs to: "tasks.0" for a field under tasks[0] (likewise
+/// objects[i] and program[i]), else the task or program step the planner names; "" for none.
+std::string sectionOf(const ErrorLocation& location);
 
 /// The resolved scene of a task for drawing: objects (name, size [m], grasp frame matrix) and
 /// the table top [m] or null.

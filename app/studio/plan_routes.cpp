@@ -1,7 +1,5 @@
 // POST /api/plan, /api/plan/csv, /api/simulate: a task body planned (and simulated) with the
 // library; the answers are the CLI's JSON (program/plan_json.hpp) plus what the browser draws.
-#include <fmt/format.h>
-
 #include <chrono>
 
 #include "pickplace/formats/plan_json.hpp"
@@ -18,39 +16,29 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-/// A planning failure: 422 with the stage it belongs to. The planner's message starts with
-/// "task 1 (pick cube), stage 'approach pick': ..." (or "step 3 (movel), stage ..."); the
-/// expanded program gives the list of stages and the index of the failing one.
-ApiError planError(const TaskFile& task, const std::string& message) {
-  ApiError error{kUnprocessable, message, nlohmann::json::object()};
-  error.details["stage"] = nullptr;
-  error.details["section"] = sectionOf(message);
+/// A planning failure: 422 with the stage it belongs to (the error's location says which), the
+/// expanded program's list of stages and the scene.
+ApiError planError(const TaskFile& task, const Error& failure) {
+  const ErrorLocation& where = failure.location;
+  ApiError error = apiError(kUnprocessable, failure);
+  error.details["stage"] = where.stage >= 0 ? nlohmann::json(where.stage) : nlohmann::json(nullptr);
+  error.details["section"] = sectionOf(where);
   error.details["scene"] = sceneJson(task);
+  if (where.stage >= 0) {
+    error.details["stage_name"] = where.stage_name;
+    if (where.task >= 0) error.details["task"] = where.task;
+  }
   auto steps = expandProgram(task);
   if (!steps) return error;
   nlohmann::json stages = nlohmann::json::array();
-  int failed = -1;
-  for (std::size_t i = 0; i < steps->size(); ++i) {
-    const Step& step = (*steps)[i];
+  for (const Step& step : *steps) {
     stages.push_back(
         {{"name", step.name},
          {"kind", std::string(stageKindName(step.kind))},
          {"task", step.task >= 0 ? nlohmann::json(step.task) : nlohmann::json(nullptr)},
          {"context", step.context}});
-    const std::string prefix = fmt::format("{}, stage '{}'", step.context, step.name);
-    if (failed < 0 && message.starts_with(prefix)) failed = static_cast<int>(i);
   }
   error.details["stages"] = stages;
-  if (failed >= 0) {
-    const Step& step = (*steps)[static_cast<std::size_t>(failed)];
-    error.details["stage"] = failed;
-    error.details["stage_name"] = step.name;
-    if (step.task >= 0) {
-      error.details["task"] = step.task;
-      if (error.details["section"] == "")
-        error.details["section"] = fmt::format("tasks.{}", step.task);
-    }
-  }
   return error;
 }
 
@@ -69,7 +57,7 @@ ApiResult<Planned> planBody(const StudioConfig& config, const TaskSource& startu
   const double parse_ms = msSince(start);
   const auto plan_start = Clock::now();
   auto plan = planProgram(*parsed->task);
-  if (!plan) return tl::unexpected(planError(*parsed->task, plan.error().message));
+  if (!plan) return tl::unexpected(planError(*parsed->task, plan.error()));
   return Planned{std::move(*parsed), std::move(*plan), parse_ms, msSince(plan_start)};
 }
 
@@ -122,7 +110,7 @@ ApiResult<std::string> planCsvRoute(const StudioConfig& config, const TaskSource
   auto planned = planBody(config, startup, body);
   if (!planned) return tl::unexpected(planned.error());
   auto csv = planToCsv(planned->plan);
-  if (!csv) return apiFail(kInternalError, csv.error().message);
+  if (!csv) return apiFail(kInternalError, csv.error());
   return std::move(*csv);
 }
 

@@ -60,7 +60,7 @@ ApiResult<ParsedTask> readTaskBody(const StudioConfig& config, const TaskSource&
   }
   if (parsed.document.is_null()) {
     auto document = yamlToJson(parsed.yaml, parsed.source);
-    if (!document) return apiFail(kBadRequest, document.error().message);
+    if (!document) return apiFail(kBadRequest, document.error());
     parsed.document = std::move(*document);
   }
   if (!parsed.document.is_object()) {
@@ -93,26 +93,27 @@ ApiResult<ParsedTask> readTaskBody(const StudioConfig& config, const TaskSource&
   }
   auto task = parseTaskYaml(parsed.yaml, parsed.source, options);
   if (!task) {
-    ApiError error{kUnprocessable, task.error().message, nlohmann::json::object()};
+    ApiError error = apiError(kUnprocessable, task.error());
     error.details["stage"] = "task";
-    error.details["section"] = sectionOf(task.error().message);
+    error.details["section"] = sectionOf(task.error().location);
     return tl::unexpected(error);
   }
   parsed.task = std::make_shared<TaskFile>(std::move(*task));
   return parsed;
 }
 
-std::string sectionOf(const std::string& message) {
-  // "<request>:12:7: tasks[0].place: ..." -> "tasks.0"
-  for (const char* key : {"tasks[", "objects[", "program["}) {
-    const auto at = message.find(key);
-    if (at == std::string::npos) continue;
-    const auto open = at + std::string_view(key).size();
-    const auto close = message.find(']', open);
-    if (close == std::string::npos) continue;
-    return fmt::format("{}.{}", std::string_view(key).substr(0, std::string_view(key).size() - 1),
-                       message.substr(open, close - open));
+std::string sectionOf(const ErrorLocation& location) {
+  // The field's first key when it is a list entry of one: "tasks[0].place.xyz" -> "tasks.0".
+  for (const std::string_view list : {"tasks", "objects", "program"}) {
+    const std::string_view field = location.field;
+    if (!field.starts_with(list) || field.substr(list.size()).find('[') != 0) continue;
+    const auto close = field.find(']', list.size());
+    if (close == std::string_view::npos) continue;
+    const std::string_view index = field.substr(list.size() + 1, close - list.size() - 1);
+    return fmt::format("{}.{}", list, index);
   }
+  if (location.task >= 0) return fmt::format("tasks.{}", location.task);
+  if (location.step >= 0) return fmt::format("program.{}", location.step);
   return "";
 }
 
@@ -121,7 +122,7 @@ ApiResult<nlohmann::json> taskRoute(const TaskSource& startup, bool want_default
   const std::string yaml = use_default ? std::string(defaultTaskYaml()) : startup.text;
   const std::string source = use_default ? "default program" : startup.name;
   auto document = yamlToJson(yaml, source);
-  if (!document) return apiFail(kInternalError, document.error().message);
+  if (!document) return apiFail(kInternalError, document.error());
   nlohmann::json j;
   j["source"] = source;
   j["yaml"] = yaml;
@@ -140,7 +141,7 @@ ApiResult<nlohmann::json> taskParseRoute(const StudioConfig& config, const TaskS
     }
   }())
                                                : yamlToJson(body, kRequestSource);
-  if (!document) return apiFail(kBadRequest, document.error().message);
+  if (!document) return apiFail(kBadRequest, document.error());
   if (!document->is_object()) {
     return apiFail(kBadRequest, "a task must be a mapping (robot, objects, tasks, ...)");
   }
@@ -149,7 +150,14 @@ ApiResult<nlohmann::json> taskParseRoute(const StudioConfig& config, const TaskS
   j["yaml"] = body;
   auto parsed = readTaskBody(config, startup, body);
   j["valid"] = parsed.has_value();
-  if (!parsed) j["message"] = parsed.error().message;
+  if (!parsed) {
+    // Why it is not valid, placed as an error answer places it.
+    const ApiError& error = parsed.error();
+    j["message"] = error.message;
+    j["kind"] = errorKindJson(error);
+    j["location"] = errorLocationJson(error.location);
+    if (error.details.contains("section")) j["section"] = error.details["section"];
+  }
   return j;
 }
 

@@ -49,11 +49,14 @@ Response jsonResponse(const nlohmann::json& j, int status = kOk) {
   return response;
 }
 
-/// The error answer: {"error", "status"} and the error's details (stage, section, ...).
+/// The error answer: {"error", "status", "kind", "location"} and the error's details (stage,
+/// section, ...).
 Response fromError(const ApiError& error) {
   nlohmann::json j = error.details.is_object() ? error.details : nlohmann::json::object();
   j["error"] = error.message;
   j["status"] = error.status;
+  j["kind"] = errorKindJson(error);
+  j["location"] = errorLocationJson(error.location);
   return jsonResponse(j, error.status);
 }
 
@@ -97,7 +100,7 @@ struct Studio::Impl {
     auto it = robots.find(name);
     if (it != robots.end()) return it->second;
     auto model = loadRobot(name);
-    if (!model) return apiFail(kBadRequest, model.error().message);
+    if (!model) return apiFail(kBadRequest, model.error());
     auto entry = std::make_shared<const RobotEntry>(std::move(*model));
     robots.emplace(name, entry);
     return entry;
@@ -143,7 +146,7 @@ Result<Studio> Studio::create(const StudioConfig& config) {
 }
 
 Response errorResponse(int status, const std::string& message) {
-  return jsonResponse({{"error", message}, {"status", status}}, status);
+  return fromError(ApiError{status, message});
 }
 
 Response Studio::handle(const Request& request) const noexcept {
@@ -168,7 +171,7 @@ Response Studio::handle(const Request& request) const noexcept {
   }
   Response response;
   response.status = kInternalError;
-  response.body = R"({"error":"internal error","status":500})";
+  response.body = R"({"error":"internal error","status":500,"kind":null,"location":{}})";
   return response;
 }
 

@@ -13,7 +13,7 @@
 //   POST /api/plan            a task (JSON or YAML text; empty or {} = default) -> the plan
 //   POST /api/simulate        the same task -> the simulated run
 //   GET  /*                   the web bundle (embedded, or --web-root DIR from disk)
-// Every error is JSON {"error": "...", "status": N}; handle() never throws.
+// Every error is JSON {"error": "...", "status": N, "kind", "location"}; handle() never throws.
 #include <cstddef>
 #include <map>
 #include <memory>
@@ -68,7 +68,8 @@ class Studio {
   std::unique_ptr<Impl> impl_;
 };
 
-/// An error response: {"error": message, "status": status}.
+/// An error response of the server itself: {"error": message, "status": status, "kind":
+/// "bad_input" (null for a 500), "location": {}}.
 Response errorResponse(int status, const std::string& message);
 
 /// The MIME type for a file name, by extension ("application/octet-stream" when unknown).

@@ -114,7 +114,13 @@ Result<nlohmann::ordered_json> yamlToJson(const std::string& text, const std::st
   try {
     return nodeJson(YAML::Load(text));
   } catch (const YAML::Exception& e) {
-    return fail(fmt::format("{}:{}:{}: {}", source, e.mark.line + 1, e.mark.column + 1, e.msg));
+    ErrorLocation location;  // a null mark is line 0: unknown
+    location.file = source;
+    location.line = e.mark.line + 1;
+    location.column = e.mark.column + 1;
+    return fail(ErrorKind::BadInput,
+                fmt::format("{}:{}:{}: {}", source, e.mark.line + 1, e.mark.column + 1, e.msg),
+                std::move(location));
   }
 }
 

@@ -1,5 +1,6 @@
 // Every route of the studio's API and its errors, through Studio::handle (no sockets), and the
 // real server on an ephemeral port for what httplib itself does (body limit, JSON errors).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "pickplace/formats/task_file.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 #include "pickplace/program/planner.hpp"
+#include "studio/plan_json.hpp"
 #include "studio/server.hpp"
 #include "studio/studio.hpp"
 #include "studio/yaml_json.hpp"
@@ -45,11 +47,28 @@ json parsed(const Response& response) {
   return json::parse(response.body);
 }
 
+/// Every error answer: the sentence, the status, the kind (a 4xx always has one) and the
+/// location (an object: the fields of the place that are known).
+void expectErrorFields(const json& j, int status) {
+  ASSERT_TRUE(j.contains("error") && j["error"].is_string()) << j;
+  EXPECT_EQ(j["status"], status) << j;
+  ASSERT_TRUE(j.contains("kind")) << j;
+  if (status < 500) {
+    ASSERT_TRUE(j["kind"].is_string()) << j;
+    const std::string kind = j["kind"];
+    EXPECT_TRUE(kind == "bad_input" || kind == "unreachable" || kind == "limit" ||
+                kind == "collision" || kind == "singularity" || kind == "io")
+        << kind;
+  }
+  ASSERT_TRUE(j.contains("location")) << j;
+  EXPECT_TRUE(j["location"].is_object()) << j;
+}
+
 void expectError(const Response& response, int status, const std::string& fragment) {
   EXPECT_EQ(response.status, status) << response.body;
   const json j = parsed(response);
+  expectErrorFields(j, status);
   ASSERT_TRUE(j.contains("error")) << response.body;
-  EXPECT_EQ(j["status"], status);
   EXPECT_NE(j["error"].get<std::string>().find(fragment), std::string::npos)
       << "message: " << j["error"];
 }
@@ -269,7 +288,8 @@ TEST(StudioApi, HandlersNeverThrowOnGarbage) {
       EXPECT_TRUE(response.status == 200 || response.status == 400 || response.status == 422)
           << path << " " << response.status << " " << response.body.substr(0, 300);
       if (response.content_type == "application/json") {
-        EXPECT_TRUE(json::accept(response.body)) << path;
+        ASSERT_TRUE(json::accept(response.body)) << path;
+        if (response.status != 200) expectErrorFields(json::parse(response.body), response.status);
       }
     }
   }
@@ -380,6 +400,19 @@ TEST(StudioApi, PlanErrorsNameTheirStage) {
   expectError(invalid, 422, "tasks[0]");
   EXPECT_EQ(parsed(invalid)["section"], "tasks.0");
   EXPECT_EQ(parsed(invalid)["stage"], "task");
+  // The reader's place as fields: the request, the line and column of the YAML the body was
+  // planned from, the key.
+  const json where = parsed(invalid)["location"];
+  EXPECT_EQ(parsed(invalid)["kind"], "bad_input");
+  EXPECT_EQ(where["file"], "<request>");
+  EXPECT_EQ(where["field"], "tasks[0].pick");
+  EXPECT_GT(where["line"].get<int>(), 1);
+  EXPECT_GT(where["column"].get<int>(), 1);
+  EXPECT_NE(parsed(invalid)["error"].get<std::string>().find(
+                fmt::format("<request>:{}:{}: tasks[0].pick: no object 'cub'",
+                            where["line"].get<int>(), where["column"].get<int>())),
+            std::string::npos)
+      << parsed(invalid)["error"];
   // A place pose out of reach: planning fails at a stage of task 1.
   json far = document;
   far["tasks"][0]["place"]["xyz"] = {900, 0, 0};
@@ -392,6 +425,17 @@ TEST(StudioApi, PlanErrorsNameTheirStage) {
   EXPECT_EQ(j["section"], "tasks.0");
   EXPECT_GE(j["stages"].size(), 8u);
   EXPECT_EQ(j["scene"]["objects"].size(), 1u);
+  // The planner's place as fields, and the details agree with them.
+  EXPECT_EQ(j["kind"], "unreachable");
+  EXPECT_EQ(j["location"]["task"], 0);
+  EXPECT_EQ(j["location"]["stage"], j["stage"]);
+  EXPECT_EQ(j["location"]["stage_name"], j["stage_name"]);
+  EXPECT_EQ(j["stages"][j["stage"].get<std::size_t>()]["name"], j["stage_name"]);
+  EXPECT_FALSE(j["location"].contains("line"));
+  EXPECT_NE(j["error"].get<std::string>().find(fmt::format("task 1 (pick cube), stage '{}': ",
+                                                           j["stage_name"].get<std::string>())),
+            std::string::npos)
+      << j["error"];
   // Malformed bodies.
   expectError(call("POST", "/api/plan", "{\"tasks\": ["), 400, "not valid JSON");
   expectError(call("POST", "/api/plan", "tasks: [\n  - pick: [\n"), 400, "<request>");
@@ -400,6 +444,67 @@ TEST(StudioApi, PlanErrorsNameTheirStage) {
   json file_robot = document;
   file_robot["robot"] = "/etc/passwd.yaml";
   expectError(call("POST", "/api/plan", file_robot.dump()), 400, "built-in robots");
+}
+
+TEST(StudioApi, ErrorSectionsComeFromTheLocation) {
+  // An object's field: objects.1.
+  json document = json::parse(defaultDocument());
+  document["objects"].push_back(
+      {{"name", "ball"}, {"size", {20, -1, 20}}, {"at", {{"xyz", {0, 0, 0}}}}});
+  const Response object = call("POST", "/api/plan", document.dump());
+  expectError(object, 422, "objects[1].size[1]: must be > 0");
+  EXPECT_EQ(parsed(object)["section"], "objects.1");
+  EXPECT_EQ(parsed(object)["location"]["field"], "objects[1].size[1]");
+  // A program step the planner cannot reach: program.1, from the step in the location, though
+  // the sentence names a pose called "tasks[5]" (a sentence is never parsed for its place).
+  const std::string program = R"(
+poses:
+  "tasks[5]": {xyz: [900, 0, 0]}
+program:
+  - movej: home
+  - movej: "tasks[5]"
+)";
+  const Response step = call("POST", "/api/plan", program);
+  EXPECT_EQ(step.status, 422) << step.body;
+  const json j = parsed(step);
+  expectErrorFields(j, 422);
+  EXPECT_NE(j["error"].get<std::string>().find("tasks[5]"), std::string::npos) << j["error"];
+  EXPECT_EQ(j["location"]["step"], 1);
+  EXPECT_EQ(j["section"], "program.1");
+  EXPECT_EQ(j["stage"], 1);
+  EXPECT_EQ(j["stage_name"], "movej 'tasks[5]'");
+  EXPECT_FALSE(j.contains("task"));
+  // A YAML syntax error in the body: 400 with the line.
+  const Response syntax = call("POST", "/api/plan", "tasks: [\n  - pick: [\n");
+  expectError(syntax, 400, "<request>");
+  EXPECT_EQ(parsed(syntax)["location"]["file"], "<request>");
+  EXPECT_GT(parsed(syntax)["location"]["line"].get<int>(), 0);
+  // The server's own errors: bad input, no place.
+  const Response route = call("GET", "/api/nope");
+  EXPECT_EQ(parsed(route)["kind"], "bad_input");
+  EXPECT_EQ(parsed(route)["location"], json::object());
+}
+
+TEST(StudioApi, SectionOfReadsTheLocationFields) {
+  ErrorLocation at;
+  EXPECT_EQ(sectionOf(at), "");
+  at.field = "tasks[12].place.xyz[1]";
+  EXPECT_EQ(sectionOf(at), "tasks.12");
+  at.field = "objects[1]";
+  EXPECT_EQ(sectionOf(at), "objects.1");
+  at.field = "program[2].movel";
+  EXPECT_EQ(sectionOf(at), "program.2");
+  at.field = "tasks";  // the list itself
+  EXPECT_EQ(sectionOf(at), "");
+  at.field = "poses.tasks[3]";
+  EXPECT_EQ(sectionOf(at), "");
+  at.task = 3;  // the planner's task, when no field says more
+  EXPECT_EQ(sectionOf(at), "tasks.3");
+  at.field = "objects[0].at";
+  EXPECT_EQ(sectionOf(at), "objects.0");
+  at = ErrorLocation{};
+  at.step = 4;
+  EXPECT_EQ(sectionOf(at), "program.4");
 }
 
 TEST(StudioApi, PlanCsvEqualsTheLibrarysCsv) {
@@ -441,6 +546,10 @@ TEST(StudioApi, TaskYamlRoundTrip) {
   const json invalid = parsed(call("POST", "/api/task/parse", "objects: []\ntasks: [{pick: x}]\n"));
   EXPECT_EQ(invalid["valid"], false);
   EXPECT_TRUE(invalid["message"].is_string());
+  EXPECT_EQ(invalid["kind"], "bad_input");
+  EXPECT_EQ(invalid["location"]["line"], 2);
+  EXPECT_EQ(invalid["location"]["field"], "tasks[0].pick");
+  EXPECT_EQ(invalid["section"], "tasks.0");
   expectError(call("POST", "/api/task/parse", ""), 400, "empty");
   expectError(call("POST", "/api/task/parse", "a: [1,"), 400, "<request>");
   expectError(call("POST", "/api/task/yaml", "[1]"), 400, "must be an object");
@@ -589,11 +698,13 @@ TEST(StudioServer, ServesOverHttpWithJsonErrors) {
   ASSERT_TRUE(big);
   EXPECT_EQ(big->status, 413);
   EXPECT_EQ(json::parse(big->body)["status"], 413);
+  expectErrorFields(json::parse(big->body), 413);
 
   auto missing = client.Get("/api/none");
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);
   EXPECT_EQ(json::parse(missing->body)["status"], 404);
+  expectErrorFields(json::parse(missing->body), 404);
   // The studio's own error answers keep their message (httplib's error handler leaves them).
   EXPECT_NE(json::parse(missing->body)["error"].get<std::string>().find("no API route"),
             std::string::npos)
@@ -602,6 +713,8 @@ TEST(StudioServer, ServesOverHttpWithJsonErrors) {
   ASSERT_TRUE(unplannable);
   EXPECT_EQ(unplannable->status, 422);
   EXPECT_EQ(json::parse(unplannable->body)["stage"], "task") << unplannable->body;
+  expectErrorFields(json::parse(unplannable->body), 422);
+  EXPECT_EQ(json::parse(unplannable->body)["location"]["field"], "tasks");
 
   // Answers are never compressed, whatever the client accepts: a browser offers brotli, which
   // httplib would run at its slowest quality (137 ms for the page's plan, 1 s for app.js).
