@@ -29,15 +29,29 @@ struct PlanArgs {
   bool samples = false;
 };
 
-TaskFile loadTaskOrDie(const std::string& path) {
-  if (path.empty()) return orDie(defaultTask());
-  return orDie(loadTaskFile(path));
+Result<Plan> loadAndPlan(const PlanArgs& args) {
+  PICKPLACE_TRY(const TaskFile task, args.task.empty() ? defaultTask() : loadTaskFile(args.task));
+  PlanOptions options;
+  options.dt = args.dt;
+  return planProgram(task, options);
 }
 
-Plan planOrDie(const TaskFile& task, double dt) {
-  PlanOptions options;
-  options.dt = dt;
-  return orDie(planProgram(task, options));
+/// The task planned, or the command dies with the error (the exit code of its kind) after
+/// writing it to --json as {"ok": false, "error": {kind, message, location}} for scripts.
+Plan planOrDie(const PlanArgs& args) {
+  auto plan = loadAndPlan(args);
+  if (plan) return std::move(*plan);
+  if (!args.json.empty()) {
+    const nlohmann::json answer = {{"ok", false}, {"error", errorJson(plan.error())}};
+    const std::string text =
+        answer.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+    if (args.json == "-") {
+      std::cout << text;
+    } else if (auto written = writeFileAtomically(args.json, text); !written) {
+      std::cerr << "pickplace: " << written.error().message << "\n";
+    }
+  }
+  die(plan.error());
 }
 
 std::string summary(const Plan& plan) {
@@ -163,14 +177,19 @@ void addPlan(CLI::App& app) {
            "Plan a pick-and-place program (a task file; without one the built-in default)",
        .csv = "write the trajectory as CSV: t,q1..q6,qd1..qd6,qdd1..qdd6,tcp_x,tcp_y,tcp_z,"
               "gripper (SI; '-' = stdout)",
-       .json = "write the plan report as JSON ('-' = stdout)",
+       .json = "write the plan report as JSON, or {\"ok\": false, \"error\"} when the task cannot "
+               "be read or planned ('-' = stdout)",
        .samples = "include every sample in the JSON",
        .dt = "sample time [s] (default: the task file's motion.dt)"});
   cmd->callback([args] {
-    const Plan plan = planOrDie(loadTaskOrDie(args->task), args->dt);
-    const bool stdout_taken = writeOutputs(
-        {{args->csv, [&] { return orDie(planToCsv(plan)); }},
-         {args->json, [&] { return planToJson(plan, args->samples).dump(2) + "\n"; }}});
+    const Plan plan = planOrDie(*args);
+    auto json = [&] {
+      nlohmann::json report = planToJson(plan, args->samples);
+      report["ok"] = true;
+      return report.dump(2) + "\n";
+    };
+    const bool stdout_taken =
+        writeOutputs({{args->csv, [&] { return orDie(planToCsv(plan)); }}, {args->json, json}});
     printSummary(summary(plan), stdout_taken);
   });
 }
@@ -182,11 +201,12 @@ void addSimulate(CLI::App& app) {
       {.name = "simulate",
        .description = "Plan a program and run it on the simulated arm: gripper, objects, checks",
        .csv = nullptr,
-       .json = "write the run as JSON: objects with final poses, events ('-' = stdout)",
+       .json = "write the run as JSON: objects with final poses, events; {\"ok\": false, "
+               "\"error\"} when the task cannot be read or planned ('-' = stdout)",
        .samples = "include every step in the JSON",
        .dt = "step [s] (default: the task file's motion.dt)"});
   cmd->callback([args] {
-    const Plan plan = planOrDie(loadTaskOrDie(args->task), args->dt);
+    const Plan plan = planOrDie(*args);
     SimOptions options;
     options.record_samples = args->samples;
     const Run run = simulate(plan, options);

@@ -125,20 +125,65 @@ expect_fail "a grip with nothing there fails the run" "the gripper closes on not
 check "the failed run still writes its JSON, ok false" python3 -c '
 import json; d = json.load(open("nothing.json")); assert d["ok"] is False and d["violations"]'
 
-# Atomic outputs: a failed run leaves existing outputs as they were, and no temporary files.
+# A task that cannot be planned or read: --json gets {"ok": false, "error": {kind, message,
+# location}} for scripts (the exit code still from the kind); the CSV is left as it was.
 echo "OLD" >out.json
 echo "OLD" >out.csv
-"$PICKPLACE" plan far.yaml --json out.json --csv out.csv >/dev/null 2>&1 || true
-"$PICKPLACE" plan bad.yaml --json out.json --csv out.csv >/dev/null 2>&1 || true
-check "failed plans leave existing outputs untouched" test "$(cat out.json out.csv)" = "$(printf 'OLD\nOLD')"
+"$PICKPLACE" plan far.yaml --json out.json --csv out.csv >/dev/null 2>err.txt && rc=0 || rc=$?
+check "an unplannable task still exits 1" test "$rc" = 1
+check "failed plans leave an existing CSV untouched" test "$(cat out.csv)" = OLD
+check "plan --json of an unreachable task: the error's kind, sentence and stage" python3 - <<'PY'
+import json
+d = json.load(open("out.json"))
+assert d["ok"] is False and set(d) == {"ok", "error"}, d
+e = d["error"]
+assert e["kind"] == "unreachable", e
+assert e["message"] == open("err.txt").read().removeprefix("pickplace: ").rstrip("\n"), e
+assert e["message"].startswith("task 1 (pick cube), stage 'above pick': "), e
+loc = e["location"]
+assert loc["task"] == 0 and loc["stage"] == 0 and loc["stage_name"] == "above pick", loc
+assert "line" not in loc and "step" not in loc, loc
+PY
+"$PICKPLACE" plan bad.yaml --json out.json --csv out.csv >/dev/null 2>&1 && rc=0 || rc=$?
+check "an unreadable task still exits 2" test "$rc" = 2
+check "a bad task leaves the CSV untouched too" test "$(cat out.csv)" = OLD
+check "plan --json of a bad task file: bad_input at its file, line, column and field" python3 - <<'PY'
+import json
+e = json.load(open("out.json"))["error"]
+assert e["kind"] == "bad_input", e
+assert e["location"] == {"file": "bad.yaml", "line": 5, "column": 5, "field": "tasks[0].plaec"}, e
+assert e["message"].startswith("bad.yaml:5:5: tasks[0].plaec: unknown key 'plaec'"), e
+PY
+"$PICKPLACE" simulate far.yaml --json run_far.json >/dev/null 2>&1 && rc=0 || rc=$?
+check "simulate --json of an unplannable task: exit 1, ok false and the error" python3 -c "
+import json; d = json.load(open('run_far.json')); assert $rc == 1 and d['ok'] is False, d
+assert d['error']['kind'] == 'unreachable' and d['error']['location']['stage_name'] == 'above pick', d"
+"$PICKPLACE" plan far.yaml --json - 2>/dev/null >stdout.json || true
+check "plan --json - writes the error answer to stdout" python3 -c "
+import json; assert json.load(open('stdout.json'))['error']['kind'] == 'unreachable'"
 "$PICKPLACE" plan --json out.json --csv out.csv >/dev/null
-check "a good plan replaces them completely" python3 -c '
-import json; json.load(open("out.json")); assert open("out.csv").readline().startswith("t,q1")'
+check "a good plan replaces them completely, ok true" python3 -c '
+import json; assert json.load(open("out.json"))["ok"] is True
+assert open("out.csv").readline().startswith("t,q1")'
 check "no temporary files are left behind" test "$(ls -A | grep -c -v -E '\.(json|csv|yaml|txt)$|^(out|err)$')" = 0
 mkdir -p ro && chmod 555 ro
 if [ "$(id -u)" != 0 ]; then
   expect_fail "an unwritable output is an error" "ro/" "$PICKPLACE" plan --json ro/plan.json
+  expect_fail "an unwritable error answer still prints the plan's error" "out of reach" \
+    "$PICKPLACE" plan far.yaml --json ro/plan.json
 fi
+
+# Files that hold no task: an empty file at its first line, a folder said to be one.
+: >empty.yaml
+expect_fail "an empty task file names its first line" "empty.yaml:1:1: the task file is empty" \
+  "$PICKPLACE" plan empty.yaml
+mkdir -p folder.yaml
+expect_fail "a folder is not a task file" "folder.yaml: is a directory, not a file" \
+  "$PICKPLACE" plan folder.yaml
+"$PICKPLACE" plan folder.yaml --json folder.json >/dev/null 2>&1 && rc=0 || rc=$?
+check "a folder exits 2 with an io error in --json" python3 -c "
+import json; e = json.load(open('folder.json'))['error']; assert $rc == 2, $rc
+assert e['kind'] == 'io' and e['location'] == {'file': 'folder.yaml'}, e"
 
 # JSON on stdout keeps the summary off it.
 "$PICKPLACE" plan --json - 2>/dev/null | python3 -c 'import json, sys; json.load(sys.stdin)'
