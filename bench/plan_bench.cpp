@@ -54,6 +54,20 @@ void BM_ParseAndPlanDefaultCycle(benchmark::State& state) {
 }
 BENCHMARK(BM_ParseAndPlanDefaultCycle)->Unit(benchmark::kMillisecond);
 
+/// Reading the default task text alone: YAML, the robot, every section (what each edit in the
+/// studio pays before planning).
+void BM_ParseDefaultTask(benchmark::State& state) {
+  for (auto _ : state) {
+    auto task = parseTaskYaml(defaultTaskYaml(), "<default>");
+    if (!task) {
+      state.SkipWithError(task.error().message.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(task);
+  }
+}
+BENCHMARK(BM_ParseDefaultTask)->Unit(benchmark::kMicrosecond);
+
 void BM_SimulateDefaultCycle(benchmark::State& state) {
   auto plan = planProgram(defaultProgram());
   if (!plan) {
