@@ -120,12 +120,7 @@ Result<std::map<std::string, JointVector>> readPoses(const YAML::Node& root,
 Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& source) {
   const yaml::Context ctx(source);
   PICKPLACE_TRY(const YAML::Node root, yaml::parse(text, ctx));
-  if (!root || root.IsNull()) {
-    // An empty file, or one of comments only: its first line.
-    YAML::Mark first_line;
-    return ctx.error(root && !root.Mark().is_null() ? root.Mark() : first_line, "",
-                     "the robot file is empty");
-  }
+  PICKPLACE_CHECK(yaml::requireDocument(ctx, root, "robot"));
   PICKPLACE_CHECK(ctx.checkKeys(
       root, "", {"name", "units", "convention", "joints", "base", "tool", "poses", "description"}));
   PICKPLACE_TRY(const UnitScale scale, yaml::readUnits(ctx, root));

@@ -19,12 +19,7 @@ using task_reader::Draft;
 
 Result<TaskFile> readTaskFile(const yaml::Context& ctx, const TaskReadOptions& options,
                               const YAML::Node& root) {
-  if (!root || root.IsNull()) {
-    // An empty file, or one of comments only: its first line.
-    YAML::Mark first_line;
-    return ctx.error(root && !root.Mark().is_null() ? root.Mark() : first_line, "",
-                     "the task file is empty");
-  }
+  PICKPLACE_CHECK(yaml::requireDocument(ctx, root, "task"));
   PICKPLACE_CHECK(
       ctx.checkKeys(root, "",
                     {"name", "description", "robot", "units", "tool", "home", "objects", "table",

@@ -4,6 +4,13 @@
 
 namespace pickplace::yaml {
 
+Result<void> requireDocument(const Context& ctx, const YAML::Node& root, std::string_view kind) {
+  if (root && !root.IsNull()) return {};
+  const YAML::Mark first_line;  // line 0, column 0
+  return ctx.error(root && !root.Mark().is_null() ? root.Mark() : first_line, "",
+                   fmt::format("the {} file is empty", kind));
+}
+
 Result<UnitScale> readUnits(const Context& ctx, const YAML::Node& root) {
   UnitScale scale;
   const YAML::Node units = root["units"];

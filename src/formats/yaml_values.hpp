@@ -20,6 +20,10 @@ struct UnitScale {
   const char* angleName() const { return angle == 1.0 ? "rad" : "deg"; }
 };
 
+/// An error at the first line when a file holds no document (empty, or comments only):
+/// "cell.yaml:1:1: the task file is empty" for `kind` "task".
+Result<void> requireDocument(const Context& ctx, const YAML::Node& root, std::string_view kind);
+
 /// The `units: {length, angle}` key of a file's root; mm and deg when absent.
 Result<UnitScale> readUnits(const Context& ctx, const YAML::Node& root);
 
