@@ -25,7 +25,9 @@ Result<RobotModel> readRobot(const Draft& draft, const YAML::Node& root) {
   if (!model) {
     std::string reason = model.error().message;
     if (!namesRobotFile(name)) reason += yaml::didYouMean(name, builtinRobotNames());
-    return ctx.error(node, "robot", reason);
+    auto error = ctx.error(node, "robot", reason);
+    error.value().kind = model.error().kind;  // a robot file that cannot be read stays io
+    return error;
   }
   Pose X_FT = model->toolFrame();
   if (const YAML::Node tool = root["tool"]) {

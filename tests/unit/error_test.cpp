@@ -215,6 +215,21 @@ TEST(Error, EmptyFilesAndFoldersSayWhatTheyAre) {
   }
 }
 
+TEST(Error, ARobotFileThatCannotBeReadIsAnIoErrorAtTheRobotKey) {
+  auto task = parseTaskYaml("# cell\nrobot: /nonexistent/arm.yaml\nprogram: [wait: 1]\n", "t.yaml");
+  ASSERT_FALSE(task);
+  EXPECT_EQ(task.error().kind, ErrorKind::Io) << task.error().message;
+  EXPECT_EQ(task.error().location.line, 2);
+  EXPECT_EQ(task.error().location.field, "robot");
+  EXPECT_EQ(task.error().message.rfind("t.yaml:2:8: robot: /nonexistent/arm.yaml: cannot open", 0),
+            0u)
+      << task.error().message;
+  // A robot file that is there but wrong is bad input, at the task file's robot key.
+  auto unknown = parseTaskYaml("robot: seed7r\nprogram: [wait: 1]\n", "t.yaml");
+  ASSERT_FALSE(unknown);
+  EXPECT_EQ(unknown.error().kind, ErrorKind::BadInput);
+}
+
 TEST(Error, KindNamesAndExitCodes) {
   EXPECT_EQ(errorKindName(ErrorKind::Singularity), "singularity");
   EXPECT_EQ(exitCodeOf(ErrorKind::Io), 2);
