@@ -1,5 +1,6 @@
-// Program -> Plan: expansion of tasks into stages, planning on the motion library, sampling and
-// the checks.
+// Program -> Plan: expansion of tasks into stages, planning on the motion library, sampling, and
+// the checks run as passes over the samples (plan_checks.cpp) with the gripper timeline
+// (gripper_timeline.cpp).
 #include "pickplace/program/planner.hpp"
 
 #include <fmt/format.h>
@@ -9,22 +10,15 @@
 #include <map>
 
 #include "pickplace/core/rotation.hpp"
-#include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 #include "pickplace/kinematics/ik.hpp"
 #include "pickplace/motion/cartesian_move.hpp"
 #include "pickplace/motion/joint_move.hpp"
-#include "pickplace/program/world.hpp"
+#include "program/message_format.hpp"
+#include "program/plan_checks.hpp"
 
 namespace pickplace {
 namespace {
-
-/// Relative slack on velocity and acceleration limits (the profiles meet them to ~1e-12).
-constexpr double kLimitSlack = 1e-6;
-
-std::string mm(double metres) {
-  return fmt::format("{:.1f} mm", metres * 1e3);
-}
 
 Step makeStep(StageKind kind, std::string name, const std::string& context, int task) {
   Step step;
@@ -307,138 +301,40 @@ void Planner::sample() {
   }
 }
 
+/// The gripper timeline, then the passes over the samples (plan_checks.hpp), one block after
+/// another: the first failure in time is the one reported, at one sample the joint limits
+/// before the table.
 Result<void> Planner::check() {
+  plan.gripper_timeline =
+      gripperTimeline(plan.events, tcpAtEventEnds(plan), task.objects, task.checks);
+  const size_t n = plan.samples.size();
+  plan.gripper.resize(n);
   PlanReport& report = plan.report;
-  const std::vector<ObjectSpec>& objects = task.objects;
-  World world(task.objects, task.checks);
-  const double table = task.table_z.value_or(-std::numeric_limits<double>::infinity());
-  const JointVector vmax = model.maxVelocities();
-  const JointVector amax = model.maxAccelerations();
-  LinkFrames frames;
-  report.min_manipulability = std::numeric_limits<double>::infinity();
   report.min_table_clearance = std::numeric_limits<double>::infinity();
-  plan.gripper.assign(plan.samples.size(), 0.0);
-  double gripper = 0;
-  size_t next_event = 0;
-  int held = -1;
-  Pose X_TO = Pose::Identity();
-  for (size_t k = 0; k < plan.samples.size(); ++k) {
-    TrajectorySample& s = plan.samples[k];
-    const int stage_index = plan.stage_of_sample[k];
-    const Step& step = plan.steps[static_cast<size_t>(stage_index)];
-    computeLinkFrames(model, s.q, frames);
-    s.X_WT = frames.tcp();
-    // Gripper: attach and detach at the end of each gripper stage, as the simulation does.
-    while (next_event < plan.events.size() && plan.events[next_event].end_s <= s.t + 1e-12) {
-      const GripperEvent& event = plan.events[next_event];
-      if (event.kind == GripperEvent::Kind::Close && held < 0) {
-        held = world.objectAtTcp(s.X_WT);
-        if (held >= 0) X_TO = s.X_WT.inverse() * world.pose(held);
-      } else if (event.kind == GripperEvent::Kind::Open && held >= 0) {
-        world.setPose(held, s.X_WT * X_TO);
-        held = -1;
-      }
-      gripper = event.kind == GripperEvent::Kind::Close ? 1.0 : 0.0;
-      ++next_event;
-    }
-    double g = gripper;
-    if (next_event < plan.events.size()) {
-      const GripperEvent& event = plan.events[next_event];
-      if (s.t >= event.start_s - 1e-12 && event.end_s > event.start_s) {
-        const double u =
-            std::clamp((s.t - event.start_s) / (event.end_s - event.start_s), 0.0, 1.0);
-        g = event.kind == GripperEvent::Kind::Close ? u : 1 - u;
-      }
-    }
-    plan.gripper[k] = g;
-
-    // Joint limits: positions, velocities, accelerations.
-    for (int i = 0; i < kDof; ++i) {
-      const JointLimits& limits = model.limits(i);
-      if (s.q[i] < limits.min - 1e-9 || s.q[i] > limits.max + 1e-9) {
-        return failAt(ErrorKind::Limit, step, stage_index,
-                      fmt::format("joint {} ({}) reaches {:.2f} deg at t = {:.3f} s, outside "
-                                  "its limits [{:g}, {:g}] deg",
-                                  i + 1, model.joint(i).name, s.q[i] * kRadToDeg, s.t,
-                                  limits.min * kRadToDeg, limits.max * kRadToDeg),
-                      s.t);
-      }
-      const double v = std::abs(s.qd[i]) / vmax[i];
-      const double a = std::abs(s.qdd[i]) / amax[i];
-      if (v > 1 + kLimitSlack) {
-        return failAt(ErrorKind::Limit, step, stage_index,
-                      fmt::format("joint {} ({}) moves at {:.1f} deg/s at t = {:.3f} s, above "
-                                  "its limit {:g} deg/s",
-                                  i + 1, model.joint(i).name, std::abs(s.qd[i]) * kRadToDeg, s.t,
-                                  vmax[i] * kRadToDeg),
-                      s.t);
-      }
-      if (a > 1 + kLimitSlack) {
-        return failAt(ErrorKind::Limit, step, stage_index,
-                      fmt::format("joint {} ({}) accelerates at {:.1f} deg/s^2 at t = {:.3f} s, "
-                                  "above its limit {:g} deg/s^2",
-                                  i + 1, model.joint(i).name, std::abs(s.qdd[i]) * kRadToDeg, s.t,
-                                  amax[i] * kRadToDeg),
-                      s.t);
-      }
-      const auto ui = static_cast<size_t>(i);
-      report.peak_speed_fraction[ui] = std::max(report.peak_speed_fraction[ui], v);
-      report.peak_acceleration_fraction[ui] = std::max(report.peak_acceleration_fraction[ui], a);
-    }
-
-    // The table: the TCP and every corner of the held object stay above it. A failure says
-    // how deep the stage goes, from when.
-    const auto heldLowest = [&](const Pose& X_WT) {
-      double low = std::numeric_limits<double>::infinity();
-      for (const Vector3& p : boxCorners(objects[static_cast<size_t>(held)], X_WT * X_TO)) {
-        low = std::min(low, p.z());
-      }
-      return low;
-    };
-    const auto tcpHeight = [](const Pose& X_WT) { return X_WT.translation().z(); };
-    const auto deepest = [&](auto&& height) {
-      double low = height(s.X_WT);
-      const Stage& stage = plan.stages[static_cast<size_t>(plan.stage_of_sample[k])];
-      for (size_t j = k; j <= static_cast<size_t>(stage.last_sample); ++j) {
-        low = std::min(low, height(forwardKinematics(model, plan.samples[j].q)));
-      }
-      return table - low;
-    };
-    const double tcp_z = tcpHeight(s.X_WT);
-    double lowest = tcp_z;
-    if (tcp_z < table - task.checks.table_clearance) {
-      return failAt(ErrorKind::Collision, step, stage_index,
-                    fmt::format("the TCP goes {} below the table top (from t = {:.3f} s)",
-                                mm(deepest(tcpHeight)), s.t),
-                    s.t);
-    }
-    if (held >= 0) {
-      const double low = heldLowest(s.X_WT);
-      if (low < table - task.checks.table_clearance) {
-        return failAt(
-            ErrorKind::Collision, step, stage_index,
-            fmt::format("the held object '{}' goes {} below the table top (from t = "
-                        "{:.3f} s)",
-                        objects[static_cast<size_t>(held)].name, mm(deepest(heldLowest)), s.t),
-            s.t);
-      }
-      lowest = std::min(lowest, low);
-    }
-    report.min_table_clearance = std::min(report.min_table_clearance, lowest - table);
-
-    // Manipulability: J is square, so sqrt(det(J J^T)) = |det J|.
-    const double w = std::abs(jacobianDeterminant(frames));
-    if (w < report.min_manipulability) {
-      report.min_manipulability = w;
-      report.min_manipulability_t = s.t;
-      report.min_manipulability_stage = plan.stage_of_sample[k];
-    }
-    if (k > 0) {
-      report.tcp_path_length +=
-          (s.X_WT.translation() - plan.samples[k - 1].X_WT.translation()).norm();
+  PathKinematics path;
+  LimitPeaks peaks;
+  // 256 samples, ~90 KB: a block stays in the L2 cache from one pass to the next.
+  constexpr size_t kBlock = 256;
+  for (SampleRange block{0, 0}; block.begin < n; block.begin = block.end) {
+    block.end = std::min(n, block.begin + kBlock);
+    computePathKinematics(model, plan.samples, plan.stage_of_sample, block, path);
+    gripperPerSample(plan.gripper_timeline, plan.samples, block, plan.gripper);
+    const std::optional<SampleFailure> limits = checkJointLimits(plan, block, peaks);
+    const std::optional<SampleFailure> table = checkTable(plan, block, report.min_table_clearance);
+    const std::optional<SampleFailure>& first =
+        table && (!limits || table->sample < limits->sample) ? table : limits;
+    if (first) {
+      const int stage = plan.stage_of_sample[first->sample];
+      return failAt(first->kind, plan.steps[static_cast<size_t>(stage)], stage, first->why,
+                    plan.samples[first->sample].t);
     }
   }
-  if (!task.table_z) report.min_table_clearance = std::numeric_limits<double>::infinity();
+  report.peak_speed_fraction = peaks.speed_fraction;
+  report.peak_acceleration_fraction = peaks.acceleration_fraction;
+  report.min_manipulability = path.min_manipulability;
+  report.min_manipulability_t = path.min_manipulability_t;
+  report.min_manipulability_stage = path.min_manipulability_stage;
+  report.tcp_path_length = path.tcp_path_length;
   report.cycle_time_s = plan.trajectory.duration();
   return {};
 }

@@ -29,13 +29,14 @@ double World::angle(int i, const Pose& X_WT) const {
   return std::acos(c);
 }
 
+bool World::canAttach(int i, const Pose& X_WT) const {
+  return distance(i, X_WT) <= checks_.attach_distance && angle(i, X_WT) <= checks_.attach_angle;
+}
+
 int World::objectAtTcp(const Pose& X_WT, int held) const {
   int best = -1;
   for (int i = 0; i < size(); ++i) {
-    if (i == held) continue;
-    if (distance(i, X_WT) > checks_.attach_distance || angle(i, X_WT) > checks_.attach_angle) {
-      continue;
-    }
+    if (i == held || !canAttach(i, X_WT)) continue;
     if (best < 0 || distance(i, X_WT) < distance(best, X_WT)) best = i;
   }
   return best;

@@ -9,16 +9,12 @@
 #include <tuple>
 
 #include "pickplace/collision/arm_collision.hpp"
-#include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 #include "pickplace/program/world.hpp"
+#include "program/message_format.hpp"
 
 namespace pickplace {
 namespace {
-
-std::string mm(double metres) {
-  return fmt::format("{:.1f} mm", metres * 1e3);
-}
 
 struct Box {
   Vector3 centre;
@@ -102,8 +98,8 @@ class Simulator {
     const Stage& s = plan_.stages[static_cast<size_t>(stage)];
     return fmt::format("{}, stage '{}'", s.context, s.name);
   }
-  void close(const GripperEvent& event, double t, const Pose& X_WT);
-  void open(const GripperEvent& event, double t, const Pose& X_WT);
+  void close(const GripperAction& action);
+  void open(const GripperAction& action);
   void checkStep(double t, int stage, const Pose& X_WT);
   void checkArm(double t, int stage, const LinkFrames& frames, const Pose& X_WT);
   int linedUp(const Pose& X_WT) const;
@@ -127,66 +123,50 @@ class Simulator {
   std::map<std::tuple<int, int, int>, LinkHit> link_hits_;
 };
 
-void Simulator::close(const GripperEvent& event, double t, const Pose& X_WT) {
+/// The gripper has closed: the timeline says what it holds now, or why nothing.
+void Simulator::close(const GripperAction& action) {
+  const GripperEvent& event = action.event;
   const int stage = event.stage;
-  if (held_ >= 0) {
-    add(SimEvent::Kind::Warning, t, stage, world_.object(held_).name,
-        fmt::format("{}: the gripper closes again while holding '{}'", where(stage),
-                    world_.object(held_).name));
+  const double t = event.end_s;
+  if (action.outcome == GripOutcome::AlreadyHolding) {
+    add(SimEvent::Kind::Warning, t, stage, world_.object(action.object).name,
+        fmt::format("{}: {}", where(stage), action.why));
     return;
   }
-  int found = -1;
-  if (!event.object.empty()) {
-    const int named = world_.find(event.object);
-    if (named >= 0 && world_.distance(named, X_WT) <= checks_.attach_distance &&
-        world_.angle(named, X_WT) <= checks_.attach_angle) {
-      found = named;
-    } else if (named >= 0) {
-      violation("grip", t, stage, event.object,
-                fmt::format("{}: the gripper closes on nothing: '{}' is {} from the TCP and "
-                            "turned {:.1f} deg from it (tolerance {}, {:.1f} deg)",
-                            where(stage), event.object, mm(world_.distance(named, X_WT)),
-                            world_.angle(named, X_WT) * kRadToDeg, mm(checks_.attach_distance),
-                            checks_.attach_angle * kRadToDeg));
-      return;
-    }
-  } else {
-    found = world_.objectAtTcp(X_WT);
-  }
-  if (found < 0) {
-    const int nearest = world_.nearestObject(X_WT);
-    violation("grip", t, stage, "",
-              nearest < 0 ? fmt::format("{}: the gripper closes on nothing: there are no objects",
-                                        where(stage))
-                          : fmt::format("{}: the gripper closes on nothing: the nearest object, "
-                                        "'{}', is {} from the TCP",
-                                        where(stage), world_.object(nearest).name,
-                                        mm(world_.distance(nearest, X_WT))));
+  if (!action.attaches()) {  // a grip on nothing: names the object only when the grip does
+    violation("grip", t, stage,
+              action.outcome == GripOutcome::OutOfTolerance ? event.object : std::string(),
+              fmt::format("{}: {}", where(stage), action.why));
     return;
   }
+  const int found = action.object;
   for (int above : world_.objectsOn(found)) {
     add(SimEvent::Kind::Warning, t, stage, world_.object(above).name,
         fmt::format("{}: '{}' is picked from under '{}', which is left unsupported", where(stage),
                     world_.object(found).name, world_.object(above).name));
   }
-  held_ = found;
-  X_TO_ = X_WT.inverse() * world_.pose(found);
+  held_ = action.held;
+  X_TO_ = action.X_TO;
   add(SimEvent::Kind::Attach, t, stage, world_.object(found).name,
       fmt::format("'{}' attached to the tool ({} from the TCP)", world_.object(found).name,
-                  mm(world_.distance(found, X_WT))));
+                  mm(action.distance)));
 }
 
-void Simulator::open(const GripperEvent& event, double t, const Pose& X_WT) {
+/// The gripper has opened: the timeline says where the held object stays.
+void Simulator::open(const GripperAction& action) {
+  const GripperEvent& event = action.event;
   const int stage = event.stage;
-  if (held_ < 0) {
+  const double t = event.end_s;
+  if (!action.releases()) {
     add(SimEvent::Kind::Warning, t, stage, event.object,
-        fmt::format("{}: the gripper opens with nothing held", where(stage)));
+        fmt::format("{}: {}", where(stage), action.why));
     return;
   }
-  const int i = held_;
-  world_.setPose(i, X_WT * X_TO_);
+  const int i = action.object;
+  world_.setPose(i, action.X_WG);
   arm_.setObjectPose(i, world_.pose(i));
-  held_ = -1;
+  held_ = action.held;
+  X_TO_ = action.X_TO;
   const std::string& name = world_.object(i).name;
   const Support support = world_.supportOf(i);
   switch (support.kind) {
@@ -340,9 +320,9 @@ Run Simulator::run() {
   add(SimEvent::Kind::Start, 0, 0, "",
       fmt::format("{} objects, {} stages, cycle {:.3f} s", world_.size(), plan_.stages.size(),
                   duration));
-  size_t next_event = 0;
+  const std::vector<GripperAction>& actions = plan_.gripper_timeline.actions;
+  size_t next_action = 0;
   bool started = false;  // the current gripper event has begun
-  double gripper = 0;
   size_t stage = 0;
   LinkFrames frames;
   for (double t : unique) {
@@ -353,9 +333,10 @@ Run Simulator::run() {
     const TrajectoryState state = plan_.trajectory.at(t);
     computeLinkFrames(model_, state.joints.q, frames);
     const Pose& X_WT = frames.tcp();
-    // Gripper events: "close"/"open" when they begin, attach/release once complete.
-    while (next_event < plan_.events.size()) {
-      const GripperEvent& event = plan_.events[next_event];
+    // Gripper events: "close"/"open" when they begin, what the timeline says once complete.
+    while (next_action < actions.size()) {
+      const GripperAction& action = actions[next_action];
+      const GripperEvent& event = action.event;
       const bool closing = event.kind == GripperEvent::Kind::Close;
       if (!started && event.start_s <= t + 1e-12) {
         add(closing ? SimEvent::Kind::Close : SimEvent::Kind::Open, event.start_s, event.stage,
@@ -364,26 +345,21 @@ Run Simulator::run() {
       }
       if (!started || event.end_s > t + 1e-12) break;
       if (closing) {
-        close(event, event.end_s, X_WT);
+        close(action);
       } else {
-        open(event, event.end_s, X_WT);
+        open(action);
       }
-      gripper = closing ? 1.0 : 0.0;
       started = false;
-      ++next_event;
-    }
-    double g = gripper;
-    if (started) {
-      const GripperEvent& event = plan_.events[next_event];
-      const double u = std::clamp((t - event.start_s) / (event.end_s - event.start_s), 0.0, 1.0);
-      g = event.kind == GripperEvent::Kind::Close ? u : 1 - u;
+      ++next_action;
     }
     if (held_ >= 0) world_.setPose(held_, X_WT * X_TO_);
     const int stage_index = static_cast<int>(stage);
     checkStep(t, stage_index, X_WT);
     checkArm(t, stage_index, frames, X_WT);
     if (record_) {
-      run_.samples.push_back({t, state.joints.q, X_WT, g, held_, stage_index});
+      run_.samples.push_back({t, state.joints.q, X_WT,
+                              plan_.gripper_timeline.closedAt(t, static_cast<int>(next_action) - 1),
+                              held_, stage_index});
     }
   }
   const int last_stage = std::max(0, static_cast<int>(plan_.stages.size()) - 1);

@@ -3,8 +3,9 @@
 // LIN up, PTP above the place, LIN down, release, LIN up; home at the start and the end), the
 // moves are planned with the motion library into one timed joint trajectory, and the result is
 // checked before it is returned: every pose reachable, joint limits (position, velocity,
-// acceleration), one IK branch along every line, the TCP and the held object never below the
-// table top. The first failure names the task, the stage and the reason:
+// acceleration), one IK branch along every line, the TCP and the held object (as the gripper
+// timeline has it) never below the table top. The first failure names the task, the stage and
+// the reason:
 //   "task 1 (pick cube), above pick: the point above the pick is out of reach by 312.0 mm".
 #include <array>
 #include <optional>
@@ -13,6 +14,7 @@
 
 #include "pickplace/core/error.hpp"
 #include "pickplace/motion/trajectory.hpp"
+#include "pickplace/program/gripper_timeline.hpp"
 #include "pickplace/program/task.hpp"
 
 namespace pickplace {
@@ -28,15 +30,6 @@ struct Stage {
   std::string object;   ///< grip/release: the object (planned), may be empty
   int first_sample = 0, last_sample = 0;  ///< indices into Plan::samples, inclusive
   double duration() const { return end_s - start_s; }
-};
-
-struct GripperEvent {
-  enum class Kind : std::uint8_t { Close, Open };
-  Kind kind = Kind::Close;
-  double start_s = 0;  ///< the gripper starts to move
-  double end_s = 0;    ///< fully closed / open
-  int stage = 0;       ///< index into Plan::stages
-  std::string object;  ///< the object meant, may be empty
 };
 
 /// Peaks over the whole plan and the place they occur.
@@ -65,10 +58,14 @@ struct Plan {
   double dt = 0.001;
   /// On the dt grid from 0, plus every stage boundary (each boundary one sample).
   std::vector<TrajectorySample> samples{};
-  std::vector<double> gripper{};  ///< per sample: 0 open .. 1 closed (linear while it moves)
+  /// per sample: 0 open .. 1 closed (linear while it moves), gripper_timeline.closedAt(t)
+  std::vector<double> gripper{};
   std::vector<int> stage_of_sample{};
   std::vector<Stage> stages{};
-  std::vector<GripperEvent> events{};
+  std::vector<GripperEvent> events{};  ///< the grip and release stages, in time order
+  /// What each event does (one action per event): what is attached, held and released, when
+  /// and where. The planner's checks, the simulator and the plan JSON read it.
+  GripperTimeline gripper_timeline{};
   PlanReport report{};
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // The objects of a cell where they are now: which one the TCP can grip, and what a released
-// object rests on. Shared by the planner's checks and the simulator, so both agree.
+// object rests on. The gripper timeline (program/gripper_timeline.hpp) applies the attach rule
+// with it; the simulator asks it what supports what.
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,8 +36,11 @@ class World {
   /// grasp z [rad].
   double distance(int i, const Pose& X_WT) const;
   double angle(int i, const Pose& X_WT) const;
-  /// The object the TCP can grip (grasp frame within checks.attach_distance and attach_angle),
-  /// the nearest if several; -1 when there is none. `held` is skipped.
+  /// Whether the TCP can grip object i: its grasp frame within checks.attach_distance of the
+  /// TCP and its z within checks.attach_angle of tool z.
+  bool canAttach(int i, const Pose& X_WT) const;
+  /// The object the TCP can grip (canAttach), the nearest if several; -1 when there is none.
+  /// `held` is skipped.
   int objectAtTcp(const Pose& X_WT, int held = -1) const;
   /// The object nearest to the TCP (any distance), -1 without objects.
   int nearestObject(const Pose& X_WT, int held = -1) const;

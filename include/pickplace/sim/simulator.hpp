@@ -1,8 +1,10 @@
 #pragma once
 // Plan -> Run: the kinematic simulator. Steps through a plan at dt (and every stage boundary):
-// joints, TCP, gripper, objects. An object is attached when the gripper has closed with the TCP
-// at its grasp frame (within checks.attach_distance and attach_angle) and moves rigidly with
-// the tool until the gripper opens. A grip with nothing there is a violation (the run fails);
+// joints, TCP, gripper, objects. What the gripper holds comes from the plan's gripper timeline
+// (program/gripper_timeline.hpp: attached when the gripper has closed with the TCP at the
+// object's grasp frame, within checks.attach_distance and attach_angle): the held object moves
+// rigidly with the tool until the gripper opens. A grip with nothing there is a violation (the
+// run fails);
 // a release that leaves the object unsupported (neither on the table nor on another object's
 // top face) is a warning; stacking is normal use. Collisions are checked on every step: the
 // TCP or the held object below the table top, the held object overlapping a resting object,

@@ -1,0 +1,160 @@
+// The passes over a sampled plan (plan_checks.hpp).
+#include "program/plan_checks.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pickplace/core/units.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
+#include "program/message_format.hpp"
+
+namespace pickplace {
+namespace {
+
+/// Relative slack on velocity and acceleration limits (the profiles meet them to ~1e-12).
+constexpr double kLimitSlack = 1e-6;
+
+/// The lowest corner of object `object` held with grasp X_TO by the TCP at X_WT [m].
+double lowestCorner(const ObjectSpec& object, const Pose& X_WT, const Pose& X_TO) {
+  double low = std::numeric_limits<double>::infinity();
+  for (const Vector3& p : boxCorners(object, X_WT * X_TO)) low = std::min(low, p.z());
+  return low;
+}
+
+}  // namespace
+
+std::vector<Pose> tcpAtEventEnds(const Plan& plan) {
+  std::vector<Pose> X_WT;
+  X_WT.reserve(plan.events.size());
+  LinkFrames frames;
+  for (const GripperEvent& event : plan.events) {
+    const Stage& stage = plan.stages[static_cast<size_t>(event.stage)];
+    computeLinkFrames(plan.task.robot, plan.samples[static_cast<size_t>(stage.last_sample)].q,
+                      frames);
+    X_WT.push_back(frames.tcp());
+  }
+  return X_WT;
+}
+
+void computePathKinematics(const RobotModel& model, std::vector<TrajectorySample>& samples,
+                           const std::vector<int>& stage_of_sample, SampleRange range,
+                           PathKinematics& path) {
+  LinkFrames frames;
+  for (size_t k = range.begin; k < range.end; ++k) {
+    TrajectorySample& s = samples[k];
+    computeLinkFrames(model, s.q, frames);
+    s.X_WT = frames.tcp();
+    const double w = std::abs(jacobianDeterminant(frames));
+    if (w < path.min_manipulability) {
+      path.min_manipulability = w;
+      path.min_manipulability_t = s.t;
+      path.min_manipulability_stage = stage_of_sample[k];
+    }
+    if (k > 0) {
+      path.tcp_path_length += (s.X_WT.translation() - samples[k - 1].X_WT.translation()).norm();
+    }
+  }
+}
+
+void gripperPerSample(const GripperTimeline& timeline, const std::vector<TrajectorySample>& samples,
+                      SampleRange range, std::vector<double>& closed) {
+  if (range.begin >= range.end) return;
+  // The samples are in time order: the last event done moves forward only.
+  int done = timeline.lastDoneAt(samples[range.begin].t);
+  for (size_t k = range.begin; k < range.end; ++k) {
+    done = timeline.lastDoneAt(samples[k].t, done);
+    closed[k] = timeline.closedAt(samples[k].t, done);
+  }
+}
+
+std::optional<SampleFailure> checkJointLimits(const Plan& plan, SampleRange range,
+                                              LimitPeaks& peaks) {
+  const RobotModel& model = plan.task.robot;
+  const JointVector vmax = model.maxVelocities();
+  const JointVector amax = model.maxAccelerations();
+  for (size_t k = range.begin; k < range.end; ++k) {
+    const TrajectorySample& s = plan.samples[k];
+    for (int i = 0; i < kDof; ++i) {
+      const JointLimits& limits = model.limits(i);
+      if (s.q[i] < limits.min - 1e-9 || s.q[i] > limits.max + 1e-9) {
+        return SampleFailure{
+            k, ErrorKind::Limit,
+            fmt::format("joint {} ({}) reaches {:.2f} deg at t = {:.3f} s, outside its limits "
+                        "[{:g}, {:g}] deg",
+                        i + 1, model.joint(i).name, s.q[i] * kRadToDeg, s.t, limits.min * kRadToDeg,
+                        limits.max * kRadToDeg)};
+      }
+      const double v = std::abs(s.qd[i]) / vmax[i];
+      const double a = std::abs(s.qdd[i]) / amax[i];
+      // "joint 2 (j2) moves at 181.0 deg/s at t = 1.234 s, above its limit 180 deg/s"
+      const auto above = [&](const char* verb, double value, double limit, const char* unit) {
+        return SampleFailure{k, ErrorKind::Limit,
+                             fmt::format("joint {} ({}) {} at {:.1f} {} at t = {:.3f} s, above "
+                                         "its limit {:g} {}",
+                                         i + 1, model.joint(i).name, verb, value * kRadToDeg, unit,
+                                         s.t, limit * kRadToDeg, unit)};
+      };
+      if (v > 1 + kLimitSlack) return above("moves", std::abs(s.qd[i]), vmax[i], "deg/s");
+      if (a > 1 + kLimitSlack) {
+        return above("accelerates", std::abs(s.qdd[i]), amax[i], "deg/s^2");
+      }
+      const auto ui = static_cast<size_t>(i);
+      peaks.speed_fraction[ui] = std::max(peaks.speed_fraction[ui], v);
+      peaks.acceleration_fraction[ui] = std::max(peaks.acceleration_fraction[ui], a);
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<SampleFailure> checkTable(const Plan& plan, SampleRange range,
+                                        double& min_clearance) {
+  if (!plan.task.table_z || range.begin >= range.end) return std::nullopt;
+  const double table = *plan.task.table_z;
+  const double below = table - plan.task.checks.table_clearance;
+  const std::vector<ObjectSpec>& objects = plan.task.objects;
+  const GripperTimeline& timeline = plan.gripper_timeline;
+  // How deep `height` goes from sample k to the end of its stage [m] (past the range: FK).
+  const auto deepest = [&](size_t k, auto&& height) {
+    const Stage& stage = plan.stages[static_cast<size_t>(plan.stage_of_sample[k])];
+    double low = std::numeric_limits<double>::infinity();
+    for (size_t j = k; j <= static_cast<size_t>(stage.last_sample); ++j) {
+      low = std::min(low, height(forwardKinematics(plan.task.robot, plan.samples[j].q)));
+    }
+    return table - low;
+  };
+  int done = timeline.lastDoneAt(plan.samples[range.begin].t);
+  for (size_t k = range.begin; k < range.end; ++k) {
+    const TrajectorySample& s = plan.samples[k];
+    const double tcp_z = s.X_WT.translation().z();
+    if (tcp_z < below) {
+      const auto tcpHeight = [](const Pose& X_WT) { return X_WT.translation().z(); };
+      return SampleFailure{k, ErrorKind::Collision,
+                           fmt::format("the TCP goes {} below the table top (from t = {:.3f} s)",
+                                       mm(deepest(k, tcpHeight)), s.t)};
+    }
+    double lowest = tcp_z;
+    done = timeline.lastDoneAt(s.t, done);
+    if (done >= 0 && timeline.actions[static_cast<size_t>(done)].held >= 0) {
+      const GripperAction& holding = timeline.actions[static_cast<size_t>(done)];
+      const ObjectSpec& object = objects[static_cast<size_t>(holding.held)];
+      const double low = lowestCorner(object, s.X_WT, holding.X_TO);
+      if (low < below) {
+        const auto heldHeight = [&](const Pose& X_WT) {
+          return lowestCorner(object, X_WT, holding.X_TO);
+        };
+        return SampleFailure{
+            k, ErrorKind::Collision,
+            fmt::format("the held object '{}' goes {} below the table top (from t = {:.3f} s)",
+                        object.name, mm(deepest(k, heldHeight)), s.t)};
+      }
+      lowest = std::min(lowest, low);
+    }
+    min_clearance = std::min(min_clearance, lowest - table);
+  }
+  return std::nullopt;
+}
+
+}  // namespace pickplace

@@ -1,0 +1,70 @@
+#pragma once
+// The passes over a sampled plan, one job each: the kinematics along the path (the TCP of every
+// sample, the lowest manipulability and the path length for the report), the TCP at the gripper
+// events, the gripper per sample, the joint limits and the table. The planner (planner.cpp)
+// runs them over one block of samples after another, so that a block stays in the cache from
+// one pass to the next; a check returns the first sample of its block that fails it and why,
+// and the planner names the task and the stage.
+#include <array>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pickplace/core/error.hpp"
+#include "pickplace/program/planner.hpp"
+
+namespace pickplace {
+
+/// The samples [begin, end) of a plan.
+struct SampleRange {
+  size_t begin = 0;
+  size_t end = 0;
+};
+
+/// A check's first failing sample: the index into Plan::samples, the kind and the reason.
+struct SampleFailure {
+  size_t sample = 0;
+  ErrorKind kind = ErrorKind::Limit;
+  std::string why;
+};
+
+/// The TCP when each gripper event is done: FK of the sample at the end of its stage (every
+/// stage boundary is a sample).
+std::vector<Pose> tcpAtEventEnds(const Plan& plan);
+
+/// What the kinematics along the path give the report: the lowest manipulability |det J| (J is
+/// square, so sqrt(det(J J^T)) = |det J|), its time and stage (the first sample if several),
+/// and the length of the TCP's path.
+struct PathKinematics {
+  double min_manipulability = std::numeric_limits<double>::infinity();  ///< m^3
+  double min_manipulability_t = 0;                                      ///< s
+  int min_manipulability_stage = 0;
+  double tcp_path_length = 0;  ///< m
+};
+/// FK of the samples into samples[k].X_WT, their manipulability and path length into `path`
+/// (the link frames of a sample give both). @pre the samples before `range` done.
+void computePathKinematics(const RobotModel& model, std::vector<TrajectorySample>& samples,
+                           const std::vector<int>& stage_of_sample, SampleRange range,
+                           PathKinematics& path);
+
+/// The gripper at the samples, 0 open .. 1 closed, from the timeline into closed[k].
+void gripperPerSample(const GripperTimeline& timeline, const std::vector<TrajectorySample>& samples,
+                      SampleRange range, std::vector<double>& closed);
+
+/// Every joint's position within its limits, |qd| and |qdd| within max_velocity and
+/// max_acceleration; the peaks as fractions of the limits.
+struct LimitPeaks {
+  std::array<double, kDof> speed_fraction{};
+  std::array<double, kDof> acceleration_fraction{};
+};
+std::optional<SampleFailure> checkJointLimits(const Plan& plan, SampleRange range,
+                                              LimitPeaks& peaks);
+
+/// The TCP and every corner of the object the gripper timeline holds stay above the table top
+/// (within checks.table_clearance); a failure says how deep its stage goes, from when.
+/// `min_clearance`: the lowest TCP or held-object point above the table so far [m] (stays
+/// infinite without a table). @pre the samples' X_WT computed.
+std::optional<SampleFailure> checkTable(const Plan& plan, SampleRange range, double& min_clearance);
+
+}  // namespace pickplace
