@@ -152,7 +152,39 @@ void writeSamples(std::string& out, const Plan& plan, const std::vector<std::siz
   out += "]}";
 }
 
+/// An object's name by index, null for none.
+json objectName(const Plan& plan, int i) {
+  return i >= 0 ? json(plan.task.objects[static_cast<size_t>(i)].name) : json(nullptr);
+}
+
 }  // namespace
+
+json gripperTimelineJson(const Plan& plan) {
+  json actions = json::array();
+  for (const GripperAction& a : plan.gripper_timeline.actions) {
+    const GripperEvent& e = a.event;
+    const bool closing = e.kind == GripperEvent::Kind::Close;
+    actions.push_back({{"kind", closing ? "close" : "open"},
+                       {"start_s", e.start_s},
+                       {"end_s", e.end_s},
+                       {"stage", e.stage},
+                       {"object", e.object.empty() ? json(nullptr) : json(e.object)},
+                       {"outcome", std::string(gripOutcomeName(a.outcome))},
+                       {"attached", a.attaches() ? objectName(plan, a.object) : json(nullptr)},
+                       {"released", a.releases() ? objectName(plan, a.object) : json(nullptr)},
+                       {"concerns", objectName(plan, a.object)},
+                       {"distance_m", number(a.distance)},
+                       {"angle_rad", number(a.angle)},
+                       {"reason", a.why.empty() ? json(nullptr) : json(a.why)},
+                       {"pose", a.attaches() || a.releases() ? poseToJson(a.X_WG) : json(nullptr)},
+                       {"held", objectName(plan, a.held)},
+                       {"grasp", a.held >= 0 ? poseToJson(a.X_TO) : json(nullptr)},
+                       {"tcp", poseToJson(a.X_WT)},
+                       {"closed_start", a.closed_start},
+                       {"closed_end", a.closed_end}});
+  }
+  return actions;
+}
 
 std::vector<std::size_t> thinnedSampleIndices(const Plan& plan, std::size_t max_samples) {
   const std::size_t n = plan.samples.size();
@@ -260,6 +292,7 @@ json planToJson(const Plan& plan, bool with_samples) {
                       {"object", e.object.empty() ? json(nullptr) : json(e.object)}});
   }
   out["gripper_events"] = events;
+  out["gripper_timeline"] = gripperTimelineJson(plan);
   out["peak_speed_fraction"] = vec(report.peak_speed_fraction);
   out["peak_acceleration_fraction"] = vec(report.peak_acceleration_fraction);
   out["min_manipulability"] = number(report.min_manipulability);

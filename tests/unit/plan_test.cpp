@@ -11,21 +11,13 @@
 #include "pickplace/kinematics/forward_kinematics.hpp"
 #include "pickplace/program/planner.hpp"
 #include "pickplace/sim/simulator.hpp"
+#include "plan_helpers.hpp"
 
 namespace pickplace {
 namespace {
 
-TaskFile parse(const std::string& text) {
-  auto file = parseTaskYaml(text, "t.yaml");
-  if (!file) throw std::runtime_error(file.error().message);
-  return std::move(file).value();
-}
-
-Plan planOk(const TaskFile& task) {
-  auto plan = planProgram(task);
-  if (!plan) throw std::runtime_error(plan.error().message);
-  return std::move(plan).value();
-}
+using test::parse;
+using test::planOk;
 
 std::string planError(const std::string& text) {
   auto plan = planProgram(parse(text));

@@ -15,10 +15,23 @@ namespace pickplace {
 /// {"matrix": 4x4 rows, "position": [x, y, z]} [m].
 nlohmann::json poseToJson(const Pose& X);
 
+/// Plan::gripper_timeline, one entry per gripper event in time order (docs/planning.md):
+/// {"kind": "close"|"open", "start_s", "end_s", "stage", "object" (the one meant, or null),
+/// "outcome" (gripOutcomeName), "attached" / "released" (the object this event attaches /
+/// lets go, or null), "concerns" (the object the outcome is about: also the one still held,
+/// the named one out of tolerance, the nearest one out of reach; or null), "distance_m" and
+/// "angle_rad" (TCP to that object's grasp frame at end_s, or null), "reason" (why nothing is
+/// attached / held, or null), "pose" (attached: where the object was; released: where it ends;
+/// else null), "held" (the object held once the event is done, or null), "grasp" (its grasp
+/// frame in the tool frame X_TO, or null), "tcp" (the TCP at end_s), "closed_start",
+/// "closed_end" (0 open .. 1 closed, linear in between)}. Poses as poseToJson.
+nlohmann::json gripperTimelineJson(const Plan& plan);
+
 /// The plan report: {"cycle_time_s", "stages": [{"name", "kind", "start_s", "end_s",
-/// "duration_s", "task", "context", "object"}], "gripper_events", "peak_speed_fraction" [6],
-/// "peak_acceleration_fraction" [6], "min_manipulability", "objects", "table_z", ...}; with
-/// samples also {"samples": {"t", "q", "qd", "qdd", "tcp", "gripper", "stage"}}.
+/// "duration_s", "task", "context", "object"}], "gripper_events", "gripper_timeline"
+/// (gripperTimelineJson), "peak_speed_fraction" [6], "peak_acceleration_fraction" [6],
+/// "min_manipulability", "objects", "table_z", ...}; with samples also {"samples": {"t", "q",
+/// "qd", "qdd", "tcp", "gripper", "stage"}}.
 nlohmann::json planToJson(const Plan& plan, bool with_samples = false);
 
 /// How planToJsonText writes a plan.
