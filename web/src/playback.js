@@ -1,8 +1,8 @@
 // Playback of a plan: play/pause, speed, scrub, step, loop. Interpolates the joint samples,
-// tracks the stage, the gripper and the objects (an object rides in the gripper between its
-// grip and its release). Animation frames run only while playing.
-import * as THREE from 'three';
-import { linkFrames } from './kinematics.js';
+// tracks the stage, and shows the gripper and the objects as the plan's gripper timeline has
+// them (an object rides in the gripper between the grip that attaches it and its release).
+// Animation frames run only while playing.
+import { linkFrames, matrixFromRows } from './kinematics.js';
 import { $, fmt } from './ui.js';
 
 const STEP_S = 0.05;
@@ -44,46 +44,29 @@ export class Playback {
     else this.updateControls();
   }
 
-  /// Object poses over time: every object starts where the task puts it; at the end of a grip
-  /// it is fixed to the TCP; at the start of a release it stays where it is.
+  /// The server's gripper timeline (docs/planning.md): per gripper event when it moves, how far
+  /// closed it is before and after, what is held afterwards with which grasp X_TO, and where a
+  /// released object stays. The page applies no attach rule of its own: it only interpolates.
   buildObjectTimeline() {
-    const plan = this.plan;
-    this.objectEvents = [];
-    const poses = new Map(plan.objects.map((o) => [o.name, o.matrix.clone()]));
-    const held = new Map(); // object -> X_TG
-    const events = [];
-    for (const s of plan.stages) {
-      if (s.kind === 'grip') events.push({ t: s.t1, kind: 'grip', object: s.object, stage: s });
-      if (s.kind === 'release') events.push({ t: s.t0, kind: 'release', object: s.object, stage: s });
-    }
-    events.sort((a, b) => a.t - b.t);
-    for (const ev of events) {
-      const X_WT = this.tcpAt(ev.t);
-      if (ev.kind === 'grip') {
-        // The object nearest to the TCP when the gripper closes (or the named one).
-        let name = ev.object;
-        if (!name || !poses.has(name)) {
-          let best = Infinity;
-          const p = new THREE.Vector3().setFromMatrixPosition(X_WT);
-          for (const [n, X] of poses) {
-            const d = p.distanceTo(new THREE.Vector3().setFromMatrixPosition(X));
-            if (d < best && !held.has(n)) { best = d; name = n; }
-          }
-        }
-        if (!name) continue;
-        const X_TG = X_WT.clone().invert().multiply(poses.get(name));
-        held.set(name, X_TG);
-        this.objectEvents.push({ t: ev.t, kind: 'grip', object: name, X_TG });
-      } else {
-        const names = ev.object && held.has(ev.object) ? [ev.object] : [...held.keys()];
-        for (const name of names) {
-          const X = X_WT.clone().multiply(held.get(name));
-          poses.set(name, X);
-          held.delete(name);
-          this.objectEvents.push({ t: ev.t, kind: 'release', object: name, X_WG: X });
-        }
-      }
-    }
+    this.gripperTimeline = (this.plan.answer?.gripper_timeline ?? []).map((a) => ({
+      start: a.start_s,
+      end: a.end_s,
+      closedStart: a.closed_start,
+      closedEnd: a.closed_end,
+      held: a.held,
+      grasp: a.grasp ? matrixFromRows(a.grasp.matrix) : null,
+      released: a.released,
+      releasedPose: a.released ? matrixFromRows(a.pose.matrix) : null,
+      object: a.attached ?? a.released ?? a.object, // whose width the fingers close to
+    }));
+  }
+
+  /// The index of the last gripper event done by t (-1 before the first).
+  lastDoneAt(t) {
+    const timeline = this.gripperTimeline;
+    let i = -1;
+    while (i + 1 < timeline.length && timeline[i + 1].end <= t + 1e-12) i++;
+    return i;
   }
 
   indexAt(t) {
@@ -105,8 +88,6 @@ export class Playback {
     return q[i].map((v, j) => v + (q[i + 1][j] - v) * f);
   }
 
-  tcpAt(t) { return linkFrames(this.robot, this.qAt(t)).tcp; }
-
   stageAt(t) {
     const stages = this.plan.stages;
     for (let i = 0; i < stages.length; i++) {
@@ -119,37 +100,31 @@ export class Playback {
     const q = this.qAt(t);
     const stageIndex = this.stageAt(t);
     const X_WT = linkFrames(this.robot, q).tcp;
-    // Gripper: closing during a grip stage, opening during a release stage.
-    let open = 1;
-    let width = 0.03;
-    const poses = new Map(this.plan.objects.map((o) => [o.name, { matrix: o.matrix.clone(), held: false }]));
-    for (const ev of this.objectEvents) {
-      if (ev.t > t + 1e-12) break;
-      if (ev.kind === 'grip') poses.get(ev.object).X_TG = ev.X_TG;
-      else { const p = poses.get(ev.object); p.matrix = ev.X_WG.clone(); delete p.X_TG; }
+    const timeline = this.gripperTimeline;
+    const done = this.lastDoneAt(t);
+    // Objects: where the task puts them, then where each release left them; the held one at
+    // TCP * X_TO.
+    const resting = new Map(this.plan.objects.map((o) => [o.name, o.matrix]));
+    for (let i = 0; i <= done; i++) {
+      if (timeline[i].released) resting.set(timeline[i].released, timeline[i].releasedPose);
     }
-    const objects = [];
-    for (const [name, p] of poses) {
-      if (p.X_TG) {
-        p.matrix = X_WT.clone().multiply(p.X_TG);
-        p.held = true;
-        const size = this.plan.objects.find((o) => o.name === name)?.size;
-        if (size) width = size[1];
-      }
-      objects.push({ name, matrix: p.matrix, held: p.held });
+    const last = done >= 0 ? timeline[done] : null;
+    const held = last?.grasp ? last.held : null;
+    const objects = [...resting].map(([name, matrix]) => (name === held
+      ? { name, matrix: X_WT.clone().multiply(last.grasp), held: true }
+      : { name, matrix: matrix.clone(), held: false }));
+    // Gripper: how far closed after the last event, linear while the next one moves.
+    let closed = last ? last.closedEnd : 0;
+    let widthOf = held;
+    const next = timeline[done + 1];
+    if (next && t >= next.start - 1e-12 && next.end > next.start) {
+      const f = Math.min(1, Math.max(0, (t - next.start) / (next.end - next.start)));
+      closed = next.closedStart + (next.closedEnd - next.closedStart) * f;
+      widthOf = next.object ?? held;
     }
-    let gripped = false;
-    for (const ev of this.objectEvents) if (ev.t <= t + 1e-12) gripped = ev.kind === 'grip';
-    open = gripped ? 0 : 1;
-    const stage = this.plan.stages[stageIndex];
-    if (stage && (stage.kind === 'grip' || stage.kind === 'release') && stage.t1 > stage.t0) {
-      const f = Math.min(1, Math.max(0, (t - stage.t0) / (stage.t1 - stage.t0)));
-      open = stage.kind === 'grip' ? 1 - f : f;
-      const name = stage.object ?? this.objectEvents.find((e) => e.t >= stage.t0 - 1e-9)?.object;
-      const size = this.plan.objects.find((o) => o.name === name)?.size;
-      if (size) width = size[1];
-    }
-    return { t, q, stage: stageIndex, gripperOpen: open, gripperWidth: width, objects };
+    const size = this.plan.objects.find((o) => o.name === widthOf)?.size;
+    const width = size ? size[1] : 0.03;
+    return { t, q, stage: stageIndex, gripperOpen: 1 - closed, gripperWidth: width, objects };
   }
 
   emit() {

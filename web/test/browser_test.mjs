@@ -3,7 +3,8 @@
 // Checks: the page loads without console errors, the canvas is drawn, a joint slider changes
 // the view and the TCP readout (against `pickplace fk`), editing a place pose replans and the
 // cycle time changes, playback reaches the end with the object carried, the exported CSV equals
-// `pickplace plan --csv` of the saved YAML, the explicit program form edited step by step.
+// `pickplace plan --csv` of the saved YAML, the explicit program form edited step by step,
+// playback following the plan's gripper timeline (a pick within and beyond attach_distance).
 // Screenshots go to ARTIFACT_DIR. No timing checks:
 // every wait is for a condition (with a generous limit for slow machines).
 import { chromium } from 'playwright-core';
@@ -309,6 +310,28 @@ try {
   const pa = readFileSync(programCsvPath, 'utf8'), pb = readFileSync(join(work, 'program-cli.csv'), 'utf8');
   check('the edited program: exported CSV equals `pickplace plan --csv` of the saved YAML', pa === pb && pa.length > 1000, `${pa.length} vs ${pb.length} bytes`);
   writeFileSync(join(artifacts, 'studio-program.yaml'), readFileSync(programPath));
+
+  // 9. Playback follows the server's gripper timeline (attach_distance 2 mm): a pick 1.5 mm off
+  // the cube's grasp frame carries it 1.5 mm from the TCP; 3 mm off attaches nothing and the
+  // cube stays where it is.
+  for (const [offset, carries] of [[1.5, true], [3, false]]) {
+    const file = join(work, `pick-${offset}-mm-off.yaml`);
+    writeFileSync(file, [
+      'objects:', '  - {name: cube, size: [20, 20, 20], at: {xyz: [170, 0, 0]}}',
+      'checks: {attach_distance: 2}', 'program:',
+      `  - movej: {xyz: [170, ${offset}, 40]}`, `  - movel: {xyz: [170, ${offset}, 0]}`, '  - grip: cube',
+      `  - movel: {xyz: [170, ${offset}, 40]}`, '  - movej: {xyz: [0, 170, 40]}', '  - release', '  - movej: home', '',
+    ].join('\n'));
+    await replanned(() => page.setInputFiles('#file', file));
+    const [grip, release] = await page.evaluate(() => window.studio.program.plan.answer.gripper_timeline);
+    await page.evaluate((t) => window.studio.playback.seek(t), (grip.end_s + release.start_s) / 2);
+    const [cube, tcp] = await page.evaluate(() => [window.studio.objectPosition('cube'), window.studio.tcpPosition()]);
+    const gap = Math.hypot(...cube.map((v, i) => v - tcp[i]));
+    const still = Math.hypot(cube[0] - 0.17, cube[1], cube[2]);
+    check(`a pick ${offset} mm off: ${carries ? 'the cube rides 1.5 mm from the TCP' : 'nothing attached, the cube stays'}`,
+      carries ? grip.attached === 'cube' && Math.abs(gap - 0.0015) < 1e-6 : grip.attached === null && still < 1e-9,
+      `attached ${grip.attached}, gap ${(gap * 1000).toFixed(4)} mm, cube ${(still * 1000).toFixed(4)} mm from its start`);
+  }
 
   check('no console errors', consoleErrors.length === 0, consoleErrors.join(' | '));
 } catch (e) {
