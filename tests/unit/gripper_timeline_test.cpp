@@ -203,7 +203,8 @@ using test::parse;
 using test::planOk;
 
 /// The cube picked `offset_mm` beside its grasp frame (attach_distance 2 mm), carried to the
-/// place and released with its bottom `place_z_mm` - 20 mm above the table's -20 mm.
+/// place and released with its bottom `place_z_mm` - 20 mm above the table's -20 mm. Sampled
+/// at 10 ms (every stage boundary is a sample still), which keeps the sanitizer build quick.
 std::string offsetPick(double offset_mm, double place_z_mm = 0, const char* grip = "cube") {
   return fmt::format(R"(
 objects:
@@ -211,6 +212,7 @@ objects:
   - {{name: ball, size: [20, 20, 20], at: {{xyz: [100, -100, 0]}}}}
 table: {{z: -20}}
 checks: {{attach_distance: 2}}
+motion: {{dt: 0.01}}
 program:
   - movej: {{xyz: [170, {0}, 40]}}
   - movel: {{xyz: [170, {0}, 0]}}
@@ -322,6 +324,7 @@ TEST(GripperTimeline, GripWithNothingThereAgrees) {
   const Plan plan = planOk(parse(R"(
 objects:
   - {name: cube, size: [20, 20, 20], at: {xyz: [170, 0, 0]}}
+motion: {dt: 0.01}
 program:
   - movej: {xyz: [170, 0, 40]}
   - grip

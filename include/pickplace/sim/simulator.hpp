@@ -82,6 +82,8 @@ struct SimOptions {
   bool record_samples = true;
 };
 
+/// @pre plan as planProgram returns it: the gripper acts as plan.gripper_timeline says (one
+/// action per plan.events entry).
 Run simulate(const Plan& plan, const SimOptions& options = {});
 
 }  // namespace pickplace
