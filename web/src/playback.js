@@ -27,12 +27,17 @@ export class Playback {
       this.seek((Number(this.scrub.value) / 1000) * this.duration());
     });
     document.addEventListener('keydown', (e) => {
-      if (e.code === 'Space' && e.target === document.body) { e.preventDefault(); this.toggle(); }
+      if (e.code === 'Space' && e.target === document.body) {
+        e.preventDefault();
+        this.toggle();
+      }
     });
     this.updateControls();
   }
 
-  duration() { return this.plan?.duration ?? 0; }
+  duration() {
+    return this.plan?.duration ?? 0;
+  }
 
   setPlan(plan) {
     this.plan = plan;
@@ -71,12 +76,14 @@ export class Playback {
 
   indexAt(t) {
     const ts = this.plan.t;
-    let lo = 0, hi = ts.length - 1;
+    let lo = 0,
+      hi = ts.length - 1;
     if (t <= ts[0]) return [0, 0];
     if (t >= ts[hi]) return [hi, 0];
     while (hi - lo > 1) {
       const mid = (lo + hi) >> 1;
-      if (ts[mid] <= t) lo = mid; else hi = mid;
+      if (ts[mid] <= t) lo = mid;
+      else hi = mid;
     }
     return [lo, (t - ts[lo]) / (ts[lo + 1] - ts[lo] || 1)];
   }
@@ -91,7 +98,8 @@ export class Playback {
   stageAt(t) {
     const stages = this.plan.stages;
     for (let i = 0; i < stages.length; i++) {
-      if (t < stages[i].t1 || i === stages.length - 1) return t >= stages[i].t0 - 1e-12 ? i : Math.max(0, i - 1);
+      if (t < stages[i].t1 || i === stages.length - 1)
+        return t >= stages[i].t0 - 1e-12 ? i : Math.max(0, i - 1);
     }
     return -1;
   }
@@ -110,9 +118,11 @@ export class Playback {
     }
     const last = done >= 0 ? timeline[done] : null;
     const held = last?.grasp ? last.held : null;
-    const objects = [...resting].map(([name, matrix]) => (name === held
-      ? { name, matrix: X_WT.clone().multiply(last.grasp), held: true }
-      : { name, matrix: matrix.clone(), held: false }));
+    const objects = [...resting].map(([name, matrix]) =>
+      name === held
+        ? { name, matrix: X_WT.clone().multiply(last.grasp), held: true }
+        : { name, matrix: matrix.clone(), held: false },
+    );
     // Gripper: how far closed after the last event, linear while the next one moves.
     let closed = last ? last.closedEnd : 0;
     let widthOf = held;
@@ -128,7 +138,10 @@ export class Playback {
   }
 
   emit() {
-    if (!this.plan) { this.updateControls(); return; }
+    if (!this.plan) {
+      this.updateControls();
+      return;
+    }
     this.onFrame(this.frameAt(this.time));
     this.updateControls();
   }
@@ -137,7 +150,8 @@ export class Playback {
     const d = this.duration();
     this.play.textContent = this.playing ? '❚❚ pause' : '▶ play';
     this.play.classList.toggle('active', this.playing);
-    if (document.activeElement !== this.scrub) this.scrub.value = String(d > 0 ? Math.round((this.time / d) * 1000) : 0);
+    if (document.activeElement !== this.scrub)
+      this.scrub.value = String(d > 0 ? Math.round((this.time / d) * 1000) : 0);
     this.label.textContent = `${fmt(this.time, 3)} / ${fmt(d, 3)} s`;
     this.label.dataset.time = String(this.time);
     this.label.dataset.duration = String(d);
@@ -163,7 +177,10 @@ export class Playback {
     this.attached = false;
   }
 
-  toggle() { if (this.playing) this.pause(); else this.start(); }
+  toggle() {
+    if (this.playing) this.pause();
+    else this.start();
+  }
 
   start() {
     if (!this.plan || this.duration() <= 0) return;
@@ -178,7 +195,10 @@ export class Playback {
       let t = this.time + dt;
       if (t >= this.duration()) {
         if (this.loop.checked) t = 0;
-        else { t = this.duration(); this.playing = false; }
+        else {
+          t = this.duration();
+          this.playing = false;
+        }
       }
       this.time = t;
       this.emit();

@@ -3,8 +3,7 @@
 // Checks: the page loads without console errors, the canvas is drawn, a joint slider changes
 // the view and the TCP readout (against `pickplace fk`), editing a place pose replans and the
 // cycle time changes, playback reaches the end with the object carried, the exported CSV equals
-// `pickplace plan --csv` of the saved YAML, the explicit program form edited step by step,
-// playback following the plan's gripper timeline (a pick within and beyond attach_distance).
+// `pickplace plan --csv` of the saved YAML, the explicit program form edited step by step.
 // Screenshots go to ARTIFACT_DIR. No timing checks:
 // every wait is for a condition (with a generous limit for slow machines).
 import { chromium } from 'playwright-core';
@@ -313,24 +312,48 @@ try {
 
   // 9. Playback follows the server's gripper timeline (attach_distance 2 mm): a pick 1.5 mm off
   // the cube's grasp frame carries it 1.5 mm from the TCP; 3 mm off attaches nothing and the
-  // cube stays where it is.
-  for (const [offset, carries] of [[1.5, true], [3, false]]) {
+  // cube stays where it is. Waits for the page's plan of the loaded file (its line down names
+  // the offset).
+  for (const [offset, carries] of [
+    [1.5, true],
+    [3, false],
+  ]) {
     const file = join(work, `pick-${offset}-mm-off.yaml`);
-    writeFileSync(file, [
-      'objects:', '  - {name: cube, size: [20, 20, 20], at: {xyz: [170, 0, 0]}}',
-      'checks: {attach_distance: 2}', 'program:',
-      `  - movej: {xyz: [170, ${offset}, 40]}`, `  - movel: {xyz: [170, ${offset}, 0]}`, '  - grip: cube',
-      `  - movel: {xyz: [170, ${offset}, 40]}`, '  - movej: {xyz: [0, 170, 40]}', '  - release', '  - movej: home', '',
-    ].join('\n'));
-    await replanned(() => page.setInputFiles('#file', file));
-    const [grip, release] = await page.evaluate(() => window.studio.program.plan.answer.gripper_timeline);
+    const steps = [
+      `movej: {xyz: [170, ${offset}, 40]}`,
+      `movel: {xyz: [170, ${offset}, 0]}`,
+      'grip: cube',
+      `movel: {xyz: [170, ${offset}, 40]}`,
+      'movej: {xyz: [0, 170, 40]}',
+      'release',
+      'movej: home',
+    ];
+    const cube = '  - {name: cube, size: [20, 20, 20], at: {xyz: [170, 0, 0]}}';
+    const task = ['objects:', cube, 'checks: {attach_distance: 2}', 'program:'];
+    writeFileSync(file, [...task, ...steps.map((s) => `  - ${s}`), ''].join('\n'));
+    await page.setInputFiles('#file', file);
+    await page.waitForFunction(
+      (down) => window.studio.program.plan?.stages?.[1]?.name?.includes(down),
+      `(170, ${offset}, 0)`,
+      { timeout: 60000 },
+    );
+    const [grip, release] = await page.evaluate(
+      () => window.studio.program.plan.answer.gripper_timeline,
+    );
     await page.evaluate((t) => window.studio.playback.seek(t), (grip.end_s + release.start_s) / 2);
-    const [cube, tcp] = await page.evaluate(() => [window.studio.objectPosition('cube'), window.studio.tcpPosition()]);
-    const gap = Math.hypot(...cube.map((v, i) => v - tcp[i]));
-    const still = Math.hypot(cube[0] - 0.17, cube[1], cube[2]);
-    check(`a pick ${offset} mm off: ${carries ? 'the cube rides 1.5 mm from the TCP' : 'nothing attached, the cube stays'}`,
-      carries ? grip.attached === 'cube' && Math.abs(gap - 0.0015) < 1e-6 : grip.attached === null && still < 1e-9,
-      `attached ${grip.attached}, gap ${(gap * 1000).toFixed(4)} mm, cube ${(still * 1000).toFixed(4)} mm from its start`);
+    const [at, tcp] = await page.evaluate(() => [
+      window.studio.objectPosition('cube'),
+      window.studio.tcpPosition(),
+    ]);
+    const gap = Math.hypot(...at.map((v, i) => v - tcp[i]));
+    const moved = Math.hypot(at[0] - 0.17, at[1], at[2]);
+    check(
+      `a pick ${offset} mm off: ${carries ? 'the cube rides 1.5 mm from the TCP' : 'nothing attached, the cube stays'}`,
+      carries
+        ? grip.attached === 'cube' && Math.abs(gap - 0.0015) < 1e-6
+        : grip.attached === null && moved < 1e-9,
+      `attached ${grip.attached}, gap ${(gap * 1000).toFixed(4)} mm, cube ${(moved * 1000).toFixed(4)} mm from its start`,
+    );
   }
 
   check('no console errors', consoleErrors.length === 0, consoleErrors.join(' | '));
