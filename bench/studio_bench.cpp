@@ -3,8 +3,11 @@
 // on an ephemeral port) and through Studio::handle alone (no sockets), to tell the two apart.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <vector>
 
 #include "pickplace/formats/plan_json.hpp"
 #include "pickplace/formats/task_file.hpp"
@@ -81,6 +84,60 @@ void BM_StudioPlanRoundTripHttpAsThePage(benchmark::State& state) {
   planRoundTripHttp(state, "/api/plan?max_samples=1000&decimals=6");
 }
 BENCHMARK(BM_StudioPlanRoundTripHttpAsThePage)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+/// 8 browsers at once, each on its own kept-alive connection, posting the page's plan request
+/// 50 times per iteration against the server's 4 workers: requests/s and the p99 latency.
+void BM_StudioPlanHttp8Clients(benchmark::State& state) {
+  constexpr int kClients = 8;
+  constexpr int kPlansPerClient = 50;
+  Server server(benchStudio(), ServerOptions{"127.0.0.1", 0, false, 4});
+  if (!server.bind()) {
+    state.SkipWithError("cannot bind a loopback port");
+    return;
+  }
+  std::thread thread([&] { server.run(); });
+  std::vector<double> latencies_ms;
+  std::size_t failures = 0;
+  for (auto _ : state) {
+    std::vector<std::vector<double>> per_client(kClients);
+    std::vector<std::size_t> failed(kClients, 0);
+    std::vector<std::thread> clients;
+    for (int c = 0; c < kClients; ++c) {
+      clients.emplace_back([&, c] {
+        httplib::Client client("127.0.0.1", server.port());
+        client.set_keep_alive(true);
+        client.set_tcp_nodelay(true);
+        client.set_read_timeout(60);
+        for (int i = 0; i < kPlansPerClient; ++i) {
+          const auto start = std::chrono::steady_clock::now();
+          auto response =
+              client.Post("/api/plan?max_samples=1000&decimals=6", "{}", "application/json");
+          const std::chrono::duration<double, std::milli> took =
+              std::chrono::steady_clock::now() - start;
+          if (!response || response->status != 200) ++failed[static_cast<std::size_t>(c)];
+          per_client[static_cast<std::size_t>(c)].push_back(took.count());
+        }
+      });
+    }
+    for (auto& client : clients) client.join();
+    for (int c = 0; c < kClients; ++c) {
+      const auto& mine = per_client[static_cast<std::size_t>(c)];
+      latencies_ms.insert(latencies_ms.end(), mine.begin(), mine.end());
+      failures += failed[static_cast<std::size_t>(c)];
+    }
+  }
+  server.stop();
+  thread.join();
+  if (failures > 0) state.SkipWithError("some requests failed");
+  std::sort(latencies_ms.begin(), latencies_ms.end());
+  if (!latencies_ms.empty()) {
+    state.counters["p99_ms"] = latencies_ms[latencies_ms.size() * 99 / 100];
+  }
+  state.counters["requests_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * kClients * kPlansPerClient),
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_StudioPlanHttp8Clients)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 void BM_StudioPlanHandle(benchmark::State& state) {
   Request request;

@@ -3,20 +3,168 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
+#include <unordered_set>
+#include <vector>
+
+#include "pickplace/formats/document_limits.hpp"
 
 #include "pickplace/core/rotation.hpp"
 
 namespace pickplace::studio {
 
+namespace {
+
+/// nlohmann's SAX events built into a document, with the checks of parseRequestJson. (Its own
+/// parser callback would do, but its DOM builder rescans the parent container at every closing
+/// brace: quadratic in an array of objects.)
+template <class J>
+class CheckedDocument {
+ public:
+  using number_integer_t = typename J::number_integer_t;
+  using number_unsigned_t = typename J::number_unsigned_t;
+  using number_float_t = typename J::number_float_t;
+  using string_t = typename J::string_t;
+  using binary_t = typename J::binary_t;
+
+  J root;
+  std::optional<ApiError> error;
+
+  bool null() { return value(J(nullptr)); }
+  bool boolean(bool v) { return value(J(v)); }
+  bool number_integer(number_integer_t v) { return value(J(v)); }
+  bool number_unsigned(number_unsigned_t v) { return value(J(v)); }
+  bool number_float(number_float_t v, const string_t&) { return value(J(v)); }
+  bool string(string_t& v) { return value(J(std::move(v))); }
+  bool binary(binary_t& v) { return value(J::binary(std::move(v))); }
+  bool start_object(std::size_t) { return open(J::object()); }
+  bool start_array(std::size_t) { return open(J::array()); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(string_t& k) {
+    Frame& frame = frames_.back();
+    if (!frame.keys.insert(k).second) {
+      return refuse(kBadRequest, fmt::format("{}: the key is given twice", path(&k)));
+    }
+    frame.key = k;
+    return true;
+  }
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) {
+    if (e.id == 406) {  // a number out of the range of a double
+      const std::string what = e.what();
+      const auto quote = what.find('\'');
+      const std::string literal =
+          quote == std::string::npos ? "the number" : what.substr(quote, 42);
+      return refuse(kBadRequest, fmt::format("{}: {} is out of range (at byte {})", path(nullptr),
+                                             literal, position));
+    }
+    return refuse(kBadRequest,
+                  fmt::format("request body is not valid JSON (at byte {})", position));
+  }
+
+ private:
+  struct Frame {
+    J* value = nullptr;
+    std::size_t index = 0;                 ///< arrays: the next element's index
+    std::string key;                       ///< objects: the last key
+    std::unordered_set<std::string> keys;  ///< objects: every key so far
+  };
+  std::vector<Frame> frames_;
+  std::size_t nodes_ = 0;
+
+  bool refuse(int status, std::string message) {
+    error = ApiError{status, std::move(message), nlohmann::json::object()};
+    return false;
+  }
+
+  /// Where the parser is ("tasks[0].place.xyz[2]"); `key` is a key being added.
+  std::string path(const string_t* key) const {
+    std::string out;
+    for (const Frame& frame : frames_) {
+      const bool innermost = &frame == &frames_.back();
+      if (frame.value->is_array()) {
+        // place() has counted an open element already; the innermost one is still coming.
+        out += fmt::format("[{}]", innermost ? frame.index : frame.index - 1);
+      } else if (!innermost || key == nullptr) {
+        out += (out.empty() ? "" : ".") + frame.key;
+      }
+    }
+    if (key != nullptr) out += (out.empty() ? "" : ".") + *key;
+    return out.empty() ? "request body" : out;
+  }
+
+  /// The place for the next value: the root, an array's end or the object's last key.
+  J* place(J&& v) {
+    if (frames_.empty()) {
+      root = std::move(v);
+      return &root;
+    }
+    Frame& frame = frames_.back();
+    if (frame.value->is_array()) {
+      frame.value->push_back(std::move(v));
+      ++frame.index;
+      return &frame.value->back();
+    }
+    J& slot = (*frame.value)[frame.key];
+    slot = std::move(v);
+    return &slot;
+  }
+
+  bool count() {
+    if (++nodes_ > kMaxDocumentNodes) {
+      return refuse(kPayloadTooLarge, fmt::format("{}: more than {} values in the request body",
+                                                  path(nullptr), kMaxDocumentNodes));
+    }
+    return true;
+  }
+
+  bool value(J&& v) {
+    if (!count()) return false;
+    place(std::move(v));
+    return true;
+  }
+
+  bool open(J&& container) {
+    if (!count()) return false;
+    if (frames_.size() >= kMaxDocumentDepth) {
+      return refuse(kPayloadTooLarge, fmt::format("{}: nested more than {} levels deep",
+                                                  path(nullptr), kMaxDocumentDepth));
+    }
+    J* slot = place(std::move(container));
+    frames_.push_back(Frame{slot, 0, {}, {}});
+    return true;
+  }
+
+  bool close() {
+    frames_.pop_back();
+    return true;
+  }
+};
+
+}  // namespace
+
+template <class J>
+ApiResult<J> parseRequestJson(std::string_view body) {
+  CheckedDocument<J> document;
+  try {
+    const bool ok = J::sax_parse(body, &document);
+    if (document.error) return tl::unexpected(*document.error);
+    if (!ok) return apiFail(kBadRequest, "request body is not valid JSON");
+  } catch (const std::exception& e) {
+    return apiFail(kBadRequest, fmt::format("request body is not valid JSON: {}", e.what()));
+  }
+  return std::move(document.root);
+}
+
+template ApiResult<nlohmann::json> parseRequestJson<nlohmann::json>(std::string_view);
+template ApiResult<nlohmann::ordered_json> parseRequestJson<nlohmann::ordered_json>(
+    std::string_view);
+
 ApiResult<nlohmann::json> parseJsonObject(const std::string& body) {
   if (body.find_first_not_of(" \t\r\n") == std::string::npos) return nlohmann::json::object();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(body);
-  } catch (const nlohmann::json::parse_error& e) {
-    return apiFail(kBadRequest, fmt::format("request body is not valid JSON (at byte {})", e.byte));
-  }
-  if (!j.is_object()) return apiFail(kBadRequest, "request body must be a JSON object");
+  auto j = parseRequestJson<nlohmann::json>(body);
+  if (!j) return j;
+  if (!j->is_object()) return apiFail(kBadRequest, "request body must be a JSON object");
   return j;
 }
 

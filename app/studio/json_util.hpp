@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <string_view>
+
 #include "pickplace/formats/json.hpp"
 
 #include "pickplace/core/error.hpp"
@@ -36,7 +38,14 @@ inline tl::unexpected<ApiError> apiFail(int status, std::string message) {
   return tl::unexpected<ApiError>(ApiError{status, std::move(message), nlohmann::json::object()});
 }
 
-/// Parses a request body as a JSON object; an empty body is an empty object.
+/// Parses a request body as JSON, refusing what a reader must never see: a key twice in one
+/// object (400), a number out of the range of a double (400, naming the field), and documents
+/// past document_limits.hpp (413: depth, number of values). Never throws.
+/// J is nlohmann::json or nlohmann::ordered_json.
+template <class J>
+ApiResult<J> parseRequestJson(std::string_view body);
+
+/// Parses a request body as a JSON object (parseRequestJson); an empty body is an empty object.
 ApiResult<nlohmann::json> parseJsonObject(const std::string& body);
 
 /// A finite number at j[key] (or j itself when key is empty); `what` names it in messages.

@@ -22,6 +22,11 @@ bool isBuiltinRobot(const std::string& name) {
   return false;
 }
 
+/// A document that did not read: 413 past the size limits, 400 otherwise.
+tl::unexpected<ApiError> documentError(const Error& error) {
+  return apiFail(error.kind == ErrorKind::Limit ? kPayloadTooLarge : kBadRequest, error.message);
+}
+
 /// The document as (unordered) json; invalid UTF-8 from a request is replaced, not thrown on.
 nlohmann::json plainJson(const nlohmann::ordered_json& document) {
   return nlohmann::json::parse(
@@ -37,20 +42,18 @@ std::string trimmed(const std::string& text) {
 
 }  // namespace
 
-ApiResult<ParsedTask> readTaskBody(const StudioConfig& config, const TaskSource& startup,
-                                   const std::string& body) {
+ApiResult<ParsedTask> readTaskBody(
+    const StudioConfig& /*config: its robot is in startup.robot_files*/, const TaskSource& startup,
+    const std::string& body) {
   ParsedTask parsed;
   const std::string text = trimmed(body);
   if (text.empty() || text == "{}") {
     parsed.yaml = std::string(defaultTaskYaml());
     parsed.source = "<default program>";
   } else if (text.front() == '{') {
-    try {
-      parsed.document = nlohmann::ordered_json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-      return apiFail(kBadRequest,
-                     fmt::format("request body is not valid JSON (at byte {})", e.byte));
-    }
+    auto document = parseRequestJson<nlohmann::ordered_json>(text);
+    if (!document) return tl::unexpected(document.error());
+    parsed.document = std::move(*document);
     // Planned from its YAML form, so line numbers in messages match the file "save" writes.
     parsed.yaml = jsonToYaml(parsed.document);
     parsed.source = kRequestSource;
@@ -60,38 +63,31 @@ ApiResult<ParsedTask> readTaskBody(const StudioConfig& config, const TaskSource&
   }
   if (parsed.document.is_null()) {
     auto document = yamlToJson(parsed.yaml, parsed.source);
-    if (!document) return apiFail(kBadRequest, document.error().message);
+    if (!document) return documentError(document.error());
     parsed.document = std::move(*document);
   }
   if (!parsed.document.is_object()) {
     return apiFail(kBadRequest, "a task must be a mapping (robot, objects, tasks, ...)");
   }
 
-  // Which robot files a request may name: built-in robots, the start-up task's robot (relative
-  // to that task's folder) and the server's --robot. Nothing else is read from disk.
+  // The robot: a built-in one, or a robot file the server read at start-up (the start-up task's
+  // and --robot), by the name given. The reader asks for it by the very value it reads, so
+  // the check cannot see another key than the reader, and no request opens a file.
+  bool robot_refused = false;
   TaskReadOptions options;
-  if (parsed.document.contains("robot")) {
-    const auto& robot = parsed.document["robot"];
-    if (!robot.is_string()) return apiFail(kBadRequest, "robot: expected a robot name");
-    const std::string name = robot.get<std::string>();
-    std::string startup_robot;
-    if (!startup.text.empty()) {
-      auto startup_document = yamlToJson(startup.text, startup.name);
-      if (startup_document && startup_document->is_object() &&
-          startup_document->contains("robot") && (*startup_document)["robot"].is_string()) {
-        startup_robot = (*startup_document)["robot"].get<std::string>();
-      }
+  options.robot_lookup = [&](const std::string& name) -> Result<RobotModel> {
+    if (auto it = startup.robot_files.find(name); it != startup.robot_files.end()) {
+      return *it->second;
     }
-    if (!startup_robot.empty() && name == startup_robot) {
-      options.base_dir = std::filesystem::path(startup.name).parent_path().string();
-    } else if (name != config.robot && !isBuiltinRobot(name)) {
-      return apiFail(kBadRequest,
-                     fmt::format("robot '{}': the studio loads built-in robots ({}) or the robot "
-                                 "it was started with",
-                                 name, fmt::join(builtinRobotNames(), ", ")));
-    }
-  }
+    if (isBuiltinRobot(name)) return loadRobot(name);
+    robot_refused = true;
+    return fail(
+        fmt::format("'{}': the studio loads built-in robots ({}) or the robot it was "
+                    "started with",
+                    name, fmt::join(builtinRobotNames(), ", ")));
+  };
   auto task = parseTaskYaml(parsed.yaml, parsed.source, options);
+  if (!task && robot_refused) return apiFail(kBadRequest, task.error().message);
   if (!task) {
     ApiError error{kUnprocessable, task.error().message, nlohmann::json::object()};
     error.details["stage"] = "task";
@@ -132,15 +128,15 @@ ApiResult<nlohmann::json> taskRoute(const TaskSource& startup, bool want_default
 ApiResult<nlohmann::json> taskParseRoute(const StudioConfig& config, const TaskSource& startup,
                                          const std::string& body) {
   if (trimmed(body).empty()) return apiFail(kBadRequest, "the body is empty: send task YAML");
-  auto document = trimmed(body).front() == '{' ? ([&]() -> Result<nlohmann::ordered_json> {
-    try {
-      return nlohmann::ordered_json::parse(body);
-    } catch (const nlohmann::json::parse_error& e) {
-      return fail(fmt::format("not valid JSON (at byte {})", e.byte));
-    }
-  }())
-                                               : yamlToJson(body, kRequestSource);
-  if (!document) return apiFail(kBadRequest, document.error().message);
+  ApiResult<nlohmann::ordered_json> document;
+  if (trimmed(body).front() == '{') {
+    document = parseRequestJson<nlohmann::ordered_json>(body);
+  } else if (auto yaml = yamlToJson(body, kRequestSource)) {
+    document = std::move(*yaml);
+  } else {
+    document = documentError(yaml.error());
+  }
+  if (!document) return tl::unexpected(document.error());
   if (!document->is_object()) {
     return apiFail(kBadRequest, "a task must be a mapping (robot, objects, tasks, ...)");
   }
@@ -154,14 +150,24 @@ ApiResult<nlohmann::json> taskParseRoute(const StudioConfig& config, const TaskS
 }
 
 ApiResult<nlohmann::json> taskYamlRoute(const std::string& body) {
-  nlohmann::ordered_json document;
-  try {
-    document = nlohmann::ordered_json::parse(trimmed(body).empty() ? "{}" : body);
-  } catch (const nlohmann::json::parse_error& e) {
-    return apiFail(kBadRequest, fmt::format("request body is not valid JSON (at byte {})", e.byte));
+  auto document = parseRequestJson<nlohmann::ordered_json>(trimmed(body).empty() ? "{}" : body);
+  if (!document) return tl::unexpected(document.error());
+  if (!document->is_object()) return apiFail(kBadRequest, "the task document must be an object");
+  return nlohmann::json{{"yaml", jsonToYaml(*document)}};
+}
+
+std::optional<std::pair<std::string, std::string>> taskRobotFile(const TaskSource& startup) {
+  if (startup.text.empty()) return std::nullopt;
+  auto document = yamlToJson(startup.text, startup.name);
+  if (!document || !document->is_object() || !document->contains("robot") ||
+      !(*document)["robot"].is_string()) {
+    return std::nullopt;
   }
-  if (!document.is_object()) return apiFail(kBadRequest, "the task document must be an object");
-  return nlohmann::json{{"yaml", jsonToYaml(document)}};
+  const std::string name = (*document)["robot"].get<std::string>();
+  if (isBuiltinRobot(name)) return std::nullopt;
+  std::filesystem::path path(name);
+  if (path.is_relative()) path = std::filesystem::path(startup.name).parent_path() / path;
+  return std::pair{name, path.string()};
 }
 
 Result<void> checkTask(const StudioConfig& config, const TaskSource& startup) {

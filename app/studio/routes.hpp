@@ -2,8 +2,12 @@
 // The API's route bodies: plain functions from a parsed request to a JSON answer or an
 // ApiError. Studio::handle (studio.cpp) does the dispatch, the robot selection and the
 // exception barrier; these never see sockets.
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "pickplace/kinematics/ik.hpp"
 #include "pickplace/robot/robot_model.hpp"
@@ -25,6 +29,9 @@ struct RobotEntry {
 struct TaskSource {
   std::string text;  ///< empty: the default program
   std::string name;  ///< file name, or "default"
+  /// The robot files a task body may name, read once at start-up (the start-up task's `robot:`
+  /// and --robot), by the name given there: a request never makes the server open a file.
+  std::map<std::string, std::shared_ptr<const RobotModel>> robot_files;
 };
 
 // kinematics_routes.cpp
@@ -59,6 +66,10 @@ ApiResult<nlohmann::json> simulateRoute(const StudioConfig& config, const TaskSo
 /// POST /api/plan/csv: the plan's samples as the CLI's `plan --csv` text.
 ApiResult<std::string> planCsvRoute(const StudioConfig& config, const TaskSource& startup,
                                     const std::string& body);
+
+/// The start-up task's robot when it is a file: the name as written and its path (relative
+/// names resolved against the task's folder).
+std::optional<std::pair<std::string, std::string>> taskRobotFile(const TaskSource& startup);
 
 /// Checks the start-up task; the error names the file, line and field.
 Result<void> checkTask(const StudioConfig& config, const TaskSource& startup);

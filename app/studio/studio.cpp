@@ -127,11 +127,22 @@ Result<Studio> Studio::create(const StudioConfig& config) {
     if (!in) return fail(fmt::format("{}: cannot open the task file", config.task_file));
     std::ostringstream text;
     text << in.rdbuf();
-    impl->task = TaskSource{text.str(), config.task_file};
+    impl->task = TaskSource{text.str(), config.task_file, {}};
     auto checked = checkTask(impl->config, impl->task);
     if (!checked) return tl::unexpected(checked.error());
   } else {
-    impl->task = TaskSource{"", "default"};
+    impl->task = TaskSource{"", "default", {}};
+  }
+  // The robot files requests may name, read now (requests never open files).
+  if (!isBuiltinName(config.robot)) {
+    impl->task.robot_files[config.robot] =
+        std::make_shared<const RobotModel>(impl->default_robot->model);
+  }
+  if (auto startup_robot = taskRobotFile(impl->task)) {
+    auto loaded = loadRobot(startup_robot->second);
+    if (!loaded) return tl::unexpected(loaded.error());
+    impl->task.robot_files[startup_robot->first] =
+        std::make_shared<const RobotModel>(std::move(*loaded));
   }
   if (!config.web_root.empty()) {
     std::error_code ec;

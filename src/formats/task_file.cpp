@@ -172,7 +172,8 @@ Result<RobotModel> Reader::readRobot(const YAML::Node& root) {
       std::filesystem::path(name).is_relative()) {
     path = (std::filesystem::path(options_.base_dir) / name).string();
   }
-  auto model = loadRobot(path);
+  auto model = options_.robot_lookup ? options_.robot_lookup(name) : loadRobot(path);
+  if (!model && options_.robot_lookup) return ctx_.error(node, "robot", model.error().message);
   if (!model) {
     std::string reason = model.error().message;
     if (!looksLikeFile(name)) reason += didYouMean(name, builtinRobotNames());

@@ -5,6 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+
+#include <yaml-cpp/depthguard.h>
+
+#include "pickplace/formats/document_limits.hpp"
 
 namespace pickplace::yaml {
 
@@ -120,12 +125,101 @@ Result<std::vector<double>> Context::numbers(const YAML::Node& node, std::string
   return out;
 }
 
+namespace {
+
+/// Where a node is in the document ("tasks[0].pick"), kept as links to the parents and written
+/// out only for a message.
+struct PathPart {
+  const PathPart* parent = nullptr;
+  std::string_view key;
+  std::size_t index = 0;
+  bool is_index = false;
+};
+
+std::string render(const PathPart* part) {
+  if (part == nullptr) return "";
+  const std::string before = render(part->parent);
+  return part->is_index ? child(before, part->index) : child(before, part->key);
+}
+
+/// The checks every document passes before a reader sees it: no key twice in one mapping, keys
+/// are names, and the limits of document_limits.hpp (depth; values with aliases expanded, so
+/// the walk itself stops an alias bomb after kMaxDocumentNodes steps).
+class ShapeCheck {
+ public:
+  explicit ShapeCheck(const Context& context) : context_(context) {}
+
+  Result<void> walk(const YAML::Node& node, std::size_t depth, const PathPart* path) {
+    if (++nodes_ > kMaxDocumentNodes) {
+      return fail(ErrorKind::Limit,
+                  fmt::format("{}: more than {} values (aliases counted each time they are used)",
+                              context_.where(node.Mark(), render(path)), kMaxDocumentNodes),
+                  context_.location(node.Mark(), render(path)));
+    }
+    if (!node.IsMap() && !node.IsSequence()) return {};
+    if (depth > kMaxDocumentDepth) return tooDeep(node.Mark(), path);
+    if (node.IsSequence()) {
+      std::size_t index = 0;
+      for (const auto& item : node) {
+        const PathPart part{path, {}, index++, true};
+        PICKPLACE_CHECK(walk(item, depth + 1, &part));
+      }
+      return {};
+    }
+    std::vector<std::pair<std::string_view, YAML::Mark>> keys;
+    keys.reserve(node.size());
+    for (const auto& item : node) {
+      const PathPart part{path, item.first.Scalar(), 0, false};
+      if (item.first.IsMap() || item.first.IsSequence()) {
+        return context_.error(item.first, render(path),
+                              "a key must be a name, not a mapping or list");
+      }
+      keys.emplace_back(item.first.Scalar(), item.first.Mark());
+      PICKPLACE_CHECK(walk(item.second, depth + 1, &part));
+    }
+    std::stable_sort(keys.begin(), keys.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t i = 1; i < keys.size(); ++i) {
+      if (keys[i].first != keys[i - 1].first) continue;
+      const auto& [first, second] =
+          std::minmax(keys[i - 1].second, keys[i].second,
+                      [](const YAML::Mark& a, const YAML::Mark& b) { return a.pos < b.pos; });
+      const PathPart part{path, keys[i].first, 0, false};
+      return context_.error(
+          second, render(&part),
+          first.is_null()
+              ? std::string("the key is given twice")
+              : fmt::format("the key is given twice (first at line {})", first.line + 1));
+    }
+    return {};
+  }
+
+  tl::unexpected<Error> tooDeep(const YAML::Mark& mark, const PathPart* path) const {
+    return fail(ErrorKind::Limit,
+                fmt::format("{}: nested more than {} levels deep",
+                            context_.where(mark, render(path)), kMaxDocumentDepth),
+                context_.location(mark, render(path)));
+  }
+
+ private:
+  const Context& context_;
+  std::size_t nodes_ = 0;
+};
+
+}  // namespace
+
 Result<YAML::Node> parse(std::string_view text, const Context& context) {
+  YAML::Node root;
   try {
-    return YAML::Load(std::string(text));
+    root = YAML::Load(std::string(text));
+  } catch (const YAML::DeepRecursion& e) {
+    return ShapeCheck(context).tooDeep(e.mark, nullptr);
   } catch (const YAML::Exception& e) {
     return context.error(e.mark, "", e.msg);
   }
+  ShapeCheck check(context);
+  PICKPLACE_CHECK(check.walk(root, 1, nullptr));
+  return root;
 }
 
 namespace {

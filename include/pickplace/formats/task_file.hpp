@@ -2,6 +2,7 @@
 // Task files (YAML, or JSON, which YAML reads as well). Schema: docs/task-file.md.
 // Messages name the file, line, column and key: "cell.yaml:12:7: tasks[0].pick: no object
 // 'cub' (did you mean 'cube'?)".
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -14,6 +15,10 @@ namespace pickplace {
 struct TaskReadOptions {
   /// Folder that relative robot file paths are resolved against ("" = the current folder).
   std::string base_dir;
+  /// When set, the file's `robot:` value is looked up here instead of loaded (a built-in name or
+  /// a robot file): the studio answers requests with it, so that no request makes it open a
+  /// file. The error's message is the reason given after "robot: ".
+  std::function<Result<RobotModel>(const std::string& name)> robot_lookup;
 };
 
 /// Parses task YAML or JSON text; `source` names it in messages.

@@ -1,4 +1,4 @@
-#include "studio/yaml_json.hpp"
+#include "pickplace/formats/yaml_json.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -6,7 +6,9 @@
 #include <charconv>
 #include <cmath>
 
-namespace pickplace::studio {
+#include "formats/yaml_util.hpp"
+
+namespace pickplace {
 namespace {
 
 nlohmann::ordered_json scalarJson(const YAML::Node& node) {
@@ -44,7 +46,7 @@ nlohmann::ordered_json nodeJson(const YAML::Node& node) {
     }
     case YAML::NodeType::Map: {
       nlohmann::ordered_json out = nlohmann::ordered_json::object();
-      for (const auto& item : node) out[item.first.as<std::string>()] = nodeJson(item.second);
+      for (const auto& item : node) out[item.first.Scalar()] = nodeJson(item.second);
       return out;
     }
   }
@@ -110,12 +112,11 @@ void emit(YAML::Emitter& out, const nlohmann::ordered_json& j) {
 
 }  // namespace
 
-Result<nlohmann::ordered_json> yamlToJson(const std::string& text, const std::string& source) {
-  try {
-    return nodeJson(YAML::Load(text));
-  } catch (const YAML::Exception& e) {
-    return fail(fmt::format("{}:{}:{}: {}", source, e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
+Result<nlohmann::ordered_json> yamlToJson(std::string_view text, const std::string& source) {
+  const yaml::Context context(source);
+  auto root = yaml::parse(text, context);
+  if (!root) return tl::unexpected(root.error());
+  return nodeJson(*root);
 }
 
 std::string jsonToYaml(const nlohmann::ordered_json& document) {
@@ -136,4 +137,4 @@ std::string jsonToYaml(const nlohmann::ordered_json& document) {
   return text;
 }
 
-}  // namespace pickplace::studio
+}  // namespace pickplace
