@@ -166,8 +166,8 @@ ParseResult parseHead(std::string_view buffer, std::size_t max_body) {
       if (value.empty() || !std::all_of(value.begin(), value.end(), [](char c) {
             return std::isdigit(static_cast<unsigned char>(c)) != 0;
           })) {
-        return refuse(400, fmt::format("Content-Length '{}' is not a count of bytes",
-                                       value.substr(0, 40)));
+        return refuse(
+            400, fmt::format("Content-Length '{}' is not a count of bytes", value.substr(0, 40)));
       }
       const auto [ptr, ec] = std::from_chars(begin, value_end, length);
       if (ec == std::errc::result_out_of_range || (ec == std::errc() && length > max_body)) {

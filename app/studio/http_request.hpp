@@ -22,12 +22,12 @@ inline constexpr std::size_t kMaxFields = 100;        ///< header fields in one 
 
 struct Head {
   std::string method;
-  std::string path;   ///< percent-decoded, without the query
+  std::string path;                               ///< percent-decoded, without the query
   std::multimap<std::string, std::string> query;  ///< decoded
   int minor_version = 1;                          ///< HTTP/1.<minor>
   std::size_t content_length = 0;                 ///< bytes of body that follow
   std::string content_type;
-  bool keep_alive = true;       ///< HTTP/1.1 unless "Connection: close"; 1.0 only if asked
+  bool keep_alive = true;        ///< HTTP/1.1 unless "Connection: close"; 1.0 only if asked
   bool expect_continue = false;  ///< "Expect: 100-continue"
   std::size_t head_bytes = 0;    ///< bytes of the buffer the head took, blank line included
 };
