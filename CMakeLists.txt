@@ -10,9 +10,20 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(PICKPLACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PICKPLACE_BUILD_BENCH "Build the benchmarks (needs orocos-kdl)" OFF)
 option(PICKPLACE_BUILD_APPS "Build the pickplace command" ON)
+option(PICKPLACE_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
+if(PICKPLACE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT PICKPLACE_BUILD_APPS)
+    message(FATAL_ERROR "PICKPLACE_FUZZ needs clang (CXX=clang++-14) and PICKPLACE_BUILD_APPS")
+  endif()
+  # Everything instrumented for coverage and checked by ASan and UBSan; the targets link
+  # libFuzzer's main (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -76,6 +87,10 @@ endif()
 
 enable_testing()
 add_subdirectory(tests)
+
+if(PICKPLACE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(PICKPLACE_BUILD_BENCH)
   add_subdirectory(bench)

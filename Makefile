@@ -2,10 +2,13 @@
 BUILD       ?= build
 ASAN_BUILD  ?= build-asan
 BENCH_BUILD ?= build-bench
+FUZZ_BUILD  ?= build-fuzz
+# Seconds each fuzz target runs: `make fuzz`, and in `make test` (CI) and `make test-deep`.
+FUZZ_SECONDS ?= 60
 JOBS        ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all setup build test test-unit test-asan bench run docs format format-check web clean
+.PHONY: all setup build test test-unit test-asan test-deep fuzz bench run docs format format-check web clean
 
 all: build
 
@@ -24,6 +27,7 @@ build: setup web $(BUILD)/build.ninja
 test: build format-check
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	$(MAKE) test-asan
+	$(MAKE) fuzz FUZZ_SECONDS=5
 
 test-asan: setup
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPICKPLACE_SANITIZE=ON \
@@ -34,6 +38,11 @@ test-asan: setup
 
 test-deep: build
 	cd $(BUILD) && PICKPLACE_DEEP=1 ctest --output-on-failure -L unit
+	$(MAKE) fuzz FUZZ_SECONDS=300
+
+# libFuzzer targets (fuzz/, clang + ASan + UBSan, in $(FUZZ_BUILD)), each for FUZZ_SECONDS.
+fuzz: setup
+	FUZZ_BUILD=$(FUZZ_BUILD) JOBS=$(JOBS) bash scripts/fuzz.sh $(FUZZ_SECONDS)
 
 bench: setup
 	cmake -S . -B $(BENCH_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPICKPLACE_BUILD_BENCH=ON
@@ -58,4 +67,4 @@ format-check:
 	  git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run 2>&1 | grep warning | cut -d: -f1 | sort -u; exit 1; fi
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD) $(BENCH_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(BENCH_BUILD) $(FUZZ_BUILD)

@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential g++ cmake ninja-build pkg-config git clang-format
+  clang-14 libclang-rt-14-dev
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libspdlog-dev
   libexpected-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   libcpp-httplib-dev libfcl-dev liburdfdom-dev

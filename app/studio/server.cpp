@@ -129,7 +129,8 @@ struct Server::Impl {
 
   void worker();
   void loop();
-  void acceptAll(Clock::time_point now);
+  /// Accepts what is waiting; false when out of file descriptors.
+  bool acceptAll(Clock::time_point now);
   void readFrom(std::uint64_t id, Connection& c, Clock::time_point now);
   void advance(std::uint64_t id, Connection& c, Clock::time_point now);
   void answer(Connection& c, std::string bytes, bool close, Clock::time_point now);
@@ -301,10 +302,10 @@ void Server::Impl::finishDone(Clock::time_point now) {
   }
 }
 
-void Server::Impl::acceptAll(Clock::time_point now) {
+bool Server::Impl::acceptAll(Clock::time_point now) {
   for (int accepted = 0; accepted < 64; ++accepted) {
     const int fd = ::accept4(listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-    if (fd < 0) return;  // EAGAIN, or out of descriptors: poll says when to try again
+    if (fd < 0) return errno != EMFILE && errno != ENFILE;
     const int yes = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof(yes));
     if (connections.size() >= options.max_connections) {
@@ -328,6 +329,7 @@ void Server::Impl::acceptAll(Clock::time_point now) {
     startReading(c, now);
     connections.emplace(next_id++, std::move(c));
   }
+  return true;
 }
 
 void Server::Impl::loop() {
@@ -385,11 +387,9 @@ void Server::Impl::loop() {
       }
     }
     std::erase_if(connections, [](const auto& entry) { return entry.second.fd < 0; });
-    if (listening && (fds[1].revents & POLLIN)) {
-      acceptAll(after);
-      if (errno == EMFILE || errno == ENFILE) {
-        listen_paused_until = after + std::chrono::milliseconds(100);
-      }
+    // Out of descriptors, the listener stays readable: pause it rather than spin.
+    if (listening && (fds[1].revents & POLLIN) && !acceptAll(after)) {
+      listen_paused_until = after + std::chrono::milliseconds(100);
     }
   }
   for (auto& [id, c] : connections) closeFd(c.fd);

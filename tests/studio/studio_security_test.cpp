@@ -60,7 +60,8 @@ std::string nestedObject(std::size_t depth) {
 
 /// 9 aliases of 9 aliases ... 9 levels deep: 427 bytes that expand to 9^9 values.
 std::string aliasBomb() {
-  std::string text = "a: &a [\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\"]\n";
+  std::string text =
+      "a: &a [\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\"]\n";
   for (char c = 'b'; c <= 'i'; ++c) {
     const char p = static_cast<char>(c - 1);
     text += fmt::format("{0}: &{0} [*{1},*{1},*{1},*{1},*{1},*{1},*{1},*{1},*{1}]\n", c, p);
@@ -85,8 +86,8 @@ TEST(StudioSecurity, ADuplicateRobotKeyIsRefusedAndNoFileIsRead) {
               "objects[0].name: the key is given twice");
   expectError(post("/api/plan", "objects: [{name: a}, {name: a, name: b}]\n"), 400,
               "objects[1].name: the key is given twice");
-  expectError(post("/api/plan", R"({"tasks": [{"pick": "a"}, {"pick": "a", "pick": "b"}]})"),
-              400, "tasks[1].pick: the key is given twice");
+  expectError(post("/api/plan", R"({"tasks": [{"pick": "a"}, {"pick": "a", "pick": "b"}]})"), 400,
+              "tasks[1].pick: the key is given twice");
 }
 
 TEST(StudioSecurity, ARobotFileNamedByARequestIsNeverOpened) {
@@ -109,9 +110,11 @@ TEST(StudioSecurity, ARobotFileNamedByARequestIsNeverOpened) {
   for (const char* route : kTaskRoutes) {
     SCOPED_TRACE(route);
     // Was: the built-in check saw the second key, the reader opened the first (and blocked).
-    expectError(answerWithoutOpening(route, fmt::format("robot: {}\nrobot: seed6r\n", fifo.string())),
-                400, "given twice");
-    const Response fifo_answer = answerWithoutOpening(route, fmt::format("robot: {}\n", fifo.string()));
+    expectError(
+        answerWithoutOpening(route, fmt::format("robot: {}\nrobot: seed6r\n", fifo.string())), 400,
+        "given twice");
+    const Response fifo_answer =
+        answerWithoutOpening(route, fmt::format("robot: {}\n", fifo.string()));
     if (std::string(route) == "/api/task/parse") {
       EXPECT_EQ(fifo_answer.status, 200);
       EXPECT_EQ(json::parse(fifo_answer.body)["valid"], false);

@@ -135,10 +135,9 @@ std::string get(const std::string& path, const std::string& fields = "") {
   return "GET " + path + " HTTP/1.1\r\nHost: t\r\n" + fields + "\r\n";
 }
 
-std::string post(const std::string& path, const std::string& body,
-                 const std::string& fields = "") {
-  return "POST " + path + " HTTP/1.1\r\nHost: t\r\nContent-Length: " +
-         std::to_string(body.size()) + "\r\n" + fields + "\r\n" + body;
+std::string post(const std::string& path, const std::string& body, const std::string& fields = "") {
+  return "POST " + path + " HTTP/1.1\r\nHost: t\r\nContent-Length: " + std::to_string(body.size()) +
+         "\r\n" + fields + "\r\n" + body;
 }
 
 std::string healthBody() {
@@ -347,7 +346,10 @@ TEST(StudioServerSecurity, MalformedHeadsAreRefused) {
     EXPECT_TRUE(client.closedByServer());
   }
   // A client that hangs up halfway does not disturb the next one.
-  { Client gone(server.port()); gone.send("POST /api/fk HTTP/1.1\r\nContent-Length: 100\r\n\r\n{"); }
+  {
+    Client gone(server.port());
+    gone.send("POST /api/fk HTTP/1.1\r\nContent-Length: 100\r\n\r\n{");
+  }
   Client client(server.port());
   ASSERT_TRUE(client.send(get("/api/health")));
   EXPECT_EQ(client.answer()->status, 200);

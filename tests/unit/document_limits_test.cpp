@@ -72,8 +72,9 @@ TEST(DocumentLimits, AnAliasBombStopsAtTheValueLimit) {
     bomb += fmt::format("{0}: &{0} [*{1},*{1},*{1},*{1},*{1},*{1},*{1},*{1},*{1}]\n", c,
                         static_cast<char>(c - 1));
   }
-  for (const auto& error : {parseTaskYaml(bomb, "cell.yaml").error(),
-                            parseRobotYaml(bomb, "arm.yaml").error(), yamlToJson(bomb, "t").error()}) {
+  for (const auto& error :
+       {parseTaskYaml(bomb, "cell.yaml").error(), parseRobotYaml(bomb, "arm.yaml").error(),
+        yamlToJson(bomb, "t").error()}) {
     EXPECT_EQ(error.kind, ErrorKind::Limit);
     EXPECT_NE(error.message.find("more than 200000 values (aliases counted each time"),
               std::string::npos)
