@@ -38,7 +38,7 @@ test-asan: setup
 
 test-deep: build
 	cd $(BUILD) && PICKPLACE_DEEP=1 ctest --output-on-failure -L unit
-	$(MAKE) fuzz FUZZ_SECONDS=300
+	PICKPLACE_FUZZ_PLAN=1 $(MAKE) fuzz FUZZ_SECONDS=300
 
 # libFuzzer targets (fuzz/, clang + ASan + UBSan, in $(FUZZ_BUILD)), each for FUZZ_SECONDS.
 fuzz: setup

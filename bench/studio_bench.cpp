@@ -85,11 +85,10 @@ void BM_StudioPlanRoundTripHttpAsThePage(benchmark::State& state) {
 }
 BENCHMARK(BM_StudioPlanRoundTripHttpAsThePage)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
-/// 8 browsers at once, each on its own kept-alive connection, posting the page's plan request
-/// 50 times per iteration against the server's 4 workers: requests/s and the p99 latency.
-void BM_StudioPlanHttp8Clients(benchmark::State& state) {
+/// 8 browsers at once, each on its own kept-alive connection, against the server's 4 workers:
+/// `requests` each per iteration of `path` (POST {} when `post`), requests/s and the p99 latency.
+void concurrentClients(benchmark::State& state, const char* path, bool post, int requests) {
   constexpr int kClients = 8;
-  constexpr int kPlansPerClient = 50;
   Server server(benchStudio(), ServerOptions{"127.0.0.1", 0, false, 4});
   if (!server.bind()) {
     state.SkipWithError("cannot bind a loopback port");
@@ -102,28 +101,26 @@ void BM_StudioPlanHttp8Clients(benchmark::State& state) {
     std::vector<std::vector<double>> per_client(kClients);
     std::vector<std::size_t> failed(kClients, 0);
     std::vector<std::thread> clients;
-    for (int c = 0; c < kClients; ++c) {
+    for (std::size_t c = 0; c < kClients; ++c) {
       clients.emplace_back([&, c] {
         httplib::Client client("127.0.0.1", server.port());
         client.set_keep_alive(true);
         client.set_tcp_nodelay(true);
         client.set_read_timeout(60);
-        for (int i = 0; i < kPlansPerClient; ++i) {
+        for (int i = 0; i < requests; ++i) {
           const auto start = std::chrono::steady_clock::now();
-          auto response =
-              client.Post("/api/plan?max_samples=1000&decimals=6", "{}", "application/json");
+          auto response = post ? client.Post(path, "{}", "application/json") : client.Get(path);
           const std::chrono::duration<double, std::milli> took =
               std::chrono::steady_clock::now() - start;
-          if (!response || response->status != 200) ++failed[static_cast<std::size_t>(c)];
-          per_client[static_cast<std::size_t>(c)].push_back(took.count());
+          if (!response || response->status != 200) ++failed[c];
+          per_client[c].push_back(took.count());
         }
       });
     }
     for (auto& client : clients) client.join();
-    for (int c = 0; c < kClients; ++c) {
-      const auto& mine = per_client[static_cast<std::size_t>(c)];
-      latencies_ms.insert(latencies_ms.end(), mine.begin(), mine.end());
-      failures += failed[static_cast<std::size_t>(c)];
+    for (std::size_t c = 0; c < kClients; ++c) {
+      latencies_ms.insert(latencies_ms.end(), per_client[c].begin(), per_client[c].end());
+      failures += failed[c];
     }
   }
   server.stop();
@@ -133,11 +130,19 @@ void BM_StudioPlanHttp8Clients(benchmark::State& state) {
   if (!latencies_ms.empty()) {
     state.counters["p99_ms"] = latencies_ms[latencies_ms.size() * 99 / 100];
   }
-  state.counters["requests_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations() * kClients * kPlansPerClient),
-                         benchmark::Counter::kIsRate);
+  state.counters["requests_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * kClients * requests), benchmark::Counter::kIsRate);
+}
+/// The page's plan request (the "8 clients x 500 plans": 50 each per iteration here).
+void BM_StudioPlanHttp8Clients(benchmark::State& state) {
+  concurrentClients(state, "/api/plan?max_samples=1000&decimals=6", true, 50);
 }
 BENCHMARK(BM_StudioPlanHttp8Clients)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+/// The server's own cost: GET /api/health, 500 each per iteration.
+void BM_StudioHealthHttp8Clients(benchmark::State& state) {
+  concurrentClients(state, "/api/health", false, 500);
+}
+BENCHMARK(BM_StudioHealthHttp8Clients)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 void BM_StudioPlanHandle(benchmark::State& state) {
   Request request;

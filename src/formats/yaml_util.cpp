@@ -177,13 +177,15 @@ class ShapeCheck {
       keys.emplace_back(item.first.Scalar(), item.first.Mark());
       PICKPLACE_CHECK(walk(item.second, depth + 1, &part));
     }
-    std::stable_sort(keys.begin(), keys.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    // By name, then by place: a repeated key comes right after its first use. (std::sort, not
+    // stable_sort: no temporary buffer from operator new(nothrow).)
+    std::sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first < b.first : a.second.pos < b.second.pos;
+    });
     for (std::size_t i = 1; i < keys.size(); ++i) {
       if (keys[i].first != keys[i - 1].first) continue;
-      const auto& [first, second] =
-          std::minmax(keys[i - 1].second, keys[i].second,
-                      [](const YAML::Mark& a, const YAML::Mark& b) { return a.pos < b.pos; });
+      const YAML::Mark& first = keys[i - 1].second;
+      const YAML::Mark& second = keys[i].second;
       const PathPart part{path, keys[i].first, 0, false};
       return context_.error(
           second, render(&part),

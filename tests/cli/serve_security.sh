@@ -15,11 +15,14 @@ cleanup() {
   rm -rf "$WORK"
 }
 trap cleanup EXIT
+trap 'exit 1' INT TERM
 
 # The server runs in an empty folder of its own: no request may write a file anywhere there.
 mkdir -p "$WORK/cwd"
 PICKPLACE=$(realpath "$PICKPLACE")
-(cd "$WORK/cwd" && exec "$PICKPLACE" serve --port 0 >"$WORK/out" 2>"$WORK/err") &
+# At most 4 GB of address space: a server that lets a body bomb grow it fails here instead of
+# taking the machine's memory (the alias bomb reached 3 GB, and 21 GB on a larger machine).
+(cd "$WORK/cwd" && ulimit -v 4000000 && exec "$PICKPLACE" serve --port 0 >"$WORK/out" 2>"$WORK/err") &
 server_pid=$!
 for _ in $(seq 1 300); do
   grep -q 'http://' "$WORK/out" 2>/dev/null && break
@@ -33,6 +36,8 @@ check "it listens on 127.0.0.1 unless told" bash -c "[[ '$url' == http://127.0.0
 status() {  # status ARGS...: the HTTP status curl gets (body in $WORK/body)
   curl -s --max-time 60 -o "$WORK/body" -w '%{http_code}' "$@"
 }
+json='Content-Type: application/json'
+yaml='Content-Type: text/yaml'
 alive() { [ "$(status "${url}api/health")" = 200 ]; }
 # --- Range: never past the body (was 4001 bytes of heap, and a 2^64 Content-Length).
 check "Range on /api/health answers the whole 29-byte body" bash -c \
@@ -76,11 +81,11 @@ nest() {  # nest N OPEN CLOSE: OPEN N times, 1, CLOSE N times
 }
 nest 100000 '{"a":' '}' >"$WORK/deep.json"
 check "a 100 000 deep JSON body is refused with 413" bash -c \
-  "[ \"\$(curl -s -o /dev/null -w '%{http_code}' --data-binary @'$WORK/deep.json' '${url}api/task/yaml')\" = 413 ]"
+  "[ \"\$(curl -s --max-time 60 -o /dev/null -w '%{http_code}' -H '$json' --data-binary @'$WORK/deep.json' '${url}api/task/yaml')\" = 413 ]"
 check "... and the server is still up" alive
 nest 10000 '[' ']' | sed 's/^/{"a": /; s/$/}/' >"$WORK/deep10k.json"
 check "10 000 deep on /api/task/yaml: 413 with a short answer" bash -c \
-  "[ \"\$(curl -s -o '$WORK/deep.out' -w '%{http_code}' --data-binary @'$WORK/deep10k.json' '${url}api/task/yaml')\" = 413 ] && [ \$(wc -c <'$WORK/deep.out') -lt 1000 ]"
+  "[ \"\$(curl -s --max-time 60 -o '$WORK/deep.out' -w '%{http_code}' -H '$json' --data-binary @'$WORK/deep10k.json' '${url}api/task/yaml')\" = 413 ] && [ \$(wc -c <'$WORK/deep.out') -lt 1000 ]"
 {
   echo 'a: &a ["lol","lol","lol","lol","lol","lol","lol","lol","lol"]'
   prev=a
@@ -90,23 +95,24 @@ check "10 000 deep on /api/task/yaml: 413 with a short answer" bash -c \
   done
 } >"$WORK/bomb.yaml"
 check "a YAML alias bomb to /api/task/parse is refused with 413" bash -c \
-  "[ \"\$(curl -s -o /dev/null -w '%{http_code}' --data-binary @'$WORK/bomb.yaml' '${url}api/task/parse')\" = 413 ]"
+  "[ \"\$(curl -s --max-time 60 -o /dev/null -w '%{http_code}' -H '$yaml' --data-binary @'$WORK/bomb.yaml' '${url}api/task/parse')\" = 413 ]"
 check "... and the server is still up" alive
 check "... and has not grown past 500 MB" bash -c \
   "[ \$(awk '/VmHWM/ {print \$2}' /proc/$server_pid/status) -lt 500000 ]"
 check "1e400 is a 400 naming the field" bash -c \
-  "[ \"\$(curl -s -o '$WORK/e.out' -w '%{http_code}' -d '{\"q\": [0, 1e400, 0, 0, 0, 0]}' '${url}api/fk')\" = 400 ] && grep -q 'q\[1\]' '$WORK/e.out'"
+  "[ \"\$(curl -s --max-time 60 -o '$WORK/e.out' -w '%{http_code}' -H '$json' -d '{\"q\": [0, 1e400, 0, 0, 0, 0]}' '${url}api/fk')\" = 400 ] && grep -q 'q\[1\]' '$WORK/e.out'"
 
 # --- Files: a request never makes the server open one.
 printf 'a private first line\n' >"$WORK/private.yaml"
 printf 'robot: %s\nrobot: seed6r\n' "$WORK/private.yaml" >"$WORK/dup.yaml"
 for route in plan plan/csv simulate task/parse; do
   check "a duplicate robot key on /api/$route is refused and quotes no file" bash -c \
-    "[ \"\$(curl -s -o '$WORK/dup.out' -w '%{http_code}' --data-binary @'$WORK/dup.yaml' '${url}api/$route')\" = 400 ] && ! grep -q private '$WORK/dup.out'"
+    "[ \"\$(curl -s --max-time 60 -o '$WORK/dup.out' -w '%{http_code}' -H '$yaml' --data-binary @'$WORK/dup.yaml' '${url}api/$route')\" = 400 ] && ! grep -q private '$WORK/dup.out'"
 done
 mkfifo "$WORK/robot.yaml"
 for _ in 1 2 3 4 5; do
-  curl -s --max-time 60 -o /dev/null --data-binary "robot: $WORK/robot.yaml" "${url}api/plan" &
+  curl -s --max-time 60 -o /dev/null -H "$yaml" --data-binary "robot: $WORK/robot.yaml
+robot: seed6r" "${url}api/plan" &
 done
 wait_fifo_clients=$(jobs -p)
 check "requests naming a FIFO do not block the workers" \

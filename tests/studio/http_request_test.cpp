@@ -41,8 +41,7 @@ TEST(HttpHead, ReadsTheRequestLineFieldsAndWhereTheHeadEnds) {
 TEST(HttpHead, IncompleteUntilTheBlankLine) {
   const std::string whole = "GET /api/health HTTP/1.1\r\nHost: t\r\n\r\n";
   for (std::size_t cut = 0; cut < whole.size(); ++cut) {
-    EXPECT_TRUE(std::holds_alternative<Incomplete>(parseHead(whole.substr(0, cut), kLimit)))
-        << cut;
+    EXPECT_TRUE(std::holds_alternative<Incomplete>(parseHead(whole.substr(0, cut), kLimit))) << cut;
   }
   EXPECT_EQ(headOf(whole).head_bytes, whole.size());
 }
@@ -61,11 +60,10 @@ TEST(HttpHead, ConnectionKeepAliveAndClose) {
 }
 
 TEST(HttpHead, ContentLength) {
-  EXPECT_EQ(headOf("POST / HTTP/1.1\r\nContent-Length: 4194304\r\n\r\n").content_length,
-            kLimit);
-  EXPECT_EQ(headOf("POST / HTTP/1.1\r\nContent-Length: 7\r\nContent-Length: 7\r\n\r\n")
-                .content_length,
-            7u);
+  EXPECT_EQ(headOf("POST / HTTP/1.1\r\nContent-Length: 4194304\r\n\r\n").content_length, kLimit);
+  EXPECT_EQ(
+      headOf("POST / HTTP/1.1\r\nContent-Length: 7\r\nContent-Length: 7\r\n\r\n").content_length,
+      7u);
   EXPECT_EQ(refusalOf("POST / HTTP/1.1\r\nContent-Length: 4194305\r\n\r\n"), 413);
   EXPECT_EQ(refusalOf("POST / HTTP/1.1\r\nContent-Length: 18446744073709551616\r\n\r\n"), 413);
   EXPECT_EQ(refusalOf("POST / HTTP/1.1\r\nContent-Length: -1\r\n\r\n"), 400);
