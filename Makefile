@@ -2,12 +2,15 @@
 BUILD       ?= build
 ASAN_BUILD  ?= build-asan
 BENCH_BUILD ?= build-bench
+FUZZ_BUILD  ?= build-fuzz
+# Seconds each fuzz target runs: `make fuzz`, and in `make test` (CI) and `make test-deep`.
+FUZZ_SECONDS ?= 60
 JOBS        ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
 PREFIX      ?= /usr/local
 
-.PHONY: all setup build test test-unit test-asan bench run docs format format-check web clean install
+.PHONY: all setup build test test-unit test-asan test-deep fuzz bench run docs format format-check web clean install
 
 all: build
 
@@ -26,6 +29,7 @@ build: setup web $(BUILD)/build.ninja
 test: build format-check
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	$(MAKE) test-asan
+	$(MAKE) fuzz FUZZ_SECONDS=5
 
 test-asan: setup
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPICKPLACE_SANITIZE=ON \
@@ -36,6 +40,11 @@ test-asan: setup
 
 test-deep: build
 	cd $(BUILD) && PICKPLACE_DEEP=1 ctest --output-on-failure -L unit
+	PICKPLACE_FUZZ_PLAN=1 $(MAKE) fuzz FUZZ_SECONDS=300
+
+# libFuzzer targets (fuzz/, clang + ASan + UBSan, in $(FUZZ_BUILD)), each for FUZZ_SECONDS.
+fuzz: setup
+	FUZZ_BUILD=$(FUZZ_BUILD) JOBS=$(JOBS) bash scripts/fuzz.sh $(FUZZ_SECONDS)
 
 # The browser test RUNS times in a row (20 by default) with both cores busy (stress-ng --cpu 2).
 .PHONY: test-browser-stress
@@ -87,4 +96,4 @@ install: build
 	cmake --install $(BUILD) --prefix $(PREFIX)
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD) $(BENCH_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(BENCH_BUILD) $(FUZZ_BUILD)

@@ -21,7 +21,11 @@ Result<RobotModel> readRobot(const Draft& draft, const YAML::Node& root) {
       std::filesystem::path(name).is_relative()) {
     path = (std::filesystem::path(draft.options.base_dir) / name).string();
   }
-  auto model = loadRobot(path);
+  // A lookup (the studio's) is asked by the very value read here, and opens no file.
+  auto model = draft.options.robot_lookup ? draft.options.robot_lookup(name) : loadRobot(path);
+  if (!model && draft.options.robot_lookup) {
+    return ctx.error(node, "robot", model.error().message);
+  }
   if (!model) {
     std::string reason = model.error().message;
     if (!namesRobotFile(name)) reason += yaml::didYouMean(name, builtinRobotNames());

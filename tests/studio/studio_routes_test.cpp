@@ -18,7 +18,7 @@
 #include "studio/plan_json.hpp"
 #include "studio/server.hpp"
 #include "studio/studio.hpp"
-#include "studio/yaml_json.hpp"
+#include "pickplace/formats/yaml_json.hpp"
 // Last: httplib.h brings <resolv.h>, whose `_res` macro breaks Eigen's headers.
 #include <httplib.h>
 
