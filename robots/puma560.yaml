@@ -15,3 +15,6 @@ joints:
 poses:
   home: [0, 0, 0, 0, 0, 0]
   ready: [0, 90, -90, 0, 0, 0]
+# Controller conventions (docs/export.md): none recorded. The PUMA's own controller (VAL) runs
+# none of URScript, RAPID or KRL, and how VAL's joint zeros relate to the toolbox model's is not
+# recorded here: exported programs use the model's joint angles and say so in their header.

@@ -19,3 +19,6 @@ base: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
 tool: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
 poses:
   home: [0, 0, 0, 0, 0, 0]
+# Controller conventions (docs/export.md): none. seed6r is the student report's arm and has no
+# controller of its own: exported programs use the model's joint angles (its DH zeros and
+# directions) and say so in their header.

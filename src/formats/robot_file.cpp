@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "formats/controller_conventions.hpp"
 #include "formats/yaml_util.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
@@ -130,9 +131,9 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
   auto parsed = yaml::parse(text, ctx);
   if (!parsed) return tl::unexpected(parsed.error());
   const YAML::Node root = *parsed;
-  if (auto ok = ctx.checkKeys(
-          root, "",
-          {"name", "units", "convention", "joints", "base", "tool", "poses", "description"});
+  if (auto ok = ctx.checkKeys(root, "",
+                              {"name", "units", "convention", "joints", "base", "tool", "poses",
+                               "description", "controllers"});
       !ok) {
     return tl::unexpected(ok.error());
   }
@@ -187,6 +188,13 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
       for (int i = 0; i < kDof; ++i) q[i] = (*values)[static_cast<size_t>(i)] * scale->angle;
       spec.named_poses[pose_name] = q;
     }
+  }
+  if (const YAML::Node controllers = root["controllers"]) {  // formats/controller_conventions.cpp
+    PICKPLACE_TRY(spec.controllers,
+                  readControllerConventions(controllers, ctx, scale->angle,
+                                            [&](const YAML::Node& node, std::string_view field) {
+                                              return readFrame(node, field, ctx, *scale);
+                                            }));
   }
   auto model = RobotModel::create(std::move(spec));
   if (!model) return fail(fmt::format("{}: {}", source, model.error().message));

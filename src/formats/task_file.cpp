@@ -9,6 +9,7 @@
 #include <functional>
 #include <set>
 
+#include "formats/task_io.hpp"
 #include "formats/yaml_util.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
@@ -1060,9 +1061,10 @@ Result<void> Reader::readProgram(const YAML::Node& program) {
 
 Result<TaskFile> Reader::read(const YAML::Node& root) {
   if (!root || root.IsNull()) return fail(fmt::format("{}: the task file is empty", ctx_.source()));
-  PP_TRY(ctx_.checkKeys(root, "",
-                        {"name", "description", "robot", "units", "tool", "home", "objects",
-                         "table", "frames", "poses", "tasks", "program", "motion", "checks"}));
+  PP_TRY(
+      ctx_.checkKeys(root, "",
+                     {"name", "description", "robot", "units", "tool", "home", "objects", "table",
+                      "frames", "poses", "tasks", "program", "motion", "checks", "io"}));
   PP_TRY(readUnits(root));
   auto robot = readRobot(root);
   if (!robot) return tl::unexpected(robot.error());
@@ -1086,6 +1088,7 @@ Result<TaskFile> Reader::read(const YAML::Node& root) {
   if (tasks) PP_TRY(readTasks(tasks));
   if (program) PP_TRY(readProgram(program));
 
+  PICKPLACE_TRY(const IoSettings io, readIoSection(root["io"], ctx_));  // formats/task_io.cpp
   TaskFile file{.source = ctx_.source(),
                 .robot_name = root["robot"] ? root["robot"].Scalar() : kDefaultRobot,
                 .robot = *robot_,
@@ -1098,7 +1101,8 @@ Result<TaskFile> Reader::read(const YAML::Node& root) {
                 .checks = checks_,
                 .tasks = tasks_,
                 .program = program_,
-                .explicit_program = static_cast<bool>(program)};
+                .explicit_program = static_cast<bool>(program),
+                .io = io};
   return file;
 }
 

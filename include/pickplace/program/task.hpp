@@ -16,6 +16,7 @@
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/ik.hpp"
 #include "pickplace/motion/profiles.hpp"
+#include "pickplace/program/io_settings.hpp"
 #include "pickplace/robot/robot_model.hpp"
 
 namespace pickplace {
@@ -122,6 +123,7 @@ struct TaskFile {
   std::vector<PickPlaceTask> tasks;  ///< the task form (pallets expanded)
   std::vector<Step> program;         ///< the explicit program form
   bool explicit_program = false;     ///< program (true) or tasks (false)
+  IoSettings io;                     ///< the controller's outputs for exported programs
 
   const ObjectSpec* findObject(std::string_view name) const;
 };

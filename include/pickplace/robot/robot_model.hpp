@@ -7,6 +7,7 @@
 
 #include "pickplace/core/error.hpp"
 #include "pickplace/core/types.hpp"
+#include "pickplace/robot/controller_convention.hpp"
 
 namespace pickplace {
 
@@ -53,6 +54,7 @@ struct RobotSpec {
   Pose X_WB = Pose::Identity();                    ///< base B in the world W
   Pose X_FT = Pose::Identity();                    ///< TCP T in the flange F (the last DH frame)
   std::map<std::string, JointVector> named_poses;  ///< "home" at least (q = 0 when absent)
+  ControllerConventions controllers;               ///< per export format; empty: none known
 };
 
 class RobotModel {
