@@ -11,5 +11,6 @@ void addTrajCommand(CLI::App& app);     // traj_command.cpp
 void addPlanCommands(CLI::App& app);    // plan_command.cpp: plan, simulate, new
 void addServeCommand(CLI::App& app);    // serve_command.cpp
 void addDiagramCommand(CLI::App& app);  // diagram_command.cpp
+void addExportCommand(CLI::App& app);   // export_command.cpp
 
 }  // namespace pickplace::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   pickplace::cli::addPlanCommands(app);
   pickplace::cli::addServeCommand(app);
   pickplace::cli::addDiagramCommand(app);
+  pickplace::cli::addExportCommand(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }
