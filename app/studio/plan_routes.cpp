@@ -117,6 +117,13 @@ ApiResult<nlohmann::json> simulateRoute(const StudioConfig& config, const TaskSo
   return j;
 }
 
+ApiResult<Plan> planRequest(const StudioConfig& config, const TaskSource& startup,
+                            const std::string& body) {
+  auto planned = planBody(config, startup, body);
+  if (!planned) return tl::unexpected(planned.error());
+  return std::move(planned->plan);
+}
+
 ApiResult<std::string> planCsvRoute(const StudioConfig& config, const TaskSource& startup,
                                     const std::string& body) {
   auto planned = planBody(config, startup, body);

@@ -2,10 +2,12 @@
 // The API's route bodies: plain functions from a parsed request to a JSON answer or an
 // ApiError. Studio::handle (studio.cpp) does the dispatch, the robot selection and the
 // exception barrier; these never see sockets.
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "pickplace/kinematics/ik.hpp"
+#include "pickplace/program/planner.hpp"
 #include "pickplace/robot/robot_model.hpp"
 #include "studio/json_util.hpp"
 #include "studio/studio.hpp"
@@ -59,6 +61,19 @@ ApiResult<nlohmann::json> simulateRoute(const StudioConfig& config, const TaskSo
 /// POST /api/plan/csv: the plan's samples as the CLI's `plan --csv` text.
 ApiResult<std::string> planCsvRoute(const StudioConfig& config, const TaskSource& startup,
                                     const std::string& body);
+
+/// The task body planned, with the errors of POST /api/plan (422 with the stage that failed).
+ApiResult<Plan> planRequest(const StudioConfig& config, const TaskSource& startup,
+                            const std::string& body);
+
+// export_routes.cpp
+/// POST /api/export?format=urscript|rapid|krl|jointtrajectory[&name=N][&part=src|dat]: the
+/// task body's program for the robot's controller as text (krl: the .src, or the .dat with
+/// part=dat), a download named N (default "pickplace"); X-Pickplace-Convention says whether
+/// the robot's controller convention is known (X-Pickplace-Note says what that means).
+ApiResult<Response> exportRoute(const StudioConfig& config, const TaskSource& startup,
+                                const std::string& body,
+                                const std::map<std::string, std::string>& query);
 
 /// Checks the start-up task; the error names the file, line and field.
 Result<void> checkTask(const StudioConfig& config, const TaskSource& startup);

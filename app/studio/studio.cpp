@@ -182,10 +182,10 @@ Response Studio::Impl::api(const Request& request) const {
     const char* method;
   };
   static constexpr Route kRoutes[] = {
-      {"/api/health", "GET"},     {"/api/robot", "GET"},      {"/api/robots", "GET"},
-      {"/api/task", "GET"},       {"/api/fk", "POST"},        {"/api/ik", "POST"},
-      {"/api/plan", "POST"},      {"/api/plan/csv", "POST"},  {"/api/simulate", "POST"},
-      {"/api/task/yaml", "POST"}, {"/api/task/parse", "POST"}};
+      {"/api/health", "GET"},     {"/api/robot", "GET"},       {"/api/robots", "GET"},
+      {"/api/task", "GET"},       {"/api/fk", "POST"},         {"/api/ik", "POST"},
+      {"/api/plan", "POST"},      {"/api/plan/csv", "POST"},   {"/api/simulate", "POST"},
+      {"/api/task/yaml", "POST"}, {"/api/task/parse", "POST"}, {"/api/export", "POST"}};
   const Route* route = nullptr;
   for (const Route& r : kRoutes) {
     if (path == r.path) route = &r;
@@ -256,6 +256,10 @@ Response Studio::Impl::api(const Request& request) const {
     answer = taskYamlRoute(request.body);
   } else if (path == "/api/task/parse") {
     answer = taskParseRoute(config, task, request.body);
+  } else if (path == "/api/export") {
+    auto exported = exportRoute(config, task, request.body, request.query);
+    if (!exported) return fromError(exported.error());
+    return std::move(*exported);
   } else if (path == "/api/plan/csv") {
     auto csv = planCsvRoute(config, task, request.body);
     if (!csv) return fromError(csv.error());

@@ -12,6 +12,7 @@
 //   GET  /api/task            the task the server started with (YAML text and JSON)
 //   POST /api/plan            a task (JSON or YAML text; empty or {} = default) -> the plan
 //   POST /api/simulate        the same task -> the simulated run
+//   POST /api/export?format=F the same task -> the program for the robot's controller (text)
 //   GET  /*                   the web bundle (embedded, or --web-root DIR from disk)
 // Every error is JSON {"error": "...", "status": N}; handle() never throws.
 #include <cstddef>
