@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "pickplace/kinematics/ik.hpp"
+#include "pickplace/program/planner.hpp"
 #include "pickplace/robot/robot_model.hpp"
 #include "studio/json_util.hpp"
 #include "studio/studio.hpp"
@@ -70,6 +71,18 @@ ApiResult<std::string> planCsvRoute(const StudioConfig& config, const TaskSource
 /// The start-up task's robot when it is a file: the name as written and its path (relative
 /// names resolved against the task's folder).
 std::optional<std::pair<std::string, std::string>> taskRobotFile(const TaskSource& startup);
+/// The task body planned, with the errors of POST /api/plan (422 with the stage that failed).
+ApiResult<Plan> planRequest(const StudioConfig& config, const TaskSource& startup,
+                            const std::string& body);
+
+// export_routes.cpp
+/// POST /api/export?format=urscript|rapid|krl|jointtrajectory[&name=N][&part=src|dat]: the
+/// task body's program for the robot's controller as text (krl: the .src, or the .dat with
+/// part=dat), a download named N (default "pickplace"); X-Pickplace-Convention says whether
+/// the robot's controller convention is known (X-Pickplace-Note says what that means).
+ApiResult<Response> exportRoute(const StudioConfig& config, const TaskSource& startup,
+                                const std::string& body,
+                                const std::map<std::string, std::string>& query);
 
 /// Checks the start-up task; the error names the file, line and field.
 Result<void> checkTask(const StudioConfig& config, const TaskSource& startup);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "formats/controller_conventions.hpp"
 #include "formats/yaml_values.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
@@ -122,7 +123,8 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
   PICKPLACE_TRY(const YAML::Node root, yaml::parse(text, ctx));
   PICKPLACE_CHECK(yaml::requireDocument(ctx, root, "robot"));
   PICKPLACE_CHECK(ctx.checkKeys(
-      root, "", {"name", "units", "convention", "joints", "base", "tool", "poses", "description"}));
+      root, "", {"name", "units", "convention", "joints", "base", "tool", "poses", "description",
+                 "controllers"}));
   PICKPLACE_TRY(const UnitScale scale, yaml::readUnits(ctx, root));
 
   RobotSpec spec;
@@ -157,6 +159,14 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
     PICKPLACE_TRY(spec.X_FT, yaml::readXyzRpy(ctx, tool, "tool", scale, {.keys = kFrameKeys}));
   }
   PICKPLACE_TRY(spec.named_poses, readPoses(root, ctx, scale, spec.joints, joints));
+  if (const YAML::Node controllers = root["controllers"]) {  // formats/controller_conventions.cpp
+    PICKPLACE_TRY(spec.controllers,
+                  readControllerConventions(controllers, ctx, scale.angle,
+                                            [&](const YAML::Node& node, std::string_view field) {
+                                              return yaml::readXyzRpy(ctx, node, std::string(field), scale,
+                                                                     {.keys = kFrameKeys});
+                                            }));
+  }
   // The reader has checked everything RobotModel checks, each at its line; this is the net.
   auto model = RobotModel::create(std::move(spec));
   if (!model) return ctx.error(root, "", model.error().message);

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "formats/task_io.hpp"
 #include "formats/task_reader.hpp"
 #include "pickplace/formats/atomic_file.hpp"
 #include "pickplace/formats/embedded_files.hpp"
@@ -23,7 +24,7 @@ Result<TaskFile> readTaskFile(const yaml::Context& ctx, const TaskReadOptions& o
   PICKPLACE_CHECK(
       ctx.checkKeys(root, "",
                     {"name", "description", "robot", "units", "tool", "home", "objects", "table",
-                     "frames", "poses", "tasks", "program", "motion", "checks"}));
+                     "frames", "poses", "tasks", "program", "motion", "checks", "io"}));
   Draft draft(ctx, options);
   PICKPLACE_TRY(draft.scale, yaml::readUnits(ctx, root));
   PICKPLACE_TRY(draft.robot, task_reader::readRobot(draft, root));
@@ -48,6 +49,7 @@ Result<TaskFile> readTaskFile(const yaml::Context& ctx, const TaskReadOptions& o
   if (tasks) PICKPLACE_CHECK(task_reader::readTasks(draft, tasks));
   if (program) PICKPLACE_CHECK(task_reader::readProgram(draft, program));
 
+  PICKPLACE_TRY(const IoSettings io, readIoSection(root["io"], ctx));  // formats/task_io.cpp
   return TaskFile{.source = ctx.source(),
                   .robot_name = root["robot"] ? root["robot"].Scalar() : kDefaultRobot,
                   .robot = std::move(*draft.robot),
@@ -60,7 +62,8 @@ Result<TaskFile> readTaskFile(const yaml::Context& ctx, const TaskReadOptions& o
                   .checks = draft.checks,
                   .tasks = std::move(draft.tasks),
                   .program = std::move(draft.program),
-                  .explicit_program = static_cast<bool>(program)};
+                  .explicit_program = static_cast<bool>(program),
+                  .io = io};
 }
 
 constexpr const char* kDefaultSource = "<default program>";
