@@ -7,6 +7,11 @@ target_compile_definitions(unit_tests PRIVATE PICKPLACE_SOURCE_DIR="${CMAKE_SOUR
 pickplace_warnings(unit_tests)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# The module layers: the check passes on the tree and stops an upward or sideways include.
+add_test(NAME build.layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build/layers_test.sh
+         ${CMAKE_COMMAND} ${CMAKE_SOURCE_DIR} "${layers_arg}")
+set_tests_properties(build.layers PROPERTIES LABELS build)
+
 # CLI end-to-end tests: each tests/cli/*.sh runs against the built binary.
 if(PICKPLACE_BUILD_APPS)
   file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
