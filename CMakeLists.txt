@@ -96,6 +96,13 @@ include(cmake/install.cmake)
 enable_testing()
 add_subdirectory(tests)
 
+# examples/replan_loop: the 1 kHz replanning loop of docs/motion.md, built and run as a test.
+add_executable(replan_loop ${CMAKE_SOURCE_DIR}/examples/replan_loop/main.cpp)
+target_link_libraries(replan_loop PRIVATE pickplace_lib)
+pickplace_warnings(replan_loop)
+add_test(NAME example.replan_loop COMMAND replan_loop)
+set_tests_properties(example.replan_loop PROPERTIES LABELS example)
+
 if(PICKPLACE_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -59,7 +59,8 @@ void printWarnings(const std::vector<std::string>& warnings) {
 // --- ptp -----------------------------------------------------------------------------------
 
 struct PtpOptions {
-  std::string robot, from, to, profile, duration, blend, from_velocity, to_velocity, speed = "1";
+  std::string robot, from, to, profile, duration, blend, from_velocity, to_velocity,
+      from_acceleration, to_acceleration, sync = "phase", speed = "1";
   bool deg = false;
   Output out;
 };
@@ -78,6 +79,12 @@ void runPtp(const PtpOptions& o) {
     r.from_velocity = orDie(parseJointVector(o.from_velocity, scale, "--from-velocity"));
   if (!o.to_velocity.empty())
     r.to_velocity = orDie(parseJointVector(o.to_velocity, scale, "--to-velocity"));
+  if (!o.from_acceleration.empty())
+    r.from_acceleration =
+        orDie(parseJointVector(o.from_acceleration, scale, "--from-acceleration"));
+  if (!o.to_acceleration.empty())
+    r.to_acceleration = orDie(parseJointVector(o.to_acceleration, scale, "--to-acceleration"));
+  r.synchronization = orDie(parsePtpSynchronization(o.sync));
   const JointMove move = orDie(planJointMove(model, r));
   std::vector<std::string> warnings;
   for (const LimitWarning& w : move.warnings) warnings.push_back(w.message);
@@ -184,13 +191,25 @@ void addTrajCommand(CLI::App& app) {
   ptp->add_option("--blend", po->blend,
                   "lspb blend time [s] (default 0.2 of --duration, or minimum time)");
   ptp->add_option("--from-velocity", po->from_velocity,
-                  "start joint velocities [rad/s, or deg/s with --deg] (cubic, quintic)");
+                  "start joint velocities: six numbers [rad/s, or deg/s with --deg] (cubic, "
+                  "quintic, scurve)");
   ptp->add_option("--to-velocity", po->to_velocity,
-                  "goal joint velocities [rad/s, or deg/s with --deg] (cubic, quintic)");
+                  "goal joint velocities: six numbers [rad/s, or deg/s with --deg] (cubic, "
+                  "quintic, scurve)");
+  ptp->add_option("--from-acceleration", po->from_acceleration,
+                  "start joint accelerations: six numbers [rad/s^2, or deg/s^2 with --deg] "
+                  "(quintic, scurve)");
+  ptp->add_option("--to-acceleration", po->to_acceleration,
+                  "goal joint accelerations: six numbers [rad/s^2, or deg/s^2 with --deg] "
+                  "(quintic, scurve)");
+  ptp->add_option("--sync", po->sync,
+                  "phase (default: every joint on the straight line in joint space) | time "
+                  "(every joint its own lspb/scurve shape, stretched to the common duration)");
   ptp->add_option("--speed", po->speed,
                   "fraction (0, 1] of the joint limits (velocity x s, acceleration x s^2, jerk "
                   "x s^3); default 1");
-  ptp->add_flag("--deg", po->deg, "joint values in deg and deg/s (default rad, rad/s)");
+  ptp->add_flag("--deg", po->deg,
+                "joint values in deg, deg/s and deg/s^2 (default rad, rad/s, rad/s^2)");
   addOutputOptions(*ptp, po->out);
   ptp->callback([po] { runPtp(*po); });
 

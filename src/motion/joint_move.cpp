@@ -7,6 +7,7 @@
 
 #include "motion/polynomial.hpp"
 #include "pickplace/core/units.hpp"
+#include "pickplace/motion/state_move.hpp"
 
 namespace pickplace {
 namespace {
@@ -53,7 +54,8 @@ Result<std::array<Profile, kDof>> polynomials(const JointMoveRequest& r, double 
       if (!c) return tl::unexpected(c.error());
       out[static_cast<size_t>(i)] = *c;
     } else {
-      auto q = QuinticProfile::create(r.from[i], r.to[i], T, r.from_velocity[i], r.to_velocity[i]);
+      auto q = QuinticProfile::create(r.from[i], r.to[i], T, r.from_velocity[i], r.to_velocity[i],
+                                      r.from_acceleration[i], r.to_acceleration[i]);
       if (!q) return tl::unexpected(q.error());
       out[static_cast<size_t>(i)] = *q;
     }
@@ -76,6 +78,64 @@ bool withinScaled(const RobotModel& model, const std::array<Profile, kDof>& join
 
 std::string withJoint(const RobotModel& model, int i, const Error& e) {
   return fmt::format("{}: {}", jointName(model, i), e.message);
+}
+
+/// The lspb or scurve shape every joint follows under phase synchronisation: from 0 to 1 within
+/// v_i / |dq_i|, a_i / |dq_i|, j_i / |dq_i| of every moving joint.
+ProfileLimits normalisedLimits(const RobotModel& model, const JointMoveRequest& r) {
+  ProfileLimits out;
+  for (int i = 0; i < kDof; ++i) {
+    const double dq = std::abs(r.to[i] - r.from[i]);
+    if (dq == 0) continue;
+    const ProfileLimits l = scaledLimits(model, i, r.speed);
+    out.max_velocity = std::min(out.max_velocity, l.max_velocity / dq);
+    out.max_acceleration = std::min(out.max_acceleration, l.max_acceleration / dq);
+    out.max_jerk = std::min(out.max_jerk, l.max_jerk / dq);
+  }
+  return out;
+}
+
+/// Every joint on one normalised lspb or scurve shape (already of the move's duration).
+void phaseSynchronise(const JointMoveRequest& r, const Profile& shape, JointMove& move) {
+  for (int i = 0; i < kDof; ++i) {
+    auto& slot = move.joints[static_cast<size_t>(i)];
+    if (const auto* l = std::get_if<LspbProfile>(&shape.variant())) {
+      auto joint = LspbProfile::withBlend(r.from[i], r.to[i], l->duration(), l->blendTime());
+      slot = joint ? Profile(*joint) : Profile(*l);  // withBlend cannot fail on a valid shape
+    } else {
+      const auto& s = std::get<SCurveProfile>(shape.variant());
+      slot = s.withEnds(r.from[i], r.to[i]);
+    }
+  }
+  move.duration = shape.duration();
+}
+
+/// S-curve with boundary states: every joint its own jerk-limited profile, one duration.
+Result<JointMove> planScurveWithStates(const RobotModel& model, const JointMoveRequest& r) {
+  JointMove move;
+  move.profile = ProfileType::SCurve;
+  if (!r.duration) {
+    StateMoveRequest sr;
+    sr.from.q = r.from, sr.from.qd = r.from_velocity, sr.from.qdd = r.from_acceleration;
+    sr.to.q = r.to, sr.to.qd = r.to_velocity, sr.to.qdd = r.to_acceleration;
+    sr.speed = r.speed;
+    PICKPLACE_TRY(const StateMove m, planStateMove(model, sr));
+    for (int i = 0; i < kDof; ++i)
+      move.joints[static_cast<size_t>(i)] = m.joints[static_cast<size_t>(i)];
+    move.duration = m.duration;
+    move.leading_joint = m.leading_joint;
+    return move;
+  }
+  move.duration = *r.duration;
+  for (int i = 0; i < kDof; ++i) {
+    auto p = JerkProfile::withDuration({r.from[i], r.from_velocity[i], r.from_acceleration[i]},
+                                       {r.to[i], r.to_velocity[i], r.to_acceleration[i]},
+                                       *r.duration, scaledLimits(model, i, r.speed));
+    if (!p) return fail(p.error().kind, withJoint(model, i, p.error()));
+    move.joints[static_cast<size_t>(i)] = *p;
+  }
+  PICKPLACE_CHECK(checkJointPositionRange(model, move));
+  return move;
 }
 
 }  // namespace
@@ -112,6 +172,37 @@ JointVector JointMove::startVelocity() const {
 JointVector JointMove::endVelocity() const {
   if (duration == 0) return JointVector::Zero();
   return at(duration).qd;
+}
+
+std::string_view ptpSynchronizationName(PtpSynchronization s) {
+  return s == PtpSynchronization::Phase ? "phase" : "time";
+}
+
+Result<PtpSynchronization> parsePtpSynchronization(std::string_view text) {
+  if (text == "phase") return PtpSynchronization::Phase;
+  if (text == "time") return PtpSynchronization::Time;
+  return fail(fmt::format("unknown synchronisation '{}': expected phase or time", text));
+}
+
+Result<void> checkJointPositionRange(const RobotModel& model, const JointMove& move) {
+  for (int i = 0; i < kDof; ++i) {
+    const JointLimits& l = model.limits(i);
+    const auto [lo, hi] = move.joints[static_cast<size_t>(i)].positionRange();
+    constexpr double tol = 1e-12;
+    if (hi > l.max + tol)
+      return fail(ErrorKind::Limit,
+                  fmt::format("{}: the {} move peaks at {:.6g} rad ({:.2f} deg) on the way, over "
+                              "its upper limit {:.2f} deg",
+                              jointName(model, i), profileTypeName(move.profile), hi,
+                              hi * kRadToDeg, l.max * kRadToDeg));
+    if (lo < l.min - tol)
+      return fail(ErrorKind::Limit,
+                  fmt::format("{}: the {} move dips to {:.6g} rad ({:.2f} deg) on the way, under "
+                              "its lower limit {:.2f} deg",
+                              jointName(model, i), profileTypeName(move.profile), lo,
+                              lo * kRadToDeg, l.min * kRadToDeg));
+  }
+  return {};
 }
 
 std::vector<LimitWarning> checkJointLimits(const RobotModel& model, const JointMove& move,
@@ -151,11 +242,25 @@ Result<JointMove> planJointMove(const RobotModel& model, const JointMoveRequest&
                             profileTypeName(r.profile)));
   if (r.blend && !(std::isfinite(*r.blend) && *r.blend > 0))
     return fail(fmt::format("ptp: blend time must be > 0 s, got {} s", *r.blend));
-  const bool has_velocity = !r.from_velocity.isZero(0) || !r.to_velocity.isZero(0);
-  if (has_velocity && r.profile != ProfileType::Cubic && r.profile != ProfileType::Quintic)
-    return fail(fmt::format(
-        "ptp: the {} profile is rest to rest; boundary velocities need cubic or quintic",
-        profileTypeName(r.profile)));
+  if (auto ok = checkVector(model, r.from_acceleration, "ptp start acceleration"); !ok)
+    return tl::unexpected(ok.error());
+  if (auto ok = checkVector(model, r.to_acceleration, "ptp goal acceleration"); !ok)
+    return tl::unexpected(ok.error());
+  const bool has_acceleration = !r.from_acceleration.isZero(0) || !r.to_acceleration.isZero(0);
+  const bool has_velocity =
+      !r.from_velocity.isZero(0) || !r.to_velocity.isZero(0) || has_acceleration;
+  if (has_velocity && r.profile == ProfileType::Lspb)
+    return fail(
+        "ptp: the lspb profile is rest to rest; boundary velocities need cubic, quintic or "
+        "scurve");
+  if (has_acceleration && r.profile == ProfileType::Cubic)
+    return fail(
+        "ptp: a cubic takes boundary velocities only; boundary accelerations need quintic or "
+        "scurve");
+  if (has_velocity && r.profile == ProfileType::SCurve) return planScurveWithStates(model, r);
+  const bool phase =
+      r.synchronization == PtpSynchronization::Phase && (r.to - r.from).cwiseAbs().maxCoeff() > 0 &&
+      (r.profile == ProfileType::SCurve || (r.profile == ProfileType::Lspb && !r.blend));
 
   JointMove move;
   move.profile = r.profile;
@@ -190,6 +295,11 @@ Result<JointMove> planJointMove(const RobotModel& model, const JointMoveRequest&
       if (!p) return tl::unexpected(p.error());
       move.joints = *p;
     }
+    if (phase && r.profile == ProfileType::SCurve) {
+      PICKPLACE_TRY(const auto shape, SCurveProfile::minimumTime(0, 1, normalisedLimits(model, r)));
+      phaseSynchronise(r, shape.timeScaled(T), move);
+    }
+    if (has_velocity) PICKPLACE_CHECK(checkJointPositionRange(model, move));
     move.warnings = checkJointLimits(model, move);
     return move;
   }
@@ -221,7 +331,8 @@ Result<JointMove> planJointMove(const RobotModel& model, const JointMoveRequest&
         }
         case ProfileType::Quintic: {
           auto q = QuinticProfile::minimumTime(r.from[i], r.to[i], l, r.from_velocity[i],
-                                               r.to_velocity[i]);
+                                               r.to_velocity[i], r.from_acceleration[i],
+                                               r.to_acceleration[i]);
           if (q)
             slot = *q;
           else
@@ -260,6 +371,17 @@ Result<JointMove> planJointMove(const RobotModel& model, const JointMoveRequest&
     return move;
   }
   move.leading_joint = lead;
+  if (phase) {
+    const ProfileLimits shape_limits = normalisedLimits(model, r);
+    if (r.profile == ProfileType::Lspb) {
+      PICKPLACE_TRY(const auto shape, LspbProfile::minimumTime(0, 1, shape_limits));
+      phaseSynchronise(r, shape, move);
+    } else {
+      PICKPLACE_TRY(const auto shape, SCurveProfile::minimumTime(0, 1, shape_limits));
+      phaseSynchronise(r, shape, move);
+    }
+    return move;
+  }
 
   switch (r.profile) {
     case ProfileType::Cubic:
@@ -291,6 +413,8 @@ Result<JointMove> planJointMove(const RobotModel& model, const JointMoveRequest&
         }
       }
       move.joints = *p;
+      move.duration = T;
+      if (has_velocity) PICKPLACE_CHECK(checkJointPositionRange(model, move));
       break;
     }
     case ProfileType::Lspb:

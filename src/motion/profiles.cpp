@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "motion/polynomial.hpp"
 
@@ -187,8 +189,8 @@ Result<QuinticProfile> QuinticProfile::create(double p0, double p1, double durat
 
 Result<QuinticProfile> QuinticProfile::minimumTime(double p0, double p1,
                                                    const ProfileLimits& limits, double v0,
-                                                   double v1) {
-  if (auto ok = checkFinite("quintic profile", {p0, p1, v0, v1}); !ok)
+                                                   double v1, double a0, double a1) {
+  if (auto ok = checkFinite("quintic profile", {p0, p1, v0, v1, a0, a1}); !ok)
     return tl::unexpected(ok.error());
   if (auto ok = checkLimits("quintic profile", limits, false, false, false); !ok)
     return tl::unexpected(ok.error());
@@ -199,7 +201,11 @@ Result<QuinticProfile> QuinticProfile::minimumTime(double p0, double p1,
     return fail(
         fmt::format("quintic profile: a boundary velocity ({} or {}) exceeds the velocity limit {}",
                     v0, v1, limits.max_velocity));
-  if (v0 == 0 && v1 == 0) {
+  if (std::abs(a0) > limits.max_acceleration || std::abs(a1) > limits.max_acceleration)
+    return fail(fmt::format(
+        "quintic profile: a boundary acceleration ({} or {}) exceeds the acceleration limit {}", a0,
+        a1, limits.max_acceleration));
+  if (v0 == 0 && v1 == 0 && a0 == 0 && a1 == 0) {
     if (h == 0) return create(p0, p1, 0);
     const double T = std::max({1.875 * h / limits.max_velocity,
                                std::sqrt(10 / std::sqrt(3.0) * h / limits.max_acceleration),
@@ -209,12 +215,12 @@ Result<QuinticProfile> QuinticProfile::minimumTime(double p0, double p1,
   const double lower =
       std::max(h / limits.max_velocity, std::abs(v1 - v0) / limits.max_acceleration);
   const double T = detail::smallestFeasibleDuration(lower, [&](double t) {
-    auto q = create(p0, p1, t, v0, v1);
+    auto q = create(p0, p1, t, v0, v1, a0, a1);
     return q && within(q->peaks(), limits, true);
   });
   if (!std::isfinite(T))
-    return fail("quintic profile: no duration keeps these boundary velocities within the limits");
-  return create(p0, p1, T, v0, v1);
+    return fail("quintic profile: no duration keeps these boundary states within the limits");
+  return create(p0, p1, T, v0, v1, a0, a1);
 }
 
 ProfileState QuinticProfile::at(double t) const {
@@ -380,6 +386,15 @@ SCurveProfile SCurveProfile::timeScaled(double duration) const {
   return s;
 }
 
+SCurveProfile SCurveProfile::withEnds(double p0, double p1) const {
+  SCurveProfile s = *this;
+  const double k = std::abs(p1 - p0) / std::abs(p1_ - p0_);
+  s.p0_ = p0, s.p1_ = p1;
+  s.sign_ = p1 >= p0 ? 1.0 : -1.0;
+  s.jmax_ = jmax_ * k, s.alim_ = alim_ * k, s.vlim_ = vlim_ * k;
+  return s;
+}
+
 ProfileState SCurveProfile::atUnscaled(double tau) const {
   // Acceleration half, from the start; the deceleration half mirrors it: s(t) = h - s(T - t).
   const double T = base_duration_, h = std::abs(p1_ - p0_);
@@ -439,6 +454,34 @@ double Profile::startPosition() const {
 }
 double Profile::endPosition() const {
   return std::visit([](const auto& p) { return p.endPosition(); }, v_);
+}
+std::pair<double, double> Profile::positionRange() const {
+  return std::visit(
+      [](const auto& p) -> std::pair<double, double> {
+        using P = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<P, JerkProfile>) {
+          return p.positionRange();
+        } else {
+          double lo = std::min(p.startPosition(), p.endPosition());
+          double hi = std::max(p.startPosition(), p.endPosition());
+          if constexpr (std::is_same_v<P, CubicProfile> || std::is_same_v<P, QuinticProfile>) {
+            // Polynomials with boundary velocities can pass their ends: check the velocity's
+            // roots. (LSPB and the double S are monotonic.)
+            constexpr int n = std::is_same_v<P, CubicProfile> ? 3 : 5;
+            std::array<double, 6> d{};
+            std::array<double, 8> roots{};
+            detail::polyDerivative(p.coefficients().data(), n, d.data());
+            const int k = detail::polyRoots(d.data(), n - 1, 0, p.duration(), roots.data());
+            for (int i = 0; i < k; ++i) {
+              const double q =
+                  detail::polyEval(p.coefficients().data(), n, roots[static_cast<size_t>(i)]);
+              lo = std::min(lo, q), hi = std::max(hi, q);
+            }
+          }
+          return {lo, hi};
+        }
+      },
+      v_);
 }
 
 }  // namespace pickplace

@@ -49,6 +49,40 @@ t_half=$("$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile scurve --sp
 python3 -c "import sys; a, b = $t_full, $t_half; sys.exit(0 if abs(b - 2 * a) < 1e-9 else 1)" ||
   fail "speed 0.5 should double the time ($t_full, $t_half)"
 
+# Motion from any state: scurve (and quintic) with boundary velocities and accelerations. The
+# first row carries the start state, the last the target state (exactly, for the scurve).
+"$P" traj ptp --from 0,0,0,0,0,0 --to 1,-0.5,0.5,0.66,-0.9,1.5 --profile quintic \
+  --from-velocity 0.5,0,0,0,0,-0.2 --to-velocity 0.3,-0.1,0,0,0.4,0 \
+  --from-acceleration 1,0,0,-1,0,0 --to-acceleration 0,0,0.5,0,0,0 >/dev/null ||
+  fail "quintic with boundary accelerations"
+for profile in scurve; do
+  "$P" traj ptp --from 0,0,0,0,0,0 --to 1,-0.5,0.5,0.66,-0.9,1.5 --profile $profile \
+    --from-velocity 0.5,0,0,0,0,-0.2 --to-velocity 0.3,-0.1,0,0,0.4,0 \
+    --from-acceleration 1,0,0,-1,0,0 --to-acceleration 0,0,0.5,0,0,0 --csv - >"$tmp/state.csv"
+  sed -n 2p "$tmp/state.csv" | cut -d, -f8,13,14,17 | grep -qx "0.5,-0.2,1,-1" ||
+    fail "$profile: start state $(sed -n 2p "$tmp/state.csv")"
+  tail -1 "$tmp/state.csv" | cut -d, -f2,8,9,12,16 | grep -qx "1,0.3,-0.1,0.4,0.5" ||
+    fail "$profile: target state $(tail -1 "$tmp/state.csv")"
+done
+"$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile scurve --from-velocity 1,0,0,0,0,0 |
+  grep -q "minimum time, set by joint 1" || fail "scurve with a start velocity: summary"
+# The issue's quintic: joint 1 from 2.9 to 3.0 rad at 1.5 rad/s peaks at 3.18 rad, over pi.
+set +e
+"$P" traj ptp --from 2.9,0,0,0,0,0 --to 3.0,0,0,0,0,0 --profile quintic \
+  --from-velocity 1.5,0,0,0,0,0 >/dev/null 2>"$tmp/err.txt"
+code=$?
+set -e
+[ $code -eq 1 ] || fail "a move over the joint limit should exit 1, got $code"
+grep -q "joint 1 (j1): the quintic move peaks at 3.18" "$tmp/err.txt" ||
+  fail "no joint and peak: $(cat "$tmp/err.txt")"
+# Phase synchronisation (default) keeps the line and is never faster than --sync time.
+t_phase=$("$P" traj ptp --from 0,0,0,0,0,0 --to 1,-0.5,0.5,0.66,-0.9,1.5 --profile lspb --csv - |
+  tail -1 | cut -d, -f1)
+t_time=$("$P" traj ptp --from 0,0,0,0,0,0 --to 1,-0.5,0.5,0.66,-0.9,1.5 --profile lspb \
+  --sync time --csv - | tail -1 | cut -d, -f1)
+python3 -c "import sys; sys.exit(0 if $t_phase >= $t_time else 1)" ||
+  fail "phase ($t_phase s) shorter than time ($t_time s)"
+
 # Bad input: exit 2 with a message.
 expect_code() {
   local code=$1
@@ -65,6 +99,13 @@ expect_code 2 "$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile linear
 expect_code 2 "$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile lspb --duration 1 --blend 0.7
 expect_code 2 "$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile lspb --from-velocity 1,0,0,0,0,0
 expect_code 2 "$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile lspb --speed 0
+expect_code 2 "$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile lspb --sync both
+expect_code 2 "$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile cubic \
+  --from-acceleration 1,0,0,0,0,0
+expect_code 2 "$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile scurve \
+  --from-acceleration 1,0,0,0,0
+expect_code 1 "$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile scurve \
+  --from-velocity 9,0,0,0,0,0
 expect_code 2 "$P" traj ptp --from 0,0,0,0,0,0 --to 9,0,0,0,0,0 --profile lspb
 expect_code 2 "$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile lspb --dt 0 --csv -
 grep -q "blend" <("$P" traj ptp --from 0,0,0,0,0,0 --to 1,0,0,0,0,0 --profile lspb --duration 1 \

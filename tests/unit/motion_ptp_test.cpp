@@ -40,6 +40,7 @@ TEST(Ptp, SlowestJointSetsTheDurationOthersKeepTheirShapeAndLimits) {
     r.from = test::randomConfiguration(model, rng);
     r.to = test::randomConfiguration(model, rng);
     r.profile = kAll[c % 4];
+    r.synchronization = PtpSynchronization::Time;  // phase: motion_state_move_test.cpp
     auto move = planJointMove(model, r);
     ASSERT_TRUE(move) << move.error().message;
     EXPECT_TRUE(move->warnings.empty());

@@ -13,44 +13,15 @@
 //   quintic  velocity, acceleration, jerk
 //   lspb     velocity, acceleration (trapezoidal velocity; triangular when the cruise is short)
 //   scurve   velocity, acceleration, jerk (double S, seven phases, rest to rest)
+//   jerk     velocity, acceleration, jerk, from any state to any state (jerk_profile.hpp)
 #include <array>
-#include <cstdint>
-#include <limits>
-#include <string_view>
 #include <variant>
 
 #include "pickplace/core/error.hpp"
+#include "pickplace/motion/jerk_profile.hpp"
+#include "pickplace/motion/profile_types.hpp"
 
 namespace pickplace {
-
-/// The state of a 1-D profile at one instant.
-struct ProfileState {
-  double position = 0;      ///< [u]
-  double velocity = 0;      ///< [u/s]
-  double acceleration = 0;  ///< [u/s^2]
-  double jerk = 0;          ///< [u/s^3]
-};
-
-/// Bounds on the magnitudes; infinity means "not limited". All must be > 0.
-struct ProfileLimits {
-  double max_velocity = std::numeric_limits<double>::infinity();
-  double max_acceleration = std::numeric_limits<double>::infinity();
-  double max_jerk = std::numeric_limits<double>::infinity();
-};
-
-/// The largest magnitudes a profile reaches over [0, duration()] (exact, not sampled).
-struct ProfilePeaks {
-  double velocity = 0;
-  double acceleration = 0;
-  double jerk = 0;
-};
-
-enum class ProfileType : std::uint8_t { Cubic, Quintic, Lspb, SCurve };
-
-/// "cubic", "quintic", "lspb", "scurve".
-std::string_view profileTypeName(ProfileType type);
-/// Accepts the names above (and "trapezoid" for lspb, "s-curve" for scurve).
-Result<ProfileType> parseProfileType(std::string_view text);
 
 /// The report's default LSPB blend: 0.2 of the duration.
 inline constexpr double kDefaultBlendFraction = 0.2;
@@ -94,7 +65,8 @@ class QuinticProfile {
   /// Shortest duration within velocity, acceleration and jerk limits. Rest to rest:
   /// T = max(1.875 |dp| / v, sqrt(5.7735 |dp| / a), cbrt(60 |dp| / j)); numerically otherwise.
   static Result<QuinticProfile> minimumTime(double p0, double p1, const ProfileLimits& limits,
-                                            double v0 = 0, double v1 = 0);
+                                            double v0 = 0, double v1 = 0, double a0 = 0,
+                                            double a1 = 0);
 
   double duration() const { return duration_; }
   ProfileState at(double t) const;
@@ -103,6 +75,8 @@ class QuinticProfile {
   double endPosition() const { return p1_; }
   double startVelocity() const { return v0_; }
   double endVelocity() const { return v1_; }
+  double startAcceleration() const { return a0_; }
+  double endAcceleration() const { return a1_; }
   const std::array<double, 6>& coefficients() const { return c_; }
 
  private:
@@ -157,6 +131,11 @@ class SCurveProfile {
                                             const ProfileLimits& limits);
   /// Uniform time scaling to any duration > 0 (shorter than the minimum exceeds the limits).
   SCurveProfile timeScaled(double duration) const;
+  /// The same shape in time (phases, duration) moving from p0 to p1 instead: velocity,
+  /// acceleration and jerk scale by |p1 - p0| / |endPosition() - startPosition()|. The phase
+  /// synchronisation of a PTP move: every joint follows one normalised shape. @pre this
+  /// profile moves (start != end).
+  SCurveProfile withEnds(double p0, double p1) const;
 
   double duration() const { return duration_; }
   /// Phase lengths of the unscaled profile's halves [s]: jerk phase Tj, acceleration phase Ta
@@ -179,7 +158,8 @@ class SCurveProfile {
   double base_duration_ = 0, duration_ = 0, scale_ = 1;  // scale_ = base / duration
 };
 
-/// Any of the four, as a value.
+/// Any of them, as a value. A JerkProfile reports its type as SCurve (it is the S-curve with
+/// boundary states).
 class Profile {
  public:
   Profile() = default;                  ///< a cubic at rest at 0, duration 0
@@ -187,19 +167,24 @@ class Profile {
   Profile(QuinticProfile p) : v_(p) {}  // NOLINT(google-explicit-constructor)
   Profile(LspbProfile p) : v_(p) {}     // NOLINT(google-explicit-constructor)
   Profile(SCurveProfile p) : v_(p) {}   // NOLINT(google-explicit-constructor)
+  Profile(JerkProfile p) : v_(p) {}     // NOLINT(google-explicit-constructor)
 
-  ProfileType type() const { return static_cast<ProfileType>(v_.index()); }
+  ProfileType type() const {
+    return v_.index() == 4 ? ProfileType::SCurve : static_cast<ProfileType>(v_.index());
+  }
   double duration() const;
   ProfileState at(double t) const;
   ProfilePeaks peaks() const;
   double startPosition() const;
   double endPosition() const;
-  const std::variant<CubicProfile, QuinticProfile, LspbProfile, SCurveProfile>& variant() const {
-    return v_;
-  }
+  /// Smallest and largest position over [0, duration()] (exact).
+  std::pair<double, double> positionRange() const;
+  using Variant =
+      std::variant<CubicProfile, QuinticProfile, LspbProfile, SCurveProfile, JerkProfile>;
+  const Variant& variant() const { return v_; }
 
  private:
-  std::variant<CubicProfile, QuinticProfile, LspbProfile, SCurveProfile> v_;
+  Variant v_;
 };
 
 }  // namespace pickplace

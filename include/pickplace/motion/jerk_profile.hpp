@@ -1,0 +1,110 @@
+#pragma once
+// Jerk-limited 1-D profile from any state (position, velocity, acceleration) to any state:
+// at most seven constant-jerk phases. SI units (rad for a joint).
+//
+// Shape (Ezair, Tassa & Shiller, "Planning high order trajectories with general initial and
+// final conditions and asymmetric bounds", IJRR 2014): a minimum-time velocity change from
+// (v0, a0) to a peak velocity (vp, 0), a cruise at vp, and a minimum-time velocity change from
+// (vp, 0) to (v1, a1). Each velocity change is at most three phases (jerk +-j, a hold at +-a_max,
+// jerk -+j). Per Pontryagin's principle a minimum-time profile cruises only at +-v_max, so the
+// candidates are the cruises at +-v_max and every root of distance(vp) = target - start without
+// a cruise (found on a grid through the peak velocities where the shape changes form, refined
+// by regula falsi); the fastest wins. A longer duration T needs a root of
+// distance(vp) + vp (T - time(vp)) = target - start with time(vp) <= T; with non-zero boundary
+// states there may be none ("blocked" durations, as in Ruckig): FeasibleDurations says where
+// the feasible intervals start.
+//
+// Limits: |v| <= v_max, |a| <= a_max, |jerk| <= j_max on the whole profile. The start and the
+// target must be within them and must not force the velocity past v_max (a start at v close to
+// v_max still accelerating towards it cannot stop accelerating in time): refused with the
+// reason. Position limits are the caller's: positionRange() gives the exact extremes.
+//
+// Time-optimality: optimal among profiles whose acceleration passes through zero somewhere in
+// [0, T] (always the case when a boundary acceleration is zero, e.g. rest to rest, where the
+// minimum time equals SCurveProfile::minimumTime). With both boundary accelerations non-zero
+// and of the same sign a shorter profile that keeps the acceleration off zero can exist
+// (Ruckig's UDUD profiles); this one is then feasible but not minimal.
+#include <array>
+#include <cstdint>
+#include <utility>
+
+#include "pickplace/core/error.hpp"
+#include "pickplace/motion/profile_types.hpp"
+
+namespace pickplace {
+
+class SCurveProfile;
+
+/// Position, velocity and acceleration of one axis at one instant (the jerk is free).
+struct KinematicState {
+  double position = 0;      ///< [u]
+  double velocity = 0;      ///< [u/s]
+  double acceleration = 0;  ///< [u/s^2]
+};
+
+/// Where the intervals of feasible durations of one move start (ascending; the first is the
+/// minimum time). A duration between two starts may be blocked (no profile takes exactly that
+/// long); from the last start on, every duration up to the scan's resolution is feasible.
+struct FeasibleDurations {
+  std::array<double, 16> start{};  ///< s
+  int count = 0;
+};
+
+class JerkProfile {
+ public:
+  static constexpr int kMaxPhases = 7;
+  static constexpr int kMaxCandidates = 16;
+
+  JerkProfile() = default;  ///< at rest at 0, duration 0
+
+  /// The minimum-time profile (in the family above) from `start` to `target`.
+  /// Errors: non-finite input or limits, limits <= 0 or infinite, a boundary state outside the
+  /// limits or one whose velocity must pass v_max.
+  /// `durations`, when given, receives the starts of the feasible duration intervals.
+  static Result<JerkProfile> minimumTime(const KinematicState& start, const KinematicState& target,
+                                         const ProfileLimits& limits,
+                                         FeasibleDurations* durations = nullptr);
+  /// The same boundary states over exactly `duration`. Refused (ErrorKind::Limit) when shorter
+  /// than the minimum time or inside a blocked interval (with non-zero boundary states a
+  /// longer duration is not always possible).
+  static Result<JerkProfile> withDuration(const KinematicState& start, const KinematicState& target,
+                                          double duration, const ProfileLimits& limits);
+  /// A rest-to-rest SCurveProfile as phases (same duration, same motion).
+  static JerkProfile fromSCurve(const SCurveProfile& s);
+
+  double duration() const { return duration_; }
+  /// State at t; before 0 the start state, from the duration on the target state (position
+  /// exactly the target's), jerk 0 outside (0, duration). No allocation.
+  ProfileState at(double t) const;
+  /// Largest |v|, |a|, |jerk| over [0, duration] (exact).
+  ProfilePeaks peaks() const;
+  /// Smallest and largest position over [0, duration] (exact: at the velocity's zeros).
+  std::pair<double, double> positionRange() const;
+
+  double startPosition() const { return start_.position; }
+  double endPosition() const { return target_.position; }
+  const KinematicState& start() const { return start_; }
+  const KinematicState& target() const { return target_; }
+  /// The peak (cruise) velocity vp of the shape [u/s].
+  double peakVelocity() const { return peak_velocity_; }
+  int phaseCount() const { return count_; }
+  double phaseDuration(int k) const {
+    return time_[static_cast<size_t>(k + 1)] - time_[static_cast<size_t>(k)];
+  }
+  double phaseJerk(int k) const { return jerk_[static_cast<size_t>(k)]; }
+
+ private:
+  static JerkProfile build(const KinematicState& start, const KinematicState& target,
+                           const ProfileLimits& limits, double vp, double cruise, double duration);
+  void append(double duration, double jerk);
+  void finish(double duration);
+
+  KinematicState start_{}, target_{};
+  double duration_ = 0, peak_velocity_ = 0;
+  int count_ = 0;
+  // Phase k runs from time_[k] to time_[k + 1] with jerk_[k], starting at (p_, v_, a_)[k].
+  std::array<double, kMaxPhases + 1> time_{};
+  std::array<double, kMaxPhases> jerk_{}, p_{}, v_{}, a_{};
+};
+
+}  // namespace pickplace

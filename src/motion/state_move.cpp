@@ -1,0 +1,143 @@
+// Six-joint moves between any two states. See include/pickplace/motion/state_move.hpp.
+#include "pickplace/motion/state_move.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pickplace/core/units.hpp"
+
+namespace pickplace {
+namespace {
+
+std::string jointName(const RobotModel& model, int i) {
+  const std::string& name = model.joint(i).name;
+  return name.empty() ? fmt::format("joint {}", i + 1) : fmt::format("joint {} ({})", i + 1, name);
+}
+
+Error withJoint(const RobotModel& model, int i, Error e) {
+  e.message = jointName(model, i) + ": " + e.message;
+  return e;
+}
+
+Result<void> checkPositionRange(const RobotModel& model, int i, const JerkProfile& profile) {
+  const JointLimits& l = model.limits(i);
+  const auto [lo, hi] = profile.positionRange();
+  constexpr double tol = 1e-12;
+  if (hi > l.max + tol)
+    return fail(ErrorKind::Limit,
+                fmt::format("{} would reach {:.6g} rad ({:.2f} deg) on the way, over its upper "
+                            "limit {:.2f} deg",
+                            jointName(model, i), hi, hi * kRadToDeg, l.max * kRadToDeg));
+  if (lo < l.min - tol)
+    return fail(ErrorKind::Limit,
+                fmt::format("{} would reach {:.6g} rad ({:.2f} deg) on the way, under its lower "
+                            "limit {:.2f} deg",
+                            jointName(model, i), lo, lo * kRadToDeg, l.min * kRadToDeg));
+  return {};
+}
+
+}  // namespace
+
+void StateMove::at(double t, JointState& out) const {
+  for (int i = 0; i < kDof; ++i) {
+    const ProfileState p = joints[static_cast<size_t>(i)].at(t);
+    out.q[i] = p.position;
+    out.qd[i] = p.velocity;
+    out.qdd[i] = p.acceleration;
+    out.qddd[i] = p.jerk;
+  }
+}
+
+JointState StateMove::at(double t) const {
+  JointState s;
+  at(t, s);
+  return s;
+}
+
+Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest& r) {
+  if (!(r.speed > 0 && r.speed <= 1))
+    return fail(fmt::format("state move: speed must be a fraction in (0, 1], got {}", r.speed));
+  std::array<KinematicState, kDof> from{}, to{};
+  std::array<ProfileLimits, kDof> limits{};
+  for (int i = 0; i < kDof; ++i) {
+    const JointLimits& l = model.limits(i);
+    for (const auto& [what, st] : {std::pair{"start", &r.from}, std::pair{"target", &r.to}}) {
+      const double q = st->q[i];
+      if (!std::isfinite(q) || !std::isfinite(st->qd[i]) || !std::isfinite(st->qdd[i]))
+        return fail(fmt::format("state move: {} of {} is not finite", what, jointName(model, i)));
+      if (q < l.min - 1e-12 || q > l.max + 1e-12)
+        return fail(fmt::format(
+            "state move: the {} of {} at {:.6g} rad ({:.4f} deg) is outside its limits [{:.4f}, "
+            "{:.4f}] deg",
+            what, jointName(model, i), q, q * kRadToDeg, l.min * kRadToDeg, l.max * kRadToDeg));
+    }
+    const auto k = static_cast<size_t>(i);
+    from[k] = {r.from.q[i], r.from.qd[i], r.from.qdd[i]};
+    to[k] = {r.to.q[i], r.to.qd[i], r.to.qdd[i]};
+    const double s = r.speed;
+    limits[k] = {l.max_velocity * s, l.max_acceleration * s * s, l.max_jerk * s * s * s};
+  }
+
+  // Every joint's minimum time and the starts of its feasible duration intervals.
+  StateMove move;
+  std::array<FeasibleDurations, kDof> feasible{};
+  for (int i = 0; i < kDof; ++i) {
+    const auto k = static_cast<size_t>(i);
+    auto p = JerkProfile::minimumTime(from[k], to[k], limits[k], &feasible[k]);
+    if (!p) return tl::unexpected(withJoint(model, i, p.error()));
+    move.joints[k] = *p;
+    if (move.leading_joint < 0 || p->duration() > move.duration)
+      move.duration = p->duration(), move.leading_joint = i;
+  }
+  // The smallest common duration: the slowest joint's minimum time, or else the first start of
+  // a feasible interval after it at which every joint has a profile.
+  std::array<double, kDof * 16 + 1> tries{};
+  size_t n = 0;
+  tries[n++] = move.duration;
+  for (int i = 0; i < kDof; ++i)
+    for (int c = 0; c < feasible[static_cast<size_t>(i)].count; ++c) {
+      const double t = feasible[static_cast<size_t>(i)].start[static_cast<size_t>(c)];
+      if (t > move.duration) tries[n++] = t;
+    }
+  std::sort(tries.begin() + 1, tries.begin() + static_cast<std::ptrdiff_t>(n));
+  const std::array<JerkProfile, kDof> fastest = move.joints;
+  int blocker = -1;
+  for (size_t c = 0; c < n; ++c) {
+    const double T = tries[c];
+    blocker = -1;
+    for (int i = 0; i < kDof && blocker < 0; ++i) {
+      const auto k = static_cast<size_t>(i);
+      if (fastest[k].duration() == T) {
+        move.joints[k] = fastest[k];
+        continue;
+      }
+      auto p = JerkProfile::withDuration(from[k], to[k], T, limits[k]);
+      if (p)
+        move.joints[k] = *p;
+      else
+        blocker = i;
+    }
+    if (blocker < 0) {
+      if (c > 0) {
+        for (int i = 0; i < kDof; ++i)  // the joint whose interval starts at T set it
+          for (int m = 0; m < feasible[static_cast<size_t>(i)].count; ++m)
+            if (feasible[static_cast<size_t>(i)].start[static_cast<size_t>(m)] == T)
+              move.leading_joint = i;
+      }
+      move.duration = T;
+      break;
+    }
+  }
+  if (blocker >= 0)
+    return fail(ErrorKind::Limit,
+                fmt::format("state move: no common duration: {} cannot take any duration from "
+                            "{:.6g} s on that the other joints can",
+                            jointName(model, blocker), move.duration));
+  for (int i = 0; i < kDof; ++i)
+    PICKPLACE_CHECK(checkPositionRange(model, i, move.joints[static_cast<size_t>(i)]));
+  return move;
+}
+
+}  // namespace pickplace
