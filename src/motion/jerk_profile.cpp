@@ -1,4 +1,28 @@
 // Jerk-limited profile between any two states. See include/pickplace/motion/jerk_profile.hpp.
+//
+// Shapes, the union of two families (together the profile forms of Ruckig's template):
+// * peak velocity (Ezair, Tassa & Shiller, IJRR 2014): a minimum-time velocity change from
+//   (v0, a0) to a peak velocity (vp, 0), a cruise at vp, and a minimum-time velocity change from
+//   (vp, 0) to (v1, a1); each change is at most three phases (jerk +-j, a hold at +-a_max,
+//   jerk -+j). Per Pontryagin's principle a minimum-time profile cruises only at +-v_max, so
+//   the candidates are the cruises at +-v_max and every root of distance(vp) = target - start
+//   without a cruise (found on a grid through the peak velocities where the shape changes form,
+//   refined by regula falsi).
+// * bang-bang: jerk sigma j, -sigma j, sigma j with holds at the acceleration limit, wherever
+//   the acceleration passes zero, if at all (both boundary accelerations of one sign, a zero in
+//   the first or last arc: shapes the first family cannot take). One parameter, the
+//   acceleration at the last switch, scanned through the values where the shape changes form.
+// The fastest candidate wins. A longer duration T needs a root of
+// distance(vp) + vp (T - time(vp)) = target - start with time(vp) <= T (the first family
+// stretched by its cruise); with non-zero boundary states there may be none ("blocked"
+// durations, as in Ruckig): FeasibleDurations says where the feasible intervals start.
+//
+// Time-optimality: rest to rest the minimum time equals SCurveProfile::minimumTime (closed
+// form); from rest to any state and from any state to rest the tests check it against the
+// analytic optimum of bang-bang profiles (an extremal from an equilibrium is optimal). A
+// bang-bang minimum is an isolated duration for withDuration: the durations after it up to the
+// first family's first start count as blocked (feasible profiles exist there, this class does
+// not stretch that shape), so a synchronised multi-joint move can be longer than needed.
 #include "pickplace/motion/jerk_profile.hpp"
 
 #include "pickplace/motion/profiles.hpp"
@@ -13,6 +37,8 @@ namespace {
 
 /// Relative distance accuracy of the roots [u per u moved].
 constexpr double kDistanceTolerance = 1e-15;
+/// The distance error [u per u moved] below which a bracketed root is a root, not a jump.
+constexpr double kRootCheck = 1e-11;
 
 struct Ramp {
   double duration = 0, jerk = 0;
@@ -32,10 +58,10 @@ inline void integrate(double& p, double& v, double& a, double j, double t) {
   a += t * j;
 }
 
-/// Minimum-time change from (v0, a0) to (v1, a1) under |a| <= A and jerk J, for a0 == 0 or
-/// a1 == 0 (then the acceleration peak is never on the wrong side of zero, and the time and
-/// the distance are continuous in v0 and v1): jerk s J up to the peak s ap, a hold at it when
-/// it is the limit, jerk -s J down to a1, with s the side of the direct ramp a0 -> a1.
+/// Minimum-time change from (v0, a0) to (v1, a1) under |a| <= A and jerk J: jerk s J up to
+/// the peak s ap, a hold at it when it is the limit, jerk -s J down to a1, with s the side of
+/// the direct ramp a0 -> a1, for a0 == 0 or a1 == 0 (then the acceleration peak is never on
+/// the wrong side of zero, and the time and the distance are continuous in v0 and v1).
 inline void velocityChange(double v0, double a0, double v1, double a1, double A, double J,
                            VelocityChange& out) {
   const double dv = v1 - v0;
@@ -191,7 +217,7 @@ namespace {
 /// roots of the distance equations. Between grid points the equations are smooth.
 struct Grid {
   static constexpr int kSplit = 3;
-  std::array<double, 9 * kSplit + 1> x{};
+  std::array<double, 32> x{};  // 9 kSplit + 1 here, at most 29 for the tail grid
   int count = 0;
 };
 
@@ -273,19 +299,157 @@ void scanRoots(const Grid& g, F&& f, double ftol, Found&& found) {
   }
 }
 
+/// A profile that starts an interval of feasible durations.
+/// Family 0 (the peak-velocity shape): x is the peak velocity vp, `cruise` the time at it.
+/// Family +-1, +-2 (the bang-bang shape sigma, -sigma, sigma with sigma = sign(family), the
+/// head's peak on sigma's side for 1, on the other for 2): x as in tailShape. Family +-3: a
+/// single ramp of jerk +-J.
 struct Candidate {
-  double vp = 0, cruise = 0, time = 0;
+  int family = 0;
+  double x = 0, cruise = 0, time = 0;
 };
 
+/// JerkProfile::build(start, target, limits, vp, cruise, duration) takes the peak-velocity
+/// shape through vp with a cruise >= 0; a negative cruise -(family + 4) names a bang-bang
+/// family instead (-1 .. -7 without -4), vp then being its parameter x.
+double cruiseArgument(const Candidate& c) {
+  return c.family == 0 ? c.cruise : -static_cast<double>(c.family + 4);
+}
+int familyOfCruise(double cruise) {
+  return cruise >= 0 ? 0 : -static_cast<int>(cruise) - 4;
+}
+
+/// The bang-bang shapes jerk sigma J, -sigma J, sigma J (holds at the acceleration limit
+/// where reached), wherever the acceleration passes zero, if at all: the peak-velocity shape
+/// needs a zero with a minimum-time velocity change on either side, which these need not
+/// have (both boundary accelerations of one sign; a zero in the first or last arc). A head of
+/// two ramps from (v0, a0) to (vh, aq), a hold at aq when it is the limit, and a last ramp of
+/// jerk sigma J from aq to a1. With sigma = +1, x runs over [-A - Xh, a1]: aq = x above -A;
+/// below it aq = -A and the hold lasts (-A - x) / J (mirrored for sigma = -1). The head's
+/// peak ap (in sigma's direction, sigma ap >= sigma a0, sigma aq) solves
+/// ap^2 = sigma J (vh - v0) + (a0^2 + aq^2) / 2: `branch` +1 takes the root on sigma's side,
+/// -1 the other one (both can exist and are different profiles).
+struct Tail {
+  VelocityChange head;
+  double hold = 0, hold_distance = 0, ramp = 0, ramp_distance = 0;
+  bool valid = false;
+  double distance() const { return head.distance + hold_distance + ramp_distance; }
+  double time() const { return head.time + hold + ramp; }
+};
+
+void tailShape(const Problem& P, double sigma, double branch, double x, Tail& out) {
+  const double A = P.A, J = P.J, a1 = P.target.acceleration, v1 = P.target.velocity;
+  const double v0 = P.start.velocity, a0 = P.start.acceleration;
+  const double aq = std::clamp(x, -A, A);
+  out.hold = std::abs(x - aq) / J;
+  out.ramp = std::max(sigma * (a1 - aq) / J, 0.0);
+  const double j = sigma * J, t = out.ramp;
+  const double vq = v1 - t * (aq + t * j / 2);  // the velocity where the last ramp starts
+  out.ramp_distance = t * (vq + t * (aq / 2 + t * j / 6));
+  const double vh = vq - aq * out.hold;  // where the hold starts
+  out.hold_distance = out.hold * (vh + out.hold * aq / 2);
+  // The head in sigma's direction: b = sigma a.
+  const double b0 = sigma * a0, bq = sigma * aq;
+  const double R = sigma * J * (vh - v0) + (a0 * a0 + aq * aq) / 2;
+  const double floor = std::max(b0, bq);
+  out.valid = false;
+  if (R < -1e-15 * (A * A)) return;
+  double peak = branch * std::sqrt(std::max(R, 0.0));
+  if (peak < floor - 1e-12 * A) return;
+  peak = std::max(peak, floor);
+  double hold = 0;
+  if (peak > A) hold = (R - A * A) / (J * A), peak = A;
+  VelocityChange& h = out.head;
+  h.ramps[0] = {(peak - b0) / J, j};
+  h.ramps[1] = {hold, 0};
+  h.ramps[2] = {(peak - bq) / J, -j};
+  h.time = h.ramps[0].duration + hold + h.ramps[2].duration;
+  double p = 0, v = v0, a = a0;
+  for (const Ramp& r : h.ramps) integrate(p, v, a, r.jerk, r.duration);
+  h.distance = p;
+  out.valid = true;
+}
+
+/// The tail family's scan grid for one sigma: the holds at the limit up to 2 V / A in
+/// kHoldSteps, then the accelerations aq from the limit to a1 through the values where the
+/// head changes form (with K = sigma J (v1 - v0) + (a0^2 - a1^2) / 2 the head's
+/// ap^2 = aq^2 + K without a hold: aq^2 = a0^2 - K where its first ramp vanishes, -K where
+/// ap = 0, A^2 - K where ap reaches A; and aq = 0), each gap split in three.
+void tailGrid(const Problem& P, double sigma, Grid& g) {
+  constexpr int kHoldSteps = 4, kSplit = 3;
+  const double A = P.A, J = P.J, v0 = P.start.velocity, a0 = P.start.acceleration;
+  const double v1 = P.target.velocity, a1 = P.target.acceleration;
+  const double far = -sigma * (A + J * 2 * P.V / A);  // x at the longest hold
+  g.count = 0;
+  for (int k = 0; k < kHoldSteps; ++k)
+    g.x[static_cast<size_t>(g.count++)] = far + (-sigma * A - far) * k / kHoldSteps;
+  const double K = sigma * J * (v1 - v0) + (a0 * a0 - a1 * a1) / 2;
+  std::array<double, 9> b{};
+  int n = 0;
+  b[static_cast<size_t>(n++)] = -sigma * A;
+  b[static_cast<size_t>(n++)] = a1;
+  b[static_cast<size_t>(n++)] = 0;
+  for (double sq : {a0 * a0 - K, -K, A * A - K}) {
+    if (!(sq >= 0)) continue;
+    b[static_cast<size_t>(n++)] = std::sqrt(sq);
+    b[static_cast<size_t>(n++)] = -std::sqrt(sq);
+  }
+  const double lo = std::min(-sigma * A, a1), hi = std::max(-sigma * A, a1);
+  for (int i = 0; i < n; ++i)
+    b[static_cast<size_t>(i)] = std::clamp(b[static_cast<size_t>(i)], lo, hi);
+  std::sort(b.begin(), b.begin() + n);
+  if (sigma < 0) std::reverse(b.begin(), b.begin() + n);  // from -sigma A towards a1
+  g.x[static_cast<size_t>(g.count++)] = b[0];
+  for (int i = 1; i < n; ++i) {
+    const double from = g.x[static_cast<size_t>(g.count - 1)], to = b[static_cast<size_t>(i)];
+    if (to == from) continue;
+    for (int k = 1; k <= kSplit; ++k)
+      g.x[static_cast<size_t>(g.count++)] = k == kSplit ? to : from + (to - from) * k / kSplit;
+  }
+}
+
+/// Whether a tail-family profile keeps the velocity limit: unlike the peak-velocity shape, its
+/// zeros of the acceleration are not where the scan looks, so the velocity can pass V there.
+bool withinVelocity(const Problem& P, double sigma, const Tail& tail) {
+  const std::array<Ramp, 5> ramps = {tail.head.ramps[0], tail.head.ramps[1], tail.head.ramps[2],
+                                     Ramp{tail.hold, 0}, Ramp{tail.ramp, sigma * P.J}};
+  double p = 0, v = P.start.velocity, a = P.start.acceleration;
+  const double limit = P.V * (1 + 1e-12);
+  for (const Ramp& r : ramps) {
+    if (r.jerk != 0) {
+      const double tz = -a / r.jerk;
+      if (tz > 0 && tz < r.duration && std::abs(v + a * tz / 2) > limit) return false;
+    }
+    integrate(p, v, a, r.jerk, r.duration);
+    if (std::abs(v) > limit) return false;
+  }
+  return true;
+}
+
+/// Calls found(x) at every root of f between consecutive grid points where f is defined
+/// (not NaN) and changes sign.
+template <class F, class Found>
+void scanSignChanges(const Grid& g, F&& f, double ftol, Found&& found) {
+  double xl = 0, fl = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < g.count; ++i) {
+    const double x = g.x[static_cast<size_t>(i)], fx = f(x);
+    if (fx == 0) found(x);
+    if (!std::isnan(fl) && !std::isnan(fx) && fx != 0 && fl != 0 && (fx < 0) != (fl < 0))
+      found(findRoot(f, xl, fl, x, fx, ftol));
+    xl = x, fl = fx;
+  }
+}
+
 /// The profiles that start an interval of feasible durations, ascending by time: every root
-/// of distance(vp) = dp without a cruise, and the cruises at +-V when they go the right way.
+/// of distance(vp) = dp without a cruise, and the cruises at +-V when they go the right way;
+/// then any tail-family profile faster than all of them (an isolated duration, first).
 int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidates>& out) {
   const double dp = P.target.position - P.start.position, V = P.V;
   const double ftol = kDistanceTolerance * (1 + std::abs(dp));
   Shape shape;
   int n = 0;
   auto add = [&](double vp, double cruise, double time) {
-    if (n < JerkProfile::kMaxCandidates) out[static_cast<size_t>(n++)] = {vp, cruise, time};
+    if (n < JerkProfile::kMaxCandidates) out[static_cast<size_t>(n++)] = {0, vp, cruise, time};
   };
   for (double vp : {V, -V}) {
     P.shape(vp, shape);
@@ -304,6 +468,42 @@ int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidat
   });
   std::sort(out.begin(), out.begin() + n,
             [](const Candidate& a, const Candidate& b) { return a.time < b.time; });
+  if (P.start.acceleration == 0 && P.target.acceleration == 0) return n;
+  Candidate best{0, 0, 0, n > 0 ? out[0].time : std::numeric_limits<double>::infinity()};
+  {
+    // A single ramp from a0 to a1: exact here, where the scans' time is least well resolved
+    // (it varies as the square root of their parameter's distance from it).
+    const double a0 = P.start.acceleration, a1 = P.target.acceleration;
+    const double sigma = a1 >= a0 ? 1.0 : -1.0, t = std::abs(a1 - a0) / P.J;
+    double p = 0, v = P.start.velocity, a = a0;
+    integrate(p, v, a, sigma * P.J, t);
+    if (std::abs(v - P.target.velocity) <= 1e-12 * P.V &&
+        std::abs(p - dp) <= kRootCheck * (1 + std::abs(dp)) && t < best.time)
+      best = {static_cast<int>(sigma) * 3, a0, 0, t};
+  }
+  Tail tail;
+  for (double sigma : {1.0, -1.0}) {
+    tailGrid(P, sigma, grid);
+    for (double branch : {1.0, -1.0}) {
+      auto g = [&](double x) {
+        tailShape(P, sigma, branch, x, tail);
+        return tail.valid ? tail.distance() - dp : std::numeric_limits<double>::quiet_NaN();
+      };
+      scanSignChanges(grid, g, ftol, [&](double x) {
+        tailShape(P, sigma, branch, x, tail);
+        // A root of a bracket can be the edge of the branch (the distance jumps there).
+        if (tail.valid && std::abs(tail.distance() - dp) <= kRootCheck * (1 + std::abs(dp)) &&
+            tail.time() < best.time && withinVelocity(P, sigma, tail))
+          best = {static_cast<int>(sigma) * (branch > 0 ? 1 : 2), x, 0, tail.time()};
+      });
+    }
+  }
+  if (best.family != 0) {
+    if (n == JerkProfile::kMaxCandidates) --n;
+    std::copy_backward(out.begin(), out.begin() + n, out.begin() + n + 1);
+    out[0] = best;
+    ++n;
+  }
   return n;
 }
 
@@ -312,14 +512,33 @@ int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidat
 JerkProfile JerkProfile::build(const KinematicState& start, const KinematicState& target,
                                const ProfileLimits& limits, double vp, double cruise,
                                double duration) {
+  const int family = familyOfCruise(cruise);
+  const double x = vp;
   const Problem P{start, target, limits.max_velocity, limits.max_acceleration, limits.max_jerk};
-  Shape shape;
-  P.shape(vp, shape);
   JerkProfile out;
-  out.start_ = start, out.target_ = target, out.peak_velocity_ = vp;
-  for (const Ramp& r : shape.up.ramps) out.append(r.duration, r.jerk);
-  out.append(cruise, 0);
-  for (const Ramp& r : shape.down.ramps) out.append(r.duration, r.jerk);
+  out.start_ = start, out.target_ = target;
+  if (family == 0) {
+    Shape shape;
+    P.shape(x, shape);
+    out.peak_velocity_ = x;
+    for (const Ramp& r : shape.up.ramps) out.append(r.duration, r.jerk);
+    out.append(cruise, 0);
+    for (const Ramp& r : shape.down.ramps) out.append(r.duration, r.jerk);
+  } else if (std::abs(family) == 3) {  // the single ramp
+    out.append(duration, family > 0 ? P.J : -P.J);
+    out.peak_velocity_ =
+        std::abs(target.velocity) > std::abs(start.velocity) ? target.velocity : start.velocity;
+  } else {
+    Tail tail;
+    const double sigma = family > 0 ? 1.0 : -1.0;
+    tailShape(P, sigma, std::abs(family) == 1 ? 1.0 : -1.0, x, tail);
+    for (const Ramp& r : tail.head.ramps) out.append(r.duration, r.jerk);
+    out.append(tail.hold, 0);
+    out.append(tail.ramp, sigma * P.J);
+    // No cruise of its own: report the larger boundary velocity.
+    out.peak_velocity_ =
+        std::abs(target.velocity) > std::abs(start.velocity) ? target.velocity : start.velocity;
+  }
   out.finish(duration);
   return out;
 }
@@ -344,7 +563,7 @@ Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
     for (int i = 0; i < n; ++i)
       durations->start[static_cast<size_t>(i)] = c[static_cast<size_t>(i)].time;
   }
-  return build(start, target, limits, c[0].vp, c[0].cruise, c[0].time);
+  return build(start, target, limits, c[0].x, cruiseArgument(c[0]), c[0].time);
 }
 
 Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
@@ -378,7 +597,8 @@ Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
   const int n = candidates(problem, c);
   for (int i = 0; i < n; ++i) {
     const Candidate& k = c[static_cast<size_t>(i)];
-    if (std::abs(k.time - T) <= 1e-12 * T) return build(start, target, limits, k.vp, k.cruise, T);
+    if (std::abs(k.time - T) <= 1e-12 * T)
+      return build(start, target, limits, k.x, cruiseArgument(k), T);
   }
   if (n > 0 && T < c[0].time)
     return fail(ErrorKind::Limit,

@@ -133,7 +133,9 @@ TEST(JerkProfile, NoShorterDurationAndEveryIntervalStartIsFeasible) {
     for (int s = 0; s < starts.count; ++s) {
       const double t = starts.start[static_cast<size_t>(s)];
       ASSERT_TRUE(JerkProfile::withDuration(k.start, k.target, t, k.limits)) << "case " << c;
-      if (s > 0) ASSERT_GT(t, starts.start[static_cast<size_t>(s - 1)]);
+      if (s > 0) {
+        ASSERT_GT(t, starts.start[static_cast<size_t>(s - 1)]);
+      }
     }
     // From the last start on, every duration is feasible.
     const double last = starts.start[static_cast<size_t>(starts.count - 1)];
@@ -164,6 +166,63 @@ TEST(JerkProfile, RestToRestEqualsTheDoubleS) {
     const auto g = JerkProfile::minimumTime({a.position, 1e-300, 0}, b, l);
     ASSERT_TRUE(g);
     ASSERT_NEAR(g->duration(), s->duration(), 1e-11 * s->duration()) << "case " << c;
+  }
+}
+
+/// Integrates jerk j for t (< 0: backwards) from (p, v, a), tracking the largest |v| (also
+/// where a crosses 0).
+void ramp(KinematicState& s, double j, double t, double& vmax) {
+  if (j != 0) {
+    const double tz = -s.acceleration / j;
+    if ((tz > 0 && tz < t) || (tz < 0 && tz > t))
+      vmax = std::max(vmax, std::abs(s.velocity + s.acceleration * tz / 2));
+  }
+  s.position += t * (s.velocity + t * (s.acceleration / 2 + t * j / 6));
+  s.velocity += t * (s.acceleration + t * j / 2);
+  s.acceleration += t * j;
+  vmax = std::max(vmax, std::abs(s.velocity));
+}
+
+TEST(JerkProfile, BangBangProfilesTakeTheirAnalyticMinimumTime) {
+  // Jerk sigma J, -sigma J, sigma J for t1, t2, t3 from rest to a random moving state (or,
+  // backwards, from a random moving state to rest), the velocity and acceleration limits out
+  // of reach. The triple integrator is a normal linear system: from an equilibrium its
+  // reachable sets grow strictly, so an extremal of the maximum principle is the unique
+  // time-optimal control (Hermes & LaSalle), and any two switches are the roots of a quadratic
+  // switching function: t1 + t2 + t3 is the analytic minimum. (From a moving state to a moving
+  // state an extremal need not be optimal.) Includes the shapes whose acceleration keeps one
+  // sign, which the peak-velocity shape alone misses.
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u(-1, 1), m(0, 1);
+  const int n = generalCaseCount() / 5;
+  for (int c = 0; c < n; ++c) {
+    const double J = 1 + 100 * m(rng), sigma = c % 2 == 0 ? 1.0 : -1.0;
+    const double t[3] = {c % 5 == 0 ? 0.0 : 0.5 * m(rng), 0.5 * m(rng),
+                         c % 7 == 0 ? 0.0 : 0.5 * m(rng)};
+    const bool backwards = c % 3 == 0;
+    const KinematicState rest{2 * u(rng), 0, 0};
+    KinematicState s = rest;
+    double vmax = 0, amax = 0;
+    for (int k = 0; k < 3; ++k) {  // backwards: the arcs in reverse order, time reversed
+      const int arc = backwards ? 2 - k : k;
+      ramp(s, (arc == 1 ? -sigma : sigma) * J, backwards ? -t[arc] : t[arc], vmax);
+      amax = std::max(amax, std::abs(s.acceleration));
+    }
+    const KinematicState start = backwards ? s : rest, target = backwards ? rest : s;
+    // Limits strictly above every value the profile and the start's and target's forced
+    // velocities (acceleration brought to zero at full jerk) reach.
+    const double settle =
+        start.velocity + start.acceleration * std::abs(start.acceleration) / (2 * J);
+    const double arrive =
+        target.velocity - target.acceleration * std::abs(target.acceleration) / (2 * J);
+    const ProfileLimits l{1.1 * std::max({vmax, std::abs(settle), std::abs(arrive)}) + 0.1,
+                          1.1 * amax + 0.1, J};
+    const double T = t[0] + t[1] + t[2];
+    auto p = JerkProfile::minimumTime(start, target, l);
+    ASSERT_TRUE(p) << "case " << c << ": " << p.error().message;
+    ASSERT_NEAR(p->duration(), T, 1e-9 * (1 + T))
+        << "case " << c << " sigma " << sigma << " t " << t[0] << " " << t[1] << " " << t[2];
+    expectValid(*p, {start, target, l}, "case " + std::to_string(c));
   }
 }
 

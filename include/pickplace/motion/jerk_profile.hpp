@@ -2,28 +2,28 @@
 // Jerk-limited 1-D profile from any state (position, velocity, acceleration) to any state:
 // at most seven constant-jerk phases. SI units (rad for a joint).
 //
-// Shape (Ezair, Tassa & Shiller, "Planning high order trajectories with general initial and
-// final conditions and asymmetric bounds", IJRR 2014): a minimum-time velocity change from
-// (v0, a0) to a peak velocity (vp, 0), a cruise at vp, and a minimum-time velocity change from
-// (vp, 0) to (v1, a1). Each velocity change is at most three phases (jerk +-j, a hold at +-a_max,
-// jerk -+j). Per Pontryagin's principle a minimum-time profile cruises only at +-v_max, so the
-// candidates are the cruises at +-v_max and every root of distance(vp) = target - start without
-// a cruise (found on a grid through the peak velocities where the shape changes form, refined
-// by regula falsi); the fastest wins. A longer duration T needs a root of
-// distance(vp) + vp (T - time(vp)) = target - start with time(vp) <= T; with non-zero boundary
-// states there may be none ("blocked" durations, as in Ruckig): FeasibleDurations says where
-// the feasible intervals start.
+// Shapes (src/motion/jerk_profile.cpp has the details): the peak-velocity shape of Ezair,
+// Tassa & Shiller (IJRR 2014) -- a minimum-time velocity change from (v0, a0) to a peak
+// velocity (vp, 0), a cruise at vp, one from (vp, 0) to (v1, a1), each at most three phases
+// (jerk +-j, a hold at +-a_max, jerk -+j) -- and the bang-bang shape jerk s j, -s j, s j with
+// holds at +-a_max, wherever its acceleration passes zero, if at all (both boundary
+// accelerations of one sign; a zero in the first or last arc), which the first cannot take.
+// Candidates: the cruises at +-v_max and every root of the distance equation of either
+// family without a cruise; the fastest wins. A longer duration T stretches the first family
+// by its cruise (a root of distance(vp) + vp (T - time(vp)) = target - start); with non-zero
+// boundary states there may be none ("blocked" durations, as in Ruckig): FeasibleDurations
+// says where the feasible intervals start.
 //
 // Limits: |v| <= v_max, |a| <= a_max, |jerk| <= j_max on the whole profile. The start and the
 // target must be within them and must not force the velocity past v_max (a start at v close to
 // v_max still accelerating towards it cannot stop accelerating in time): refused with the
 // reason. Position limits are the caller's: positionRange() gives the exact extremes.
 //
-// Time-optimality: optimal among profiles whose acceleration passes through zero somewhere in
-// [0, T] (always the case when a boundary acceleration is zero, e.g. rest to rest, where the
-// minimum time equals SCurveProfile::minimumTime). With both boundary accelerations non-zero
-// and of the same sign a shorter profile that keeps the acceleration off zero can exist
-// (Ruckig's UDUD profiles); this one is then feasible but not minimal.
+// Time-optimality: rest to rest the minimum time equals SCurveProfile::minimumTime; from rest
+// to any state and from any state to rest the tests check it against the analytic optimum of
+// bang-bang profiles. A bang-bang minimum is an isolated duration for withDuration: longer
+// durations up to the first family's own minimum count as blocked (profiles exist there, this
+// class does not build them), so a synchronised move can end later than it needs to.
 #include <array>
 #include <cstdint>
 #include <utility>
