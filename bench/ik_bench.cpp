@@ -104,6 +104,9 @@ void BM_Ik_Analytic_All(benchmark::State& state, const std::string& robot) {
 }
 BENCHMARK_CAPTURE(BM_Ik_Analytic_All, seed6r, std::string("seed6r"));
 BENCHMARK_CAPTURE(BM_Ik_Analytic_All, puma560, std::string("puma560"));
+// +-360 deg on every joint: 64 combinations of representatives per branch, cut at 32 solutions.
+BENCHMARK_CAPTURE(BM_Ik_Analytic_All, ur5e, std::string("ur5e"));
+BENCHMARK_CAPTURE(BM_Ik_Analytic_All, abb_irb120, std::string("abb_irb120"));
 
 /// The raw closed form: 8 branches, no frames, limits or 2 pi representatives. `path`: what
 /// solve() picks on this processor, the lane kernel for the baseline instruction set (SSE2, as
@@ -139,6 +142,12 @@ BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, baseline_seed6r, std::string("seed6r"
 BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, baseline_puma560, std::string("puma560"),
                   RawPath::BaselineKernel);
 BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, general_seed6r, std::string("seed6r"), RawPath::General);
+// The UR class (one path: analytic_ik_ur.cpp) and the library's spherical-wrist arms.
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, ur5e, std::string("ur5e"), RawPath::Best);
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, ur10e, std::string("ur10e"), RawPath::Best);
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, abb_irb120, std::string("abb_irb120"), RawPath::Best);
+BENCHMARK_CAPTURE(BM_Ik_Analytic_Branches, kuka_kr6_r900, std::string("kuka_kr6_r900"),
+                  RawPath::Best);
 
 /// What the empty IkResult that solveAll starts from costs: its kMaxIkSolutions slots are left
 /// uninitialised until used. The peer: the same slots default-constructed, as a std::array of
@@ -240,6 +249,53 @@ BENCHMARK_CAPTURE(BM_Ik_Numeric, pickplace_loose_ur5, std::string("ur5"), 1)
 BENCHMARK_CAPTURE(BM_Ik_Numeric, kdl_lma_ur5, std::string("ur5"), 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Ik_Numeric, kdl_nrjl_ur5, std::string("ur5"), 3)
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Ik_Numeric, pickplace_ur5e, std::string("ur5e"), 0)
+    ->Unit(benchmark::kMicrosecond);
+
+/// The UR closed form beside its peers in one pass over the same poses, timed per call: the 8
+/// raw UR branches (ur5e), the numeric solver on the same ur5e poses from the same random seeds
+/// (one solution), and the spherical-wrist closed form's 8 raw branches on abb_irb120's poses.
+/// Medians of per-call timings (each includes a clock read of a few tens of ns).
+void BM_Ik_UrSideBySide(benchmark::State& state) {
+  const Problem& ur = problem("ur5e");
+  const Problem& opw = problem("abb_irb120");
+  const AnalyticIk ur_ik = *AnalyticIk::create(ur.model);
+  const AnalyticIk opw_ik = *AnalyticIk::create(opw.model);
+  AnalyticIkSolutions out;
+  std::vector<double> ur_times, numeric_times, opw_times;
+  size_t i = 0, numeric_ok = 0;
+  for (auto _ : state) {
+    const size_t k = i % kPoses;
+    auto t0 = Clock::now();
+    ur_ik.solve(ur.poses[k], ur.seeds[k], out);
+    auto t1 = Clock::now();
+    benchmark::DoNotOptimize(out);
+    ur_times.push_back(microseconds(t0, t1));
+    NumericIkOptions options;
+    options.seed = k + 1;
+    t0 = Clock::now();
+    const NumericIkResult n = solveNumericIk(ur.model, ur.poses[k], ur.seeds[k], options);
+    t1 = Clock::now();
+    benchmark::DoNotOptimize(n);
+    numeric_ok += n.success ? 1 : 0;
+    numeric_times.push_back(microseconds(t0, t1));
+    t0 = Clock::now();
+    opw_ik.solve(opw.poses[k], opw.seeds[k], out);
+    t1 = Clock::now();
+    benchmark::DoNotOptimize(out);
+    opw_times.push_back(microseconds(t0, t1));
+    ++i;
+  }
+  const double u = median(ur_times), nu = median(numeric_times), o = median(opw_times);
+  state.counters["ur_8_branches_us"] = u;
+  state.counters["numeric_1_solution_us"] = nu;
+  state.counters["opw_8_branches_us"] = o;
+  state.counters["numeric_over_ur"] = nu / u;
+  state.counters["ur_over_opw"] = u / o;
+  state.counters["numeric_success"] =
+      static_cast<double>(numeric_ok) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_Ik_UrSideBySide)->Unit(benchmark::kMicrosecond)->Iterations(4096);
 
 /// One pass over the poses with every solver, timed per call: the ratios in one row.
 void BM_Ik_SideBySide(benchmark::State& state, const std::string& robot) {

@@ -1,8 +1,9 @@
-# ur5: Universal Robots UR5, standard DH. No spherical wrist: the analytic solver does not
-# apply, so IK uses the numeric solver. Limits: +-360 deg, 180 deg/s (the manufacturer's
-# joint speed); accelerations and jerks are pickplace defaults.
+# ur5: Universal Robots UR5 (CB3), standard DH. No spherical wrist, but the UR geometry (axes 2,
+# 3, 4 parallel): the UR-class closed form, eight solutions (docs/inverse-kinematics.md).
+# Limits: +-360 deg, 180 deg/s (the manufacturer's joint speed); accelerations and jerks are
+# pickplace defaults (the library's rule, docs/robot-file.md).
 name: ur5
-description: Universal Robots UR5 (no spherical wrist)
+description: Universal Robots UR5 (no spherical wrist: the UR closed form)
 units: {length: m, angle: deg}
 convention: standard
 joints:

@@ -116,6 +116,7 @@ nlohmann::json solvedJson(const IkSolver& solver, const Solved& s, bool all) {
   nlohmann::json j;
   j["robot"] = solver.model().name();
   j["solver"] = s.result.diagnostics.analytic ? "analytic" : "numeric";
+  j["ik_class"] = solver.solverClass();  // "opw", "ur" or "numeric"
   j["solutions"] = nlohmann::json::array();
   j["chosen"] = nullptr;
   int index = 0;
@@ -152,8 +153,8 @@ nlohmann::json solvedJson(const IkSolver& solver, const Solved& s, bool all) {
 
 std::string solvedText(const IkSolver& solver, const Pose& X, const Solved& s, bool all, bool deg) {
   std::string out =
-      fmt::format("robot {} ({} solver), TCP pose in the world:\n", solver.model().name(),
-                  s.result.diagnostics.analytic ? "analytic" : "numeric");
+      fmt::format("robot {} ({} solver: {}), TCP pose in the world:\n", solver.model().name(),
+                  s.result.diagnostics.analytic ? "analytic" : "numeric", solver.solverClass());
   out += formatPose(X);
   size_t inside = 0;
   for (const IkSolution& sol : s.result) inside += sol.within_limits ? 1 : 0;

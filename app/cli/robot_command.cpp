@@ -1,14 +1,21 @@
-// pickplace robot show: the DH table, limits and named poses of a robot.
+// pickplace robot show: the DH table, limits and named poses of a robot; robot list: the
+// built-in robots with their reach and closed form.
 #include <fmt/format.h>
 
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli/cli_util.hpp"
 #include "cli/commands.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
+#include "pickplace/formats/json.hpp"
 #include "pickplace/formats/robot_file.hpp"
+#include "pickplace/kinematics/analytic_ik.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
+#include "pickplace/kinematics/ik.hpp"
 
 namespace pickplace::cli {
 namespace {
@@ -39,6 +46,46 @@ std::string robotText(const RobotModel& model) {
   return out;
 }
 
+/// One built-in robot as `robot list` shows it: the solver class and the wrist centre's reach.
+struct RobotSummary {
+  std::string name;
+  std::string solver;  ///< "opw", "ur" or "numeric"
+  double reach = 0;    ///< m: the wrist centre's farthest distance from axis 1; 0 for numeric
+};
+
+RobotSummary summarise(const std::string& name) {
+  const RobotModel model = loadRobotOrDie(name);
+  RobotSummary s{name, IkSolver(model).solverClass(), 0};
+  if (auto analytic = AnalyticIk::create(model)) s.reach = analytic->wristCentreReach();
+  return s;
+}
+
+void printRobotList(bool json, bool names_only) {
+  std::vector<RobotSummary> robots;
+  for (const auto& name : builtinRobotNames()) robots.push_back(summarise(name));
+  if (names_only) {
+    for (const auto& r : robots) std::cout << r.name << "\n";
+  } else if (json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& r : robots) {
+      nlohmann::json row;
+      row["name"] = r.name;
+      row["ik"] = r.solver;
+      row["wrist_centre_reach_m"] =
+          r.solver == "numeric" ? nlohmann::json() : nlohmann::json(r.reach);
+      j.push_back(std::move(row));
+    }
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "robot               ik        reach[mm]  (the wrist centre's farthest distance "
+                 "from axis 1, limits ignored)\n";
+    for (const auto& r : robots) {
+      const std::string reach = r.solver == "numeric" ? "-" : fmt::format("{:.1f}", r.reach * 1e3);
+      std::cout << fmt::format("{:<19} {:<8} {:>10}\n", r.name, r.solver, reach);
+    }
+  }
+}
+
 }  // namespace
 
 void addRobotCommand(CLI::App& app) {
@@ -61,10 +108,12 @@ void addRobotCommand(CLI::App& app) {
       std::cout << robotText(model);
     }
   });
-  auto* list = robot->add_subcommand("list", "list the built-in robots");
-  list->callback([] {
-    for (const auto& name : builtinRobotNames()) std::cout << name << "\n";
-  });
+  auto* list = robot->add_subcommand(
+      "list", "list the built-in robots: closed form (opw, ur) or numeric IK, reach [mm]");
+  list->add_flag("--json", options->json,
+                 "JSON: [{name, ik, wrist_centre_reach_m}] (reach in m, null for numeric)");
+  list->add_flag("--names", options->list, "the names only, one a line");
+  list->callback([options] { printRobotList(options->json, options->list); });
 }
 
 }  // namespace pickplace::cli

@@ -10,6 +10,7 @@
 #include "kinematics/analytic_ik_general.hpp"
 #include "kinematics/analytic_ik_geometry.hpp"
 #include "kinematics/analytic_ik_lanes.hpp"
+#include "kinematics/analytic_ik_ur.hpp"
 
 namespace pickplace {
 namespace {
@@ -38,6 +39,10 @@ bool solveRegular(const AnalyticIkGeometry& g, detail::IkLaneKernel kernel, cons
 
 }  // namespace
 
+const char* analyticIkClassName(AnalyticIkClass ik_class) {
+  return ik_class == AnalyticIkClass::UrWrist ? "ur" : "opw";
+}
+
 int branchIndex(const Branch& branch) {
   return (branch.shoulder == Shoulder::Back ? 4 : 0) + (branch.elbow == Elbow::Down ? 2 : 0) +
          (branch.wrist == Wrist::Flip ? 1 : 0);
@@ -49,6 +54,20 @@ AnalyticIk::AnalyticIk(std::shared_ptr<const AnalyticIkGeometry> geometry)
 Result<AnalyticIk> AnalyticIk::create(const RobotModel& model) {
   PICKPLACE_TRY(AnalyticIkGeometry g, readAnalyticIkGeometry(model));
   return AnalyticIk(std::make_shared<const AnalyticIkGeometry>(std::move(g)));
+}
+
+AnalyticIkClass AnalyticIk::ikClass() const {
+  return geometry_->ik_class;
+}
+
+double AnalyticIk::wristCentreReach() const {
+  const AnalyticIkGeometry& g = *geometry_;
+  // The planar arm turns freely about axis 2: the farthest the wrist centre gets along f is the
+  // shoulder's own distance plus the stretched arm (plus, for the UR class, axis 4 to the
+  // wrist centre); across the arm plane it keeps the shoulder offset.
+  double arm = g.upper_arm + g.forearm;
+  if (g.ik_class == AnalyticIkClass::UrWrist) arm += std::hypot(g.ur.c_x, g.ur.c_y);
+  return std::hypot(std::abs(g.shoulder_x) + arm, g.beta);
 }
 
 void AnalyticIk::solve(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out,
@@ -96,11 +115,30 @@ void solutionsToLanes(const AnalyticIkSolutions& solutions, AnalyticIkLanes& out
 }
 
 bool solveLanes(const AnalyticIkGeometry& g, const Pose& X_BF, AnalyticIkLanes& out) {
+  if (g.ik_class == AnalyticIkClass::UrWrist) {
+    return g.ur.lane_kernel != nullptr && g.ur.lane_kernel(g, X_BF, out);
+  }
   return g.lane_kernel != nullptr && solveRegular(g, g.lane_kernel, X_BF, out);
 }
 
 void solveWith(detail::IkLaneKernel kernel, const AnalyticIkGeometry& g, const Pose& X_BF,
                const JointVector& reference, AnalyticIkSolutions& out, int only_branch) {
+  if (g.ik_class == AnalyticIkClass::UrWrist) {
+    // kernel: the spherical wrist's; the UR class has its own (nullptr: solveUr only).
+    AnalyticIkLanes lanes;
+    if (kernel != nullptr && g.ur.lane_kernel != nullptr && g.ur.lane_kernel(g, X_BF, lanes)) {
+      if (only_branch >= 0 && only_branch < kIkBranches) {
+        const int arm = only_branch / 2;
+        lanes.valid &= 1 << arm | 1 << (4 + arm);
+      }
+      if (lanes.valid != 0) {
+        lanesToSolutions(lanes, out);
+        return;
+      }
+    }
+    solveUr(g, X_BF, reference, out, only_branch);
+    return;
+  }
   AnalyticIkLanes lanes;
   if (kernel != nullptr && g.zxz_wrist && solveRegular(g, kernel, X_BF, lanes)) {
     // One branch wanted: the lanes solve all four arm solutions at the cost of about one, so

@@ -1,7 +1,8 @@
 // The geometry of the closed form read from the model at q = 0, in four steps: the joint axes
 // as lines, the class conditions (axis 1 perpendicular to the parallel axes 2 and 3, a
 // spherical wrist), the planar arm of joints 2 and 3, and the wrist (with its ZXZ fast path
-// where the wrist axes are perpendicular). The first condition that fails is the error.
+// where the wrist axes are perpendicular). An arm without a spherical wrist may be of the UR
+// class (analytic_ik_ur.cpp). The first condition that fails is the error.
 #include "kinematics/analytic_ik_geometry.hpp"
 
 #include <fmt/format.h>
@@ -11,21 +12,11 @@
 #include <cmath>
 
 #include "kinematics/analytic_ik_lanes.hpp"
+#include "kinematics/analytic_ik_ur.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 
 namespace pickplace {
-namespace {
-
-/// Every joint axis at q = 0 in the base frame (joint i turns about axis i), and the tolerances
-/// of the class conditions for an arm of this size.
-struct AxesAtZero {
-  std::array<Vector3, kDof> p, w;  ///< a point on each axis and its direction
-  Vector3 x1;                      ///< frame 1's x axis: the shoulder's front
-  Pose flange;                     ///< X_BF at q = 0
-  double tol_angle = 1e-9;         ///< |sin| or |cos| of an angle [-]
-  double tol_length = 1e-9;        ///< m, relative to the arm's size
-};
 
 AxesAtZero axesAtZero(const RobotModel& model) {
   std::array<Pose, kDof + 1> X;
@@ -48,12 +39,6 @@ AxesAtZero axesAtZero(const RobotModel& model) {
   return axes;
 }
 
-/// The angle [deg] whose sine is |s|, for the messages.
-double degreesOfSine(double s) {
-  return std::asin(std::min(1.0, std::abs(s))) * kRadToDeg;
-}
-
-/// Axis 1 perpendicular to axis 2, axes 2 and 3 parallel.
 Result<void> checkArmAxes(const AxesAtZero& a) {
   const auto& w = a.w;
   if (std::abs(w[0].dot(w[1])) > a.tol_angle) {
@@ -66,6 +51,8 @@ Result<void> checkArmAxes(const AxesAtZero& a) {
   }
   return {};
 }
+
+namespace {
 
 /// Spherical wrist: axes 4 and 5 intersect, axis 6 passes through that point, the wrist
 /// centre (returned).
@@ -92,8 +79,14 @@ Result<Vector3> sphericalWristCentre(const AxesAtZero& a) {
   return c0;
 }
 
-/// Joint 1 and the planar arm of joints 2 and 3 up to the wrist centre c0.
-Result<void> readArm(const AxesAtZero& a, const Vector3& c0, AnalyticIkGeometry& g) {
+}  // namespace
+
+double degreesOfSine(double s) {
+  return std::asin(std::min(1.0, std::abs(s))) * kRadToDeg;
+}
+
+Result<void> readArm(const AxesAtZero& a, const Vector3& c0, const Vector3& forearm_end,
+                     AnalyticIkGeometry& g) {
   const auto& p = a.p;
   const auto& w = a.w;
   g.z1 = w[0];
@@ -110,17 +103,19 @@ Result<void> readArm(const AxesAtZero& a, const Vector3& c0, AnalyticIkGeometry&
   };
   planar(p[1] - g.o1, g.shoulder_x, g.shoulder_y);
   planar(p[2] - p[1], g.a_x, g.a_y);
-  planar(c0 - p[2], g.b_x, g.b_y);
+  planar(forearm_end - p[2], g.b_x, g.b_y);
   g.upper_arm = std::hypot(g.a_x, g.a_y);
   g.forearm = std::hypot(g.b_x, g.b_y);
   if (g.upper_arm < a.tol_length) return fail("axes 2 and 3 coincide: no upper arm");
-  if (g.forearm < a.tol_length) return fail("the wrist centre lies on axis 3: no forearm");
+  if (g.forearm < a.tol_length) return fail("the forearm ends on axis 3: no forearm");
   const double ab = g.upper_arm * g.forearm;
   g.cos_psi = (g.a_x * g.b_x + g.a_y * g.b_y) / ab;
   g.sin_psi = (g.a_x * g.b_y - g.a_y * g.b_x) / ab;
   g.psi = std::atan2(g.sin_psi, g.cos_psi);
   return {};
 }
+
+namespace {
 
 /// Joints 4, 5 and 6 about the wrist centre c0, and the flange around them.
 Result<void> readWrist(const AxesAtZero& a, const Vector3& c0, AnalyticIkGeometry& g) {
@@ -172,9 +167,16 @@ void readZxzWrist(AnalyticIkGeometry& g) {
 Result<AnalyticIkGeometry> readAnalyticIkGeometry(const RobotModel& model) {
   const AxesAtZero axes = axesAtZero(model);
   PICKPLACE_CHECK(checkArmAxes(axes));
-  PICKPLACE_TRY(const Vector3 c0, sphericalWristCentre(axes));
+  const auto spherical = sphericalWristCentre(axes);
+  if (!spherical) {
+    auto ur = readUrGeometry(axes);
+    if (ur) return ur;
+    return fail(
+        fmt::format("{}; nor of the UR class: {}", spherical.error().message, ur.error().message));
+  }
+  const Vector3 c0 = *spherical;
   AnalyticIkGeometry g;
-  PICKPLACE_CHECK(readArm(axes, c0, g));
+  PICKPLACE_CHECK(readArm(axes, c0, c0, g));
   PICKPLACE_CHECK(readWrist(axes, c0, g));
   readZxzWrist(g);
   return g;

@@ -1,6 +1,8 @@
 #pragma once
 // What the closed form needs to know about an arm of its class, read once from the model at
 // q = 0 (analytic_ik_geometry.cpp), and the lane kernel this processor solves it with.
+#include <array>
+
 #include "pickplace/core/error.hpp"
 #include "pickplace/core/types.hpp"
 #include "pickplace/kinematics/analytic_ik.hpp"
@@ -16,8 +18,27 @@ struct IkLaneInput;
 using IkLaneKernel = bool (*)(const AnalyticIkGeometry&, const IkLaneInput&, AnalyticIkLanes&);
 }  // namespace detail
 
-/// Geometry of the class, in the base frame at q = 0 (all unit vectors; lengths in m).
+struct AnalyticIkGeometry;
+
+/// The UR class's wrist (analytic_ik_ur.cpp): axis 4 parallel to axes 2 and 3, axis 5
+/// perpendicular to it, axis 6 perpendicular to axis 5 and meeting it in the wrist centre c0.
+struct UrWristGeometry {
+  /// R_home^T [w6, w5, w6 x w5]: with Zt, P = Zt R_BF H gives axis 6 (column 0) and the two
+  /// directions about it (columns 1, 2) in Z = [u, f, z1].
+  Rotation H;
+  double w5_f = 0, w5_z = 0;  ///< axis 5 at q = 0 in the arm plane (along f and z1)
+  double c_x = 0, c_y = 0;    ///< axis 4 -> wrist centre in the arm plane at q = 0 [m]
+  double s4 = 1;              ///< +1 when axis 4 points the way of axis 2, -1 when opposite
+  /// The lane kernel for regular poses on this processor (analytic_ik_ur.hpp), nullptr where no
+  /// vector code is built.
+  bool (*lane_kernel)(const AnalyticIkGeometry&, const Pose&, AnalyticIkLanes&) = nullptr;
+};
+
+/// Geometry of the class, in the base frame at q = 0 (all unit vectors; lengths in m). The UR
+/// class shares the arm (joint 1 and the planar arm of joints 2 and 3, whose forearm then ends
+/// on axis 4, not at the wrist centre) and psi5, noflip_sign; its wrist is `ur`.
 struct AnalyticIkGeometry {
+  AnalyticIkClass ik_class = AnalyticIkClass::SphericalWrist;
   Vector3 z1, o1;           ///< axis 1: direction and a point
   Vector3 u;                ///< direction of axis 2 (axis 3 is parallel: sign s3)
   double s3 = 1;            ///< +1 when axis 3 points the way of axis 2, -1 when opposite
@@ -54,7 +75,30 @@ struct AnalyticIkGeometry {
   /// Not geometry: the kernel that solves a regular pose of this arm in lanes on this
   /// processor (the AVX2 one where it has AVX2 and FMA); nullptr without a ZXZ wrist.
   detail::IkLaneKernel lane_kernel = nullptr;
+
+  UrWristGeometry ur;  ///< the UR class only
 };
+
+/// Every joint axis at q = 0 in the base frame (joint i turns about axis i), and the tolerances
+/// of the class conditions for an arm of this size.
+struct AxesAtZero {
+  std::array<Vector3, kDof> p, w;  ///< a point on each axis and its direction
+  Vector3 x1;                      ///< frame 1's x axis: the shoulder's front
+  Pose flange;                     ///< X_BF at q = 0
+  double tol_angle = 1e-9;         ///< |sin| or |cos| of an angle [-]
+  double tol_length = 1e-9;        ///< m, relative to the arm's size
+};
+AxesAtZero axesAtZero(const RobotModel& model);
+
+/// Joint 1 and the planar arm of joints 2 and 3 from axis 2 to `forearm_end` (the wrist centre
+/// c0 of a spherical wrist; a point of axis 4 for the UR class), with c0 the point whose
+/// distance along axis 2 from axis 1 is the shoulder offset.
+Result<void> readArm(const AxesAtZero& a, const Vector3& c0, const Vector3& forearm_end,
+                     AnalyticIkGeometry& g);
+/// Axis 1 perpendicular to axis 2, axes 2 and 3 parallel: the arm of both classes.
+Result<void> checkArmAxes(const AxesAtZero& a);
+/// The angle [deg] whose sine is |s|, for the messages.
+double degreesOfSine(double s);
 
 /// The geometry of a model of the class, or an error naming the first condition that fails.
 Result<AnalyticIkGeometry> readAnalyticIkGeometry(const RobotModel& model);

@@ -14,6 +14,7 @@
 
 #include "kinematics/analytic_ik_general.hpp"
 #include "kinematics/analytic_ik_lanes.hpp"
+#include "kinematics/analytic_ik_ur.hpp"
 #include "kinematics/joint_representatives.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/analytic_ik.hpp"
@@ -209,7 +210,11 @@ struct IkSolver::Impl {
     const AnalyticIkGeometry& g = analytic->geometry();
     if (solveLanes(g, X_BF, lanes)) return true;
     AnalyticIkSolutions raw;
-    solveGeneral(g, X_BF, reference, raw);
+    if (g.ik_class == AnalyticIkClass::UrWrist) {
+      solveUr(g, X_BF, reference, raw);
+    } else {
+      solveGeneral(g, X_BF, reference, raw);
+    }
     if (raw.valid_count == 0) {
       out.failure = raw.failure;
       out.reach_bound = raw.reach_bound;
@@ -297,6 +302,9 @@ IkSolver::~IkSolver() = default;
 
 bool IkSolver::isAnalytic() const {
   return impl_->analytic.has_value();
+}
+const char* IkSolver::solverClass() const {
+  return impl_->analytic ? analyticIkClassName(impl_->analytic->ikClass()) : "numeric";
 }
 const std::string& IkSolver::whyNotAnalytic() const {
   return impl_->why_not;

@@ -91,18 +91,54 @@ check "the table has branch labels, limit flags and the chosen mark" bash -c "
   grep -q 'front/up/noflip' '$WORK/table.txt' && grep -q ' ok ' '$WORK/table.txt' &&
   grep -q 'q1 .. q6 \[deg\]' '$WORK/table.txt' && grep -qE '^[0-9]+ solutions, [0-9]+ within the joint limits' '$WORK/table.txt'"
 
-# ur5: no spherical wrist, the numeric solver answers.
+# ur5: no spherical wrist, the UR-class closed form: all eight branches, labelled.
 M="$("$PICKPLACE" fk --robot ur5 --json 0.3 -1.2 1.4 -0.8 1.1 0.4 | python3 -c \
   'import json,sys; print(" ".join(repr(v) for r in json.load(sys.stdin)["matrix"] for v in r))')"
-"$PICKPLACE" ik --robot ur5 --json --matrix "$M" --near 0.32,-1.18,1.43,-0.79,1.08,0.41 >"$WORK/ur5.json"
-check "ur5 goes to the numeric solver" python3 -c '
+"$PICKPLACE" ik --robot ur5 --json --all --matrix "$M" --near 0.32,-1.18,1.43,-0.79,1.08,0.41 >"$WORK/ur5.json"
+check "ur5 gets the UR closed form: eight branches, q among them" python3 -c '
 import json, sys
 d = json.load(open(sys.argv[1]))
-assert d["solver"] == "numeric" and d["solutions"][0]["branch"] == "numeric", d
+assert d["solver"] == "analytic" and d["ik_class"] == "ur", d
+assert len({s["branch"] for s in d["solutions"]}) == 8, d
+assert min(max(abs(a - b) for a, b in zip(s["q"], [0.3, -1.2, 1.4, -0.8, 1.1, 0.4]))
+           for s in d["solutions"]) < 1e-9
+assert d["solutions"][d["chosen"]]["within_limits"]' "$WORK/ur5.json"
+"$PICKPLACE" ik --robot ur5 --json --matrix "$M" --near 0.3,-1.2,1.4,-0.8,1.1,0.4 --branch back/down/flip >"$WORK/ur5b.json"
+check "ur5: --branch picks one of them" python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1])); assert d["solutions"][d["chosen"]]["branch"] == "back/down/flip", d' \
+  "$WORK/ur5b.json"
+
+# An arm of neither class (ur5 with axis 4 tilted by 5 deg): the numeric solver answers.
+sed 's/^  - {name: elbow,         d: 0,        a: -0.39225, alpha:   0,/  - {name: elbow,         d: 0,        a: -0.39225, alpha:   5,/' \
+  "$SOURCE_DIR/robots/ur5.yaml" >"$WORK/tilted.yaml"
+check "the tilted arm file differs from ur5" bash -c "! cmp -s '$SOURCE_DIR/robots/ur5.yaml' '$WORK/tilted.yaml'"
+M="$("$PICKPLACE" fk --robot "$WORK/tilted.yaml" --json 0.3 -1.2 1.4 -0.8 1.1 0.4 | python3 -c \
+  'import json,sys; print(" ".join(repr(v) for r in json.load(sys.stdin)["matrix"] for v in r))')"
+"$PICKPLACE" ik --robot "$WORK/tilted.yaml" --json --matrix "$M" --near 0.32,-1.18,1.43,-0.79,1.08,0.41 >"$WORK/tilted.json"
+check "an arm of neither class goes to the numeric solver" python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["solver"] == "numeric" and d["ik_class"] == "numeric" and d["solutions"][0]["branch"] == "numeric", d
 assert max(abs(a - b) for a, b in zip(d["solutions"][0]["q"], [0.3, -1.2, 1.4, -0.8, 1.1, 0.4])) < 1e-6
-assert d["position_error_m"] < 1e-9 and d["iterations"] >= 1' "$WORK/ur5.json"
-expect_fail "--branch on ur5 is refused" "no analytic solver" \
-  "$PICKPLACE" ik --robot ur5 --matrix "$M" --branch front/up/noflip
+assert d["position_error_m"] < 1e-9 and d["iterations"] >= 1' "$WORK/tilted.json"
+expect_fail "--branch on a numeric arm is refused" "no analytic solver" \
+  "$PICKPLACE" ik --robot "$WORK/tilted.yaml" --matrix "$M" --branch front/up/noflip
+
+# robot list: every built-in with its closed form and reach; --names the names alone.
+"$PICKPLACE" robot list >"$WORK/list.txt"
+check "robot list shows the library with classes and reach" bash -c "
+  grep -qE '^ur5e +ur +[0-9]+\.[0-9] *$' '$WORK/list.txt' &&
+  grep -qE '^kuka_kr6_r900 +opw +901\.5 *$' '$WORK/list.txt' &&
+  grep -qE '^abb_irb120 +opw +580\.0 *$' '$WORK/list.txt' && grep -q 'reach\[mm\]' '$WORK/list.txt'"
+check "robot list --names: one name a line" bash -c "
+  test \"\$('$PICKPLACE' robot list --names | wc -l)\" -eq 11 && '$PICKPLACE' robot list --names | grep -qx staubli_tx2_60"
+check "robot list --json" python3 -c '
+import json, subprocess, sys
+d = json.loads(subprocess.check_output([sys.argv[1], "robot", "list", "--json"]))
+byname = {r["name"]: r for r in d}
+assert byname["ur10e"]["ik"] == "ur" and byname["fanuc_lrmate200id"]["ik"] == "opw", d
+assert abs(byname["kuka_kr6_r900"]["wrist_centre_reach_m"] - 0.9015) < 5e-4, d' "$PICKPLACE"
 
 # Failures: unreachable exits 1 and says by how much; bad input exits 2.
 set +e

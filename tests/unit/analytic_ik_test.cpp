@@ -51,10 +51,10 @@ TEST(AnalyticIk, ClassDetection) {
   // Both have perpendicular wrists: the ZXZ fast path.
   EXPECT_TRUE(AnalyticIk::create(robot("seed6r"))->geometry().zxz_wrist);
   EXPECT_TRUE(AnalyticIk::create(robot("puma560"))->geometry().zxz_wrist);
+  // ur5 has no spherical wrist: the UR class (ur_ik_test.cpp), not this one.
   const IkSolver ur5(robot("ur5"));
-  EXPECT_FALSE(ur5.isAnalytic());
-  EXPECT_NE(ur5.whyNotAnalytic().find("no spherical wrist"), std::string::npos)
-      << ur5.whyNotAnalytic();
+  EXPECT_TRUE(ur5.isAnalytic()) << ur5.whyNotAnalytic();
+  EXPECT_EQ(AnalyticIk::create(robot("ur5"))->ikClass(), AnalyticIkClass::UrWrist);
   // Tilt axis 3: not of the class any more, and the message says so.
   RobotSpec spec = robot("seed6r").spec();
   spec.joints[2].dh.alpha = 0.2;

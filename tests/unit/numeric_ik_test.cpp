@@ -1,5 +1,6 @@
 // The numeric IK: success rate and accuracy from random seeds, limits, position-only mode, the
-// fallback through IkSolver for arms outside the analytic class (ur5), and its failures.
+// fallback through IkSolver (ur5 with IkOptions::force_numeric, the UR closed form's peer; an arm
+// outside every closed-form class), and its failures.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -115,9 +116,15 @@ TEST(NumericIk, ProjectToLimitsWrapsThenClamps) {
   EXPECT_TRUE(model.withinLimits(p));
 }
 
-TEST(NumericIk, IkSolverFallsBackForUr5) {
+/// ur5 has the UR closed form now: the numeric solver through IkSolver on request.
+IkSolver numericSolver(const RobotModel& model, IkOptions options = {}) {
+  options.force_numeric = true;
+  return IkSolver(model, options);
+}
+
+TEST(NumericIk, IkSolverNumericForUr5) {
   const RobotModel model = robot("ur5");
-  const IkSolver solver(model);
+  const IkSolver solver = numericSolver(model);
   ASSERT_FALSE(solver.isAnalytic());
   std::mt19937_64 rng(16);
   for (int n = 0; n < 50; ++n) {
@@ -144,7 +151,7 @@ TEST(NumericIk, IkSolverCollectsDistinctSolutions) {
   IkOptions options;
   options.numeric_solutions = 8;
   options.max_restarts = 200;
-  const IkSolver solver(model, options);
+  const IkSolver solver = numericSolver(model, options);
   JointVector q;
   q << 0.3, -1.2, 1.4, -0.8, 1.1, 0.4;
   const Pose X = forwardKinematics(model, q);
@@ -168,7 +175,7 @@ TEST(NumericIk, IkSolverCollectsDistinctSolutions) {
 }
 
 TEST(NumericIk, IkSolverFailuresExplainThemselves) {
-  const IkSolver solver(robot("ur5"));
+  const IkSolver solver = numericSolver(robot("ur5"));
   Pose X = Pose::Identity();
   X.translation() = Vector3(2.0, 0, 0);
   IkResult r = solver.solveAll(X, JointVector::Zero());

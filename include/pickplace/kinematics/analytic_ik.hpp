@@ -1,7 +1,11 @@
 #pragma once
-// The closed-form solver for arms of the class of seed6r and puma560: six revolute joints, axis 1
-// perpendicular to the parallel axes 2 and 3, a spherical wrist (axes 4, 5, 6 meet in one point),
-// with any shoulder offset, elbow offset, joint offsets and joint signs.
+// The closed-form solver for two classes of arms, each with any shoulder offset, elbow offset,
+// joint offsets and joint signs (docs/inverse-kinematics.md):
+// - the class of seed6r, puma560 and most industrial arms (ABB, KUKA, Fanuc, Staubli): six
+//   revolute joints, axis 1 perpendicular to the parallel axes 2 and 3, a spherical wrist (axes
+//   4, 5, 6 meet in one point) -- the "ortho-parallel basis and spherical wrist" (OPW) class;
+// - the class of the Universal Robots arms: axis 1 perpendicular to the parallel axes 2, 3 and
+//   4, axis 5 perpendicular to axis 4, axis 6 perpendicular to axis 5 and meeting it.
 //
 // The geometry is read from the model at q = 0 (product of exponentials): every joint axis as a
 // line in the base frame, the wrist centre and the flange. Nothing in the robot file says that a
@@ -12,6 +16,7 @@
 // code wants. How the solver works inside (the geometry it reads, the general path, the vector
 // lanes) is private to the library: src/kinematics/analytic_ik_*.hpp.
 #include <array>
+#include <cstdint>
 #include <memory>
 
 #include "pickplace/core/error.hpp"
@@ -20,6 +25,14 @@
 #include "pickplace/robot/robot_model.hpp"
 
 namespace pickplace {
+
+/// Which closed form an arm gets.
+enum class AnalyticIkClass : std::uint8_t {
+  SphericalWrist,  ///< axis 1 _|_ axes 2 || 3, axes 4, 5, 6 meet in the wrist centre ("opw")
+  UrWrist,         ///< axis 1 _|_ axes 2 || 3 || 4, axis 5 _|_ 4, axis 6 _|_ 5 meeting it ("ur")
+};
+/// "opw" or "ur": the name `pickplace robot list` and `ik --json` print.
+const char* analyticIkClassName(AnalyticIkClass ik_class);
 
 /// The 8 branches in their fixed order: index = 4 shoulder + 2 elbow + wrist.
 inline constexpr int kIkBranches = 8;
@@ -57,6 +70,11 @@ class AnalyticIk {
   /// the work.
   void solve(const Pose& X_BF, const JointVector& reference, AnalyticIkSolutions& out,
              int only_branch = -1) const;
+
+  AnalyticIkClass ikClass() const;
+  /// The largest distance of the wrist centre (spherical wrist: where axes 4, 5, 6 meet; UR
+  /// class: where axes 5 and 6 meet) from axis 1 over all joint angles, limits ignored [m].
+  double wristCentreReach() const;
 
   /// For the library's own solvers and its tests; copies of a solver share it (it is immutable).
   const AnalyticIkGeometry& geometry() const { return *geometry_; }

@@ -1,14 +1,17 @@
 #pragma once
 // Inverse kinematics, the one entry point for the rest of the library: the analytic solver when
-// the model is of its class (six revolute joints, axis 1 perpendicular to the parallel axes 2 and
-// 3, a spherical wrist), the numeric solver otherwise. Solves for the TCP pose in the world.
+// the model is of one of its classes (six revolute joints, axis 1 perpendicular to the parallel
+// axes 2 and 3, and a spherical wrist or the UR wrist: analytic_ik.hpp), the numeric solver
+// otherwise. Solves for the TCP pose in the world.
 //
 // Branch naming (docs/inverse-kinematics.md): shoulder front|back (the wrist centre in front of
 // or behind axis 1, in the arm's own x direction at q1: frame 1's x axis), elbow up|down (the
 // elbow above or below the shoulder-wrist line, seen from the side the arm reaches to), wrist
 // noflip|flip (which side of the wrist singularity q5 lies on; noflip is the side of the model's
 // zero, or q5 > 0 when q5 = 0 is itself singular). Label text: "front/up/noflip". Solutions of
-// the numeric solver have no branch: their label is "numeric".
+// the numeric solver have no branch: their label is "numeric". The UR class's shoulder
+// left/right, elbow up/down and wrist up/down are front/back, up/down and noflip/flip by the
+// same rules (docs/inverse-kinematics.md gives the mapping).
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -145,6 +148,9 @@ class IkSolver {
   ~IkSolver();
 
   bool isAnalytic() const;
+  /// Which solver: "opw" (the spherical-wrist closed form), "ur" (the UR-class closed form) or
+  /// "numeric" (analytic_ik.hpp).
+  const char* solverClass() const;
   /// Empty when analytic; otherwise which condition of the analytic class fails.
   const std::string& whyNotAnalytic() const;
   const RobotModel& model() const;
