@@ -3,7 +3,7 @@
 # Limits: +-360 deg, 180 deg/s (the manufacturer's joint speed); accelerations and jerks are
 # pickplace defaults (the library's rule, docs/robot-file.md).
 name: ur5
-description: Universal Robots UR5 (no spherical wrist: the UR closed form)
+description: Universal Robots UR5 (CB3; no spherical wrist, the UR closed form)
 units: {length: m, angle: deg}
 convention: standard
 joints:

@@ -12,6 +12,7 @@
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 #include <array>
+#include <cmath>
 
 #include "core/atan2.hpp"
 #include "core/cpu_features.hpp"
@@ -148,7 +149,9 @@ UrLaneInput laneInput(const AnalyticIkGeometry& g, const Pose& X_BF, bool& regul
   in.alpha2 = g.f.dot(r);
   in.h = g.z1.dot(r);
   const double rho2 = in.alpha1 * in.alpha1 + in.alpha2 * in.alpha2;
-  const double S2 = rho2 - g.beta * g.beta;
+  // As locateWristCentre: (rho - b)(rho + b) keeps the digits next to the shoulder singularity.
+  const double rho = std::sqrt(rho2), b = std::abs(g.beta);
+  const double S2 = (rho - b) * (rho + b);
   regular = rho2 >= kShoulderSingularTolerance * kShoulderSingularTolerance && S2 >= 0;
   in.S = regular ? std::sqrt(S2) : 0.0;
   in.inv_rho2 = regular ? 1 / rho2 : 0.0;

@@ -125,6 +125,28 @@ std::vector<DataSheetArm> dataSheetArms() {
                    {z, {0, 0.02, 0.975}}},
                   poseAt({0, 0.02, 1.045}, Rotation::Identity()),
                   0});
+  // Universal Robots, from UR's DH table: stretched out along -x at zero; axis 1 about +z,
+  // axes 2, 3, 4 and 6 about -y, axis 5 about -z; tool z along -y, tool y up.
+  const auto ur = [&](const char* name, double d1, double a2, double a3, double d4, double d5,
+                      double d6) {
+    const double x3 = a2 + a3;
+    Rotation R;
+    R << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+    return DataSheetArm{name,
+                        "ur",
+                        {{z, {0, 0, 0}},
+                         {-y, {0, 0, d1}},
+                         {-y, {a2, 0, d1}},
+                         {-y, {x3, 0, d1}},
+                         {-z, {x3, -d4, d1}},
+                         {-y, {x3, -d4, d1 - d5}}},
+                        poseAt({x3, -(d4 + d6), d1 - d5}, R),
+                        0};
+  };
+  arms.push_back(ur("ur5", 0.089159, -0.425, -0.39225, 0.10915, 0.09465, 0.0823));
+  arms.push_back(ur("ur3e", 0.15185, -0.24355, -0.2132, 0.13105, 0.08535, 0.0921));
+  arms.push_back(ur("ur5e", 0.1625, -0.425, -0.3922, 0.1333, 0.0997, 0.0996));
+  arms.push_back(ur("ur10e", 0.1807, -0.6127, -0.57155, 0.17415, 0.11985, 0.11655));
   return arms;
 }
 

@@ -7,8 +7,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <utility>
 
 #include "kinematics/analytic_ik_geometry.hpp"
+#include "kinematics/analytic_ik_lanes.hpp"
 #include "kinematics/analytic_ik_ur.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
@@ -122,7 +124,7 @@ TEST(UrIk, ClassDetectedFromTheGeometry) {
       << tilted.whyNotAnalytic();
   // Axis 6 moved off axis 5 (an offset along x of the last row): axes 5 and 6 do not meet.
   spec = robot("ur5").spec();
-  spec.joints[5].dh.a = 0.01;
+  spec.joints[4].dh.a = 0.01;  // frame 5, and so axis 6, moved along the common normal
   const IkSolver offset(*RobotModel::create(spec));
   EXPECT_FALSE(offset.isAnalytic());
   EXPECT_NE(offset.whyNotAnalytic().find("axes 5 and 6 do not meet (10 mm apart)"),
@@ -185,7 +187,8 @@ TEST(UrIk, RoundTripsWithBaseAndToolFrames) {
   }
 }
 
-/// Every solution the numeric solver finds from random seeds is one of the eight.
+/// Every solution the numeric solver finds from random seeds is one of the eight, and it finds
+/// the eight.
 TEST(UrIk, NumericSolutionsAreAmongTheEight) {
   for (const char* name : {"ur5e", "ur10e"}) {
     const RobotModel model = robot(name);
@@ -195,7 +198,7 @@ TEST(UrIk, NumericSolutionsAreAmongTheEight) {
     options.numeric_solutions = 16;
     options.max_restarts = 60;
     std::mt19937_64 rng(21);
-    int numeric_found = 0;
+    int numeric_found = 0, closed_form = 0, closed_form_found = 0;
     for (int n = 0; n < test::caseCount(600); ++n) {
       const JointVector q = test::randomConfiguration(model, rng);
       const Pose X = forwardKinematics(model, q);
@@ -211,8 +214,23 @@ TEST(UrIk, NumericSolutionsAreAmongTheEight) {
         EXPECT_LT(distanceToRaw(raw, s.q), tol)
             << name << " case " << n << ": numeric " << s.q.transpose();
       }
+      // And the other way: which of the eight the numeric solver found (modulo 2 pi).
+      for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
+        if (!raw.valid[b]) continue;
+        ++closed_form;
+        for (const IkSolution& s : found) {
+          if (jointGap(s.q, raw.solutions[b].q) < 1e-6) {
+            ++closed_form_found;
+            break;
+          }
+        }
+      }
     }
     EXPECT_GT(numeric_found, 4 * test::caseCount(600)) << name;
+    // The two solution sets agree: from enough seeds the numeric solver finds the closed
+    // form's solutions (all but those its restarts miss).
+    EXPECT_GT(closed_form_found, 0.9 * closed_form)
+        << name << ": " << closed_form_found << " of " << closed_form;
   }
 }
 
@@ -251,9 +269,11 @@ TEST(UrIk, BranchLabelsMatchTheGeometry) {
         const Eigen::Vector2d B = plane(F.axis_point[2]);
         const Eigen::Vector2d C = plane(F.axis_point[3]);
         const Eigen::Vector2d AC = C - A, AB = B - A;
-        if (std::abs(AC.x()) > 0.3 * AC.norm() && s.singularity.elbow > 1e-2) {
+        // Seen from the side the shoulder reaches to; only where axis 4 lies on that side too.
+        const double reach = s.branch.shoulder == Shoulder::Front ? 1.0 : -1.0;
+        if (AC.x() * reach > 0.3 * AC.norm() && s.singularity.elbow > 1e-2) {
           const double cross = AC.x() * AB.y() - AC.y() * AB.x();
-          const bool above = cross * (AC.x() > 0 ? 1 : -1) > 0;
+          const bool above = cross * reach > 0;
           EXPECT_EQ(s.branch.elbow, above ? Elbow::Up : Elbow::Down)
               << name << " " << branchLabel(s.branch) << " q " << s.q.transpose();
           ++checked_elbow;
@@ -456,7 +476,7 @@ TEST(UrIk, JointLimitsAndRepresentatives) {
   EXPECT_EQ(limited.diagnostics.limit_joint, 0);
   EXPECT_EQ(limited.errorKind(), ErrorKind::Limit);
   // solveBranch follows a label.
-  const auto branch = solver.solveBranch(forwardKinematics(model, q), all.solutions[0].branch, q);
+  const auto branch = solver.solveBranch(forwardKinematics(model, q), nearest->branch, q);
   ASSERT_TRUE(branch);
   EXPECT_LT((branch->q - q).cwiseAbs().maxCoeff(), 1e-9);
 }
@@ -477,6 +497,54 @@ TEST(UrIk, OneBranchIsTheSameAsAll) {
       if (!all.valid[static_cast<size_t>(b)]) continue;
       EXPECT_EQ(one.solutions[static_cast<size_t>(b)].q, all.solutions[static_cast<size_t>(b)].q);
     }
+  }
+}
+
+/// The lane kernels (baseline and this processor's) against the scalar path, branch by branch,
+/// on random poses and on poses pushed in or out so that some branches are out of reach. FMA
+/// changes the rounding: the joints agree to 1e-12 rad, less next to a singularity.
+TEST(UrIk, LanesAgreeWithTheScalarPath) {
+  const std::pair<const char*, UrLaneKernel> kernels[] = {{"baseline", baselineUrLaneKernel()},
+                                                          {"best", bestUrLaneKernel()}};
+  if (kernels[0].second == nullptr) GTEST_SKIP() << "no vector code built";
+  for (const char* name : {"ur5e", "ur10e", "ur3e"}) {
+    const RobotModel model = robot(name);
+    const AnalyticIk ik = *AnalyticIk::create(model);
+    const AnalyticIkGeometry& g = ik.geometry();
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> stretch(0.8, 1.3);
+    int in_lanes = 0;
+    for (int n = 0; n < test::caseCount(20000); ++n) {
+      const JointVector q = test::randomConfiguration(model, rng);
+      Pose X = forwardKinematics(model, q);
+      if (n % 3 == 0) X.translation() *= stretch(rng);
+      AnalyticIkSolutions scalar;
+      solveUr(g, X, q, scalar);
+      for (const auto& [kernel_name, kernel] : kernels) {
+        AnalyticIkLanes lanes;
+        if (!kernel(g, X, lanes)) continue;
+        ++in_lanes;
+        AnalyticIkSolutions out;
+        lanesToSolutions(lanes, out);
+        ASSERT_EQ(out.valid_count, scalar.valid_count) << name << " " << kernel_name << " " << n;
+        for (size_t b = 0; b < static_cast<size_t>(kIkBranches); ++b) {
+          ASSERT_EQ(out.valid[b], scalar.valid[b]) << name << " " << n << " branch " << b;
+          if (!out.valid[b]) continue;
+          const IkSolution &l = out.solutions[b], &s = scalar.solutions[b];
+          EXPECT_EQ(l.branch, s.branch);
+          // Next to a singularity the rounding is amplified by one over its distance.
+          const double tol = 1e-12 + 1e-14 / s.singularity.elbow + 1e-14 / s.singularity.wrist;
+          EXPECT_LT(jointGap(l.q, s.q), tol)
+              << name << " " << kernel_name << " case " << n << " branch " << b << ": "
+              << l.q.transpose() << " vs " << s.q.transpose();
+          EXPECT_NEAR(l.singularity.wrist, s.singularity.wrist, tol);
+          EXPECT_NEAR(l.singularity.shoulder, s.singularity.shoulder, 1e-15);
+          EXPECT_NEAR(l.singularity.elbow, s.singularity.elbow, tol);
+        }
+      }
+    }
+    // Most poses are regular: the lanes are in use.
+    EXPECT_GT(in_lanes, test::caseCount(20000)) << name;
   }
 }
 
