@@ -174,6 +174,20 @@ assert n == ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_
 "$PICKPLACE" export ur5.yaml --format krl -o ur5.src >/dev/null 2>err.txt
 check "ur5 as KRL: no KUKA convention, exit 0, said in the header and on stderr" bash -c 'grep -q "; joint convention UNKNOWN: robot ur5" ur5.src && grep -q "no known krl" err.txt'
 
+# The library's arms with a known controller convention (robots/*.yaml `controllers:`): the
+# maker's own, no UNKNOWN in the header.
+sed 's/^robot: ur5$/robot: ur5e/' ur5.yaml >ur5e.yaml
+"$PICKPLACE" export ur5e.yaml --format urscript -o ur5e.script >/dev/null 2>err.txt
+check "ur5e: the UR convention" bash -c '! grep -q note err.txt && grep -q "joint convention: ur5e.s own" ur5e.script && ! grep -q UNKNOWN ur5e.script'
+sed 's/^robot: ur5$/robot: abb_irb120/; s/^home: .*/home: [0, 0, 0, 0, 90, 0]/; s/-400, -150, 50/350, -150, 100/; s/-400, 150, 50/350, 150, 100/' \
+  ur5.yaml >irb120.yaml
+"$PICKPLACE" export irb120.yaml --format rapid -o irb120.mod >/dev/null 2>err.txt
+check "abb_irb120: ABB's convention in RAPID" bash -c 'grep -q "joint convention: abb_irb120.s own" irb120.mod && ! grep -q UNKNOWN irb120.mod'
+sed 's/^robot: abb_irb120$/robot: kuka_kr6_r900/; s/^home: .*/home: [0, -90, 90, 0, 90, 0]/; s/350, -150, 100/500, -150, 100/; s/350, 150, 100/500, 150, 100/' \
+  irb120.yaml >kr6.yaml
+"$PICKPLACE" export kr6.yaml --format krl -o kr6.src >/dev/null 2>err.txt
+check "kuka_kr6_r900: KUKA's convention in KRL" bash -c 'grep -q "joint convention: kuka_kr6_r900.s own" kr6.src && ! grep -q UNKNOWN kr6.src'
+
 # Bad requests: exit 2, the formats listed; unwritable outputs; nothing half-written.
 expect_fail "an unknown format lists the formats" "'gcode' is not an export format; the formats are urscript, rapid, krl, jointtrajectory" \
   "$PICKPLACE" export --format gcode -o x.nc
