@@ -1,9 +1,11 @@
 #include "pickplace/collision/arm_collision.hpp"
 
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/halfspace.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 #include <fmt/format.h>
@@ -112,53 +114,251 @@ void ArmCollisionModel::points(const LinkFrames& frames, Points& out) const {
 // ---------------------------------------------------------------------------------------------
 // The checker
 
-struct ArmCollisionChecker::Impl {
-  struct Obstacle {
-    fcl::Boxd box;
-    Vector3 half;
-    Pose X_WC;  ///< the box centre in the world
-    double size_z = 0;
-  };
+namespace {
 
-  Impl(const RobotModel& robot, std::optional<double> table_z,
-       const std::vector<ObjectSpec>& objects, ArmCheckOptions check_options)
-      : model(robot),
-        options(check_options),
-        table(table_z),
-        halfspace(fcl::Vector3d(0, 0, 1), table_z.value_or(0)) {
-    for (const ArmPiece& piece : model.pieces()) {
-      if (piece.shape == ArmPiece::Shape::Capsule) {
-        shapes.push_back(std::make_unique<fcl::Capsuled>(piece.radius, piece.length));
-      } else {
-        shapes.push_back(std::make_unique<fcl::Cylinderd>(piece.radius, piece.length));
+fcl::Transform3d toFcl(const Pose& X) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = X.linear();
+  T.translation() = X.translation();
+  return T;
+}
+
+/// A solid with its frame C (the centre of its bounding box) and the half extents of that box:
+/// the cheap bound every pair is culled by.
+struct Solid {
+  std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  Pose X_WC = Pose::Identity();
+  Vector3 half = Vector3::Zero();
+  Vector3 centre_offset = Vector3::Zero();  ///< C in the solid's own frame (meshes)
+  bool primitive = true;                    ///< FCL's signed distance works on it
+  bool cylinder = false;                    ///< a cylinder along C's z, radius half.x()
+};
+
+/// The gap between a bounding capsule (segment a-b, radius r, in the world) and a solid's
+/// bounding box: a lower bound on their distance.
+double boundGap(const Vector3& a, const Vector3& b, double r, const Solid& solid) {
+  const Rotation& R = solid.X_WC.linear();
+  const Vector3 a_C = R.transpose() * (a - solid.X_WC.translation());
+  const Vector3 b_C = R.transpose() * (b - solid.X_WC.translation());
+  const Vector3 lo = a_C.cwiseMin(b_C) - Vector3::Constant(r);
+  const Vector3 hi = a_C.cwiseMax(b_C) + Vector3::Constant(r);
+  return (lo - solid.half).cwiseMax(-solid.half - hi).cwiseMax(0.0).norm();
+}
+
+/// The closest points of segments p0-p1 and q0-q1 (Ericson, "Real-Time Collision Detection",
+/// 5.1.9): their distance.
+double segmentDistance(const Vector3& p0, const Vector3& p1, const Vector3& q0, const Vector3& q1) {
+  const Vector3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  if (a <= 1e-18 && e <= 1e-18) return r.norm();
+  if (a <= 1e-18) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= 1e-18) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 1e-18 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
       }
     }
-    for (const ObjectSpec& o : objects) {
-      Obstacle obstacle{fcl::Boxd(o.size.x(), o.size.y(), o.size.z()), o.size / 2, Pose::Identity(),
-                        o.size.z()};
-      obstacles.push_back(obstacle);
-      setPose(obstacles.size() - 1, o.X_WG);
+  }
+  return ((p0 + s * d1) - (q0 + t * d2)).norm();
+}
+
+}  // namespace
+
+struct ArmCollisionChecker::Impl {
+  /// One thing on the arm side at a configuration: a link piece (a segment with its radius),
+  /// a tool solid or the held object (a point with the radius of its bounding sphere).
+  struct Part {
+    // No default values: 32 of these are laid out per check, and every field read is written
+    // first (a piece's pose fields, a solid's box fields).
+    ArmPart id;
+    int link;
+    int piece;  ///< index into the model's pieces, -1 for a solid
+    bool flange_end;
+    bool base_mount;
+    Vector3 a, b;  ///< the bounding capsule's segment, world
+    double bound;  ///< its radius
+    const fcl::CollisionGeometryd* geometry;
+    fcl::Transform3d X_W;
+    Pose X_WC;     ///< solids
+    Vector3 half;  ///< solids: the box the bound sphere encloses
+    bool primitive;
+    bool cylinder;  ///< a solid that is a cylinder (radius half.x, along its z)
+  };
+  static constexpr size_t kMaxParts = 32;
+
+  Impl(const RobotModel& robot, const Cell& cell, const ToolGeometry& tool_geometry,
+       ArmCheckOptions check_options)
+      : model(robot), options(check_options), table(cell.table_z), tool(tool_geometry) {
+    for (const ArmPiece& piece : model.pieces()) {
+      if (piece.shape == ArmPiece::Shape::Capsule) {
+        shapes.push_back(std::make_shared<fcl::Capsuled>(piece.radius, piece.length));
+      } else {
+        shapes.push_back(std::make_shared<fcl::Cylinderd>(piece.radius, piece.length));
+      }
+    }
+    for (const ToolShape& s : tool.shapes) {
+      Solid solid;
+      if (s.shape == ToolShape::Shape::Box) {
+        solid.geometry = std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+        solid.half = s.size / 2;
+      } else {
+        solid.geometry = std::make_shared<fcl::Cylinderd>(s.radius, s.height);
+        solid.half = Vector3(s.radius, s.radius, s.height / 2);
+        solid.cylinder = true;
+      }
+      tool_solids.push_back(solid);
+    }
+    for (const ObjectSpec& o : cell.objects) {
+      Solid solid;
+      solid.geometry = std::make_shared<fcl::Boxd>(o.size.x(), o.size.y(), o.size.z());
+      solid.half = o.size / 2;
+      objects.push_back(solid);
+      object_names.push_back(o.name);
+      object_size_z.push_back(o.size.z());
+      setPose(objects.size() - 1, o.X_WG);
+    }
+    for (const Obstacle& o : cell.obstacles) obstacles.push_back(obstacleSolid(o));
+    for (const Obstacle& o : cell.obstacles) obstacle_names.push_back(o.name);
+    // The self pairs.
+    std::array<double, kDof + 1> link_length{};
+    for (const ArmPiece& piece : model.pieces()) {
+      link_length[static_cast<size_t>(piece.link)] += piece.length;
+    }
+    for (int a = 0; a <= kDof; ++a) {
+      for (int b = a + 2; b <= kDof; ++b) {
+        double between = 0;
+        for (int k = a + 1; k < b; ++k) between += link_length[static_cast<size_t>(k)];
+        // Links that meet through links without length touch at that joint in every pose.
+        bool checked = between > model.linkRadius(a) + model.linkRadius(b);
+        for (const auto& pair : robot.spec().collision_ignore) {
+          if ((pair[0] == a && pair[1] == b) || (pair[0] == b && pair[1] == a)) checked = false;
+        }
+        self_checked[static_cast<size_t>(a)][static_cast<size_t>(b)] = checked;
+        self_checked[static_cast<size_t>(b)][static_cast<size_t>(a)] = checked;
+      }
+    }
+    // The farthest a point of links k.. lies from joint k's axis (beyond it on the chain).
+    double tool_reach = 0;
+    for (const ToolShape& s : tool.shapes) {
+      const double extent =
+          s.shape == ToolShape::Shape::Box ? s.size.norm() / 2 : std::hypot(s.radius, s.height / 2);
+      tool_reach = std::max({tool_reach, s.X_FS.translation().norm() + extent,
+                             (s.X_FS.translation() + s.open_offset).norm() + extent});
+    }
+    double max_radius = 0;
+    for (int k = 0; k <= kDof; ++k) max_radius = std::max(max_radius, model.linkRadius(k));
+    tcp_distance = robot.toolFrame().translation().norm();
+    for (int joint = 1; joint <= kDof; ++joint) {
+      double chain = 0, flange_chain = 0;
+      for (const ArmPiece& piece : model.pieces()) {
+        if (piece.link < joint) continue;
+        chain += piece.length;
+        if (piece.to <= 2 * kDof) flange_chain += piece.length;
+      }
+      reach[static_cast<size_t>(joint - 1)] =
+          std::max(chain + max_radius, flange_chain + tool_reach);
+      flange_reach[static_cast<size_t>(joint - 1)] = flange_chain;
     }
   }
 
+  Solid obstacleSolid(const Obstacle& o) {
+    Solid solid;
+    switch (o.shape) {
+      case Obstacle::Shape::Box:
+        solid.geometry = std::make_shared<fcl::Boxd>(o.size.x(), o.size.y(), o.size.z());
+        solid.half = o.size / 2;
+        break;
+      case Obstacle::Shape::Cylinder:
+        solid.geometry = std::make_shared<fcl::Cylinderd>(o.radius, o.height);
+        solid.half = Vector3(o.radius, o.radius, o.height / 2);
+        break;
+      case Obstacle::Shape::Sphere:
+        solid.geometry = std::make_shared<fcl::Sphered>(o.radius);
+        solid.half = Vector3::Constant(o.radius);
+        break;
+      case Obstacle::Shape::Mesh: {
+        auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+        std::vector<fcl::Vector3d> points(o.mesh.vertices.begin(), o.mesh.vertices.end());
+        std::vector<fcl::Triangle> triangles;
+        Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity());
+        Vector3 hi = -lo;
+        for (const Vector3& v : o.mesh.vertices) {
+          lo = lo.cwiseMin(v);
+          hi = hi.cwiseMax(v);
+        }
+        for (const auto& t : o.mesh.triangles) {
+          triangles.emplace_back(static_cast<size_t>(t[0]), static_cast<size_t>(t[1]),
+                                 static_cast<size_t>(t[2]));
+        }
+        mesh->beginModel();
+        mesh->addSubModel(points, triangles);
+        mesh->endModel();
+        solid.geometry = mesh;
+        solid.centre_offset = o.mesh.vertices.empty() ? Vector3::Zero() : Vector3((lo + hi) / 2);
+        solid.half = o.mesh.vertices.empty() ? Vector3::Zero() : Vector3((hi - lo) / 2);
+        solid.primitive = false;
+        break;
+      }
+    }
+    const Pose X_centre = obstacleCentre(o);
+    solid.X_WC = X_centre;
+    solid.X_WC.translation() = X_centre * solid.centre_offset;
+    return solid;
+  }
+
   void setPose(size_t i, const Pose& X_WG) {
-    Obstacle& o = obstacles[i];
+    Solid& o = objects[i];
     o.X_WC = X_WG;
-    o.X_WC.translation() = X_WG * Vector3(0, 0, o.size_z / 2);
+    o.X_WC.translation() = X_WG * Vector3(0, 0, object_size_z[i] / 2);
+  }
+
+  /// The solid's own frame for FCL (its geometry is centred on it except for a mesh).
+  static fcl::Transform3d fclPose(const Solid& solid) {
+    fcl::Transform3d T = toFcl(solid.X_WC);
+    T.translation() = solid.X_WC * (-solid.centre_offset);
+    return T;
+  }
+
+  double tolerance(const CellBody& body) const {
+    return body.kind == CellBody::Kind::Table ? options.table_tolerance : options.object_tolerance;
   }
 
   ArmCollisionModel model;
   ArmCheckOptions options;
   std::optional<double> table;
-  std::vector<std::unique_ptr<fcl::CollisionGeometryd>> shapes;
-  fcl::Halfspaced halfspace;
-  std::vector<Obstacle> obstacles;
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> shapes;
+  ToolGeometry tool;
+  std::vector<Solid> tool_solids;
+  std::vector<Solid> objects;
+  std::vector<std::string> object_names;
+  std::vector<double> object_size_z;
+  std::vector<Solid> obstacles;
+  std::vector<std::string> obstacle_names;
+  std::array<std::array<bool, kDof + 1>, kDof + 1> self_checked{};
+  std::array<double, kDof> reach{};         ///< m, beyond joint k (links, tool solids)
+  std::array<double, kDof> flange_reach{};  ///< m, joint k's axis to the flange along the chain
+  double tcp_distance = 0;                  ///< |X_FT.translation|
 };
 
 ArmCollisionChecker::ArmCollisionChecker(const RobotModel& robot, std::optional<double> table_z,
                                          const std::vector<ObjectSpec>& objects,
                                          ArmCheckOptions options)
-    : impl_(std::make_unique<Impl>(robot, table_z, objects, options)) {}
+    : impl_(std::make_unique<Impl>(robot, Cell{table_z, objects, {}}, ToolGeometry{}, options)) {}
+ArmCollisionChecker::ArmCollisionChecker(const RobotModel& robot, const Cell& cell,
+                                         const ToolGeometry& tool, ArmCheckOptions options)
+    : impl_(std::make_unique<Impl>(robot, cell, tool, options)) {}
 ArmCollisionChecker::~ArmCollisionChecker() = default;
 ArmCollisionChecker::ArmCollisionChecker(ArmCollisionChecker&&) noexcept = default;
 ArmCollisionChecker& ArmCollisionChecker::operator=(ArmCollisionChecker&&) noexcept = default;
@@ -167,8 +367,78 @@ const ArmCollisionModel& ArmCollisionChecker::model() const {
   return impl_->model;
 }
 
+const ArmCheckOptions& ArmCollisionChecker::options() const {
+  return impl_->options;
+}
+
 void ArmCollisionChecker::setObjectPose(int object, const Pose& X_WG) {
   impl_->setPose(static_cast<size_t>(object), X_WG);
+}
+
+bool ArmCollisionChecker::selfPairChecked(int link_a, int link_b) const {
+  return impl_->self_checked[static_cast<size_t>(link_a)][static_cast<size_t>(link_b)];
+}
+
+std::string ArmCollisionChecker::partLabel(const ArmPart& part) const {
+  switch (part.kind) {
+    case ArmPart::Kind::Link:
+      return impl_->model.linkLabel(part.index);
+    case ArmPart::Kind::Tool:
+      return fmt::format("tool '{}'", impl_->tool.shapes[static_cast<size_t>(part.index)].name);
+    case ArmPart::Kind::Held:
+      return fmt::format("the held object '{}'",
+                         impl_->object_names[static_cast<size_t>(part.index)]);
+  }
+  return "";
+}
+
+std::string ArmCollisionChecker::bodyName(const CellBody& body) const {
+  switch (body.kind) {
+    case CellBody::Kind::Table:
+      return "table";
+    case CellBody::Kind::Object:
+      return impl_->object_names[static_cast<size_t>(body.index)];
+    case CellBody::Kind::Obstacle:
+      return impl_->obstacle_names[static_cast<size_t>(body.index)];
+    case CellBody::Kind::Link:
+      return impl_->model.linkLabel(body.index);
+  }
+  return "";
+}
+
+std::string ArmCollisionChecker::bodyLabel(const CellBody& body) const {
+  switch (body.kind) {
+    case CellBody::Kind::Table:
+      return "the table";
+    case CellBody::Kind::Object:
+      return fmt::format("object '{}'", bodyName(body));
+    case CellBody::Kind::Obstacle:
+      return fmt::format("obstacle '{}'", bodyName(body));
+    case CellBody::Kind::Link:
+      return bodyName(body);
+  }
+  return "";
+}
+
+double ArmCollisionChecker::heldReach(int object, const Pose& X_TO) const {
+  if (object < 0) return 0;
+  ObjectSpec spec;
+  spec.size = impl_->objects[static_cast<size_t>(object)].half * 2;
+  double reach = 0;
+  for (const Vector3& corner : boxCorners(spec, X_TO)) reach = std::max(reach, corner.norm());
+  return reach;
+}
+
+double ArmCollisionChecker::displacementBound(const JointVector& q0, const JointVector& q1,
+                                              double held_reach) const {
+  const Impl& m = *impl_;
+  double bound = 0;
+  for (int i = 0; i < kDof; ++i) {
+    const auto k = static_cast<size_t>(i);
+    const double r = std::max(m.reach[k], m.flange_reach[k] + m.tcp_distance + held_reach);
+    bound += std::abs(q1[i] - q0[i]) * r;
+  }
+  return bound;
 }
 
 ArmCheckResult ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query) const {
@@ -184,6 +454,12 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   out.clearance = std::numeric_limits<double>::infinity();
   out.clearance_link = -1;
   out.clearance_object = -2;
+  out.clearance_part = {};
+  out.clearance_body = {CellBody::Kind::Table, -2};
+  out.self_clearance = std::numeric_limits<double>::infinity();
+  out.self_part = {};
+  out.self_body = {CellBody::Kind::Link, -2};
+  out.signed_clearance = std::numeric_limits<double>::infinity();
   ArmCollisionModel::Points p;
   m.model.points(frames, p);
   const double cutoff = std::max(query.distance_cutoff, 0.0);
@@ -192,96 +468,195 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   fcl::DistanceRequestd depth_request;           // signed: GJK + EPA, the least translation
   depth_request.enable_signed_distance = true;
   depth_request.enable_nearest_points = true;
-  const fcl::CollisionRequestd contact_request(1, true);
+  const fcl::CollisionRequestd contact_request(16, true);
 
-  auto record = [&](int link, int object, double distance, double depth, double tolerance) {
-    if (depth > tolerance) {
-      auto same = std::find_if(out.hits.begin(), out.hits.end(), [&](const ArmHit& h) {
-        return h.link == link && h.object == object;
-      });
+  auto record = [&](const ArmPart& part, int link, const CellBody& body, double distance,
+                    double depth) {
+    out.signed_clearance = std::min(out.signed_clearance, depth > 0 ? -depth : distance);
+    if (depth > m.tolerance(body)) {
+      auto same = std::find_if(out.hits.begin(), out.hits.end(),
+                               [&](const ArmHit& h) { return h.part == part && h.body == body; });
       if (same == out.hits.end()) {
-        out.hits.push_back({link, object, depth});
+        const int object = body.kind == CellBody::Kind::Object ? body.index : -1;
+        out.hits.push_back({link, object, depth, part, body});
       } else {
         same->penetration = std::max(same->penetration, depth);
       }
     }
-    if (distance < out.clearance) {
+    if (body.kind == CellBody::Kind::Link) {
+      if (distance < out.self_clearance) {
+        out.self_clearance = distance;
+        out.self_part = part;
+        out.self_body = body;
+      }
+    } else if (distance < out.clearance) {
       out.clearance = distance;
       out.clearance_link = link;
-      out.clearance_object = object;
+      out.clearance_object = body.kind == CellBody::Kind::Object ? body.index : -1;
+      out.clearance_part = part;
+      out.clearance_body = body;
     }
   };
-
-  const auto& pieces = m.model.pieces();
-  for (size_t k = 0; k < pieces.size(); ++k) {
-    const ArmPiece& piece = pieces[k];
-    const Vector3& a = p[static_cast<size_t>(piece.from)];
-    const Vector3& b = p[static_cast<size_t>(piece.to)];
-    const Vector3 u = (b - a) / piece.length;
-    const double r = piece.radius;
-    const bool capsule = piece.shape == ArmPiece::Shape::Capsule;
-    fcl::Transform3d X_WS = fcl::Transform3d::Identity();
-    bool placed = false;
-    auto place = [&] {
-      if (placed) return;
-      X_WS.linear() = basisWithZ(u);
-      X_WS.translation() = (a + b) / 2;
-      placed = true;
-    };
-    const fcl::CollisionGeometryd& shape = *m.shapes[k];
-
-    if (m.table && !piece.base_mount) {
-      // The height of the piece's lowest point above the table top: its distance to the
-      // half-space, exact (a capsule's lowest point is r below its lower end, a cylinder's
-      // r sqrt(1 - u_z^2), its end disc tilted). fcl::distance takes no half-space (FCL 0.7's
-      // GJK has no support function for it); in contact, fcl::collide with the half-space
-      // gives the depth.
-      const double rim = capsule ? r : r * std::sqrt(std::max(0.0, 1 - u.z() * u.z()));
-      const double height = std::min(a.z(), b.z()) - rim - *m.table;
-      if (height > 0) {
-        if (height <= cutoff) record(piece.link, -1, height, 0, 0);
-      } else {
-        place();
-        fcl::CollisionResultd contact;
-        fcl::collide(&shape, X_WS, &m.halfspace, fcl::Transform3d::Identity(), contact_request,
-                     contact);
-        double depth = 0;
-        for (size_t c = 0; c < contact.numContacts(); ++c) {
-          depth = std::max(depth, contact.getContact(c).penetration_depth);
-        }
-        record(piece.link, -1, 0, depth, m.options.table_tolerance);
+  /// FCL's distance of a pair and, in contact, its depth: the signed distance (GJK + EPA) for
+  /// two primitives, the deepest contact otherwise.
+  auto measure = [&](const fcl::CollisionGeometryd& a, const fcl::Transform3d& X_a,
+                     const fcl::CollisionGeometryd& b, const fcl::Transform3d& X_b, bool primitive,
+                     double& distance, double& depth) {
+    fcl::DistanceResultd distance_result;
+    distance = fcl::distance(&a, X_a, &b, X_b, distance_request, distance_result);
+    depth = 0;
+    if (distance >= 0) return;
+    distance = 0;
+    if (primitive) {
+      fcl::DistanceResultd signed_result;
+      depth = -fcl::distance(&a, X_a, &b, X_b, depth_request, signed_result);
+    } else {
+      fcl::CollisionResultd contact;
+      fcl::collide(&a, X_a, &b, X_b, contact_request, contact);
+      for (size_t c = 0; c < contact.numContacts(); ++c) {
+        depth = std::max(depth, contact.getContact(c).penetration_depth);
       }
+    }
+    depth = std::max(depth, 0.0);
+  };
+
+  // The parts at this configuration: the link pieces, the tool's solids, the held object.
+  std::array<Impl::Part, Impl::kMaxParts> parts;
+  size_t count = 0;
+  const auto& pieces = m.model.pieces();
+  for (size_t k = 0; k < pieces.size() && count < Impl::kMaxParts; ++k) {
+    const ArmPiece& piece = pieces[k];
+    Impl::Part& part = parts[count++];
+    part.id = {ArmPart::Kind::Link, piece.link};
+    part.link = piece.link;
+    part.piece = static_cast<int>(k);
+    part.flange_end = piece.flange_end;
+    part.base_mount = piece.base_mount;
+    part.a = p[static_cast<size_t>(piece.from)];
+    part.b = p[static_cast<size_t>(piece.to)];
+    part.bound = piece.radius;
+    part.geometry = m.shapes[k].get();
+    part.primitive = true;
+    part.cylinder = false;
+    part.X_W = fcl::Transform3d::Identity();
+    part.X_W.linear() = basisWithZ((part.b - part.a) / piece.length);
+    part.X_W.translation() = (part.a + part.b) / 2;
+  }
+  const Pose& X_WF = frames.flange();
+  for (size_t s = 0; s < m.tool_solids.size() && count < Impl::kMaxParts; ++s) {
+    const Solid& solid = m.tool_solids[s];
+    Impl::Part& part = parts[count++];
+    part.id = {ArmPart::Kind::Tool, static_cast<int>(s)};
+    part.link = kDof;
+    part.piece = -1;
+    part.flange_end = true;
+    part.base_mount = false;
+    part.X_WC = X_WF * m.tool.shapes[s].at(query.gripper_closed);
+    part.a = part.b = part.X_WC.translation();
+    part.half = solid.half;
+    part.bound = solid.half.norm();
+    part.cylinder = solid.cylinder;
+    part.primitive = true;
+    part.geometry = solid.geometry.get();
+    part.X_W = toFcl(part.X_WC);
+  }
+  if (query.held >= 0 && count < Impl::kMaxParts) {
+    const auto h = static_cast<size_t>(query.held);
+    Pose X_WC = query.X_WG_held ? *query.X_WG_held : m.objects[h].X_WC;
+    if (query.X_WG_held)
+      X_WC.translation() = *query.X_WG_held * Vector3(0, 0, m.object_size_z[h] / 2);
+    Impl::Part& part = parts[count++];
+    part.id = {ArmPart::Kind::Held, query.held};
+    part.link = kDof;
+    part.piece = -1;
+    part.flange_end = true;  // the tool holds it
+    part.base_mount = false;
+    part.X_WC = X_WC;
+    part.a = part.b = X_WC.translation();
+    part.half = m.objects[h].half;
+    part.bound = part.half.norm();
+    part.primitive = true;
+    part.cylinder = false;
+    part.geometry = m.objects[h].geometry.get();
+    part.X_W = toFcl(X_WC);
+  }
+
+  for (size_t k = 0; k < count; ++k) {
+    const Impl::Part& part = parts[k];
+    const bool is_piece = part.piece >= 0;
+    const bool held = part.id.kind == ArmPart::Kind::Held;
+    // The table.
+    if (m.table && !part.base_mount) {
+      double height = 0;
+      if (is_piece) {
+        // The height of the piece's lowest point above the table top: exact (a capsule's lowest
+        // point is r below its lower end, a cylinder's r sqrt(1 - u_z^2), its end disc tilted).
+        // fcl::distance takes no half-space (FCL 0.7's GJK has no support function for it).
+        const ArmPiece& piece = pieces[static_cast<size_t>(part.piece)];
+        const Vector3 u = (part.b - part.a) / piece.length;
+        const double r = piece.radius;
+        const double rim = piece.shape == ArmPiece::Shape::Capsule
+                               ? r
+                               : r * std::sqrt(std::max(0.0, 1 - u.z() * u.z()));
+        height = std::min(part.a.z(), part.b.z()) - rim - *m.table;
+      } else {
+        // A solid's lowest point: a box's lowest corner, a cylinder's lowest rim point.
+        const Rotation& R = part.X_WC.linear();
+        const double u_z = R(2, 2);
+        const double down = part.cylinder
+                                ? part.half.z() * std::abs(u_z) +
+                                      part.half.x() * std::sqrt(std::max(0.0, 1 - u_z * u_z))
+                                : part.half.dot(R.row(2).cwiseAbs().transpose());
+        height = part.X_WC.translation().z() - down - *m.table;
+      }
+      // The lowest point's height is exact for these shapes, and so is its depth below the
+      // top: the least translation out of a half-space (FCL's contact depth against an
+      // fcl::Halfspace, without the call).
+      const CellBody table_body{CellBody::Kind::Table, -1};
+      if (height > 0) {
+        if (height <= cutoff) record(part.id, part.link, table_body, height, 0);
+      } else {
+        record(part.id, part.link, table_body, 0, -height);
+      }
+      if (query.first_hit && !out.hits.empty()) return;
+    }
+    // The objects and the obstacles.
+    auto against = [&](const Solid& solid, const CellBody& body) {
+      if (boundGap(part.a, part.b, part.bound, solid) > cutoff) return;
+      double distance = 0, depth = 0;
+      measure(*part.geometry, part.X_W, *solid.geometry, Impl::fclPose(solid), solid.primitive,
+              distance, depth);
+      record(part.id, part.link, body, distance, depth);
+    };
+    for (size_t j = 0; j < m.objects.size(); ++j) {
+      const int object = static_cast<int>(j);
+      if (object == query.held) continue;  // itself, or what the arm holds
+      if (part.flange_end && object == query.gripped) continue;
+      against(m.objects[j], {CellBody::Kind::Object, object});
     }
     for (size_t j = 0; j < m.obstacles.size(); ++j) {
-      const int object = static_cast<int>(j);
-      if (piece.flange_end && (object == query.held || object == query.gripped)) continue;
-      const Impl::Obstacle& o = m.obstacles[j];
-      // The piece's bounding box in the object's frame against the object: a lower bound.
-      const Rotation& R = o.X_WC.linear();
-      const Vector3 a_C = R.transpose() * (a - o.X_WC.translation());
-      const Vector3 b_C = R.transpose() * (b - o.X_WC.translation());
-      const Vector3 lo = a_C.cwiseMin(b_C) - Vector3::Constant(r);
-      const Vector3 hi = a_C.cwiseMax(b_C) + Vector3::Constant(r);
-      const Vector3 gap = (lo - o.half).cwiseMax(-o.half - hi).cwiseMax(0.0);
-      if (gap.squaredNorm() > cutoff * cutoff) continue;
-      place();
-      fcl::Transform3d X_WO = fcl::Transform3d::Identity();
-      X_WO.linear() = R;
-      X_WO.translation() = o.X_WC.translation();
-      // FCL's distance; in contact (negative) the signed distance, GJK + EPA, for the depth:
-      // ~70 us, paid only on pairs in contact.
-      fcl::DistanceResultd distance_result;
-      const double distance =
-          fcl::distance(&shape, X_WS, &o.box, X_WO, distance_request, distance_result);
-      if (distance >= 0) {
-        record(piece.link, object, distance, 0, 0);
-      } else {
-        fcl::DistanceResultd signed_result;
-        const double depth =
-            -fcl::distance(&shape, X_WS, &o.box, X_WO, depth_request, signed_result);
-        record(piece.link, object, 0, depth, m.options.object_tolerance);
-      }
+      against(m.obstacles[j], {CellBody::Kind::Obstacle, static_cast<int>(j)});
     }
+    if (query.first_hit && !out.hits.empty()) return;
+    // The arm itself: against the link pieces before this part.
+    if (!query.self) continue;
+    for (size_t j = 0; j < count; ++j) {
+      const Impl::Part& other = parts[j];
+      if (other.piece < 0 || (is_piece && j >= k)) continue;
+      if (!m.self_checked[static_cast<size_t>(part.link)][static_cast<size_t>(other.link)]) {
+        continue;
+      }
+      if (!is_piece && other.flange_end) continue;  // the tool sits on it, holds beneath it
+      (void)held;
+      const double bound =
+          segmentDistance(part.a, part.b, other.a, other.b) - part.bound - other.bound;
+      if (bound > cutoff) continue;
+      double distance = 0, depth = 0;
+      measure(*part.geometry, part.X_W, *other.geometry, other.X_W, part.primitive, distance,
+              depth);
+      record(part.id, part.link, {CellBody::Kind::Link, other.link}, distance, depth);
+    }
+    if (query.first_hit && !out.hits.empty()) return;
   }
 }
 

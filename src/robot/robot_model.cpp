@@ -85,6 +85,14 @@ Result<RobotModel> RobotModel::create(RobotSpec spec) {
   if (auto ok = checkFrame("base", spec.X_WB); !ok) return tl::unexpected(ok.error());
   if (auto ok = checkFrame("tool", spec.X_FT); !ok) return tl::unexpected(ok.error());
   if (!spec.named_poses.contains("home")) spec.named_poses["home"] = JointVector::Zero();
+  for (const auto& pair : spec.collision_ignore) {
+    for (const int link : pair) {
+      if (link < 0 || link > kDof) {
+        return fail(fmt::format("robot {}: collision.ignore names link {}: links are 0 to {}",
+                                spec.name, link, kDof));
+      }
+    }
+  }
   RobotModel model(std::move(spec));
   for (const auto& [pose_name, q] : model.spec_.named_poses) {
     if (!q.allFinite()) return fail(fmt::format("pose {}: must be finite", pose_name));

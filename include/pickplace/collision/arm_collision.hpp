@@ -39,6 +39,7 @@
 //   computeLinkFrames(task.robot, q, frames);
 //   arm.check(frames, {.held = held, .gripped = lined_up}, result);  // result.hits, clearance
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -94,53 +95,116 @@ class ArmCollisionModel {
 
 struct ArmCheckOptions {
   double table_tolerance = 1e-6;    ///< m: deeper into the table is a hit
-  double object_tolerance = 0.001;  ///< m: deeper into an object is a hit
+  double object_tolerance = 0.001;  ///< m: deeper into an object, an obstacle or the arm is a hit
 };
 
 /// What the flange end leaves out and how far distances are measured, for one check.
 struct ArmQuery {
-  int held = -1;  ///< the held object: the flange end ignores it
+  int held = -1;  ///< the held object: the flange end ignores it, it is checked as a part
   /// The object the tool is lined up on (coming down to grip it, or leaving it): likewise.
   int gripped = -1;
   /// Pairs farther than this are not measured (the result's clearance then stays above it).
   double distance_cutoff = std::numeric_limits<double>::infinity();
+  /// 0 open .. 1 closed: where the tool's fingers are (ToolShape::open_offset).
+  double gripper_closed = 1;
+  /// The held object's grasp frame in the world for this check; null: its pose as set by
+  /// setObjectPose (the simulator moves it every step).
+  const Pose* X_WG_held = nullptr;
+  /// Also the arm against itself (pairs of links that are not adjacent, selfPairChecked).
+  bool self = true;
+  /// Stop at the first hit: the answer is only whether something touches (the hits then hold
+  /// one, the distances only what was measured before it).
+  bool first_hit = false;
 };
 
-/// One link in contact with an obstacle deeper than the tolerance.
+/// The arm side of a pair: a link's pieces, one of the tool's solids, the held object.
+struct ArmPart {
+  enum class Kind : std::uint8_t { Link, Tool, Held };
+  Kind kind = Kind::Link;
+  int index = 0;  ///< the link (0..6), the tool shape, the object held
+  friend bool operator==(const ArmPart&, const ArmPart&) = default;
+};
+
+/// What it meets: the table, a resting object, a fixed obstacle, or one of the arm's own links.
+struct CellBody {
+  enum class Kind : std::uint8_t { Table, Object, Obstacle, Link };
+  Kind kind = Kind::Table;
+  int index = -1;  ///< the object, obstacle or link; -1 for the table
+  friend bool operator==(const CellBody&, const CellBody&) = default;
+};
+
+/// One part in contact with a body deeper than the tolerance.
 struct ArmHit {
-  int link = 0;
-  int object = -1;  ///< -1: the table
+  int link = 0;     ///< the part's link (the tool's solids and the held object: 6)
+  int object = -1;  ///< the object hit, -1 when the body is not an object
   /// m: the least translation that separates them (FCL's signed distance, GJK + EPA; for the
-  /// table the half-space's contact depth)
+  /// table the half-space's contact depth; for a mesh FCL's contact depth)
   double penetration = 0;
+  ArmPart part;
+  CellBody body;
 };
 
 struct ArmCheckResult {
-  std::vector<ArmHit> hits;  ///< at most one per link and obstacle, deepest piece
-  /// The smallest distance of a checked link-obstacle pair, m (0 in contact), and that pair;
-  /// infinity when every pair lay beyond the cutoff.
+  std::vector<ArmHit> hits;  ///< at most one per part and body, deepest piece
+  /// The smallest distance of a checked part-body pair against the cell (table, objects,
+  /// obstacles), m (0 in contact), and that pair; infinity when every pair lay beyond the cutoff.
   double clearance = std::numeric_limits<double>::infinity();
   int clearance_link = -1;
-  int clearance_object = -2;  ///< -1 table, -2 none
+  int clearance_object = -2;  ///< -1 table, -2 none or not an object
+  ArmPart clearance_part;
+  CellBody clearance_body{CellBody::Kind::Table, -2};  ///< index -2: none
+  /// The same for the arm against itself (both sides move).
+  double self_clearance = std::numeric_limits<double>::infinity();
+  ArmPart self_part;
+  CellBody self_body{CellBody::Kind::Link, -2};
+  /// The signed clearance over both, m: the least distance when nothing touches, minus the
+  /// deepest penetration when something does (within tolerance or not).
+  double signed_clearance = std::numeric_limits<double>::infinity();
 };
 
-/// The model plus the obstacles (table top and boxes), FCL shapes built once.
+/// The model plus the cell (table top, objects, obstacles) and the tool's solids, FCL shapes
+/// built once.
 class ArmCollisionChecker {
  public:
   /// `objects` as in the task file: the grasp frame is the centre of the top face, z into the
   /// box. The poses are the initial ones; setObjectPose moves them.
   ArmCollisionChecker(const RobotModel& robot, std::optional<double> table_z,
                       const std::vector<ObjectSpec>& objects, ArmCheckOptions options = {});
+  /// The whole cell and the tool's solids on the flange.
+  ArmCollisionChecker(const RobotModel& robot, const Cell& cell, const ToolGeometry& tool,
+                      ArmCheckOptions options = {});
   ~ArmCollisionChecker();
   ArmCollisionChecker(ArmCollisionChecker&&) noexcept;
   ArmCollisionChecker& operator=(ArmCollisionChecker&&) noexcept;
 
   const ArmCollisionModel& model() const;
+  const ArmCheckOptions& options() const;
   void setObjectPose(int object, const Pose& X_WG);
 
-  /// The arm at `frames` (computeLinkFrames) against the table and every object.
+  /// The arm at `frames` (computeLinkFrames) against the table, every object and obstacle, and
+  /// itself.
   void check(const LinkFrames& frames, const ArmQuery& query, ArmCheckResult& out) const;
   ArmCheckResult check(const LinkFrames& frames, const ArmQuery& query = {}) const;
+
+  /// Whether the pair of links (0..6) is checked against each other: not adjacent, not touching
+  /// through a link without length between them, not in the robot file's collision.ignore.
+  bool selfPairChecked(int link_a, int link_b) const;
+
+  /// Labels for messages: "link 3 (j3)", "tool 'finger_left'", "the held object 'cube'";
+  /// "the table", "object 'cube'", "obstacle 'post'", "link 1 (j1)".
+  std::string partLabel(const ArmPart& part) const;
+  std::string bodyLabel(const CellBody& body) const;
+  /// The name alone: "post", "cube", "table", "link 1 (j1)" (the JSON's "obstacle").
+  std::string bodyName(const CellBody& body) const;
+
+  /// An upper bound on how far any point of the arm, the tool's solids or a held object
+  /// reaching `held_reach` from the TCP moves between q0 and q1 along the straight joint line:
+  /// sum over joints of |q1_i - q0_i| times the farthest such point can lie from joint i's
+  /// axis (the chain's lengths beyond it plus the radii), m.
+  double displacementBound(const JointVector& q0, const JointVector& q1,
+                           double held_reach = 0) const;
+  /// The farthest point of the object from the TCP when it is held at X_TO, m.
+  double heldReach(int object, const Pose& X_TO) const;
 
  private:
   struct Impl;

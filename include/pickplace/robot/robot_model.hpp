@@ -55,6 +55,9 @@ struct RobotSpec {
   Pose X_FT = Pose::Identity();                    ///< TCP T in the flange F (the last DH frame)
   std::map<std::string, JointVector> named_poses;  ///< "home" at least (q = 0 when absent)
   ControllerConventions controllers;               ///< per export format; empty: none known
+  /// Pairs of links (0 base .. 6) whose contact the self-collision check ignores, beyond the
+  /// adjacent ones (collision/arm_collision.hpp).
+  std::vector<std::array<int, 2>> collision_ignore;
 };
 
 class RobotModel {
