@@ -177,5 +177,35 @@ splot '$DATA/plan.csv' using (\$20*1000):(\$21*1000):(\$22*1000) every 10::1 wit
       '$DATA/stage-points.csv' using 1:2:3 with points pt 7 ps 1 lc rgb '#d62728', \
       '$DATA/stage-points.csv' using 1:2:3:(stringcolumn(4)) with labels offset 1.2,0.6 left font ',12'
 GP
+# --- Zones: the same cycle with 10 mm zones beside the stopped one --------------------------
+"$PICKPLACE" plan examples/pick_place.yaml --csv "$DATA/stopped.csv" >/dev/null
+"$PICKPLACE" plan examples/pick_place_zones.yaml --csv "$DATA/zones.csv" >/dev/null
+for c in stopped zones; do  # TCP speed [mm/s] by finite differences of the samples
+  awk -F, 'NR>2 { dt=$1-t; if (dt>0) { v=sqrt(($20-x)^2+($21-y)^2+($22-z)^2)/dt; print (t+$1)/2 "," v*1000 } }
+           NR>1 { t=$1; x=$20; y=$21; z=$22 }' "$DATA/$c.csv" >"$DATA/$c-speed.csv"
+done
+gnuplot <<GP
+set terminal svg size 1100,520 dynamic enhanced font 'DejaVu Sans,12' background '#ffffff'
+set output '$FIG/pick-place-zones.svg'
+$GP_STYLE
+set multiplot layout 1,2 title "Default cycle stopped at every point and with zone: 10 mm at every intermediate point (examples/pick_place_zones.yaml)"
+set title 'TCP path near the pick, seen from the side [mm]'
+set size ratio -1
+set xlabel 'x'; set ylabel 'z'
+set xrange [100:200]; set yrange [-5:95]
+set key top left
+set object 1 circle at 170,50 size 10 fc rgb '#bbbbbb' fs transparent solid 0.2 border lc rgb '#888888'
+plot '$DATA/stopped.csv' using (\$20*1000):(\$22*1000) every ::1 with lines lw 4 lc rgb '#999999' title 'stopped', \
+     '$DATA/zones.csv' using (\$20*1000):(\$22*1000) every ::1 with lines lw 2 lc rgb '#d62728' title 'zone 10 mm'
+unset object 1
+set size noratio
+set autoscale
+set title 'TCP speed over the cycle'
+set xlabel 't [s]'; set ylabel '|v_{TCP}| [mm/s]'
+set key top right
+plot '$DATA/stopped-speed.csv' using 1:2 with lines lw 3 lc rgb '#999999' title 'stopped', \
+     '$DATA/zones-speed.csv' using 1:2 with lines lw 2 lc rgb '#d62728' title 'zone 10 mm'
+unset multiplot
+GP
 echo "make_docs: figures written to $FIG"
 ls "$FIG"

@@ -69,6 +69,13 @@ std::string summary(const Plan& plan) {
     if (!s.object.empty() && name.find(s.object) == std::string::npos) name += " " + s.object;
     out += fmt::format("{:>3}  {:<18} {:<8} {:>9.3f} {:>9.3f} {:>9.3f}  {}\n", i + 1, name,
                        stageKindName(s.kind), s.start_s, s.end_s, s.duration(), s.context);
+    if (s.blend) {
+      out += fmt::format(
+          "     zone {:.1f} mm: blended into the next stage from {:.3f} to {:.3f} s ({:.3f} s), "
+          "the path within {:.1f} mm of the point\n",
+          s.zone_m * 1e3, s.blend->start_s, s.blend->end_s, s.blend->end_s - s.blend->start_s,
+          s.blend->reach_m * 1e3);
+    }
   }
   const PlanReport& r = plan.report;
   out += fmt::format("cycle time: {:.3f} s ({} samples at {:g} ms)\n", r.cycle_time_s,

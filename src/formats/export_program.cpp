@@ -9,17 +9,17 @@
 #include <variant>
 
 #include "pickplace/core/units.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
 #include "pickplace/motion/cartesian_move.hpp"
 
 namespace pickplace::exporting {
 namespace {
 
-/// The blend radius a stage's move ends with [m]. Zones do not exist yet (the cycle-time
-/// issue brings them): every move ends at a fine point. When Stage gets its zone radius, this
-/// is the one place to read it; every writer already writes Instruction::zone_radius (r=,
-/// zonedata, C_DIS).
-double zoneRadius(const Plan& /*plan*/, std::size_t /*stage*/) {
-  return 0;
+/// The blend radius a stage's move ends with [m]: the zone the plan rounds it with, 0 at a
+/// fine point (every writer writes Instruction::zone_radius: r=, zonedata, C_DIS).
+double zoneRadius(const Plan& plan, std::size_t stage) {
+  const Stage& s = plan.stages[stage];
+  return s.blend ? s.zone_m : 0.0;
 }
 
 std::string_view controllerName(ExportFormat format) {
@@ -42,15 +42,31 @@ std::string degreesList(const JointVector& q) {
   return fmt::format("[{}]", fmt::join(values, ", "));
 }
 
+/// The segment of a stage's own move (a stage with a duration), or null: the one a quarter in,
+/// since a blend takes at most half of a move, so the next one has not started yet.
+const Segment* ownSegment(const Plan& plan, const Stage& stage) {
+  const auto& segments = plan.trajectory.segments();
+  const int index = plan.trajectory.segmentAt(stage.start_s + 0.25 * stage.duration());
+  if (index < 0 || static_cast<std::size_t>(index) >= segments.size()) return nullptr;
+  return &segments[static_cast<std::size_t>(index)];
+}
+
 /// The planned move of a stage with a duration: the move of that kind in its segment, or null.
 template <class Move>
 const Move* moveOf(const Plan& plan, const Stage& stage) {
-  const auto& segments = plan.trajectory.segments();
-  const int index = plan.trajectory.segmentAt(0.5 * (stage.start_s + stage.end_s));
-  if (index < 0 || static_cast<std::size_t>(index) >= segments.size()) return nullptr;
-  const auto* move = std::get_if<std::shared_ptr<const Move>>(
-      &segments[static_cast<std::size_t>(index)].motion);
+  const Segment* segment = ownSegment(plan, stage);
+  if (segment == nullptr) return nullptr;
+  const auto* move = std::get_if<std::shared_ptr<const Move>>(&segment->motion);
   return move != nullptr ? move->get() : nullptr;
+}
+
+/// The joints a stage ends at as its own move planned them: at a fine point the stage's last
+/// sample; where the plan blends the stage into the next one that sample is on the rounded path,
+/// so the target is the end of the stage's own segment (the corner the controller rounds).
+JointVector stageTarget(const Plan& plan, const Stage& stage) {
+  const JointVector sampled = plan.samples[static_cast<std::size_t>(stage.last_sample)].q;
+  const Segment* own = stage.blend ? ownSegment(plan, stage) : nullptr;
+  return own != nullptr ? own->at(own->duration).q : sampled;
 }
 
 /// UR's movej runs one trapezoid on the joint that moves farthest (its leading axis) and scales
@@ -73,8 +89,7 @@ void setLeadingJoint(const JointMove& move, Instruction& out) {
 
 /// The move to the plan's start, from wherever the arm is: not planned, so at the task's joint
 /// speed with the slowest joint's limits for the leading axis.
-Instruction startMove(const Plan& plan, const ControllerConvention& convention,
-                      const Pose& X_CW) {
+Instruction startMove(const Plan& plan, const ControllerConvention& convention, const Pose& X_CW) {
   const RobotModel& robot = plan.task.robot;
   const TrajectorySample& first = plan.samples.front();
   const double s = plan.task.motion.joint.speed;
@@ -94,8 +109,8 @@ std::vector<std::string> headerLines(const ControllerProgram& program, bool all_
   const std::string& robot = plan.task.robot.name();
   const std::string format(exportFormatName(program.format));
   std::vector<std::string> lines;
-  lines.push_back(fmt::format("written by pickplace export --format {} from {}", format,
-                              plan.task.source));
+  lines.push_back(
+      fmt::format("written by pickplace export --format {} from {}", format, plan.task.source));
   lines.push_back(fmt::format("robot {}, {} stages, planned cycle time {:.3f} s", robot,
                               plan.stages.size(), plan.report.cycle_time_s));
   if (program.convention_known) {
@@ -103,9 +118,10 @@ std::vector<std::string> headerLines(const ControllerProgram& program, bool all_
     lines.push_back(fmt::format("joint convention: {}'s own for {}{}", robot,
                                 controllerName(program.format),
                                 c.source.empty() ? "" : ": " + c.source));
-    lines.push_back(fmt::format("controller angle = sign * model angle + zero; signs [{}], "
-                                "zeros {} deg",
-                                fmt::join(c.sign, ", "), degreesList(c.zero)));
+    lines.push_back(
+        fmt::format("controller angle = sign * model angle + zero; signs [{}], "
+                    "zeros {} deg",
+                    fmt::join(c.sign, ", "), degreesList(c.zero)));
   } else {
     lines.push_back(fmt::format(
         "joint convention UNKNOWN: robot {} records none for {} (controllers.{} in its "
@@ -118,6 +134,10 @@ std::vector<std::string> headerLines(const ControllerProgram& program, bool all_
       "first a joint move to the plan's start (home), then one block per stage as planned");
   if (all_fine) {
     lines.push_back("every move ends at a fine point (an exact stop): the plan has no zones");
+  } else {
+    lines.push_back(
+        "a move the plan blends into the next ends with its zone radius (the controller rounds "
+        "the corner inside it); every other move ends at a fine point (an exact stop)");
   }
   return lines;
 }
@@ -161,8 +181,9 @@ ControllerProgram buildControllerProgram(const Plan& plan, ExportFormat format) 
                               named ? "" : " " + stage.object, stageKindName(stage.kind),
                               stage.duration(), stage.context);
     const TrajectorySample& end = plan.samples[static_cast<std::size_t>(stage.last_sample)];
-    ins.q = convention.toController(end.q);
-    ins.X_CT = X_CW * end.X_WT;
+    const JointVector target = stageTarget(plan, stage);
+    ins.q = convention.toController(target);
+    ins.X_CT = X_CW * (stage.blend ? forwardKinematics(robot, target) : end.X_WT);
     switch (stage.kind) {
       case StageKind::Ptp: {
         ins.kind = InstructionKind::Ptp;
@@ -218,8 +239,8 @@ Result<GripperOutputs> gripperOutputs(const IoSettings& io, int first, int last,
   GripperOutputs out{io.gripper_close.value_or(first), io.gripper_open};
   const auto check = [&](int n, const char* field) -> Result<void> {
     if (n < first || n > last) {
-      return fail(fmt::format("io.{}: {} takes outputs {} to {}, got {}", field, what, first,
-                              last, n));
+      return fail(
+          fmt::format("io.{}: {} takes outputs {} to {}, got {}", field, what, first, last, n));
     }
     return {};
   };
@@ -276,15 +297,14 @@ std::vector<OutputSwitch> outputSwitches(const Instruction& ins, const GripperOu
   return out;
 }
 
-std::string sanitizedName(std::string_view name, std::size_t max_length,
-                          std::string_view prefix) {
+std::string sanitizedName(std::string_view name, std::size_t max_length, std::string_view prefix) {
   std::string out;
   for (const char c : name) {
     const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9');
     out += ok ? c : '_';
   }
-  const bool letter_first = !out.empty() && ((out[0] >= 'A' && out[0] <= 'Z') ||
-                                             (out[0] >= 'a' && out[0] <= 'z'));
+  const bool letter_first =
+      !out.empty() && ((out[0] >= 'A' && out[0] <= 'Z') || (out[0] >= 'a' && out[0] <= 'z'));
   if (!letter_first) out = std::string(prefix) + out;
   if (out.size() > max_length) out.resize(max_length);
   return out;

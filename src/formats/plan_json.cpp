@@ -277,7 +277,12 @@ json planToJson(const Plan& plan, bool with_samples) {
                       {"context", s.context},
                       {"object", s.object.empty() ? json(nullptr) : json(s.object)},
                       {"first_sample", s.first_sample},
-                      {"last_sample", s.last_sample}});
+                      {"last_sample", s.last_sample},
+                      {"zone_m", s.zone_m},
+                      {"blend", s.blend ? json{{"start_s", s.blend->start_s},
+                                               {"end_s", s.blend->end_s},
+                                               {"reach_m", s.blend->reach_m}}
+                                        : json(nullptr)}});
   }
   out["stages"] = stages;
   json tasks = json::array();

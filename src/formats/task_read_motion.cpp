@@ -54,6 +54,19 @@ Result<void> readGripper(const Draft& draft, const YAML::Node& gripper, const st
 
 }  // namespace
 
+Result<double> readZone(const Draft& draft, const YAML::Node& node, const std::string& field) {
+  constexpr std::string_view kWhat = "a zone radius >= 0 in the file's length unit, or 'fine'";
+  if (node.IsScalar() && node.Scalar() == "fine") return 0.0;
+  if (!node.IsScalar()) return draft.ctx.error(node, field, fmt::format("expected {}", kWhat));
+  const auto value = draft.ctx.number(node, field);
+  if (!value) {
+    return draft.ctx.error(node, field, fmt::format("expected {}, got '{}'", kWhat, node.Scalar()));
+  }
+  if (*value < 0)
+    return draft.ctx.error(node, field, fmt::format("expected {}, got {:g}", kWhat, *value));
+  return *value * draft.scale.length;
+}
+
 Result<void> readJointMotion(const Draft& draft, const YAML::Node& node, const std::string& field,
                              JointMotion& joint) {
   PICKPLACE_CHECK(draft.ctx.checkKeys(node, field, {"profile", "speed", "blend"}));
@@ -107,7 +120,7 @@ Result<void> readLinearMotion(const Draft& draft, const YAML::Node& node, const 
 
 Result<void> readMotion(const Draft& draft, const YAML::Node& node, const std::string& field,
                         MotionSettings& motion) {
-  PICKPLACE_CHECK(draft.ctx.checkKeys(node, field, {"joint", "linear", "gripper", "dt"}));
+  PICKPLACE_CHECK(draft.ctx.checkKeys(node, field, {"joint", "linear", "gripper", "dt", "zone"}));
   if (const YAML::Node joint = node["joint"]) {
     PICKPLACE_CHECK(readJointMotion(draft, joint, child(field, "joint"), motion.joint));
   }
@@ -120,6 +133,9 @@ Result<void> readMotion(const Draft& draft, const YAML::Node& node, const std::s
   if (const YAML::Node dt = node["dt"]) {
     PICKPLACE_TRY(motion.dt, readInRange(draft, dt, child(field, "dt"), 1e-4, 0.1, false,
                                          "the sample time must lie in [0.0001, 0.1] s"));
+  }
+  if (const YAML::Node zone = node["zone"]) {
+    PICKPLACE_TRY(motion.zone, readZone(draft, zone, child(field, "zone")));
   }
   return {};
 }

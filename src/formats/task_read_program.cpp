@@ -46,7 +46,7 @@ Result<std::string> findAction(const Draft& draft, const YAML::Node& node,
     // Point at a misspelt action if there is one.
     PICKPLACE_CHECK(draft.ctx.checkKeys(node, field,
                                         {"movej", "movel", "grip", "release", "wait", "name",
-                                         "speed", "acceleration", "profile", "duration"}));
+                                         "speed", "acceleration", "profile", "duration", "zone"}));
     return draft.ctx.error(node, field, "has no action: one of movej, movel, grip, release, wait");
   }
   return draft.ctx.error(
@@ -59,10 +59,14 @@ Result<void> readMoveStep(const Draft& draft, const YAML::Node& node, const std:
                           const std::string& action, Step& step) {
   const yaml::Context& ctx = draft.ctx;
   if (action == "movej") {
-    PICKPLACE_CHECK(ctx.checkKeys(node, field, {"movej", "name", "speed", "profile", "blend"}));
+    PICKPLACE_CHECK(
+        ctx.checkKeys(node, field, {"movej", "name", "speed", "profile", "blend", "zone"}));
   } else {
     PICKPLACE_CHECK(
-        ctx.checkKeys(node, field, {"movel", "name", "speed", "acceleration", "profile"}));
+        ctx.checkKeys(node, field, {"movel", "name", "speed", "acceleration", "profile", "zone"}));
+  }
+  if (const YAML::Node zone = node["zone"]) {
+    PICKPLACE_TRY(step.zone, readZone(draft, zone, child(field, "zone")));
   }
   const YAML::Node value = node[action];
   PICKPLACE_TRY(const Target target, readTarget(draft, value, child(field, action)));
@@ -124,6 +128,7 @@ Result<Step> readStep(const Draft& draft, const YAML::Node& node, size_t index) 
   Step step;
   step.joint = draft.motion.joint;
   step.linear = draft.motion.linear;
+  step.zone = draft.motion.zone;
   step.program_step = static_cast<int>(index);
   if (node.IsScalar()) return readBareStep(draft, node, field, index, std::move(step));
   PICKPLACE_CHECK(draft.ctx.requireMap(node, field));

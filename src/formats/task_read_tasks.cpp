@@ -125,12 +125,16 @@ Result<PickPlaceTask> readPlaceOn(const Draft& draft, const YAML::Node& node,
 Result<void> readTask(Draft& draft, const YAML::Node& node, size_t index) {
   const yaml::Context& ctx = draft.ctx;
   const std::string field = child("tasks", index);
-  PICKPLACE_CHECK(
-      ctx.checkKeys(node, field, {"name", "pick", "place", "approach", "pallet", "via", "motion"}));
+  PICKPLACE_CHECK(ctx.checkKeys(
+      node, field, {"name", "pick", "place", "approach", "pallet", "via", "motion", "zone"}));
   PickPlaceTask task;
   task.line = node.Mark().is_null() ? 0 : node.Mark().line + 1;
   task.joint = draft.motion.joint;
   task.linear = draft.motion.linear;
+  task.zone = draft.motion.zone;
+  if (const YAML::Node zone = node["zone"]) {
+    PICKPLACE_TRY(task.zone, readZone(draft, zone, child(field, "zone")));
+  }
   std::string name;
   if (const YAML::Node value = node["name"]) {
     PICKPLACE_TRY(name, ctx.string(value, child(field, "name")));

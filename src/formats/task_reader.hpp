@@ -99,6 +99,8 @@ Result<void> readJointMotion(const Draft& draft, const YAML::Node& node, const s
 Result<void> readLinearMotion(const Draft& draft, const YAML::Node& node, const std::string& field,
                               LinearMotion& linear);
 Result<void> readChecks(Draft& draft, const YAML::Node& root);
+/// `zone`: a radius >= 0 in the file's length unit, or `fine` (0) [m].
+Result<double> readZone(const Draft& draft, const YAML::Node& node, const std::string& field);
 
 // task_read_tasks.cpp, task_pallet.cpp: the task form.
 Result<void> readTasks(Draft& draft, const YAML::Node& tasks);

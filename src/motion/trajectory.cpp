@@ -105,6 +105,44 @@ Result<void> Trajectory::appendHold(double duration, std::string label) {
   return appendHold(end_q_, duration, std::move(label));
 }
 
+Result<void> Trajectory::blendWithPrevious(double overlap_s) {
+  if (segments_.size() < 2) return fail("blend: there is no previous segment to blend with");
+  Segment& last = segments_.back();
+  const Segment& previous = segments_[segments_.size() - 2];
+  const double previous_free = previous.duration - previous.overlap;
+  if (!std::isfinite(overlap_s) || overlap_s < 0 || overlap_s > last.duration + 1e-12 ||
+      overlap_s > previous_free + 1e-12) {
+    return fail(fmt::format(
+        "blend: an overlap of {:.6g} s does not fit: {} ({:.6g} s left) into {} ({:.6g} s)",
+        overlap_s, previous.label, previous_free, last.label, last.duration));
+  }
+  const JointState previous_end = previous.at(previous.duration);
+  const JointState last_start = last.at(0);
+  if (previous_end.qd.cwiseAbs().maxCoeff() > kContinuityTolerance ||
+      last_start.qd.cwiseAbs().maxCoeff() > kContinuityTolerance) {
+    return fail(fmt::format("blend: {} and {} must meet at rest", previous.label, last.label));
+  }
+  last.start_time -= overlap_s - last.overlap;
+  last.overlap = overlap_s;
+  return {};
+}
+
+JointState Trajectory::stateIn(size_t index, double t) const {
+  const Segment& segment = segments_[index];
+  JointState state = segment.at(t - segment.start_time);
+  if (index == 0 || segment.overlap <= 0) return state;
+  const Segment& previous = segments_[index - 1];
+  const double t_previous = t - previous.start_time;
+  if (t_previous >= previous.duration) return state;
+  // Velocity superposition: the previous move's remaining displacement is added.
+  const JointState tail = previous.at(t_previous);
+  state.q += tail.q - segment.at(0).q;
+  state.qd += tail.qd;
+  state.qdd += tail.qdd;
+  state.qddd += tail.qddd;
+  return state;
+}
+
 double Trajectory::duration() const {
   return empty() ? 0.0 : segments_.back().endTime();
 }
@@ -134,14 +172,15 @@ TrajectoryState Trajectory::at(double t) const {
   TrajectoryState out;
   out.t = t;
   out.segment = segmentAt(t);
-  const Segment& s = segments_[static_cast<size_t>(out.segment)];
+  const auto index = static_cast<size_t>(out.segment);
+  const Segment& s = segments_[index];
   if (t >= duration() && out.segment == static_cast<int>(segments_.size()) - 1) {
     // The exact end of the trajectory: the end state of the last segment.
     out.joints = s.at(std::min(t - s.start_time, s.duration));
     if (t > duration()) out.joints = s.at(t - s.start_time);
     return out;
   }
-  out.joints = s.at(t - s.start_time);
+  out.joints = stateIn(index, t);
   return out;
 }
 

@@ -15,6 +15,7 @@
 #include "pickplace/motion/cartesian_move.hpp"
 #include "pickplace/motion/joint_move.hpp"
 #include "program/message_format.hpp"
+#include "program/plan_blends.hpp"
 #include "program/plan_checks.hpp"
 
 namespace pickplace {
@@ -200,7 +201,8 @@ Result<void> Planner::planLin(const Step& step, JointVector& q) {
 Result<void> Planner::run(std::vector<Step> steps) {
   JointVector q = task.home;
   plan.dt = dt;
-  for (const Step& step : steps) {
+  for (size_t index = 0; index < steps.size(); ++index) {
+    const Step& step = steps[index];
     Stage stage;
     stage.name = step.name;
     stage.kind = step.kind;
@@ -208,6 +210,7 @@ Result<void> Planner::run(std::vector<Step> steps) {
     stage.context = step.context;
     stage.object = step.object;
     stage.start_s = plan.trajectory.empty() ? 0.0 : plan.trajectory.duration();
+    const size_t segments_before = plan.trajectory.segments().size();
     switch (step.kind) {
       case StageKind::Ptp:
         if (auto ok = planPtp(step, q); !ok) return ok;
@@ -227,6 +230,17 @@ Result<void> Planner::run(std::vector<Step> steps) {
         break;
     }
     stage.end_s = plan.trajectory.empty() ? 0.0 : plan.trajectory.duration();
+    const bool moved = (step.kind == StageKind::Ptp || step.kind == StageKind::Lin) &&
+                       plan.trajectory.segments().size() > segments_before;
+    if (moved && index > 0 && plan.stages.back().zone_m > 0) {
+      BlendedPair pair{steps[index - 1], step, plan.stages.back(), stage, where(steps[index - 1])};
+      if (auto ok = blendLastMove(model, dt, plan.trajectory, pair, plan.report.warnings); !ok) {
+        return failAt(ok.error().kind, step, currentStage(), ok.error().message);
+      }
+    } else if (!moved && index > 0) {
+      plan.stages.back().zone_m = 0;  // nothing to blend into: the arm stops there
+    }
+    stage.zone_m = moved ? plannedZone(steps, index) : 0;
     if (step.kind == StageKind::Grip || step.kind == StageKind::Release) {
       GripperEvent event;
       event.kind =
@@ -250,8 +264,7 @@ Result<void> Planner::run(std::vector<Step> steps) {
 void Planner::sample() {
   const auto& segments = plan.trajectory.segments();
   auto emit = [&](size_t index, double t) {
-    const Segment& segment = segments[index];
-    const JointState state = segment.at(t - segment.start_time);
+    const JointState state = plan.trajectory.stateIn(index, t);
     TrajectorySample s;
     s.t = t;
     s.segment = static_cast<int>(index);
@@ -262,23 +275,34 @@ void Planner::sample() {
     plan.samples.push_back(s);
     plan.stage_of_sample.push_back(segment_stage[index]);
   };
-  const size_t n = static_cast<size_t>(plan.trajectory.duration() / dt) + 2 * segments.size() + 2;
+  const size_t n = static_cast<size_t>(plan.trajectory.duration() / dt) + 3 * segments.size() + 2;
   plan.samples.reserve(n);
   plan.stage_of_sample.reserve(n);
   for (size_t i = 0; i < segments.size(); ++i) {
+    // A segment owns the time from its start to the next one's start (a blended segment starts
+    // while the one before it still runs: the overlap is sampled once, in the later segment).
     const double t0 = segments[i].start_time;
-    const double t1 = segments[i].endTime();
+    const double t1 = i + 1 < segments.size() ? segments[i + 1].start_time : segments[i].endTime();
+    // The end of a blend (the previous move's end) is a sample too: its stage ends there.
+    double blend_end = -1;
+    if (i > 0 && segments[i].overlap > 0) blend_end = segments[i - 1].endTime();
     if (i == 0) emit(i, t0);
     // Grid points strictly inside the segment, then its end: every boundary is a sample.
     for (auto k = static_cast<long>(std::floor(t0 / dt)) + 1;; ++k) {
       const double t = static_cast<double>(k) * dt;
+      if (blend_end > t0 + 1e-9 && blend_end < t1 - 1e-9 && blend_end <= t + 1e-9) {
+        emit(i, blend_end);
+        blend_end = -1;
+        if (std::abs(t - plan.samples.back().t) <= 1e-9) continue;
+      }
       if (t >= t1 - 1e-9) break;
       if (t <= t0 + 1e-9) continue;
       emit(i, t);
     }
     if (t1 > t0 || i == 0) {
       if (i + 1 < segments.size()) {
-        emit(i, t1);
+        // A blend's start: the later segment, whose state adds the earlier one's.
+        emit(segments[i + 1].overlap > 0 ? i + 1 : i, t1);
         // The boundary belongs to the stage that starts there.
         plan.stage_of_sample.back() = segment_stage[i + 1];
       } else if (t1 > t0) {
@@ -370,6 +394,7 @@ Result<std::vector<Step>> expandProgram(const TaskFile& task) {
       steps.push_back(makeStep(kind, std::move(name), context, index));
       steps.back().joint = t.joint;
       steps.back().linear = t.linear;
+      steps.back().zone = t.zone;  // planned only where a move follows (plannedZone)
       return steps.back();
     };
     // One end of the task, `end` ("pick", "place") in the stage names and target labels: above

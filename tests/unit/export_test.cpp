@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,7 @@
 #include "pickplace/formats/export.hpp"
 #include "pickplace/formats/robot_file.hpp"
 #include "pickplace/formats/task_file.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
 #include "pickplace/program/planner.hpp"
 
 namespace pickplace {
@@ -108,13 +110,15 @@ void expectPose(const Pose& actual, const Pose& expected, const std::string& wha
 /// The planned joint move of a stage and the peak speed and acceleration of its joint that
 /// moves farthest (UR's leading axis).
 std::pair<double, double> leadingPeaks(const Plan& plan, const Stage& stage) {
-  const int index = plan.trajectory.segmentAt(0.5 * (stage.start_s + stage.end_s));
+  // A quarter in: a blend (a zone) takes at most half of a move.
+  const int index = plan.trajectory.segmentAt(stage.start_s + 0.25 * stage.duration());
   const auto& move =
       *std::get<std::shared_ptr<const JointMove>>(at(plan.trajectory.segments(), index).motion);
   int farthest = 0;
   for (int i = 1; i < kDof; ++i) {
     const auto d = [&](int j) {
-      return std::abs(move.joints[static_cast<size_t>(j)].endPosition() - move.joints[static_cast<size_t>(j)].startPosition());
+      return std::abs(move.joints[static_cast<size_t>(j)].endPosition() -
+                      move.joints[static_cast<size_t>(j)].startPosition());
     };
     if (d(i) > d(farthest)) farthest = i;
   }
@@ -128,9 +132,12 @@ void expectSpeeds(const Plan& plan, ExportFormat format, const ProgramOp& op, in
                                             : fmt::format("stage {} ({})", stage_index + 1,
                                                           at(plan.stages, stage_index).name);
   const bool joint = op.kind == ProgramOp::Kind::JointMove;
-  const double s = stage_index < 0 ? plan.task.motion.joint.speed
-                                   : at(plan.steps, stage_index).joint.speed;
+  const double s =
+      stage_index < 0 ? plan.task.motion.joint.speed : at(plan.steps, stage_index).joint.speed;
   const auto& p = op.params;
+  // The zone radius the plan rounds the move's end point with; 0 at a fine point.
+  const Stage* stage = stage_index < 0 ? nullptr : &at(plan.stages, stage_index);
+  const double zone = stage != nullptr && stage->blend ? stage->zone_m : 0.0;
   switch (format) {
     case ExportFormat::Urscript:
       if (joint && stage_index < 0) {
@@ -144,7 +151,7 @@ void expectSpeeds(const Plan& plan, ExportFormat format, const ProgramOp& op, in
         expectNear(p.at("v"), at(plan.steps, stage_index).linear.speed, where + ": v");
         expectNear(p.at("a"), at(plan.steps, stage_index).linear.acceleration, where + ": a");
       }
-      EXPECT_EQ(p.at("r"), 0) << where << ": fine points only";
+      expectNear(p.at("r"), zone, where + ": r");
       break;
     case ExportFormat::Rapid:
       if (joint) {
@@ -156,7 +163,7 @@ void expectSpeeds(const Plan& plan, ExportFormat format, const ProgramOp& op, in
         expectNear(p.at("acc"), linear.acceleration, where + ": AccMax");
         expectNear(p.at("decel"), linear.acceleration, where + ": DecelMax");
       }
-      EXPECT_EQ(p.at("zone"), 0) << where << ": fine points only";
+      expectNear(p.at("zone"), zone, where + ": zone");
       break;
     case ExportFormat::Krl:
       if (joint) {
@@ -171,7 +178,8 @@ void expectSpeeds(const Plan& plan, ExportFormat format, const ProgramOp& op, in
         expectNear(p.at("vel_ori1"), linear.rotation_speed, where + ": $VEL.ORI1");
         expectNear(p.at("vel_ori2"), linear.rotation_speed, where + ": $VEL.ORI2");
       }
-      EXPECT_EQ(p.at("approximated"), 0) << where << ": exact stops only";
+      EXPECT_EQ(p.at("approximated"), zone > 0 ? 1 : 0) << where << ": C_DIS";
+      if (zone > 0) expectNear(p.at("cdis"), zone, where + ": $APO.CDIS");
       break;
     case ExportFormat::JointTrajectory:
       break;
@@ -191,6 +199,20 @@ std::vector<int> movingStages(const Plan& plan) {
 }
 
 /// Everything the program says against the plan.
+/// Where a moving stage's own move ends: its last sample at a fine point; where the plan blends
+/// it into the next stage (a zone), the end of its segment (the corner; the samples there are on
+/// the rounded path, which the controller rounds on its own).
+JointVector targetOf(const Plan& plan, const Stage& stage) {
+  if (!stage.blend) return plan.samples[static_cast<size_t>(stage.last_sample)].q;
+  for (const Segment& segment : plan.trajectory.segments()) {
+    if (segment.label == stage.name && std::abs(segment.start_time - stage.start_s) < 1e-9) {
+      return segment.at(segment.duration).q;
+    }
+  }
+  ADD_FAILURE() << stage.name << ": no segment of its own";
+  return JointVector::Zero();
+}
+
 void expectFaithful(const Plan& plan, ExportFormat format, const ReadProgram& program,
                     int close_output, std::optional<int> open_output = std::nullopt) {
   const Expected expected = expectedFor(plan, format);
@@ -206,14 +228,14 @@ void expectFaithful(const Plan& plan, ExportFormat format, const ReadProgram& pr
     const Stage& stage = plan.stages[static_cast<size_t>(i)];
     const ProgramOp& op = *moves[k + 1];
     stage_of[&op] = i;
-    const TrajectorySample& end = plan.samples[static_cast<size_t>(stage.last_sample)];
     const std::string where = fmt::format("stage {} ({})", i + 1, stage.name);
+    const JointVector target = targetOf(plan, stage);
     if (stage.kind == StageKind::Ptp) {
       ASSERT_EQ(op.kind, ProgramOp::Kind::JointMove) << where;
-      expectJoints(op.q, expected.joints(end.q), where);
+      expectJoints(op.q, expected.joints(target), where);
     } else {
       ASSERT_EQ(op.kind, ProgramOp::Kind::LineMove) << where;
-      expectPose(op.X, expected.tcp(plan, end.X_WT), where);
+      expectPose(op.X, expected.tcp(plan, forwardKinematics(plan.task.robot, target)), where);
     }
     expectSpeeds(plan, format, op, i);
   }
@@ -233,7 +255,8 @@ void expectFaithful(const Plan& plan, ExportFormat format, const ReadProgram& pr
       const auto it = stage_of.find(&program.ops[k]);
       const bool is_start = &program.ops[k] == moves[0];
       if (is_start || (it != stage_of.end() && it->second < static_cast<int>(i))) after = k;
-      if (it != stage_of.end() && it->second > static_cast<int>(i) && before == program.ops.size()) {
+      if (it != stage_of.end() && it->second > static_cast<int>(i) &&
+          before == program.ops.size()) {
         before = k;
       }
     }
@@ -294,7 +317,8 @@ TEST(Export, DefaultProgramReadsBackAsThePlan) {
 
 TEST(Export, TheGripperSwitchesBetweenApproachAndDepart) {
   const Plan plan = planOf(std::string(defaultTaskYaml()));
-  const ReadProgram program = test::readUrscript(exportOk(plan, ExportFormat::Urscript).files[0].text);
+  const ReadProgram program =
+      test::readUrscript(exportOk(plan, ExportFormat::Urscript).files[0].text);
   // ops: start, above pick, approach pick, [close on, sleep], depart pick, above place,
   // approach place, [close off, sleep], depart place, home.
   std::vector<std::string> sequence;
@@ -314,9 +338,9 @@ TEST(Export, TheGripperSwitchesBetweenApproachAndDepart) {
         break;
     }
   }
-  const std::vector<std::string> want = {"movej", "movej",  "movel", "out0=true", "sleep 0.5",
-                                         "movel", "movej",  "movel", "out0=false", "sleep 0.5",
-                                         "movel", "movej"};
+  const std::vector<std::string> want = {"movej",      "movej",     "movel", "out0=true",
+                                         "sleep 0.5",  "movel",     "movej", "movel",
+                                         "out0=false", "sleep 0.5", "movel", "movej"};
   EXPECT_EQ(sequence, want);
   // The comments name the stages the moves end: the output comes right after 'approach pick'.
   const std::string text = exportOk(plan, ExportFormat::Urscript).files[0].text;
@@ -335,8 +359,8 @@ TEST(Export, EveryExampleReadsBackAsItsPlan) {
     if (entry.path().extension() != ".yaml") continue;
     const Plan plan = planFile(entry.path().string());
     for (const ExportFormat format : kTextFormats) {
-      SCOPED_TRACE(fmt::format("{}: {}", entry.path().filename().string(),
-                               exportFormatName(format)));
+      SCOPED_TRACE(
+          fmt::format("{}: {}", entry.path().filename().string(), exportFormatName(format)));
       expectFaithful(plan, format, readBack(exportOk(plan, format), format),
                      defaultCloseOutput(format));
     }
@@ -525,10 +549,12 @@ TEST(Export, ProgramNames) {
   const ExportedProgram ok = exportOk(plan, ExportFormat::Krl, "cell_1");
   EXPECT_NE(ok.files[0].text.find("DEF cell_1( )"), std::string::npos);
   EXPECT_NE(ok.files[1].text.find("DEFDAT cell_1"), std::string::npos);
-  EXPECT_TRUE(exportOk(plan, ExportFormat::Urscript, "my-prog").files[0].text.starts_with(
-      "def my_prog():"));
-  EXPECT_TRUE(exportOk(plan, ExportFormat::Rapid, "1st cell").files[0].text.starts_with(
-      "MODULE m1st_cell\n"));
+  EXPECT_TRUE(exportOk(plan, ExportFormat::Urscript, "my-prog")
+                  .files[0]
+                  .text.starts_with("def my_prog():"));
+  EXPECT_TRUE(exportOk(plan, ExportFormat::Rapid, "1st cell")
+                  .files[0]
+                  .text.starts_with("MODULE m1st_cell\n"));
 }
 
 TEST(Export, TheHeaderSaysWhenTheConventionIsUnknown) {
@@ -544,7 +570,47 @@ TEST(Export, TheHeaderSaysWhenTheConventionIsUnknown) {
   }
 }
 
-/// Zones do not exist yet; the writers already take a move's zone radius.
+/// The plan's zones as every controller writes them: the blended moves (and only those) end
+/// with the zone radius.
+TEST(Export, ThePlansZonesAreExported) {
+  const Plan plan = planFile(source("examples/pick_place_zones.yaml"));
+  const Plan stopped = planFile(source("examples/pick_place.yaml"));
+  int blended = 0;
+  for (const Stage& stage : plan.stages) blended += stage.blend ? 1 : 0;
+  ASSERT_EQ(blended, 4) << "above pick, depart pick, above place, depart place";
+  for (const ExportFormat format : kTextFormats) {
+    SCOPED_TRACE(std::string(exportFormatName(format)));
+    const ReadProgram read = readBack(exportOk(plan, format), format);
+    // The targets are the corners the controller rounds, not points on the plan's rounded path.
+    const ReadProgram fine = readBack(exportOk(stopped, format), format);
+    ASSERT_EQ(read.moves().size(), fine.moves().size());
+    for (std::size_t k = 0; k < read.moves().size(); ++k) {
+      const ProgramOp& a = *read.moves()[k];
+      const ProgramOp& b = *fine.moves()[k];
+      ASSERT_EQ(a.kind, b.kind) << "move " << k;
+      if (a.kind == ProgramOp::Kind::JointMove) {
+        EXPECT_LE((a.q - b.q).cwiseAbs().maxCoeff(), 1e-6) << "move " << k;
+      } else {
+        EXPECT_LE((a.X.translation() - b.X.translation()).norm(), 1e-6) << "move " << k;
+      }
+    }
+    int zoned = 0;
+    for (const ProgramOp* op : read.moves()) {
+      const auto& p = op->params;
+      const double r = format == ExportFormat::Urscript ? p.at("r")
+                       : format == ExportFormat::Rapid  ? p.at("zone")
+                       : p.at("approximated") > 0       ? p.at("cdis")
+                                                        : 0.0;
+      if (r > 0) {
+        EXPECT_NEAR(r, 0.010, 1e-9);
+        ++zoned;
+      }
+    }
+    EXPECT_EQ(zoned, blended);
+  }
+}
+
+/// The writers take any move's zone radius.
 TEST(Export, AZoneRadiusReachesEveryWriter) {
   const Plan plan = planOf(std::string(defaultTaskYaml()));
   for (const ExportFormat format : kTextFormats) {

@@ -32,6 +32,9 @@ struct Segment {
   std::string label;      ///< free text, e.g. the planner's stage name "approach pick"
   double start_time = 0;  ///< s from the start of the trajectory
   double duration = 0;    ///< s
+  /// s this segment starts before the previous one ends (a blend, Trajectory::blendWithPrevious):
+  /// over that time the two moves run at once, their velocities added.
+  double overlap = 0;
   /// Shared, so copying a trajectory is cheap; the moves are immutable once appended.
   std::variant<std::shared_ptr<const JointMove>, std::shared_ptr<const CartesianMove>, HoldSegment>
       motion;
@@ -67,6 +70,12 @@ class Trajectory {
   Result<void> appendHold(const JointVector& q, double duration, std::string label = {});
   /// Holds the current end configuration (error on an empty trajectory).
   Result<void> appendHold(double duration, std::string label = {});
+  /// Starts the last segment `overlap_s` earlier, while the one before it still runs: over the
+  /// overlap the state is the sum of both moves' displacements and derivatives (velocity
+  /// superposition, as KUKA and Pilz blend). Both must meet at rest, and the overlap may take
+  /// at most what is left of the previous segment after its own overlap and at most the last
+  /// segment's duration, so that no more than two segments ever run at once; else an error.
+  Result<void> blendWithPrevious(double overlap_s);
 
   bool empty() const { return segments_.empty(); }
   double duration() const;
@@ -80,6 +89,9 @@ class Trajectory {
   TrajectoryState at(double t) const;
   /// Index of the segment containing t (the later one at a boundary), clamped to the ends.
   int segmentAt(double t) const;
+  /// State at t of segment `index` (the one segmentAt(t) gives), with the previous segment's
+  /// part added where the two overlap. @pre index valid
+  JointState stateIn(size_t index, double t) const;
 
  private:
   Result<void> push(Segment segment, const JointVector& q0, const JointVector& qd0,

@@ -19,7 +19,16 @@
 
 namespace pickplace {
 
-/// One stage of the plan: one move, gripper action or wait.
+/// Where a move rounds its end point instead of stopping there (zone > 0): the time the next
+/// stage starts before this one ends, the two moves running at once (motion/blend.hpp).
+struct StageBlend {
+  double start_s = 0;  ///< the next stage's start
+  double end_s = 0;    ///< this stage's end
+  double reach_m = 0;  ///< the farthest the blended TCP path comes from the point [m]
+};
+
+/// One stage of the plan: one move, gripper action or wait. Stages follow each other in time,
+/// except that a stage blended into the next overlaps it by its blend.
 struct Stage {
   std::string name;  ///< "above pick", "approach pick", "grip", ..., "home"
   StageKind kind = StageKind::Wait;
@@ -29,6 +38,10 @@ struct Stage {
   std::string context;  ///< "task 1 (pick cube)", "step 3 (movel)", "return home"
   std::string object;   ///< grip/release: the object (planned), may be empty
   int first_sample = 0, last_sample = 0;  ///< indices into Plan::samples, inclusive
+  /// ptp, lin: the zone radius of the end point [m] as planned: 0 at a fine point (the
+  /// default, and always before a grip, release or wait and at the last move).
+  double zone_m = 0;
+  std::optional<StageBlend> blend;  ///< set when the zone rounds the point
   double duration() const { return end_s - start_s; }
 };
 

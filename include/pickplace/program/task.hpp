@@ -50,6 +50,9 @@ struct MotionSettings {
   LinearMotion linear;
   GripperTiming gripper;
   double dt = 0.001;  ///< sample time of the plan and the simulation [s]
+  /// Zone radius [m] of every intermediate point (ABB's zones, UR's blend radius): the path may
+  /// leave the point inside this sphere to round the corner; 0 = a fine point (stop exactly).
+  double zone = 0;
 };
 
 /// Tolerances of the checks in planning and simulation.
@@ -88,7 +91,8 @@ struct PickPlaceTask {
   std::vector<Target> via;       ///< joint moves passed between the pick and the place
   JointMotion joint;             ///< motion of this task (the file's, with the task's overrides)
   LinearMotion linear;
-  int line = 0;  ///< 1-based line in the task file, 0 when unknown
+  double zone = 0;  ///< m, zone radius of the task's intermediate points; 0 = fine
+  int line = 0;     ///< 1-based line in the task file, 0 when unknown
 };
 
 /// The moves the tasks expand into, also written directly in the explicit program form.
@@ -104,6 +108,9 @@ struct Step {
   double duration = 0;  ///< grip, release, wait [s]
   JointMotion joint;
   LinearMotion linear;
+  /// ptp, lin: zone radius [m] of the move's end point; 0 = fine. The planner stops there
+  /// anyway when the next step is no move, is a grip or release, or this is the last move.
+  double zone = 0;
   int task = -1;          ///< 0-based task index, -1 outside tasks
   int program_step = -1;  ///< 0-based index into the explicit program, -1 outside it
   std::string context;    ///< the owner for messages: "task 1 (pick cube)" or "step 3 (movel)"
