@@ -188,11 +188,11 @@ gnuplot <<GP
 set terminal svg size 1100,520 dynamic enhanced font 'DejaVu Sans,12' background '#ffffff'
 set output '$FIG/pick-place-zones.svg'
 $GP_STYLE
-set multiplot layout 1,2 title "Default cycle stopped at every point and with zone: 10 mm at every intermediate point (examples/pick_place_zones.yaml)"
+set multiplot layout 1,2 title 'Default cycle stopped at every point and with zone: 10 mm at every intermediate point (examples/pick\_place\_zones.yaml)'
 set title 'TCP path near the pick, seen from the side [mm]'
 set size ratio -1
 set xlabel 'x'; set ylabel 'z'
-set xrange [100:200]; set yrange [-5:95]
+set xrange [140:200]; set yrange [20:80]
 set key top left
 set object 1 circle at 170,50 size 10 fc rgb '#bbbbbb' fs transparent solid 0.2 border lc rgb '#888888'
 plot '$DATA/stopped.csv' using (\$20*1000):(\$22*1000) every ::1 with lines lw 4 lc rgb '#999999' title 'stopped', \
