@@ -33,6 +33,12 @@ find_package(tl-expected REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(fcl 0.7 REQUIRED)  # Debian libfcl-dev: the imported target `fcl`
+# Debian libompl-dev 1.5: variables, no imported target. Its include dirs carry Eigen's, so they
+# go in as SYSTEM includes (strict warnings would flag Eigen's headers).
+find_package(ompl 1.5 REQUIRED)
+# OMPL_LIBRARIES lists libompl first, then Boost's development links, which libompl-dev does not
+# install; libompl alone is linked (it brings its Boost libraries at run time).
+list(GET OMPL_LIBRARIES 0 PICKPLACE_OMPL_LIBRARY)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
@@ -58,6 +64,8 @@ pickplace_module(robot)
 pickplace_module(kinematics)
 pickplace_module(motion)
 pickplace_module(collision PRIVATE fcl)
+pickplace_module(planning PRIVATE ${PICKPLACE_OMPL_LIBRARY})
+target_include_directories(pickplace_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 pickplace_module(program)
 pickplace_module(sim)
 pickplace_module(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp

@@ -8,7 +8,8 @@ set(PICKPLACE_LAYERS
     "kinematics:robot"
     "motion:kinematics"
     "collision:kinematics"
-    "program:motion,collision"
+    "planning:motion,collision"
+    "program:motion,collision,planning"
     "sim:program"
     "formats:sim"
     "viz:kinematics")

@@ -1,5 +1,6 @@
 // pickplace plan | simulate | new: pick-and-place programs from task files.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <filesystem>
@@ -27,10 +28,12 @@ struct PlanArgs {
   std::string json;
   double dt = 0;
   bool samples = false;
+  bool no_avoid = false;  ///< --no-avoid: colliding joint moves are not routed
 };
 
 Result<Plan> loadAndPlan(const PlanArgs& args) {
-  PICKPLACE_TRY(const TaskFile task, args.task.empty() ? defaultTask() : loadTaskFile(args.task));
+  PICKPLACE_TRY(TaskFile task, args.task.empty() ? defaultTask() : loadTaskFile(args.task));
+  if (args.no_avoid) task.planning.avoid_collisions = false;
   PlanOptions options;
   options.dt = args.dt;
   return planProgram(task, options);
@@ -69,6 +72,11 @@ std::string summary(const Plan& plan) {
     if (!s.object.empty() && name.find(s.object) == std::string::npos) name += " " + s.object;
     out += fmt::format("{:>3}  {:<18} {:<8} {:>9.3f} {:>9.3f} {:>9.3f}  {}\n", i + 1, name,
                        stageKindName(s.kind), s.start_s, s.end_s, s.duration(), s.context);
+    if (!s.routed_around.empty()) {
+      out += fmt::format("     routed around {} through {} waypoint{}\n",
+                         fmt::join(s.routed_around, ", "), s.routed_waypoints,
+                         s.routed_waypoints == 1 ? "" : "s");
+    }
   }
   const PlanReport& r = plan.report;
   out += fmt::format("cycle time: {:.3f} s ({} samples at {:g} ms)\n", r.cycle_time_s,
@@ -144,6 +152,9 @@ CLI::App* addProgramCommand(CLI::App& app, PlanArgs& args, const ProgramCommandH
   cmd->add_option("--json", args.json, help.json);
   cmd->add_flag("--samples", args.samples, help.samples);
   cmd->add_option("--dt", args.dt, help.dt)->check(CLI::Range(1e-5, 0.1));
+  cmd->add_flag("--no-avoid", args.no_avoid,
+                "keep every joint move straight: no routing around obstacles (the task file's "
+                "planning.avoid_collisions: false)");
   return cmd;
 }
 

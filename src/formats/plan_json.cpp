@@ -278,6 +278,9 @@ json planToJson(const Plan& plan, bool with_samples) {
                       {"object", s.object.empty() ? json(nullptr) : json(s.object)},
                       {"first_sample", s.first_sample},
                       {"last_sample", s.last_sample}});
+    if (!s.routed_around.empty()) {
+      stages.back()["routed"] = {{"around", s.routed_around}, {"waypoints", s.routed_waypoints}};
+    }
   }
   out["stages"] = stages;
   json tasks = json::array();

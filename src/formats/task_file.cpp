@@ -24,7 +24,7 @@ Result<TaskFile> readTaskFile(const yaml::Context& ctx, const TaskReadOptions& o
   PICKPLACE_CHECK(
       ctx.checkKeys(root, "",
                     {"name", "description", "robot", "units", "tool", "home", "objects", "table",
-                     "frames", "poses", "tasks", "program", "motion", "checks", "io"}));
+                     "frames", "poses", "tasks", "program", "motion", "checks", "planning", "io"}));
   Draft draft(ctx, options);
   PICKPLACE_TRY(draft.scale, yaml::readUnits(ctx, root));
   PICKPLACE_TRY(draft.robot, task_reader::readRobot(draft, root));
@@ -32,6 +32,7 @@ Result<TaskFile> readTaskFile(const yaml::Context& ctx, const TaskReadOptions& o
     PICKPLACE_CHECK(task_reader::readMotion(draft, motion, "motion", draft.motion));
   }
   PICKPLACE_CHECK(task_reader::readChecks(draft, root));
+  PICKPLACE_CHECK(task_reader::readPlanning(draft, root));
   PICKPLACE_CHECK(task_reader::readFrames(draft, root));
   PICKPLACE_CHECK(task_reader::readNamedPoses(draft, root));
   PICKPLACE_CHECK(task_reader::readHome(draft, root));
@@ -60,6 +61,7 @@ Result<TaskFile> readTaskFile(const yaml::Context& ctx, const TaskReadOptions& o
                   .poses = std::move(draft.poses),
                   .motion = draft.motion,
                   .checks = draft.checks,
+                  .planning = draft.planning,
                   .tasks = std::move(draft.tasks),
                   .program = std::move(draft.program),
                   .explicit_program = static_cast<bool>(program),

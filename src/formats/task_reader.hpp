@@ -41,6 +41,7 @@ struct Draft {
   std::optional<double> table_z;
   MotionSettings motion;
   CheckSettings checks;
+  PlanningSettings planning;
   std::vector<PickPlaceTask> tasks;
   std::vector<Step> program;
 };
@@ -99,6 +100,9 @@ Result<void> readJointMotion(const Draft& draft, const YAML::Node& node, const s
 Result<void> readLinearMotion(const Draft& draft, const YAML::Node& node, const std::string& field,
                               LinearMotion& linear);
 Result<void> readChecks(Draft& draft, const YAML::Node& root);
+
+// task_read_planning.cpp: routing of joint moves (`planning`).
+Result<void> readPlanning(Draft& draft, const YAML::Node& root);
 
 // task_read_tasks.cpp, task_pallet.cpp: the task form.
 Result<void> readTasks(Draft& draft, const YAML::Node& tasks);

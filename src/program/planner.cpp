@@ -16,6 +16,7 @@
 #include "pickplace/motion/joint_move.hpp"
 #include "program/message_format.hpp"
 #include "program/plan_checks.hpp"
+#include "program/ptp_routing.hpp"
 
 namespace pickplace {
 namespace {
@@ -54,14 +55,20 @@ struct Planner {
   double dt;
   Plan plan;
   std::vector<int> segment_stage;  ///< stage index of each trajectory segment
+  PtpRouting routing;              ///< colliding joint moves go around (ptp_routing.hpp)
 
   Planner(const TaskFile& task_in, double dt_in)
-      : task(task_in), model(task_in.robot), ik(task_in.robot), dt(dt_in), plan{.task = task_in} {}
+      : task(task_in),
+        model(task_in.robot),
+        ik(task_in.robot),
+        dt(dt_in),
+        plan{.task = task_in},
+        routing(task_in) {}
 
   /// Index of the stage being planned (run() pushes it when its move is done).
   int currentStage() const { return static_cast<int>(plan.stages.size()); }
   Result<JointVector> solveTarget(const Step& step, const JointVector& q) const;
-  Result<void> planPtp(const Step& step, JointVector& q);
+  Result<void> planPtp(const Step& step, JointVector& q, Stage& stage);
   Result<void> planLin(const Step& step, JointVector& q);
   Result<void> run(std::vector<Step> steps);
   void sample();
@@ -102,7 +109,7 @@ Result<JointVector> Planner::solveTarget(const Step& step, const JointVector& q)
   return best->q;
 }
 
-Result<void> Planner::planPtp(const Step& step, JointVector& q) {
+Result<void> Planner::planPtp(const Step& step, JointVector& q, Stage& stage) {
   auto goal = solveTarget(step, q);
   if (!goal) return tl::unexpected(goal.error());
   if ((*goal - q).cwiseAbs().maxCoeff() < 1e-12) return {};  // already there: an empty stage
@@ -132,10 +139,22 @@ Result<void> Planner::planPtp(const Step& step, JointVector& q) {
   if (!move->warnings.empty()) {
     return failAt(ErrorKind::Limit, step, currentStage(), move->warnings.front().message);
   }
-  q = move->end();
-  segment_stage.push_back(static_cast<int>(plan.stages.size()));
-  if (auto ok = plan.trajectory.append(std::move(*move), step.name); !ok) {
-    return failAt(ok.error().kind, step, currentStage(), ok.error().message);
+  auto routed = routing.route(step, *move);
+  if (!routed) return failAt(routed.error().kind, step, currentStage(), routed.error().message);
+  std::vector<JointMove> moves;
+  if (*routed) {
+    stage.routed_around = (*routed)->around;
+    stage.routed_waypoints = (*routed)->waypoints;
+    moves = std::move((*routed)->moves);
+  } else {
+    moves.push_back(std::move(*move));
+  }
+  q = moves.back().end();
+  for (JointMove& m : moves) {
+    segment_stage.push_back(static_cast<int>(plan.stages.size()));
+    if (auto ok = plan.trajectory.append(std::move(m), step.name); !ok) {
+      return failAt(ok.error().kind, step, currentStage(), ok.error().message);
+    }
   }
   return {};
 }
@@ -210,7 +229,7 @@ Result<void> Planner::run(std::vector<Step> steps) {
     stage.start_s = plan.trajectory.empty() ? 0.0 : plan.trajectory.duration();
     switch (step.kind) {
       case StageKind::Ptp:
-        if (auto ok = planPtp(step, q); !ok) return ok;
+        if (auto ok = planPtp(step, q, stage); !ok) return ok;
         break;
       case StageKind::Lin:
         if (auto ok = planLin(step, q); !ok) return ok;
@@ -228,6 +247,7 @@ Result<void> Planner::run(std::vector<Step> steps) {
     }
     stage.end_s = plan.trajectory.empty() ? 0.0 : plan.trajectory.duration();
     if (step.kind == StageKind::Grip || step.kind == StageKind::Release) {
+      routing.gripperAction(step, q);
       GripperEvent event;
       event.kind =
           step.kind == StageKind::Grip ? GripperEvent::Kind::Close : GripperEvent::Kind::Open;

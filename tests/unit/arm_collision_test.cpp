@@ -256,6 +256,7 @@ objects:
 program:
   - movej: [0, 120, -90, 0, 0, 0]
   - movej: home
+planning: {avoid_collisions: false}  # the straight moves, as the simulator must see them
 )",
                                           "folded.yaml");
   ASSERT_FALSE(run.ok());
@@ -281,6 +282,7 @@ tasks:
   - pick: cube
     place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}
     approach: 50
+planning: {avoid_collisions: false}  # the straight moves, as the simulator must see them
 )",
                                           "post.yaml");
   ASSERT_FALSE(run.ok());

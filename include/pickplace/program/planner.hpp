@@ -29,6 +29,10 @@ struct Stage {
   std::string context;  ///< "task 1 (pick cube)", "step 3 (movel)", "return home"
   std::string object;   ///< grip/release: the object (planned), may be empty
   int first_sample = 0, last_sample = 0;  ///< indices into Plan::samples, inclusive
+  /// A joint move routed around what its straight move would hit (docs/routing.md): the names
+  /// of those obstacles ("table", an object's); empty when the move is the plain PTP.
+  std::vector<std::string> routed_around{};
+  int routed_waypoints = 0;  ///< inner waypoints of the routed path
   double duration() const { return end_s - start_s; }
 };
 

@@ -60,6 +60,14 @@ struct CheckSettings {
   double table_clearance = 1e-6;        ///< how far below the table top counts as below [m]
 };
 
+/// Routing of joint moves around what they would hit (docs/routing.md).
+struct PlanningSettings {
+  bool avoid_collisions = true;  ///< a colliding PTP is replaced by a collision-free path
+  double clearance = 0;          ///< m the routed path keeps from everything
+  std::uint32_t seed = 1;        ///< the same seed, the same path
+  double time_limit = 1;         ///< s the search may take per move
+};
+
 /// A named pose or a move target: joints, or a TCP pose in the world (with an optional IK
 /// branch for joint moves to it).
 struct Target {
@@ -120,6 +128,7 @@ struct TaskFile {
   std::map<std::string, Target> poses;     ///< named poses, resolved
   MotionSettings motion;                   ///< the file's defaults
   CheckSettings checks;
+  PlanningSettings planning;
   std::vector<PickPlaceTask> tasks;  ///< the task form (pallets expanded)
   std::vector<Step> program;         ///< the explicit program form
   bool explicit_program = false;     ///< program (true) or tasks (false)

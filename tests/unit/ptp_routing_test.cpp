@@ -1,0 +1,158 @@
+// The planner's routing of joint moves (docs/routing.md) in a cell whose straight PTP swings
+// the arm through a post: routed around it, free at every sample (and between: at a tenth of
+// the sample time) by FCL through the collision module, the same plan run to run, the plain
+// PTP kept where it is clean and with avoid_collisions off, lines never bent, and the
+// impossible cells failing with the obstacle named.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "pickplace/collision/arm_collision.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
+#include "plan_helpers.hpp"
+
+namespace pickplace {
+namespace {
+
+/// The report's example with a post (an object never picked) on the arc from pick to place:
+/// the straight joint move above the place runs the held cube's gripper through it.
+std::string postCell(const std::string& extra = "", const std::string& post_at = "[120, 120, 80]") {
+  return R"(robot: seed6r
+units: {length: mm, angle: deg}
+tool: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
+home: [0, 0, 0, 0, 0, 0]
+objects:
+  - {name: cube, size: [20, 20, 20], at: {xyz: [170, 0, 0], rpy: [180, 0, 0]}}
+  - {name: post, size: [30, 30, 80], at: {xyz: )" +
+         post_at + R"(, rpy: [180, 0, 0]}}
+tasks:
+  - pick: cube
+    place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}
+    approach: 50
+motion:
+  joint: {profile: lspb, speed: 0.5}
+)" + extra;
+}
+
+int postIndex(const TaskFile& task) {
+  for (size_t i = 0; i < task.objects.size(); ++i) {
+    if (task.objects[i].name == "post") return static_cast<int>(i);
+  }
+  return -1;
+}
+
+/// The deepest the arm gets into the post over the plan, sampled every `dt` s (FCL: the
+/// collision module's checker with the post alone).
+double deepestIntoPost(const Plan& plan, double dt) {
+  const TaskFile& task = plan.task;
+  const ArmCollisionChecker post(task.robot, std::nullopt,
+                                 {task.objects[static_cast<size_t>(postIndex(task))]},
+                                 {.table_tolerance = 1e-6, .object_tolerance = 0});
+  double deepest = -std::numeric_limits<double>::infinity();
+  for (double t = 0; t <= plan.trajectory.duration(); t += dt) {
+    const ArmCheckResult r = post.check(linkFrames(task.robot, plan.trajectory.at(t).joints.q));
+    deepest = std::max(deepest, r.hits.empty() ? -r.clearance : r.hits.front().penetration);
+  }
+  return deepest;
+}
+
+const Stage* stageNamed(const Plan& plan, const std::string& name) {
+  for (const Stage& s : plan.stages) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+TEST(PtpRouting, TheStraightMoveThroughThePostCollides) {
+  const Plan plan = test::planOk(test::parse(postCell("planning: {avoid_collisions: false}\n")));
+  EXPECT_GT(deepestIntoPost(plan, plan.dt), 0.005);  // the cell is what the next tests need
+  for (const Stage& s : plan.stages) EXPECT_TRUE(s.routed_around.empty()) << s.name;
+}
+
+TEST(PtpRouting, AColidingMoveIsRoutedAroundThePostFreeAtEverySampleAndBetween) {
+  const Plan plan = test::planOk(test::parse(postCell()));
+  const Stage* above_place = stageNamed(plan, "above place");
+  ASSERT_NE(above_place, nullptr);
+  EXPECT_EQ(above_place->routed_around, std::vector<std::string>{"post"});
+  EXPECT_GE(above_place->routed_waypoints, 1);
+  EXPECT_LT(deepestIntoPost(plan, plan.dt), 0);
+  EXPECT_LT(deepestIntoPost(plan, plan.dt / 10), 0);
+  // The clean moves stay plain PTPs; the lines are never routed.
+  for (const Stage& s : plan.stages) {
+    if (&s != above_place) {
+      EXPECT_TRUE(s.routed_around.empty()) << s.name;
+    }
+  }
+  // It still ends where the straight move ends and keeps the joint limits (the planner's own
+  // checks passed); the routed stage passes its waypoints without stopping.
+  const auto& seg = plan.trajectory.segments();
+  int moving_boundaries = 0;
+  for (size_t k = 1; k < seg.size(); ++k) {
+    if (seg[k].label == "above place" && seg[k - 1].label == "above place" &&
+        plan.trajectory.at(seg[k].start_time).joints.qd.norm() > 1e-3) {
+      ++moving_boundaries;
+    }
+  }
+  EXPECT_GE(moving_boundaries, 1);
+}
+
+TEST(PtpRouting, SeededPlansAreIdenticalRunToRun) {
+  const TaskFile task = test::parse(postCell("planning: {seed: 7}\n"));
+  const Plan a = test::planOk(task), b = test::planOk(task);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (size_t i = 0; i < a.samples.size(); ++i) {
+    ASSERT_EQ(a.samples[i].q, b.samples[i].q) << i;
+    ASSERT_EQ(a.samples[i].t, b.samples[i].t) << i;
+  }
+}
+
+TEST(PtpRouting, AClearanceIsKept) {
+  const Plan plan = test::planOk(test::parse(postCell("planning: {clearance: 10}\n")));
+  EXPECT_LT(deepestIntoPost(plan, plan.dt / 10), -0.010);
+}
+
+TEST(PtpRouting, ACleanCellIsPlannedAsWithoutRouting) {
+  // The post out of the way: the plan is the same with and without avoid_collisions.
+  const Plan routed = test::planOk(test::parse(postCell("", "[-150, -150, 80]")));
+  const Plan plain = test::planOk(
+      test::parse(postCell("planning: {avoid_collisions: false}\n", "[-150, -150, 80]")));
+  ASSERT_EQ(routed.samples.size(), plain.samples.size());
+  for (size_t i = 0; i < routed.samples.size(); ++i) {
+    ASSERT_EQ(routed.samples[i].q, plain.samples[i].q) << i;
+  }
+}
+
+TEST(PtpRouting, AGoalInsideAnObstacleFailsNamingIt) {
+  // The post stands where the gripper waits above the place.
+  auto plan = planProgram(test::parse(postCell("", "[0, 170, 100]")));
+  ASSERT_FALSE(plan);
+  EXPECT_EQ(plan.error().kind, ErrorKind::Collision);
+  EXPECT_NE(plan.error().message.find("'post'"), std::string::npos) << plan.error().message;
+  EXPECT_NE(plan.error().message.find("the goal collides with 'post'"), std::string::npos)
+      << plan.error().message;
+  EXPECT_EQ(plan.error().location.stage_name, "above place");
+}
+
+TEST(PtpRouting, APlaceBoxedInFailsNamingTheBoxWithinTheTimeLimit) {
+  // Walls round the place from the table up and a lid: the arm cannot reach in at all.
+  const std::string walls =
+      R"(  - {name: wall_w, size: [10, 140, 300], at: {xyz: [-60, 170, 300], rpy: [180, 0, 0]}}
+  - {name: wall_e, size: [10, 140, 300], at: {xyz: [60, 170, 300], rpy: [180, 0, 0]}}
+  - {name: wall_s, size: [130, 10, 300], at: {xyz: [0, 105, 300], rpy: [180, 0, 0]}}
+  - {name: wall_n, size: [130, 10, 300], at: {xyz: [0, 235, 300], rpy: [180, 0, 0]}}
+  - {name: lid, size: [130, 140, 10], at: {xyz: [0, 170, 310], rpy: [180, 0, 0]}}
+)";
+  std::string text = postCell("planning: {time_limit: 0.2}\n");
+  text.insert(text.find("tasks:"), walls);
+  auto plan = planProgram(test::parse(text));
+  ASSERT_FALSE(plan);
+  EXPECT_EQ(plan.error().kind, ErrorKind::Collision);
+  EXPECT_EQ(plan.error().location.stage_name, "above place");
+  const std::string& m = plan.error().message;
+  EXPECT_NE(m.find("no way around was found: the goal collides with '"), std::string::npos) << m;
+  const std::string named = m.substr(m.rfind("collides with '") + 15);
+  EXPECT_TRUE(named.starts_with("wall_") || named.starts_with("lid")) << m;
+}
+
+}  // namespace
+}  // namespace pickplace
