@@ -283,6 +283,9 @@ json planToJson(const Plan& plan, bool with_samples) {
                                                {"end_s", s.blend->end_s},
                                                {"reach_m", s.blend->reach_m}}
                                         : json(nullptr)}});
+    if (!s.routed_around.empty()) {
+      stages.back()["routed"] = {{"around", s.routed_around}, {"waypoints", s.routed_waypoints}};
+    }
   }
   out["stages"] = stages;
   json tasks = json::array();

@@ -41,6 +41,7 @@ struct Draft {
   std::optional<double> table_z;
   MotionSettings motion;
   CheckSettings checks;
+  PlanningSettings planning;
   std::vector<PickPlaceTask> tasks;
   std::vector<Step> program;
 };
@@ -101,6 +102,9 @@ Result<void> readLinearMotion(const Draft& draft, const YAML::Node& node, const 
 Result<void> readChecks(Draft& draft, const YAML::Node& root);
 /// `zone`: a radius >= 0 in the file's length unit, or `fine` (0) [m].
 Result<double> readZone(const Draft& draft, const YAML::Node& node, const std::string& field);
+
+// task_read_planning.cpp: routing of joint moves (`planning`).
+Result<void> readPlanning(Draft& draft, const YAML::Node& root);
 
 // task_read_tasks.cpp, task_pallet.cpp: the task form.
 Result<void> readTasks(Draft& draft, const YAML::Node& tasks);

@@ -42,6 +42,10 @@ struct Stage {
   /// default, and always before a grip, release or wait and at the last move).
   double zone_m = 0;
   std::optional<StageBlend> blend;  ///< set when the zone rounds the point
+  /// A joint move routed around what its straight move would hit (docs/routing.md): the names
+  /// of those obstacles ("table", an object's); empty when the move is the plain PTP.
+  std::vector<std::string> routed_around{};
+  int routed_waypoints = 0;  ///< inner waypoints of the routed path
   double duration() const { return end_s - start_s; }
 };
 
