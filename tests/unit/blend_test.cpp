@@ -18,24 +18,10 @@ namespace {
 using test::parse;
 using test::planOk;
 
-/// The report's cycle (examples/pick_place.yaml) with `extra` appended to its motion section.
+/// The report's cycle (examples/pick_place.yaml, its motion section last) with `motion_extra`
+/// appended to its motion section.
 std::string defaultCycle(const std::string& motion_extra = "") {
-  return R"(robot: seed6r
-units: {length: mm, angle: deg}
-home: [0, 0, 0, 0, 0, 0]
-objects:
-  - name: cube
-    size: [20, 20, 20]
-    at: {xyz: [170, 0, 0], rpy: [180, 0, 0]}
-tasks:
-  - pick: cube
-    place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}
-    approach: 50
-motion:
-  joint:   {profile: lspb, speed: 0.5}
-  linear:  {profile: lspb, speed: 100}
-  gripper: {close: 0.5, open: 0.5}
-)" + motion_extra;
+  return std::string(defaultTaskYaml()) + motion_extra;
 }
 
 Vector3 tcpOf(const Plan& plan, const JointVector& q) {
@@ -158,7 +144,7 @@ TEST(ZoneRead, BadZonesAreRefusedAtTheirLineAndColumn) {
                   "program[1].zone", 5, "zone");
   std::string task = defaultCycle();
   task.replace(task.find("    approach: 50"), 16, "    approach: 50\n    zone: x");
-  expectZoneError(task, "tasks[0].zone", 12, "got 'x'");
+  expectZoneError(task, "tasks[0].zone", 16, "got 'x'");
 }
 
 // ------------------------------------------------------------------ the blended cycle
