@@ -124,9 +124,10 @@ bool solveLanes(const AnalyticIkGeometry& g, const Pose& X_BF, AnalyticIkLanes& 
 void solveWith(detail::IkLaneKernel kernel, const AnalyticIkGeometry& g, const Pose& X_BF,
                const JointVector& reference, AnalyticIkSolutions& out, int only_branch) {
   if (g.ik_class == AnalyticIkClass::UrWrist) {
-    // kernel: the spherical wrist's; the UR class has its own (nullptr: solveUr only).
+    // `kernel` is the spherical wrist's (nullptr here); the UR class has its own, g.ur's
+    // (nullptr where no vector code is built: solveUr only).
     AnalyticIkLanes lanes;
-    if (kernel != nullptr && g.ur.lane_kernel != nullptr && g.ur.lane_kernel(g, X_BF, lanes)) {
+    if (g.ur.lane_kernel != nullptr && g.ur.lane_kernel(g, X_BF, lanes)) {
       if (only_branch >= 0 && only_branch < kIkBranches) {
         const int arm = only_branch / 2;
         lanes.valid &= 1 << arm | 1 << (4 + arm);

@@ -3,8 +3,8 @@
 // in two passes. The same steps, in the same order, as solveUr (analytic_ik_ur.cpp: what each
 // means); written once as a template on the vector type and compiled twice, for the baseline
 // (Double2 pairs) and in a function with target("avx2,fma") (Double4), like the spherical
-// wrist's kernel (analytic_ik_lanes.cpp). A pose where a lane that reaches is singular (the
-// wrist, axis 4 on axis 2) or the wrist centre on axis 1 is left to solveUr.
+// wrist's kernel (analytic_ik_lanes.cpp). A pose where a lane is wrist-singular, a lane that
+// reaches has axis 4 on axis 2, or the wrist centre is on axis 1 is left to solveUr.
 #include "kinematics/analytic_ik_ur.hpp"
 
 // Every function taking or giving a vector here is always inlined into the two kernels, so the
@@ -107,7 +107,10 @@ template <class V>
   const V theta0 = atan2Lanes(sth, cth);
   const V up_sign = -fs * front;
 
-  Mask singular = sg < kWristSingularTolerance;
+  // A wrist-singular lane divides by sg ~ 0: its arm comes out NaN and "not reached", so it
+  // sends the pose to solveUr whether its arm reaches or not.
+  const Mask wrist_singular = sg < kWristSingularTolerance;
+  Mask singular = wrist_singular;
   constexpr size_t kLanes = sizeof(V) / sizeof(double);
   for (int elbow = 0; elbow < 2; ++elbow) {
     const V elbow_sign = elbow == 0 ? up_sign : -up_sign;
@@ -138,7 +141,7 @@ template <class V>
       if ((laneBits<V>(reached) >> i & 1) != 0) out.valid |= 1 << l;
     }
   }
-  return !anyLane<V>(reached & singular);
+  return !anyLane<V>(wrist_singular) && !anyLane<V>(reached & singular);
 }
 
 UrLaneInput laneInput(const AnalyticIkGeometry& g, const Pose& X_BF, bool& regular) {
