@@ -32,8 +32,11 @@ Result<ExportedProgram> writeJointTrajectory(const ControllerProgram& program,
                                              const ExportOptions& /*options*/) {
   const Plan& plan = *program.plan;
   const ControllerConvention& c = program.convention;
-  std::string out = "{\n  \"header\": {\"stamp\": {\"sec\": 0, \"nanosec\": 0}, \"frame_id\": \"\"},\n";
-  out += fmt::format("  \"joint_names\": {},\n", nlohmann::json(program.joint_names).dump());
+  std::string out =
+      "{\n  \"header\": {\"stamp\": {\"sec\": 0, \"nanosec\": 0}, \"frame_id\": \"\"},\n";
+  out += fmt::format("  \"joint_names\": {},\n",
+                     nlohmann::json(program.joint_names)
+                         .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   out += "  \"points\": [\n";
   for (std::size_t k = 0; k < plan.samples.size(); ++k) {
     const TrajectorySample& s = plan.samples[k];

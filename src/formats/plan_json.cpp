@@ -377,22 +377,24 @@ json runToJson(const Run& run, bool with_samples) {
   return out;
 }
 
-Result<std::string> planToCsv(const Plan& plan) {
+Result<std::string> trajectoryCsv(const std::vector<TrajectorySample>& samples,
+                                  const std::vector<double>& gripper,
+                                  const std::vector<int>& stage) {
   CsvOptions options;
-  options.tcp = false;
-  const char* names[] = {"tcp_x", "tcp_y", "tcp_z"};
-  for (int c = 0; c < 3; ++c) {
-    ExtraColumn column{names[c], {}};
-    column.values.reserve(plan.samples.size());
-    for (const auto& s : plan.samples)
-      column.values.push_back(fmt::format("{}", s.X_WT.translation()[c]));
-    options.extra.push_back(std::move(column));
-  }
-  ExtraColumn gripper{"gripper", {}};
-  gripper.values.reserve(plan.gripper.size());
-  for (double g : plan.gripper) gripper.values.push_back(fmt::format("{}", g));
-  options.extra.push_back(std::move(gripper));
-  return samplesToCsv(plan.samples, options);
+  options.tcp = true;
+  ExtraColumn gripper_column{"gripper", {}};
+  gripper_column.values.reserve(gripper.size());
+  for (double g : gripper) gripper_column.values.push_back(fmt::format("{}", g));
+  ExtraColumn stage_column{"stage", {}};
+  stage_column.values.reserve(stage.size());
+  for (int s : stage) stage_column.values.push_back(fmt::format("{}", s));
+  options.extra.push_back(std::move(gripper_column));
+  options.extra.push_back(std::move(stage_column));
+  return samplesToCsv(samples, options);
+}
+
+Result<std::string> planToCsv(const Plan& plan) {
+  return trajectoryCsv(plan.samples, plan.gripper, plan.stage_of_sample);
 }
 
 }  // namespace pickplace

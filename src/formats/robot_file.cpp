@@ -1,4 +1,5 @@
 #include "pickplace/formats/robot_file.hpp"
+#include "pickplace/core/text.hpp"
 
 #include <fmt/format.h>
 
@@ -122,9 +123,9 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
   const yaml::Context ctx(source);
   PICKPLACE_TRY(const YAML::Node root, yaml::parse(text, ctx));
   PICKPLACE_CHECK(yaml::requireDocument(ctx, root, "robot"));
-  PICKPLACE_CHECK(ctx.checkKeys(
-      root, "", {"name", "units", "convention", "joints", "base", "tool", "poses", "description",
-                 "controllers"}));
+  PICKPLACE_CHECK(ctx.checkKeys(root, "",
+                                {"name", "units", "convention", "joints", "base", "tool", "poses",
+                                 "description", "controllers"}));
   PICKPLACE_TRY(const UnitScale scale, yaml::readUnits(ctx, root));
 
   RobotSpec spec;
@@ -139,7 +140,7 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
     spec.convention = DhConvention::Standard;
   } else {
     return ctx.error(convention_node, "convention",
-                     fmt::format("'{}' is not 'modified' or 'standard'", convention));
+                     fmt::format("'{}' is not 'modified' or 'standard'", quoteInput(convention)));
   }
 
   PICKPLACE_TRY(const YAML::Node joints, ctx.require(root, "joints", "joints"));
@@ -163,8 +164,8 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
     PICKPLACE_TRY(spec.controllers,
                   readControllerConventions(controllers, ctx, scale.angle,
                                             [&](const YAML::Node& node, std::string_view field) {
-                                              return yaml::readXyzRpy(ctx, node, std::string(field), scale,
-                                                                     {.keys = kFrameKeys});
+                                              return yaml::readXyzRpy(ctx, node, std::string(field),
+                                                                      scale, {.keys = kFrameKeys});
                                             }));
   }
   // The reader has checked everything RobotModel checks, each at its line; this is the net.
@@ -189,7 +190,7 @@ std::vector<std::string> builtinRobotNames() {
 
 Result<std::string> builtinRobotYaml(const std::string& name) {
   if (auto text = embedded::find(embedded::robotFiles(), name + ".yaml")) return std::string(*text);
-  return fail(fmt::format("unknown robot '{}' (built-in robots: {})", name,
+  return fail(fmt::format("unknown robot '{}' (built-in robots: {})", quoteInput(name),
                           fmt::join(builtinRobotNames(), ", ")));
 }
 

@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 
 #include "formats/task_reader.hpp"
+#include "pickplace/core/text.hpp"
+#include "pickplace/formats/document_limits.hpp"
+#include "pickplace/program/planner.hpp"
 
 namespace pickplace::task_reader {
 namespace {
@@ -21,7 +24,8 @@ Result<ProfileType> readProfile(const Draft& draft, const YAML::Node& node,
   const auto profile = parseProfileType(text);
   if (!profile) {
     return draft.ctx.error(
-        node, field, fmt::format("'{}' is not a profile: cubic, quintic, lspb or scurve", text));
+        node, field,
+        fmt::format("'{}' is not a profile: cubic, quintic, lspb or scurve", quoteInput(text)));
   }
   return *profile;
 }
@@ -46,6 +50,11 @@ Result<void> readGripper(const Draft& draft, const YAML::Node& gripper, const st
     PICKPLACE_TRY(const double t, draft.ctx.number(value, child(field, key)));
     if (t < 0) {
       return draft.ctx.error(value, child(field, key), fmt::format("must be >= 0 s, got {:g}", t));
+    }
+    if (t > kMaxGripperSeconds) {
+      return draft.ctx.error(
+          value, child(field, key),
+          fmt::format("must be at most {:g} s, got {:g}", kMaxGripperSeconds, t));
     }
     (std::string_view(key) == "close" ? timing.close : timing.open) = t;
   }
@@ -118,8 +127,10 @@ Result<void> readMotion(const Draft& draft, const YAML::Node& node, const std::s
     PICKPLACE_CHECK(readGripper(draft, gripper, child(field, "gripper"), motion.gripper));
   }
   if (const YAML::Node dt = node["dt"]) {
-    PICKPLACE_TRY(motion.dt, readInRange(draft, dt, child(field, "dt"), 1e-4, 0.1, false,
-                                         "the sample time must lie in [0.0001, 0.1] s"));
+    PICKPLACE_TRY(motion.dt,
+                  readInRange(draft, dt, child(field, "dt"), kMinSampleTime, kMaxSampleTime, false,
+                              fmt::format("the sample time must lie in [{:g}, {:g}] s",
+                                          kMinSampleTime, kMaxSampleTime)));
   }
   return {};
 }

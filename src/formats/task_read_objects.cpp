@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "formats/task_reader.hpp"
+#include "pickplace/core/text.hpp"
+#include "pickplace/formats/document_limits.hpp"
 
 namespace pickplace::task_reader {
 namespace {
@@ -25,7 +27,7 @@ class ObjectNames {
 
   Result<void> add(const std::string& name, const YAML::Node& node, const std::string& field) {
     if (name == "home" || name.empty()) {
-      return ctx_.error(node, field, fmt::format("'{}' cannot name an object", name));
+      return ctx_.error(node, field, fmt::format("'{}' cannot name an object", quoteInput(name)));
     }
     if (const auto it = seen_.find(name); it != seen_.end()) {
       return ctx_.error(node, field,
@@ -45,6 +47,12 @@ class ObjectNames {
 Result<void> addPatternMembers(Draft& draft, ObjectNames& names, const ObjectSpec& object,
                                const ReadPose& at, const Pattern& pattern,
                                const YAML::Node& name_node, const std::string& name_field) {
+  if (draft.objects.size() + static_cast<std::size_t>(pattern.count()) > kMaxTaskObjects) {
+    return draft.ctx.error(name_node, name_field,
+                           fmt::format("{} more objects make more than the {} a task file may "
+                                       "have",
+                                       pattern.count(), kMaxTaskObjects));
+  }
   const Pose X_FG = at.X_WF.inverse() * at.X_W;
   std::vector<std::string> members;
   for (int layer = pattern.layers - 1; layer >= 0; --layer) {
@@ -78,6 +86,14 @@ Result<Pattern> readPattern(const Draft& draft, const YAML::Node& node, const st
     if (const YAML::Node count = node[keys[i]]) {
       PICKPLACE_TRY(*counts[i], readCount(draft, count, child(field, keys[i])));
     }
+  }
+  // Each count is at most 1000; their product is capped too (1000 x 1000 x 1000 would be a
+  // billion objects).
+  if (static_cast<std::size_t>(pattern.count()) > kMaxTaskObjects) {
+    return ctx.error(
+        node, field,
+        fmt::format("{} x {} x {} = {} places, more than the {} a pattern may have", pattern.rows,
+                    pattern.columns, pattern.layers, pattern.count(), kMaxTaskObjects));
   }
   const YAML::Node pitch = node["pitch"];
   const std::string pfield = child(field, "pitch");
@@ -177,11 +193,12 @@ Result<void> requireObject(const Draft& draft, const YAML::Node& node, const std
   for (const auto& object : draft.objects) names.push_back(object.name);
   for (const auto& [group, members] : draft.groups) names.push_back(group);
   if (names.empty()) {
-    return draft.ctx.error(node, field,
-                           fmt::format("no object '{}': the file defines no objects", name));
+    return draft.ctx.error(
+        node, field, fmt::format("no object '{}': the file defines no objects", quoteInput(name)));
   }
-  return draft.ctx.error(node, field,
-                         fmt::format("no object '{}'{}", name, yaml::didYouMean(name, names)));
+  return draft.ctx.error(
+      node, field,
+      fmt::format("no object '{}'{}", quoteInput(name), yaml::didYouMean(name, names)));
 }
 
 }  // namespace pickplace::task_reader

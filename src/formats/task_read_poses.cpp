@@ -7,6 +7,7 @@
 #include <set>
 
 #include "formats/task_reader.hpp"
+#include "pickplace/core/text.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 
 namespace pickplace::task_reader {
@@ -23,8 +24,9 @@ Result<Pose> frameByName(const Draft& draft, const YAML::Node& node, const std::
   if (it == draft.frames.end()) {
     std::vector<std::string> names = keysOf(draft.frames);
     names.push_back("world");
-    return draft.ctx.error(node, field,
-                           fmt::format("no frame '{}'{}", name, yaml::didYouMean(name, names)));
+    return draft.ctx.error(
+        node, field,
+        fmt::format("no frame '{}'{}", quoteInput(name), yaml::didYouMean(name, names)));
   }
   return it->second;
 }
@@ -36,7 +38,7 @@ Result<Branch> readBranch(const Draft& draft, const YAML::Node& node, const std:
     return draft.ctx.error(node, field,
                            fmt::format("'{}' is not a branch such as front/up/noflip "
                                        "(shoulder front|back, elbow up|down, wrist noflip|flip)",
-                                       label));
+                                       quoteInput(label)));
   }
   return *branch;
 }
@@ -45,9 +47,9 @@ Result<Target> namedPose(const Draft& draft, const YAML::Node& node, const std::
   PICKPLACE_TRY(const std::string name, draft.ctx.string(node, field));
   const auto it = draft.poses.find(name);
   if (it == draft.poses.end()) {
-    return draft.ctx.error(
-        node, field,
-        fmt::format("no named pose '{}'{}", name, yaml::didYouMean(name, keysOf(draft.poses))));
+    return draft.ctx.error(node, field,
+                           fmt::format("no named pose '{}'{}", quoteInput(name),
+                                       yaml::didYouMean(name, keysOf(draft.poses))));
   }
   return it->second;
 }
@@ -161,9 +163,9 @@ Result<void> readFrames(Draft& draft, const YAML::Node& root) {
         if (!nodes.count(parent_name)) {
           std::vector<std::string> names = keysOf(nodes);
           names.push_back("world");
-          return ctx.error(
-              parent, pfield,
-              fmt::format("no frame '{}'{}", parent_name, yaml::didYouMean(parent_name, names)));
+          return ctx.error(parent, pfield,
+                           fmt::format("no frame '{}'{}", quoteInput(parent_name),
+                                       yaml::didYouMean(parent_name, names)));
         }
         if (visiting.count(parent_name)) {
           return ctx.error(parent, pfield,

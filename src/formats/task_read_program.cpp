@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include "formats/task_reader.hpp"
+#include "pickplace/core/text.hpp"
+#include "pickplace/formats/document_limits.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 
 namespace pickplace::task_reader {
@@ -26,7 +28,8 @@ Result<Step> readBareStep(const Draft& draft, const YAML::Node& node, const std:
         node, field,
         fmt::format("'{}' is not a step{}; steps are movej, movel, grip, release "
                     "and wait",
-                    word, near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
+                    quoteInput(word),
+                    near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
   }
   setGripper(draft, word, step);
   step.name = word;
@@ -100,6 +103,10 @@ Result<void> readGripperStep(const Draft& draft, const YAML::Node& node, const s
     const std::string dfield = child(field, "duration");
     PICKPLACE_TRY(const double t, ctx.number(duration, dfield));
     if (t < 0) return ctx.error(duration, dfield, fmt::format("must be >= 0 s, got {:g}", t));
+    if (t > kMaxGripperSeconds) {
+      return ctx.error(duration, dfield,
+                       fmt::format("must be at most {:g} s, got {:g}", kMaxGripperSeconds, t));
+    }
     step.duration = t;
   }
   return {};
@@ -113,6 +120,10 @@ Result<void> readWaitStep(const Draft& draft, const YAML::Node& node, const std:
   const std::string afield = child(field, "wait");
   PICKPLACE_TRY(const double t, draft.ctx.number(value, afield));
   if (!(t > 0)) return draft.ctx.error(value, afield, fmt::format("must be > 0 s, got {:g}", t));
+  if (t > kMaxWaitSeconds) {
+    return draft.ctx.error(value, afield,
+                           fmt::format("must be at most {:g} s, got {:g}", kMaxWaitSeconds, t));
+  }
   step.kind = StageKind::Wait;
   step.duration = t;
   step.name = fmt::format("wait {:g} s", t);

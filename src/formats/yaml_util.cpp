@@ -9,6 +9,7 @@
 
 #include <yaml-cpp/depthguard.h>
 
+#include "pickplace/core/text.hpp"
 #include "pickplace/formats/document_limits.hpp"
 
 namespace pickplace::yaml {
@@ -16,7 +17,7 @@ namespace pickplace::yaml {
 std::string Context::where(const YAML::Mark& mark, std::string_view field) const {
   std::string out = source_;
   if (!mark.is_null()) out += fmt::format(":{}:{}", mark.line + 1, mark.column + 1);
-  if (!field.empty()) out += fmt::format(": {}", field);
+  if (!field.empty()) out += fmt::format(": {}", quoteInput(field, 2 * kMaxQuotedChars));
   return out;
 }
 
@@ -69,7 +70,7 @@ Result<void> Context::checkKeys(const YAML::Node& map, std::string_view field,
   for (const auto& item : map) {
     const std::string key = item.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-    std::string reason = fmt::format("unknown key '{}'", key);
+    std::string reason = fmt::format("unknown key '{}'", quoteInput(key));
     if (const std::string near = suggest(key, allowed); !near.empty()) {
       reason += fmt::format(" (did you mean '{}'?)", near);
     } else {
@@ -91,9 +92,11 @@ Result<double> Context::number(const YAML::Node& node, std::string_view field) c
     value = std::stod(text, &used);
     if (used != text.size()) throw std::invalid_argument(text);
   } catch (const std::exception&) {
-    return error(node, field, fmt::format("expected a number, got '{}'", text));
+    return error(node, field, fmt::format("expected a number, got '{}'", quoteInput(text)));
   }
-  if (!std::isfinite(value)) return error(node, field, fmt::format("'{}' is not finite", text));
+  if (!std::isfinite(value)) {
+    return error(node, field, fmt::format("'{}' is not finite", quoteInput(text)));
+  }
   return value;
 }
 
@@ -217,6 +220,18 @@ class ShapeCheck {
 }  // namespace
 
 Result<YAML::Node> parse(std::string_view text, const Context& context) {
+  // Every name and text value is UTF-8 (the JSON outputs carry them): refused here, at its
+  // line and column, rather than passed on.
+  if (const auto bad = firstInvalidUtf8(text)) {
+    const TextPosition at = textPosition(text, *bad);
+    YAML::Mark mark;
+    mark.pos = static_cast<int>(*bad);
+    mark.line = at.line - 1;
+    mark.column = at.column - 1;
+    return context.error(mark, "",
+                         fmt::format("not UTF-8 text (byte 0x{:02X}): save the file as UTF-8",
+                                     static_cast<unsigned char>(text[*bad])));
+  }
   YAML::Node root;
   try {
     root = YAML::Load(std::string(text));

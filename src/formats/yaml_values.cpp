@@ -2,6 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
+#include "pickplace/core/text.hpp"
+#include "pickplace/kinematics/ik.hpp"
+
 namespace pickplace::yaml {
 
 Result<void> requireDocument(const Context& ctx, const YAML::Node& root, std::string_view kind) {
@@ -19,13 +24,17 @@ Result<UnitScale> readUnits(const Context& ctx, const YAML::Node& root) {
   if (const YAML::Node length = units["length"]) {
     PICKPLACE_TRY(const std::string text, ctx.string(length, "units.length"));
     const auto unit = parseLengthUnit(text);
-    if (!unit) return ctx.error(length, "units.length", fmt::format("'{}' is not mm or m", text));
+    if (!unit)
+      return ctx.error(length, "units.length",
+                       fmt::format("'{}' is not mm or m", quoteInput(text)));
     scale.length = toSi(*unit);
   }
   if (const YAML::Node angle = units["angle"]) {
     PICKPLACE_TRY(const std::string text, ctx.string(angle, "units.angle"));
     const auto unit = parseAngleUnit(text);
-    if (!unit) return ctx.error(angle, "units.angle", fmt::format("'{}' is not deg or rad", text));
+    if (!unit)
+      return ctx.error(angle, "units.angle",
+                       fmt::format("'{}' is not deg or rad", quoteInput(text)));
     scale.angle = toSi(*unit);
   }
   return scale;
@@ -39,6 +48,15 @@ Result<Pose> readXyzRpy(const Context& ctx, const YAML::Node& node, const std::s
   if (const YAML::Node value = node["xyz"]) {
     PICKPLACE_TRY(const auto v, ctx.numbers(value, child(field, "xyz"), 3));
     xyz = Vector3(v[0], v[1], v[2]) * scale.length;
+    // A place, a frame or a tool beyond the IK's reach of valid poses is a slip, said here at
+    // its line rather than as an unsolvable pose later.
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (std::abs(v[i] * scale.length) > kMaxPoseDistance) {
+        return ctx.error(value, child(field, "xyz"),
+                         fmt::format("{:g} {} is more than {:g} m from the origin", v[i],
+                                     scale.length == 1.0 ? "m" : "mm", kMaxPoseDistance));
+      }
+    }
   }
   Rpy rpy = form.default_rpy;
   if (const YAML::Node value = node["rpy"]) {

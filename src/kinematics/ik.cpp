@@ -148,7 +148,34 @@ void recordOutsideLimits(const JointRanges& ranges, IkResult& out) {
   }
 }
 
+/// Removes the solutions whose forward kinematics misses the pose (what a numerical breakdown
+/// on absurd lengths leaves); when none is left the pose is reported unsolvable.
+void dropUnverified(const RobotModel& model, const Pose& X_WT, IkResult& out) {
+  bool all_verified = true;
+  for (const IkSolution& s : out) all_verified = all_verified && reproducesPose(model, s.q, X_WT);
+  if (all_verified) return;
+  IkSolutions kept;
+  for (const IkSolution& s : out) {
+    if (reproducesPose(model, s.q, X_WT)) kept.push_back(s);
+  }
+  out.solutions = kept;
+  if (out.solutions.empty()) {
+    out.diagnostics.failure = IkFailure::InvalidPose;
+    out.diagnostics.invalid_reason = InvalidPoseReason::Unverified;
+  }
+}
+
 }  // namespace
+
+bool reproducesPose(const RobotModel& model, const JointVector& q, const Pose& X_WT) {
+  if (!q.allFinite()) return false;
+  const Pose X = forwardKinematics(model, q);
+  const double position_tolerance = kIkVerifyPositionTolerance * (1.0 + X_WT.translation().norm());
+  if (!((X.translation() - X_WT.translation()).norm() <= position_tolerance)) return false;
+  // |R_a - R_b| column by column bounds the rotation angle between them (2 sin(angle / 2)).
+  const double rotation_error = (X.linear() - X_WT.linear()).colwise().norm().maxCoeff();
+  return rotation_error <= kIkVerifyOrientationTolerance;
+}
 
 struct IkSolver::Impl {
   RobotModel model;
@@ -182,6 +209,11 @@ struct IkSolver::Impl {
     if (!X_WT.matrix().allFinite()) {
       out.failure = IkFailure::InvalidPose;
       out.invalid_reason = InvalidPoseReason::NotFinite;
+      return false;
+    }
+    if (!(X_WT.translation().norm() <= kMaxPoseDistance)) {
+      out.failure = IkFailure::InvalidPose;
+      out.invalid_reason = InvalidPoseReason::TooFar;
       return false;
     }
     const Rotation& R = X_WT.linear();
@@ -315,6 +347,7 @@ IkResult IkSolver::solveAll(const Pose& X_WT, const JointVector& reference) cons
   } else {
     impl_->solveNumeric(X_WT, ref, out);
   }
+  dropUnverified(impl_->model, X_WT, out);
   return out;
 }
 

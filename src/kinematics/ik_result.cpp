@@ -68,6 +68,14 @@ std::string IkResult::describe() const {
     case IkFailure::InvalidPose:
       if (d.invalid_reason == InvalidPoseReason::NotFinite)
         return "invalid pose: it contains a value that is not finite (NaN or inf)";
+      if (d.invalid_reason == InvalidPoseReason::TooFar)
+        return fmt::format("invalid pose: the position is more than {:g} m from the origin",
+                           kMaxPoseDistance);
+      if (d.invalid_reason == InvalidPoseReason::Unverified)
+        return fmt::format(
+            "invalid pose: no solution reproduces it by forward kinematics to {:g} m and {:g} rad "
+            "(is a length of the pose or of the robot's tool absurd?)",
+            kIkVerifyPositionTolerance, kIkVerifyOrientationTolerance);
       return fmt::format(
           "invalid pose: the rotation is not orthonormal (max |R^T R - I|, |det R - 1| = {:.3g}; "
           "tolerance 1e-6)",

@@ -201,11 +201,13 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   m.follows_nominal_ = std::move(retimed.follows_nominal);
   m.duration_ = retimed.duration;
   m.time_scaled_ = true;
-  m.warnings_.push_back(fmt::format(
-      "lin slowed down for the joint limits between {:.3f} and {:.3f} mm along the line: {:.6f} "
-      "s instead of {:.6f} s",
-      retimed.slow_from * m.line_.length * 1e3, retimed.slow_to * m.line_.length * 1e3, m.duration_,
-      timing.duration));
+  if (detail::slowdownWorthSaying(m.duration_, timing.duration)) {
+    m.warnings_.push_back(fmt::format(
+        "lin slowed down for the joint limits between {:.3f} and {:.3f} mm along the line: {:.6f} "
+        "s instead of {:.6f} s",
+        retimed.slow_from * m.line_.length * 1e3, retimed.slow_to * m.line_.length * 1e3,
+        m.duration_, timing.duration));
+  }
   if (r.profile == ProfileType::SCurve)
     m.warnings_.push_back(
         "lin: the re-timed line is acceleration-limited; the jerk limit of the scurve profile "

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "motion/hermite.hpp"
+#include "motion/lin_passes.hpp"
 #include "pickplace/motion/cartesian_move.hpp"
 
 namespace pickplace {
@@ -110,6 +111,7 @@ void CartesianMove::checkBetweenKnots(const JointVector& v_lim, const JointVecto
       std::max({1.0, worst_v / kCheckedFraction, std::sqrt(worst_a / kCheckedFraction)});
   if (s > 1) {
     stretch_ = s;
+    if (!detail::slowdownWorthSaying(duration_ * s, duration_)) return;
     warnings_.push_back(fmt::format(
         "lin slowed down uniformly by {:.3f} % ({:.6f} s instead of {:.6f} s) to keep every "
         "joint within its velocity and acceleration limits between the samples",

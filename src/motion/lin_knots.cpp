@@ -85,6 +85,12 @@ Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVec
                          double sample_period, const LinFailure& failure, LinKnots& knots) {
   const double T_nominal = timing.duration;
   const Profile& nominal = timing.profile;
+  if (!(T_nominal / sample_period <= kMaxLinKnots)) {
+    return fail(ErrorKind::Limit,
+                fmt::format("lin: the line takes {:.6g} s at its speed limits, more than {:.0f} IK "
+                            "samples of {:g} s (the cap, {:.0f} s): a higher speed",
+                            T_nominal, kMaxLinKnots, sample_period, kMaxLinKnots * sample_period));
+  }
   const int n = std::max(2, static_cast<int>(std::ceil(T_nominal / sample_period - 1e-9)));
   const double h_min = std::min(1e-7, 0.25 / n);
   knots.reserve(static_cast<size_t>(n) + 16);

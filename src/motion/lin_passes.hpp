@@ -12,6 +12,7 @@
 //                          re-timing by backward and forward passes over the knots
 //   lin_between_knots.cpp  the final check between the knots (CartesianMove::checkBetweenKnots)
 // Internal to src/motion.
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,13 @@
 namespace pickplace::detail {
 
 inline constexpr double kMinSigmaStep = 1e-12;  ///< bisection floor of the knot intervals
+
+/// Whether a line slowed from `nominal` to `longer` seconds is worth a warning: by more than
+/// 0.1 % and 1 us, so that the two durations printed to the microsecond differ (a 60 mm tool
+/// slows every line by a few hundredths of a percent: noise).
+inline bool slowdownWorthSaying(double longer, double nominal) {
+  return longer - nominal > std::max(1e-6, 1e-3 * nominal);
+}
 
 using LinKnots = std::vector<LinKnot>;
 using Twist = Eigen::Matrix<double, 6, 1>;  ///< [v; omega]

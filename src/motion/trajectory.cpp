@@ -194,6 +194,7 @@ Result<std::string> samplesToCsv(const std::vector<TrajectorySample>& samples,
   if (options.segment) fmt::format_to(header, ",segment");
   for (const ExtraColumn& c : options.extra) fmt::format_to(header, ",{}", c.name);
   fmt::format_to(header, "\n");
+  Quaternion previous(1, 0, 0, 0);
   for (size_t k = 0; k < samples.size(); ++k) {
     const TrajectorySample& s = samples[k];
     auto it = std::back_inserter(out);
@@ -203,7 +204,10 @@ Result<std::string> samplesToCsv(const std::vector<TrajectorySample>& samples,
     if (options.tcp) {
       const Vector3 p = s.X_WT.translation();
       Quaternion quat(s.X_WT.linear());
-      if (quat.w() < 0) quat.coeffs() *= -1;
+      // q and -q are the same rotation: keep the sign of the sample before (the first with
+      // w >= 0), so that the columns are continuous and can be interpolated.
+      if (quat.coeffs().dot(previous.coeffs()) < 0) quat.coeffs() *= -1;
+      previous = quat;
       fmt::format_to(it, ",{},{},{},{},{},{},{}", p.x(), p.y(), p.z(), quat.w(), quat.x(), quat.y(),
                      quat.z());
     }

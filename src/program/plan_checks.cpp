@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <string>
 
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
@@ -48,6 +50,15 @@ void computePathKinematics(const RobotModel& model, std::vector<TrajectorySample
     computeLinkFrames(model, s.q, frames);
     s.X_WT = frames.tcp();
     const double w = std::abs(jacobianDeterminant(frames));
+    const auto stage = static_cast<size_t>(stage_of_sample[k]);
+    if (stage >= path.stage_min_manipulability.size()) {
+      path.stage_min_manipulability.resize(stage + 1, std::numeric_limits<double>::infinity());
+      path.stage_min_sample.resize(stage + 1, -1);
+    }
+    if (w < path.stage_min_manipulability[stage]) {
+      path.stage_min_manipulability[stage] = w;
+      path.stage_min_sample[stage] = static_cast<long>(k);
+    }
     if (w < path.min_manipulability) {
       path.min_manipulability = w;
       path.min_manipulability_t = s.t;
@@ -57,6 +68,61 @@ void computePathKinematics(const RobotModel& model, std::vector<TrajectorySample
       path.tcp_path_length += (s.X_WT.translation() - samples[k - 1].X_WT.translation()).norm();
     }
   }
+}
+
+double typicalManipulability(const RobotModel& model) {
+  std::mt19937_64 rng(20240611);
+  std::vector<double> values;
+  constexpr int kConfigurations = 256;
+  values.reserve(kConfigurations);
+  for (int n = 0; n < kConfigurations; ++n) {
+    JointVector q;
+    for (int i = 0; i < kDof; ++i) {
+      const JointLimits& l = model.limits(i);
+      q[i] =
+          std::uniform_real_distribution<double>(std::max(l.min, -kPi), std::min(l.max, kPi))(rng);
+    }
+    values.push_back(manipulability(model, q));
+  }
+  std::nth_element(values.begin(), values.begin() + kConfigurations / 2, values.end());
+  return values[kConfigurations / 2];
+}
+
+std::vector<std::string> nearSingularWarnings(const Plan& plan, const PathKinematics& path) {
+  std::vector<std::string> warnings;
+  const RobotModel& model = plan.task.robot;
+  double typical = -1;  // computed when the first stage is low enough to need it
+  for (size_t stage = 0; stage < path.stage_min_sample.size(); ++stage) {
+    const long k = path.stage_min_sample[stage];
+    if (k < 0) continue;
+    const double w = path.stage_min_manipulability[stage];
+    if (typical < 0) typical = typicalManipulability(model);
+    if (!(w < kNearSingularFraction * typical)) continue;
+    // The joint that raises the manipulability most when it moves 1 degree either way: the
+    // one to change (q5 at a wrist singularity, q3 stretched at the elbow).
+    const TrajectorySample& s = plan.samples[static_cast<size_t>(k)];
+    int joint = 0;
+    double best_gain = -1;
+    for (int i = 0; i < kDof; ++i) {
+      for (const double step : {-kDegToRad, kDegToRad}) {
+        JointVector q = s.q;
+        q[i] += step;
+        const double gain = manipulability(model, q) - w;
+        if (gain > best_gain) {
+          best_gain = gain;
+          joint = i;
+        }
+      }
+    }
+    const Stage& st = plan.stages[stage];
+    warnings.push_back(fmt::format(
+        "{}, stage '{}': the path comes near a singularity at t = {:.3f} s (manipulability "
+        "{:.3g} m^3, {:.2g}% of the arm's typical {:.3g} m^3; warned below {:g}%); joint {} ({}) "
+        "moves it away fastest",
+        st.context, st.name, s.t, w, 100 * w / typical, typical, 100 * kNearSingularFraction,
+        joint + 1, model.joint(joint).name));
+  }
+  return warnings;
 }
 
 void gripperPerSample(const GripperTimeline& timeline, const std::vector<TrajectorySample>& samples,

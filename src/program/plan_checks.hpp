@@ -41,12 +41,27 @@ struct PathKinematics {
   double min_manipulability_t = 0;                                      ///< s
   int min_manipulability_stage = 0;
   double tcp_path_length = 0;  ///< m
+  /// Per stage: the lowest manipulability and the sample where it is (-1: none sampled).
+  std::vector<double> stage_min_manipulability;
+  std::vector<long> stage_min_sample;
 };
 /// FK of the samples into samples[k].X_WT, their manipulability and path length into `path`
 /// (the link frames of a sample give both). @pre the samples before `range` done.
 void computePathKinematics(const RobotModel& model, std::vector<TrajectorySample>& samples,
                            const std::vector<int>& stage_of_sample, SampleRange range,
                            PathKinematics& path);
+
+/// The arm's typical manipulability [m^3]: the median of |det J| over 256 configurations drawn
+/// (seeded) uniformly within the joint limits. Near-singular warnings are relative to it.
+double typicalManipulability(const RobotModel& model);
+
+/// A path is near a singularity where its manipulability falls below this fraction of the
+/// arm's typical one (docs/planning.md).
+inline constexpr double kNearSingularFraction = 0.01;
+
+/// One warning per stage whose lowest manipulability is below kNearSingularFraction of the
+/// typical: the stage, the time, the value and the joint whose motion raises it the most.
+std::vector<std::string> nearSingularWarnings(const Plan& plan, const PathKinematics& path);
 
 /// The gripper at the samples, 0 open .. 1 closed, from the timeline into closed[k].
 void gripperPerSample(const GripperTimeline& timeline, const std::vector<TrajectorySample>& samples,

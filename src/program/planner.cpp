@@ -16,9 +16,18 @@
 #include "pickplace/motion/joint_move.hpp"
 #include "program/message_format.hpp"
 #include "program/plan_checks.hpp"
+#include "program/plausibility.hpp"
 
 namespace pickplace {
 namespace {
+
+/// "the place is out of reach by 12 mm", or "the place: invalid pose: ..." (no "is" before a
+/// noun).
+std::string unsolved(const std::string& description, const IkResult& result) {
+  const bool invalid = result.diagnostics.failure == IkFailure::InvalidPose;
+  return invalid ? fmt::format("{}: {}", description, result.describe())
+                 : fmt::format("{} is {}", description, result.describe());
+}
 
 Step makeStep(StageKind kind, std::string name, const std::string& context, int task) {
   Step step;
@@ -96,8 +105,7 @@ Result<JointVector> Planner::solveTarget(const Step& step, const JointVector& q)
   }
   const IkSolution* best = nearestSolution(result, q);
   if (best == nullptr) {
-    return failAt(result.errorKind(), step, currentStage(),
-                  fmt::format("{} is {}", target.description, result.describe()));
+    return failAt(result.errorKind(), step, currentStage(), unsolved(target.description, result));
   }
   return best->q;
 }
@@ -150,8 +158,7 @@ Result<void> Planner::planLin(const Step& step, JointVector& q) {
   // An unreachable end is said as such before the line is tried.
   const IkResult end = ik.solveAll(to, q);
   if (nearestSolution(end, q) == nullptr) {
-    return failAt(end.errorKind(), step, currentStage(),
-                  fmt::format("{} is {}", step.target.description, end.describe()));
+    return failAt(end.errorKind(), step, currentStage(), unsolved(step.target.description, end));
   }
   CartesianMoveRequest request;
   request.from = from;
@@ -334,6 +341,9 @@ Result<void> Planner::check() {
   report.min_manipulability = path.min_manipulability;
   report.min_manipulability_t = path.min_manipulability_t;
   report.min_manipulability_stage = path.min_manipulability_stage;
+  for (std::string& warning : nearSingularWarnings(plan, path)) {
+    report.warnings.push_back(std::move(warning));
+  }
   report.tcp_path_length = path.tcp_path_length;
   report.cycle_time_s = plan.trajectory.duration();
   return {};
@@ -412,13 +422,29 @@ Result<std::vector<Step>> expandProgram(const TaskFile& task) {
 
 Result<Plan> planProgram(const TaskFile& task, const PlanOptions& options) {
   const double dt = options.dt > 0 ? options.dt : task.motion.dt;
-  if (!(dt >= 1e-5 && dt <= 0.1)) {
-    return fail(fmt::format("the sample time must lie in [0.00001, 0.1] s, got {:g}", dt));
+  if (!(dt >= kMinSampleTime && dt <= kMaxSampleTime)) {
+    return fail(fmt::format("the sample time must lie in [{:g}, {:g}] s, got {:g}", kMinSampleTime,
+                            kMaxSampleTime, dt));
   }
   auto steps = expandProgram(task);
   if (!steps) return tl::unexpected(steps.error());
   Planner planner(task, dt);
+  planner.plan.report.warnings = plausibilityWarnings(task, *steps);
   if (auto ok = planner.run(std::move(*steps)); !ok) return tl::unexpected(ok.error());
+  const double cycle = planner.plan.trajectory.empty() ? 0.0 : planner.plan.trajectory.duration();
+  if (cycle / dt > kMaxPlanSamples) {
+    ErrorLocation location;
+    location.field = "motion.dt";
+    return fail(ErrorKind::Limit,
+                fmt::format("the cycle of {:.3f} s sampled every {:g} s would take {:.0f} "
+                            "samples, more than the cap of {:.0f}: a longer sample time "
+                            "(motion.dt), shorter waits or faster moves{}",
+                            cycle, dt, cycle / dt, kMaxPlanSamples,
+                            planner.plan.report.warnings.empty()
+                                ? ""
+                                : "; and " + planner.plan.report.warnings.front()),
+                location);
+  }
   planner.sample();
   if (auto ok = planner.check(); !ok) return tl::unexpected(ok.error());
   return std::move(planner.plan);

@@ -420,7 +420,7 @@ program:
       << message;
 }
 
-TEST(Plan, CsvHasTheTrajectoryColumnsThenTcpAndGripper) {
+TEST(Plan, CsvHasTheTrajectoryColumnsThenTcpGripperAndStage) {
   auto task = defaultTask();
   ASSERT_TRUE(task);
   const Plan plan = planOk(*task);
@@ -429,7 +429,7 @@ TEST(Plan, CsvHasTheTrajectoryColumnsThenTcpAndGripper) {
   const std::string header = csv->substr(0, csv->find('\n'));
   EXPECT_EQ(header,
             "t,q1,q2,q3,q4,q5,q6,qd1,qd2,qd3,qd4,qd5,qd6,qdd1,qdd2,qdd3,qdd4,qdd5,qdd6,tcp_x,"
-            "tcp_y,tcp_z,gripper");
+            "tcp_y,tcp_z,tcp_qw,tcp_qx,tcp_qy,tcp_qz,gripper,stage");  // issue 18: one layout
   EXPECT_EQ(static_cast<size_t>(std::count(csv->begin(), csv->end(), '\n')),
             plan.samples.size() + 1);
 }

@@ -13,4 +13,12 @@ inline constexpr std::size_t kMaxDocumentDepth = 64;
 /// time it is used. A task file of 200 000 values is about 2 MB of YAML.
 inline constexpr std::size_t kMaxDocumentNodes = 200'000;
 
+/// Caps on what a task file asks for, each refused with an error naming the field: objects in
+/// one file (patterns and pallets expanded), the seconds of one wait step, the seconds the
+/// gripper takes to close or open. The planner caps the samples of a whole plan
+/// (kMaxPlanSamples, program/planner.hpp).
+inline constexpr std::size_t kMaxTaskObjects = 1000;
+inline constexpr double kMaxWaitSeconds = 3600;
+inline constexpr double kMaxGripperSeconds = 60;
+
 }  // namespace pickplace

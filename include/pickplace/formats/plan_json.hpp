@@ -63,8 +63,16 @@ std::string planToJsonText(const Plan& plan, const PlanJsonOptions& options = {}
 /// samples also {"samples": {"t", "q", "tcp", "gripper", "held"}}.
 nlohmann::json runToJson(const Run& run, bool with_samples = false);
 
-/// CSV of the plan: t,q1..q6,qd1..qd6,qdd1..qdd6,tcp_x,tcp_y,tcp_z,gripper (SI; gripper 0 open
-/// .. 1 closed).
+/// The one CSV layout of `plan --csv`, `traj --csv` and /api/plan/csv (docs/planning.md):
+/// t [s], q1..q6 [rad], qd1..qd6 [rad/s], qdd1..qdd6 [rad/s^2], tcp_x,tcp_y,tcp_z [m],
+/// tcp_qw,tcp_qx,tcp_qy,tcp_qz (the TCP's unit quaternion, its sign kept continuous from sample
+/// to sample, the first with qw >= 0), gripper (0 open .. 1 closed), stage (0-based index of
+/// the stage the sample belongs to). `gripper` and `stage` hold one value per sample.
+Result<std::string> trajectoryCsv(const std::vector<TrajectorySample>& samples,
+                                  const std::vector<double>& gripper,
+                                  const std::vector<int>& stage);
+
+/// The plan in that layout.
 Result<std::string> planToCsv(const Plan& plan);
 
 }  // namespace pickplace

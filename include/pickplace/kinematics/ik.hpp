@@ -73,7 +73,23 @@ enum class ReachBound : std::uint8_t {
 };
 
 /// Why a pose is invalid.
-enum class InvalidPoseReason : std::uint8_t { None, NotFinite, NotOrthonormal };
+enum class InvalidPoseReason : std::uint8_t {
+  None,
+  NotFinite,
+  NotOrthonormal,
+  TooFar,      ///< the position is more than kMaxPoseDistance from the world origin
+  Unverified,  ///< no solution reproduces the pose (a length beyond double precision's reach)
+};
+
+/// Positions farther than this from the world origin are refused as invalid [m].
+inline constexpr double kMaxPoseDistance = 1e6;
+/// Every solution solveAll returns reproduces the pose by forward kinematics to within these
+/// (the position relative to 1 m plus its distance from the origin) [m], [rad].
+inline constexpr double kIkVerifyPositionTolerance = 1e-6;
+inline constexpr double kIkVerifyOrientationTolerance = 1e-6;
+
+/// Whether forward kinematics of q reproduces X_WT within the tolerances above.
+bool reproducesPose(const RobotModel& model, const JointVector& q, const Pose& X_WT);
 
 /// Why a pose has no solution.
 enum class IkFailure : std::uint8_t {

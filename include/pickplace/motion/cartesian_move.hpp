@@ -30,6 +30,10 @@
 namespace pickplace {
 
 /// Limits of the TCP along the line. All > 0.
+/// A line is solved by IK at most this many times at its nominal sample period (1000 s of
+/// line at 1 ms): a slower line is refused with a limit error instead of filling the memory.
+inline constexpr double kMaxLinKnots = 1e6;
+
 struct CartesianLimits {
   double speed = 0.25;                 ///< m/s
   double acceleration = 1.0;           ///< m/s^2

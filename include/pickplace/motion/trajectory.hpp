@@ -101,7 +101,8 @@ struct ExtraColumn {
 };
 
 struct CsvOptions {
-  /// Append tcp_x,tcp_y,tcp_z [m] and tcp_qw,tcp_qx,tcp_qy,tcp_qz (unit quaternion).
+  /// Append tcp_x,tcp_y,tcp_z [m] and tcp_qw,tcp_qx,tcp_qy,tcp_qz (unit quaternion, its sign
+  /// continuous from sample to sample: the first with the sign of w >= 0 when w != 0).
   bool tcp = true;
   /// Append qddd1..qddd6 [rad/s^3].
   bool jerk = false;

@@ -46,8 +46,15 @@ struct PlanReport {
   std::vector<std::string> warnings;  ///< e.g. a line slowed down near a singularity
 };
 
+/// The one range of a plan's sample time (motion.dt, plan --dt, the studio) [s].
+inline constexpr double kMinSampleTime = 1e-4;
+inline constexpr double kMaxSampleTime = 0.1;
+/// At most this many samples per plan (about 0.5 GB): a longer cycle or a finer dt is refused
+/// with a limit error before any sample is made.
+inline constexpr double kMaxPlanSamples = 1e6;
+
 struct PlanOptions {
-  /// Sample time of the plan; 0 = the task file's motion.dt.
+  /// Sample time of the plan, in [kMinSampleTime, kMaxSampleTime]; 0 = the file's motion.dt.
   double dt = 0;
 };
 
