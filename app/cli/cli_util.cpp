@@ -54,13 +54,16 @@ std::optional<std::vector<double>> parseNumbers(const std::string& text) {
 Result<std::vector<double>> parseNumberList(const std::string& text, size_t n,
                                             const std::string& what) {
   auto values = parseNumbers(text);
-  if (!values) return fail(fmt::format("{}: '{}' is not a list of numbers", what, text));
+  if (!values) {
+    return fail(fmt::format("{}: '{}' is not a list of numbers", what, quoteInput(text)));
+  }
   if (values->size() != n) {
     return fail(fmt::format("{}: expected {} numbers, got {}", what, n, values->size()));
   }
   for (double v : *values) {
     if (!std::isfinite(v))
-      return fail(fmt::format("{}: '{}' contains a value that is not finite", what, text));
+      return fail(
+          fmt::format("{}: '{}' contains a value that is not finite", what, quoteInput(text)));
   }
   return *values;
 }
@@ -72,6 +75,23 @@ Result<JointVector> parseJointVector(const std::string& text, double scale,
   JointVector q;
   for (int i = 0; i < kDof; ++i) q[i] = (*values)[static_cast<size_t>(i)] * scale;
   return q;
+}
+
+std::string dumpJson(const nlohmann::json& j, int indent) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+void checkOutputsOrDie(std::initializer_list<const std::string*> paths) {
+  int to_stdout = 0;
+  for (const std::string* path : paths) {
+    if (path->empty()) continue;
+    if (*path == "-") {
+      ++to_stdout;
+      continue;
+    }
+    orDie(checkWritable(*path));
+  }
+  if (to_stdout > 1) die("only one output can go to stdout ('-')");
 }
 
 void writeOutput(const std::string& path, const std::string& contents) {

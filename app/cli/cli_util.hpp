@@ -2,12 +2,14 @@
 // Shared helpers of the CLI: parsing numbers from flags and stdin lines, JSON of poses,
 // output to files (atomically) or stdout, and errors as exit codes.
 #include <CLI/CLI.hpp>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "pickplace/core/error.hpp"
+#include "pickplace/core/text.hpp"
 #include "pickplace/core/types.hpp"
 #include "pickplace/formats/json.hpp"
 #include "pickplace/robot/robot_model.hpp"
@@ -42,6 +44,14 @@ Result<std::vector<double>> parseNumberList(const std::string& text, size_t n,
                                             const std::string& what);
 Result<JointVector> parseJointVector(const std::string& text, double scale,
                                      const std::string& what);
+
+/// JSON text that never throws: bytes that are not UTF-8 become U+FFFD.
+std::string dumpJson(const nlohmann::json& j, int indent = -1);
+
+/// Every file output asked for (empty: none; "-": stdout, at most one) can be written: checked
+/// before any work, so that a command that would fail to write one fails at once and touches
+/// none.
+void checkOutputsOrDie(std::initializer_list<const std::string*> paths);
 
 /// Writes to a file atomically, or to stdout when path is "-".
 void writeOutput(const std::string& path, const std::string& contents);

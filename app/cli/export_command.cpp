@@ -54,8 +54,7 @@ void addExportCommand(CLI::App& app) {
       "Plan a program and write it for the robot's controller: URScript, ABB RAPID, KUKA KRL "
       "or a ROS JointTrajectory (docs/export.md)");
   cmd->add_option("task", args->task, "task file (YAML or JSON); without one the default program");
-  cmd->add_option("--format", args->format, "urscript | rapid | krl | jointtrajectory")
-      ->required();
+  cmd->add_option("--format", args->format, "urscript | rapid | krl | jointtrajectory")->required();
   cmd->add_option("-o,--output", args->output,
                   "the file to write (atomically; '-' = stdout); krl: NAME.src, which writes "
                   "NAME.src and NAME.dat")
@@ -96,10 +95,9 @@ void addExportCommand(CLI::App& app) {
     for (const std::string& note : exported.notes) std::cerr << "pickplace: note: " << note << "\n";
     std::vector<std::string> written;
     for (const auto& [path, text] : files) written.push_back(path);
-    (to_stdout ? std::cerr : std::cout)
-        << fmt::format("wrote {}: {} for robot {}, {} stages, cycle time {:.3f} s\n",
-                       fmt::join(written, " and "), args->format, plan.task.robot.name(),
-                       plan.stages.size(), plan.report.cycle_time_s);
+    (to_stdout ? std::cerr : std::cout) << fmt::format(
+        "wrote {}: {} for robot {}, {} stages, cycle time {:.3f} s\n", fmt::join(written, " and "),
+        args->format, plan.task.robot.name(), plan.stages.size(), plan.report.cycle_time_s);
   });
 }
 

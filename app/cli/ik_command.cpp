@@ -8,8 +8,10 @@
 #include <iostream>
 #include <optional>
 
+#include "cli/batch_lines.hpp"
 #include "cli/cli_util.hpp"
 #include "cli/commands.hpp"
+#include "cli/kinematics_answers.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
@@ -38,31 +40,6 @@ double angleScale(const IkOptionsCli& o) {
   return o.deg ? kDegToRad : 1.0;
 }
 
-/// 16 numbers, row-major, translation in m (mm with --mm); the last row must be 0 0 0 1.
-Result<Pose> parseMatrix(const std::string& text, double length_scale, const std::string& what) {
-  auto values = parseNumberList(text, 16, what);
-  if (!values) return tl::unexpected(values.error());
-  Eigen::Matrix4d M;
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) M(r, c) = (*values)[static_cast<size_t>(4 * r + c)];
-  }
-  if (M(3, 0) != 0 || M(3, 1) != 0 || M(3, 2) != 0 || M(3, 3) != 1) {
-    return fail(fmt::format("{}: the last row must be 0 0 0 1, got {} {} {} {}", what, M(3, 0),
-                            M(3, 1), M(3, 2), M(3, 3)));
-  }
-  Pose X = Pose::Identity();
-  X.linear() = M.topLeftCorner<3, 3>();
-  X.translation() = M.topRightCorner<3, 1>() * length_scale;
-  if (!isRotation(X.linear(), 1e-6)) {
-    const Rotation& R = X.linear();
-    return fail(fmt::format(
-        "{}: the rotation part is not orthonormal (max |R^T R - I| = {:.3g}, det R = {:.6g}; "
-        "tolerance 1e-6)",
-        what, (R.transpose() * R - Rotation::Identity()).cwiseAbs().maxCoeff(), R.determinant()));
-  }
-  return X;
-}
-
 Result<Pose> parsePose(const std::string& text, double length_scale, double angle_scale) {
   auto values = parseNumberList(text, 6, "--pose x,y,z,roll,pitch,yaw");
   if (!values) return tl::unexpected(values.error());
@@ -71,89 +48,14 @@ Result<Pose> parsePose(const std::string& text, double length_scale, double angl
                         {v[3] * angle_scale, v[4] * angle_scale, v[5] * angle_scale});
 }
 
-struct Solved {
-  IkResult result;
-  const IkSolution* chosen = nullptr;
-  std::string choice_error;  ///< why none was chosen
-};
-
-Solved solve(const IkSolver& solver, const Pose& X, const JointVector& reference,
-             const std::optional<Branch>& branch) {
-  Solved s;
-  s.result = solver.solveAll(X, reference);
-  if (branch) {
-    double best = INFINITY;
-    bool exists = false;
-    for (const IkSolution& sol : s.result) {
-      if (!(sol.branch == *branch) || !sol.has_branch) continue;
-      exists = true;
-      if (!sol.within_limits) continue;
-      const double d = jointDistance(sol.q, reference);
-      if (d < best) {
-        best = d;
-        s.chosen = &sol;
-      }
-    }
-    if (!s.chosen) {
-      s.choice_error =
-          s.result.empty() ? s.result.describe()
-          : exists
-              ? fmt::format("the {} solution is outside the joint limits", branchLabel(*branch))
-              : fmt::format("branch {} has no solution for this pose", branchLabel(*branch));
-    }
-  } else {
-    s.chosen = nearestSolution(s.result, reference);
-    if (!s.chosen) s.choice_error = s.result.describe();
-  }
-  return s;
-}
-
 std::string label(const IkSolution& s) {
   return s.has_branch ? branchLabel(s.branch) : "numeric";
 }
 
-nlohmann::json solvedJson(const IkSolver& solver, const Solved& s, bool all) {
-  nlohmann::json j;
-  j["robot"] = solver.model().name();
-  j["solver"] = s.result.diagnostics.analytic ? "analytic" : "numeric";
-  j["solutions"] = nlohmann::json::array();
-  j["chosen"] = nullptr;
-  int index = 0;
-  for (const IkSolution& sol : s.result) {
-    if (!all && !sol.within_limits) continue;
-    nlohmann::json js;
-    js["q"] = vectorJson(sol.q);
-    js["branch"] = label(sol);
-    js["within_limits"] = sol.within_limits;
-    if (sol.has_branch) {
-      js["singularity"] = {{"wrist", sol.singularity.wrist},
-                           {"shoulder_m", sol.singularity.shoulder},
-                           {"elbow", sol.singularity.elbow}};
-    }
-    if (&sol == s.chosen) j["chosen"] = index;
-    j["solutions"].push_back(js);
-    ++index;
-  }
-  const IkDiagnostics& d = s.result.diagnostics;
-  j["count"] = s.result.solutions.size();
-  if (d.truncated) j["truncated"] = true;
-  if (!d.analytic) {
-    j["iterations"] = d.iterations;
-    j["restarts"] = d.restarts;
-    j["position_error_m"] = d.position_error;
-    j["orientation_error_rad"] = d.orientation_error;
-  }
-  if (!s.chosen) {
-    j["error"] = s.choice_error;
-    if (d.failure == IkFailure::OutOfReach) j["out_of_reach_by_m"] = d.out_of_reach_by;
-  }
-  return j;
-}
-
 std::string solvedText(const IkSolver& solver, const Pose& X, const Solved& s, bool all, bool deg) {
-  std::string out =
-      fmt::format("robot {} ({} solver), TCP pose in the world:\n", solver.model().name(),
-                  s.result.diagnostics.analytic ? "analytic" : "numeric");
+  std::string out = fmt::format("robot {} ({} solver), TCP pose in the world:\n",
+                                quoteInput(solver.model().name()),
+                                s.result.diagnostics.analytic ? "analytic" : "numeric");
   out += formatPose(X);
   size_t inside = 0;
   for (const IkSolution& sol : s.result) inside += sol.within_limits ? 1 : 0;
@@ -163,20 +65,24 @@ std::string solvedText(const IkSolver& solver, const Pose& X, const Solved& s, b
   out += "\n";
   if (s.result.empty()) return out;
   const double k = deg ? kRadToDeg : 1.0;
-  out += fmt::format("     {:<17} {:>52}  {:<7} {:>8} {:>12} {:>8}\n", "branch",
-                     fmt::format("q1 .. q6 [{}]", deg ? "deg" : "rad"), "limits", "wrist",
-                     "shoulder[mm]", "elbow");
+  // Each joint column is 10 wide with a space before it, so -180.0000 never touches its
+  // neighbour; the singularity distances: wrist and elbow |sin| of an angle [-], shoulder in mm.
+  out += fmt::format("     {:<17} ", "branch");
+  for (int i = 1; i <= kDof; ++i)
+    out += fmt::format(" {:>10}", fmt::format("q{} [{}]", i, deg ? "deg" : "rad"));
+  out += fmt::format("  {:<7} {:>12} {:>14} {:>12}\n", "limits", "wrist |sin|", "shoulder [mm]",
+                     "elbow |sin|");
   int n = 0;
   for (const IkSolution& sol : s.result) {
     if (!all && !sol.within_limits) continue;
     ++n;
     std::string qs;
-    for (int i = 0; i < kDof; ++i) qs += fmt::format("{:9.4f}", sol.q[i] * k);
+    for (int i = 0; i < kDof; ++i) qs += fmt::format(" {:10.4f}", sol.q[i] * k);
     std::string sing = sol.has_branch
-                           ? fmt::format("{:8.2g} {:12.4g} {:8.2g}", sol.singularity.wrist,
+                           ? fmt::format("{:12.3g} {:14.4g} {:12.3g}", sol.singularity.wrist,
                                          sol.singularity.shoulder * 1e3, sol.singularity.elbow)
                            : "";
-    out += fmt::format("{} {:>2} {:<17} {:>52}  {:<7} {}\n", &sol == s.chosen ? "*" : " ", n,
+    out += fmt::format("{} {:>2} {:<17} {}  {:<7} {}\n", &sol == s.chosen ? "*" : " ", n,
                        label(sol), qs, sol.within_limits ? "ok" : "OUTSIDE", sing);
   }
   if (s.chosen) {
@@ -193,24 +99,15 @@ std::string solvedText(const IkSolver& solver, const Pose& X, const Solved& s, b
 
 int runBatch(const IkSolver& solver, const IkOptionsCli& o, const JointVector& reference,
              const std::optional<Branch>& branch) {
+  const IkBatchOptions batch{.mm = o.mm, .all = o.all, .reference = reference, .branch = branch};
   std::string line;
   int line_number = 0;
   bool bad_input = false, unsolved = false;
   while (std::getline(std::cin, line)) {
-    ++line_number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    auto X = parseMatrix(line, lengthScale(o), fmt::format("line {}", line_number));
-    if (!X) {
-      bad_input = true;
-      std::cout << nlohmann::json{{"error", X.error().message}, {"line", line_number}}.dump()
-                << "\n";
-      continue;
-    }
-    const Solved s = solve(solver, *X, reference, branch);
-    unsolved = unsolved || s.chosen == nullptr;
-    nlohmann::json j = solvedJson(solver, s, o.all);
-    j["line"] = line_number;
-    std::cout << j.dump() << "\n";
+    const BatchAnswer answer = ikBatchLine(solver, line, ++line_number, batch);
+    bad_input = bad_input || answer.bad_input;
+    unsolved = unsolved || answer.unsolved;
+    if (!answer.json.empty()) std::cout << answer.json << "\n";
   }
   std::cout.flush();
   return bad_input ? kExitBadInput : (unsolved ? kExitFailure : 0);
@@ -274,7 +171,7 @@ void addIkCommand(CLI::App& app) {
     if (s.result.diagnostics.failure == IkFailure::InvalidPose)
       die(s.result.describe(), kExitBadInput);
     if (o->json) {
-      std::cout << solvedJson(solver, s, o->all).dump(2) << "\n";
+      std::cout << dumpJson(solvedJson(solver, s, o->all), 2) << "\n";
     } else {
       std::cout << solvedText(solver, X, s, o->all, o->deg);
     }

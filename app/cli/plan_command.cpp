@@ -6,14 +6,17 @@
 #include <functional>
 #include <initializer_list>
 #include <iostream>
+#include <optional>
 #include <utility>
 #include <vector>
 
 #include "cli/cli_util.hpp"
 #include "cli/commands.hpp"
+#include "cli/kinematics_answers.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/formats/atomic_file.hpp"
 #include "pickplace/formats/plan_json.hpp"
+#include "pickplace/formats/robot_file.hpp"
 #include "pickplace/formats/task_file.hpp"
 #include "pickplace/program/planner.hpp"
 #include "pickplace/sim/simulator.hpp"
@@ -22,15 +25,28 @@ namespace pickplace::cli {
 namespace {
 
 struct PlanArgs {
-  std::string task;  ///< empty: the built-in default program
+  std::string task;   ///< empty: the built-in default program
+  std::string robot;  ///< empty: the task file's own robot
   std::string csv;
   std::string json;
   double dt = 0;
   bool samples = false;
 };
 
+Result<TaskFile> loadTask(const PlanArgs& args) {
+  if (args.robot.empty()) return args.task.empty() ? defaultTask() : loadTaskFile(args.task);
+  // --robot: the file's robot is replaced (its tool stays); no file it names is opened.
+  TaskReadOptions options;
+  const std::string robot = args.robot;
+  options.robot_lookup = [robot](const std::string&) { return loadRobot(robot); };
+  if (args.task.empty()) return parseTaskYaml(defaultTaskYaml(), "<default program>", options);
+  PICKPLACE_TRY(const std::string text, readTextFile(args.task));
+  options.base_dir = std::filesystem::path(args.task).parent_path().string();
+  return parseTaskYaml(text, args.task, options);
+}
+
 Result<Plan> loadAndPlan(const PlanArgs& args) {
-  PICKPLACE_TRY(const TaskFile task, args.task.empty() ? defaultTask() : loadTaskFile(args.task));
+  PICKPLACE_TRY(const TaskFile task, loadTask(args));
   PlanOptions options;
   options.dt = args.dt;
   return planProgram(task, options);
@@ -43,8 +59,7 @@ Plan planOrDie(const PlanArgs& args) {
   if (plan) return std::move(*plan);
   if (!args.json.empty()) {
     const nlohmann::json answer = {{"ok", false}, {"error", errorJson(plan.error())}};
-    const std::string text =
-        answer.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+    const std::string text = dumpJson(answer, 2) + "\n";
     if (args.json == "-") {
       std::cout << text;
     } else if (auto written = writeFileAtomically(args.json, text); !written) {
@@ -140,10 +155,13 @@ struct ProgramCommandHelp {
 CLI::App* addProgramCommand(CLI::App& app, PlanArgs& args, const ProgramCommandHelp& help) {
   CLI::App* cmd = app.add_subcommand(help.name, help.description);
   cmd->add_option("task", args.task, "task file (YAML or JSON)");
+  cmd->add_option("--robot", args.robot,
+                  "built-in robot name or robot file instead of the task file's robot (its tool "
+                  "stays)");
   if (help.csv) cmd->add_option("--csv", args.csv, help.csv);
   cmd->add_option("--json", args.json, help.json);
   cmd->add_flag("--samples", args.samples, help.samples);
-  cmd->add_option("--dt", args.dt, help.dt)->check(CLI::Range(1e-5, 0.1));
+  cmd->add_option("--dt", args.dt, help.dt)->check(CLI::Range(kMinSampleTime, kMaxSampleTime));
   return cmd;
 }
 
@@ -153,19 +171,23 @@ struct Output {
   std::function<std::string()> build;
 };
 
-/// Builds every output asked for, then writes them in order (atomically, or to stdout): a
-/// failure while building leaves no file touched. Returns whether one went to stdout.
+/// Builds every output asked for, then renames all the files into place together (the
+/// temporaries written first: a failure leaves every file as it was) and prints the one for
+/// stdout last. Returns whether one went to stdout.
 bool writeOutputs(std::initializer_list<Output> outputs) {
-  std::vector<std::pair<const std::string*, std::string>> built;
+  std::vector<std::pair<std::string, std::string>> files;
+  std::optional<std::string> for_stdout;
   for (const Output& output : outputs) {
-    if (!output.path.empty()) built.emplace_back(&output.path, output.build());
+    if (output.path.empty()) continue;
+    if (output.path == "-") {
+      for_stdout = output.build();
+    } else {
+      files.emplace_back(output.path, output.build());
+    }
   }
-  bool stdout_taken = false;
-  for (const auto& [path, contents] : built) {
-    writeOutput(*path, contents);
-    stdout_taken = stdout_taken || *path == "-";
-  }
-  return stdout_taken;
+  if (!files.empty()) orDie(writeFilesAtomically(files));
+  if (for_stdout) writeOutput("-", *for_stdout);
+  return for_stdout.has_value();
 }
 
 void addPlan(CLI::App& app) {
@@ -182,11 +204,12 @@ void addPlan(CLI::App& app) {
        .samples = "include every sample in the JSON",
        .dt = "sample time [s] (default: the task file's motion.dt)"});
   cmd->callback([args] {
+    checkOutputsOrDie({&args->csv, &args->json});
     const Plan plan = planOrDie(*args);
     auto json = [&] {
       nlohmann::json report = planToJson(plan, args->samples);
       report["ok"] = true;
-      return report.dump(2) + "\n";
+      return dumpJson(report, 2) + "\n";
     };
     const bool stdout_taken =
         writeOutputs({{args->csv, [&] { return orDie(planToCsv(plan)); }}, {args->json, json}});
@@ -206,12 +229,13 @@ void addSimulate(CLI::App& app) {
        .samples = "include every step in the JSON",
        .dt = "step [s] (default: the task file's motion.dt)"});
   cmd->callback([args] {
+    checkOutputsOrDie({&args->json});
     const Plan plan = planOrDie(*args);
     SimOptions options;
     options.record_samples = args->samples;
     const Run run = simulate(plan, options);
-    const bool stdout_taken =
-        writeOutputs({{args->json, [&] { return runToJson(run, args->samples).dump(2) + "\n"; }}});
+    const bool stdout_taken = writeOutputs(
+        {{args->json, [&] { return dumpJson(runToJson(run, args->samples), 2) + "\n"; }}});
     printSummary(runSummary(plan, run), stdout_taken);
     if (!run.ok()) {
       for (const SimEvent& v : run.violations) std::cerr << "pickplace: " << v.message << "\n";

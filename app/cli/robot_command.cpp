@@ -56,7 +56,7 @@ void addRobotCommand(CLI::App& app) {
   show->callback([options] {
     const RobotModel model = loadRobotOrDie(options->robot);
     if (options->json) {
-      std::cout << robotJson(model).dump(2) << "\n";
+      std::cout << dumpJson(robotJson(model), 2) << "\n";
     } else {
       std::cout << robotText(model);
     }

@@ -89,7 +89,7 @@ d = json.load(open(sys.argv[1])); assert d["solutions"][d["chosen"]]["branch"] =
 check "the table has branch labels, limit flags and the chosen mark" bash -c "
   grep -qE '^\* +[0-9]+ (front|back)/(up|down)/(noflip|flip) ' '$WORK/table.txt' &&
   grep -q 'front/up/noflip' '$WORK/table.txt' && grep -q ' ok ' '$WORK/table.txt' &&
-  grep -q 'q1 .. q6 \[deg\]' '$WORK/table.txt' && grep -qE '^[0-9]+ solutions, [0-9]+ within the joint limits' '$WORK/table.txt'"
+  grep -q 'q1 \[deg\]  *q2 \[deg\]' '$WORK/table.txt' && grep -qE '^[0-9]+ solutions, [0-9]+ within the joint limits' '$WORK/table.txt'"
 
 # ur5: no spherical wrist, the numeric solver answers.
 M="$("$PICKPLACE" fk --robot ur5 --json 0.3 -1.2 1.4 -0.8 1.1 0.4 | python3 -c \

@@ -30,12 +30,14 @@ assert abs(d["stages"][-1]["end_s"] - d["cycle_time_s"]) < 1e-12
 assert len(d["peak_speed_fraction"]) == 6 and max(d["peak_speed_fraction"]) <= 1 + 1e-9
 assert d["min_manipulability"] > 0
 PY
-check "plan --csv: the trajectory columns, then TCP x, y, z and the gripper" python3 - <<'PY'
+check "plan --csv: the trajectory columns, then the TCP pose, the gripper and the stage" python3 - <<'PY'
 import csv, json
 rows = list(csv.reader(open("plan.csv")))
 head = rows[0]
 q = lambda p: [f"{p}{i}" for i in range(1, 7)]
-assert head == ["t"] + q("q") + q("qd") + q("qdd") + ["tcp_x", "tcp_y", "tcp_z", "gripper"], head
+# Issue 18: one layout with traj --csv (docs/cli.md); the gripper moved from column 22 to 26.
+tcp = ["tcp_x", "tcp_y", "tcp_z", "tcp_qw", "tcp_qx", "tcp_qy", "tcp_qz"]
+assert head == ["t"] + q("q") + q("qd") + q("qdd") + tcp + ["gripper", "stage"], head
 data = [[float(x) for x in r] for r in rows[1:]]
 d = json.load(open("plan.json"))
 assert len(data) == d["sample_count"]
@@ -48,7 +50,9 @@ for s in d["stages"]:
 pick_end = d["stages"][1]["end_s"]
 row = min(data, key=lambda r: abs(r[0] - pick_end))
 assert max(abs(a - b) for a, b in zip(row[19:22], [0.17, 0, 0])) < 1e-9, row[19:22]
-assert {r[22] for r in data} >= {0.0, 1.0} and all(0 <= r[22] <= 1 for r in data)
+assert {r[26] for r in data} >= {0.0, 1.0} and all(0 <= r[26] <= 1 for r in data)
+assert [int(r[27]) for r in data] == sorted(int(r[27]) for r in data)  # stages in order
+assert int(data[0][27]) == 0 and int(data[-1][27]) == len(d["stages"]) - 1
 PY
 
 "$PICKPLACE" simulate --json run.json >sim.txt

@@ -20,10 +20,11 @@ for profile in cubic quintic lspb scurve; do
 done
 
 # A fixed duration with a remainder: the last sample falls at the end.
-"$P" traj ptp --from 0,0,0,0,0,0 --to 0.1,0,0,0,0,0 --profile lspb --duration 1 --dt 0.3 \
+# (--dt lies in the one range of sample times, [0.0001, 0.1] s: docs/cli.md.)
+"$P" traj ptp --from 0,0,0,0,0,0 --to 0.1,0,0,0,0,0 --profile lspb --duration 0.25 --dt 0.1 \
   --csv "$tmp/a.csv"
-[ "$(wc -l <"$tmp/a.csv")" -eq 6 ] || fail "5 samples + header expected"
-[ "$(tail -1 "$tmp/a.csv" | cut -d, -f1)" = "1" ] || fail "last sample at t = 1"
+[ "$(wc -l <"$tmp/a.csv")" -eq 5 ] || fail "4 samples + header expected"
+[ "$(tail -1 "$tmp/a.csv" | cut -d, -f1)" = "0.25" ] || fail "last sample at t = 0.25"
 
 # Degrees, JSON.
 "$P" traj ptp --deg --from 0,0,0,0,0,0 --to 90,0,0,0,0,0 --profile quintic --json "$tmp/p.json"
