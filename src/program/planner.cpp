@@ -429,24 +429,28 @@ Result<Plan> planProgram(const TaskFile& task, const PlanOptions& options) {
   auto steps = expandProgram(task);
   if (!steps) return tl::unexpected(steps.error());
   Planner planner(task, dt);
-  planner.plan.report.warnings = plausibilityWarnings(task, *steps);
-  if (auto ok = planner.run(std::move(*steps)); !ok) return tl::unexpected(ok.error());
+  // A value that looks like a unit slip is a warning of the plan, and the note of a failure it
+  // likely caused (a 60 m tool is "out of reach" otherwise, with no word on why).
+  const std::vector<std::string> implausible = plausibilityWarnings(task, *steps);
+  planner.plan.report.warnings = implausible;
+  const auto noted = [&](Error error) {
+    if (!implausible.empty()) error.message += "; note: " + implausible.front();
+    return tl::unexpected(std::move(error));
+  };
+  if (auto ok = planner.run(std::move(*steps)); !ok) return noted(ok.error());
   const double cycle = planner.plan.trajectory.empty() ? 0.0 : planner.plan.trajectory.duration();
   if (cycle / dt > kMaxPlanSamples) {
-    ErrorLocation location;
-    location.field = "motion.dt";
-    return fail(ErrorKind::Limit,
+    Error error{ErrorKind::Limit,
                 fmt::format("the cycle of {:.3f} s sampled every {:g} s would take {:.0f} "
                             "samples, more than the cap of {:.0f}: a longer sample time "
-                            "(motion.dt), shorter waits or faster moves{}",
-                            cycle, dt, cycle / dt, kMaxPlanSamples,
-                            planner.plan.report.warnings.empty()
-                                ? ""
-                                : "; and " + planner.plan.report.warnings.front()),
-                location);
+                            "(motion.dt), shorter waits or faster moves",
+                            cycle, dt, cycle / dt, kMaxPlanSamples),
+                {}};
+    error.location.field = "motion.dt";
+    return noted(std::move(error));
   }
   planner.sample();
-  if (auto ok = planner.check(); !ok) return tl::unexpected(ok.error());
+  if (auto ok = planner.check(); !ok) return noted(ok.error());
   return std::move(planner.plan);
 }
 

@@ -7,14 +7,6 @@ source "$(dirname "$0")/lib.sh"
 cd "$WORK"
 P=$PICKPLACE
 ROBOTS=$SOURCE_DIR/robots
-code_of() { set +e; "$@" >"$WORK/out" 2>"$WORK/err"; echo $?; set -e; }
-expect_code() {  # expect_code DESCRIPTION CODE PATTERN COMMAND...: exit CODE, stderr matching
-  local what=$1 code=$2 pattern=$3; shift 3
-  local got; got=$(code_of "$@")
-  if [ "$got" = "$code" ] && grep -qE -- "$pattern" "$WORK/err"; then echo "ok: $what"; else
-    echo "FAIL: $what: exit $got (expected $code), stderr: $(head -c 600 "$WORK/err")"
-    failures=$((failures + 1)); fi
-}
 
 # --- robot and joint names that are not UTF-8: refused where they are read ---
 python3 - "$ROBOTS/seed6r.yaml" <<'PY'
@@ -108,6 +100,16 @@ assert slowdowns("tool60.json") == [], slowdowns("tool60.json")
 big = slowdowns("tool100.json")
 assert big and all(longer - nominal > 1e-3 * nominal for longer, nominal in big), big
 PY2
+
+# --- unit slips in a size or a tool: a warning, and the note of the failure they cause ---
+printf '%s\ntasks:\n  - pick: cube\n    place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}\n' \
+  "${cube/size: \[20, 20, 20\]/size: [0.02, 0.02, 0.02]}" >tiny.yaml
+"$P" plan tiny.yaml >tiny.txt
+check "a 0.02 mm object is called implausibly small" grep -q "warning: object 'cube' measures 0.02 mm .*implausibly small" tiny.txt
+printf '%s\ntool: {xyz: [0, 0, 5000]}\ntasks:\n  - pick: cube\n    place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}\n' \
+  "$cube" >long_tool.yaml
+expect_code "a 5000 mm tool: out of reach, with the note that it looks like a unit slip" 1 \
+  "out of reach .*; note: the tool reaches 5000 mm from the flange" "$P" plan long_tool.yaml
 
 # --- what held: one answer per --batch line, byte-identical outputs run to run ---
 python3 - <<'PY'

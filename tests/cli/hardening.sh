@@ -7,14 +7,6 @@
 source "$(dirname "$0")/lib.sh"
 cd "$WORK"
 P=$PICKPLACE
-code_of() { set +e; "$@" >"$WORK/out" 2>"$WORK/err"; echo $?; set -e; }
-expect_code() {  # expect_code DESCRIPTION CODE PATTERN COMMAND...: exit CODE, stderr matching
-  local what=$1 code=$2 pattern=$3; shift 3
-  local got; got=$(code_of "$@")
-  if [ "$got" = "$code" ] && grep -qE -- "$pattern" "$WORK/err"; then echo "ok: $what"; else
-    echo "FAIL: $what: exit $got (expected $code), stderr: $(head -c 600 "$WORK/err")"
-    failures=$((failures + 1)); fi
-}
 
 # --- exit codes: usage errors are 2 with the usage line, never CLI11's 106/109 ---
 expect_code "no subcommand" 2 "usage: pickplace" "$P"

@@ -17,6 +17,16 @@ expect_fail() {  # expect_fail DESCRIPTION PATTERN COMMAND...: must exit non-zer
   if grep -qE -- "$pattern" "$WORK/err"; then echo "ok: $what"; else
     echo "FAIL: $what: stderr was: $(cat "$WORK/err")"; failures=$((failures + 1)); fi
 }
+code_of() {  # code_of COMMAND...: prints its exit code; its stdout, stderr in $WORK/out, err
+  set +e; "$@" >"$WORK/out" 2>"$WORK/err"; echo $?; set -e
+}
+expect_code() {  # expect_code DESCRIPTION CODE PATTERN COMMAND...: exit CODE, stderr matching
+  local what=$1 code=$2 pattern=$3; shift 3
+  local got; got=$(code_of "$@")
+  if [ "$got" = "$code" ] && grep -qE -- "$pattern" "$WORK/err"; then echo "ok: $what"; else
+    echo "FAIL: $what: exit $got (expected $code), stderr: $(head -c 600 "$WORK/err")"
+    failures=$((failures + 1)); fi
+}
 finish() {
   if ((failures)); then echo "$failures check(s) failed"; exit 1; fi
   echo "all checks passed"

@@ -265,5 +265,30 @@ tasks:
   }
 }
 
+TEST(PlanWarnings, ASizeOrAToolThatLooksLikeAUnitSlipIsSaid) {
+  const std::string tasks = R"(
+tasks:
+  - pick: cube
+    place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}
+)";
+  // A 0.02 mm cube (meant as 0.02 m): planned, with the warning.
+  std::string tiny = kCube + tasks;
+  tiny.replace(tiny.find("size: [20, 20, 20]"), 18, "size: [0.02, 0.02, 0.02]");
+  const Plan plan = test::planOk(test::parse(tiny));
+  bool said = false;
+  for (const std::string& w : plan.report.warnings) {
+    said = said || w.find("object 'cube' measures 0.02 mm") != std::string::npos;
+  }
+  EXPECT_TRUE(said);
+  // A 5 m tool (5000 in a mm file, meant as 5 m? or 5 mm): out of reach, and the error says
+  // the likely cause.
+  auto far = planProgram(test::parse(kCube + "tool: {xyz: [0, 0, 5000]}\n" + tasks));
+  ASSERT_FALSE(far);
+  EXPECT_NE(far.error().message.find("out of reach"), std::string::npos) << far.error().message;
+  EXPECT_NE(far.error().message.find("; note: the tool reaches 5000 mm from the flange"),
+            std::string::npos)
+      << far.error().message;
+}
+
 }  // namespace
 }  // namespace pickplace
