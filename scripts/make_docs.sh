@@ -20,8 +20,8 @@ mkdir -p "$FIG"
 "$PICKPLACE" diagram --view iso --q 1,-0.5,0.5,0.66,-0.9,1.5 \
   --title "seed6r at the report's FK check 2, q = (1, -0.5, 0.5, 0.66, -0.9, 1.5) rad" \
   -o "$FIG/seed6r-check2-iso.svg"
-"$PICKPLACE" diagram --robot docs/figures/seed6r-standard.yaml --view front \
-  --title "seed6r in standard DH (docs/figures/seed6r-standard.yaml)" -o "$FIG/seed6r-standard-front.svg"
+"$PICKPLACE" diagram --robot docs/figures/seed6r-standard.yaml --view side \
+  --title "seed6r in standard DH (docs/figures/seed6r-standard.yaml)" -o "$FIG/seed6r-standard-side.svg"
 "$PICKPLACE" diagram --robot puma560 --view iso --q 0,45,-30,20,40,0 --deg -o "$FIG/puma560-iso.svg"
 
 GP_TERM="set terminal svg size 900,620 dynamic enhanced font 'DejaVu Sans,12' background '#ffffff'"

@@ -35,7 +35,8 @@ void addDiagramCommand(CLI::App& app) {
                   "robot's home pose");
   cmd->add_flag("--deg", options->deg, "--q is in degrees");
   cmd->add_option("--view", options->view,
-                  "iso | front (x right, z up) | side (y right, z up) | top (x right, y up)")
+                  "iso | front (from +x: y right, z up) | side (from -y: x right, z up) | top (x "
+                  "right, y up)")
       ->capture_default_str();
   cmd->add_option("-o,--output", options->output, "SVG file to write (atomically), - for stdout")
       ->required();

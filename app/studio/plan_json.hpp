@@ -16,6 +16,17 @@ struct ParsedTask {
   std::shared_ptr<const TaskFile> task;
 };
 
+/// An edit envelope: {"task": the document as edited, "original": {"yaml": the user's text,
+/// "source": its file name}} (the page sends it for a file it loaded). Its text is the user's
+/// own, edited in place (patchYaml): comments, key order and line numbers are the file's.
+bool isEditEnvelope(const nlohmann::ordered_json& body);
+struct EditedText {
+  nlohmann::ordered_json document;  ///< the task as edited ("- grip" kept where the file has it)
+  std::string yaml;                 ///< the user's text edited to read as `document`
+  std::string source;               ///< the file's name (its last path part), for messages
+};
+ApiResult<EditedText> editedText(const nlohmann::ordered_json& envelope);
+
 /// Reads a task body (see routes.hpp). 400 for a malformed body or a robot the studio may not
 /// load; 422 when the task file is invalid, with "stage": "task" and the form's "section".
 ApiResult<ParsedTask> readTaskBody(const StudioConfig& config, const TaskSource& startup,

@@ -6,9 +6,9 @@
 
 #include "pickplace/formats/robot_file.hpp"
 #include "pickplace/formats/task_file.hpp"
+#include "pickplace/formats/yaml_json.hpp"
 #include "studio/plan_json.hpp"
 #include "studio/routes.hpp"
-#include "pickplace/formats/yaml_json.hpp"
 
 namespace pickplace::studio {
 namespace {
@@ -33,6 +33,41 @@ nlohmann::json plainJson(const nlohmann::ordered_json& document) {
       document.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
 
+/// The name an edit envelope gives its file, for messages only (the server opens nothing by it):
+/// its last path part, printable ASCII, at most 120 characters; "<request>" when it has none.
+std::string sourceName(const nlohmann::ordered_json& original) {
+  if (!original.contains("source") || !original["source"].is_string()) return kRequestSource;
+  std::string name = original["source"].get<std::string>();
+  if (const auto slash = name.find_last_of("/\\"); slash != std::string::npos) {
+    name = name.substr(slash + 1);
+  }
+  std::string out;
+  for (const char c : name) {
+    if (c >= 0x20 && c < 0x7f && out.size() < 120) out += c;
+  }
+  return out.empty() ? kRequestSource : out;
+}
+
+/// The page writes a program's "- grip" and "- release" as {grip: null}: where the original has
+/// the short form at that step, the edited document keeps it (the file is not rewritten there).
+void keepShortSteps(nlohmann::ordered_json& edited, const nlohmann::ordered_json& original) {
+  if (!edited.is_object() || !original.is_object() || !edited.contains("program") ||
+      !original.contains("program") || !edited["program"].is_array() ||
+      !original["program"].is_array()) {
+    return;
+  }
+  auto& steps = edited["program"];
+  const auto& before = original["program"];
+  for (size_t i = 0; i < steps.size() && i < before.size(); ++i) {
+    if (!before[i].is_string()) continue;
+    const std::string name = before[i].get<std::string>();
+    if (steps[i].is_object() && steps[i].size() == 1 && steps[i].contains(name) &&
+        steps[i][name].is_null()) {
+      steps[i] = name;
+    }
+  }
+}
+
 std::string trimmed(const std::string& text) {
   const auto first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) return "";
@@ -41,6 +76,29 @@ std::string trimmed(const std::string& text) {
 }
 
 }  // namespace
+
+bool isEditEnvelope(const nlohmann::ordered_json& body) {
+  return body.is_object() && body.size() == 2 && body.contains("task") &&
+         body.contains("original") && body["original"].is_object() &&
+         body["original"].contains("yaml") && body["original"]["yaml"].is_string();
+}
+
+ApiResult<EditedText> editedText(const nlohmann::ordered_json& envelope) {
+  EditedText out;
+  out.source = sourceName(envelope["original"]);
+  out.document = envelope["task"];
+  if (!out.document.is_object()) {
+    return apiFail(kBadRequest, "task: expected the task document (a JSON object)");
+  }
+  const std::string& original = envelope["original"]["yaml"].get_ref<const std::string&>();
+  auto original_document = yamlToJson(original, out.source);
+  if (!original_document) return documentError(original_document.error());
+  keepShortSteps(out.document, *original_document);
+  auto text = patchYaml(original, out.document, out.source);
+  if (!text) return documentError(text.error());
+  out.yaml = std::move(*text);
+  return out;
+}
 
 ApiResult<ParsedTask> readTaskBody(
     const StudioConfig& /*config: its robot is in startup.robot_files*/, const TaskSource& startup,
@@ -53,10 +111,19 @@ ApiResult<ParsedTask> readTaskBody(
   } else if (text.front() == '{') {
     auto document = parseRequestJson<nlohmann::ordered_json>(text);
     if (!document) return tl::unexpected(document.error());
-    parsed.document = std::move(*document);
-    // Planned from its YAML form, so line numbers in messages match the file "save" writes.
-    parsed.yaml = jsonToYaml(parsed.document);
-    parsed.source = kRequestSource;
+    if (isEditEnvelope(*document)) {
+      // The user's file as edited: read under its name, messages at its own lines.
+      auto edited = editedText(*document);
+      if (!edited) return tl::unexpected(edited.error());
+      parsed.document = std::move(edited->document);
+      parsed.yaml = std::move(edited->yaml);
+      parsed.source = std::move(edited->source);
+    } else {
+      parsed.document = std::move(*document);
+      // Planned from its YAML form, so line numbers in messages match the file "save" writes.
+      parsed.yaml = jsonToYaml(parsed.document);
+      parsed.source = kRequestSource;
+    }
   } else {
     parsed.yaml = body;
     parsed.source = kRequestSource;
@@ -160,6 +227,11 @@ ApiResult<nlohmann::json> taskParseRoute(const StudioConfig& config, const TaskS
 ApiResult<nlohmann::json> taskYamlRoute(const std::string& body) {
   auto document = parseRequestJson<nlohmann::ordered_json>(trimmed(body).empty() ? "{}" : body);
   if (!document) return tl::unexpected(document.error());
+  if (isEditEnvelope(*document)) {
+    auto edited = editedText(*document);
+    if (!edited) return tl::unexpected(edited.error());
+    return nlohmann::json{{"yaml", edited->yaml}};
+  }
   if (!document->is_object()) return apiFail(kBadRequest, "the task document must be an object");
   return nlohmann::json{{"yaml", jsonToYaml(*document)}};
 }

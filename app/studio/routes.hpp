@@ -40,8 +40,19 @@ nlohmann::json robotJson(const RobotEntry& robot);
 ApiResult<nlohmann::json> fkRoute(const RobotEntry& robot, const nlohmann::json& body);
 ApiResult<nlohmann::json> ikRoute(const RobotEntry& robot, const nlohmann::json& body);
 
-// program_routes.cpp. A task body is a task document (JSON object, the task file's structure)
-// or task YAML text; an empty body or {} is the default program. Robots: built-in names, or
+// jog_routes.cpp
+/// The robot with the request's "tool" and "base" poses (the task's, as the page sends them)
+/// instead of its own; the robot itself when the body has neither.
+ApiResult<std::shared_ptr<const RobotEntry>> withRequestFrames(
+    std::shared_ptr<const RobotEntry> robot, const nlohmann::json& body);
+/// POST /api/jog: {"q", "axis": "+x".."-rz", "frame": "base"|"tool", "step" [m or rad]} -> one
+/// Cartesian step of the TCP on the arm's IK branch, or why it stops (the arm stays).
+ApiResult<nlohmann::json> jogRoute(const RobotEntry& robot, const nlohmann::json& body);
+
+// program_routes.cpp. A task body is a task document (JSON object, the task file's structure),
+// an edit envelope {"task": document, "original": {"yaml", "source"}} (the user's file as edited:
+// read as that text edited in place, under its name: plan_json.hpp), or task YAML text; an
+// empty body or {} is the default program. Robots: built-in names, or
 // the robot the server was started with; a request never makes the server read other files.
 /// GET /api/task: the start-up task (or the default program) as YAML text and as a document.
 ApiResult<nlohmann::json> taskRoute(const TaskSource& startup, bool want_default);

@@ -196,10 +196,11 @@ Response Studio::Impl::api(const Request& request) const {
     const char* method;
   };
   static constexpr Route kRoutes[] = {
-      {"/api/health", "GET"},     {"/api/robot", "GET"},       {"/api/robots", "GET"},
-      {"/api/task", "GET"},       {"/api/fk", "POST"},         {"/api/ik", "POST"},
-      {"/api/plan", "POST"},      {"/api/plan/csv", "POST"},   {"/api/simulate", "POST"},
-      {"/api/task/yaml", "POST"}, {"/api/task/parse", "POST"}, {"/api/export", "POST"}};
+      {"/api/health", "GET"},    {"/api/robot", "GET"},      {"/api/robots", "GET"},
+      {"/api/task", "GET"},      {"/api/fk", "POST"},        {"/api/ik", "POST"},
+      {"/api/jog", "POST"},      {"/api/plan", "POST"},      {"/api/plan/csv", "POST"},
+      {"/api/simulate", "POST"}, {"/api/task/yaml", "POST"}, {"/api/task/parse", "POST"},
+      {"/api/export", "POST"}};
   const Route* route = nullptr;
   for (const Route& r : kRoutes) {
     if (path == r.path) route = &r;
@@ -227,8 +228,8 @@ Response Studio::Impl::api(const Request& request) const {
         {{"robots", builtinRobotNames()}, {"default", default_robot->model.name()}});
   }
 
-  // JSON routes: fk and ik take a JSON object.
-  if (path == "/api/fk" || path == "/api/ik") {
+  // JSON routes: fk, ik and jog take a JSON object (with the task's tool and base, if sent).
+  if (path == "/api/fk" || path == "/api/ik" || path == "/api/jog") {
     auto body = parseJsonObject(request.body);
     if (!body) return fromError(body.error());
     if (body->contains("robot")) {
@@ -236,9 +237,13 @@ Response Studio::Impl::api(const Request& request) const {
         return errorResponse(kBadRequest, "robot: expected a name");
       robot_name = (*body)["robot"].get<std::string>();
     }
-    auto robot = robotFor(robot_name);
+    auto named = robotFor(robot_name);
+    if (!named) return fromError(named.error());
+    auto robot = withRequestFrames(*named, *body);
     if (!robot) return fromError(robot.error());
-    auto answer = path == "/api/fk" ? fkRoute(**robot, *body) : ikRoute(**robot, *body);
+    auto answer = path == "/api/fk"   ? fkRoute(**robot, *body)
+                  : path == "/api/ik" ? ikRoute(**robot, *body)
+                                      : jogRoute(**robot, *body);
     if (!answer) return fromError(answer.error());
     return jsonResponse(*answer);
   }

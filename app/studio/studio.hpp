@@ -9,6 +9,8 @@
 //   GET  /api/robots          the built-in robot names
 //   POST /api/fk              {"q": [6 rad]} -> TCP pose, every link frame, manipulability
 //   POST /api/ik              {"pose": {...}, "reference": [6 rad]} -> every branch, nearest
+//   POST /api/jog             {"q", "axis", "frame", "step"} -> one Cartesian step of the TCP
+//                             (fk, ik and jog take the task's "tool" and "base" poses too)
 //   GET  /api/task            the task the server started with (YAML text and JSON)
 //   POST /api/plan            a task (JSON or YAML text; empty or {} = default) -> the plan
 //   POST /api/simulate        the same task -> the simulated run

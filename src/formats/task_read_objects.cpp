@@ -1,6 +1,8 @@
 // The objects of a task file (boxes with a grasp frame; a pattern makes a numbered grid of
 // them) and the table top under them.
 #include <fmt/format.h>
+#include <algorithm>
+#include <cctype>
 
 #include <cmath>
 
@@ -106,6 +108,24 @@ Result<Pattern> readPattern(const Draft& draft, const YAML::Node& node, const st
   return pattern;
 }
 
+/// `color:` is how the studio draws the object (the planner does not read it): "#rgb",
+/// "#rrggbb" or a CSS colour name (letters only).
+Result<void> checkColor(const yaml::Context& ctx, const YAML::Node& node,
+                        const std::string& field) {
+  if (!node) return {};
+  PICKPLACE_TRY(const std::string text, ctx.string(node, field));
+  const auto hex = [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; };
+  const auto letter = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0; };
+  const bool is_hex = (text.size() == 4 || text.size() == 7) && text[0] == '#' &&
+                      std::all_of(text.begin() + 1, text.end(), hex);
+  const bool is_name =
+      !text.empty() && text.size() <= 24 && std::all_of(text.begin(), text.end(), letter);
+  if (is_hex || is_name) return {};
+  return ctx.error(
+      node, field,
+      fmt::format("'{}' is not a colour: \"#rrggbb\", \"#rgb\" or a name (red)", text));
+}
+
 Result<void> readObjects(Draft& draft, const YAML::Node& root) {
   const yaml::Context& ctx = draft.ctx;
   const YAML::Node objects = root["objects"];
@@ -115,7 +135,8 @@ Result<void> readObjects(Draft& draft, const YAML::Node& root) {
   for (size_t i = 0; i < objects.size(); ++i) {
     const YAML::Node& node = objects[i];
     const std::string field = child("objects", i);
-    PICKPLACE_CHECK(ctx.checkKeys(node, field, {"name", "size", "at", "pattern"}));
+    PICKPLACE_CHECK(ctx.checkKeys(node, field, {"name", "size", "at", "pattern", "color"}));
+    PICKPLACE_CHECK(checkColor(ctx, node["color"], child(field, "color")));
     const std::string name_field = child(field, "name");
     PICKPLACE_TRY(const YAML::Node name_node, ctx.require(node, "name", name_field));
     PICKPLACE_TRY(const std::string name, ctx.string(name_node, name_field));

@@ -57,8 +57,10 @@ bool isScalar(const nlohmann::ordered_json& j) {
   return !j.is_object() && !j.is_array();
 }
 
+}  // namespace
+
 /// Short lists of scalars and small mappings of those go on one line.
-bool flowable(const nlohmann::ordered_json& j) {
+bool yamlFlowStyle(const nlohmann::ordered_json& j) {
   if (isScalar(j)) return true;
   if (j.is_array()) {
     if (j.size() > 8) return false;
@@ -69,10 +71,12 @@ bool flowable(const nlohmann::ordered_json& j) {
   }
   if (j.size() > 4) return false;
   for (const auto& [key, value] : j.items()) {
-    if (!isScalar(value) && !(value.is_array() && flowable(value))) return false;
+    if (!isScalar(value) && !(value.is_array() && yamlFlowStyle(value))) return false;
   }
   return true;
 }
+
+namespace {
 
 void emit(YAML::Emitter& out, const nlohmann::ordered_json& j) {
   if (j.is_null()) {
@@ -97,11 +101,11 @@ void emit(YAML::Emitter& out, const nlohmann::ordered_json& j) {
       out << text;
     }
   } else if (j.is_array()) {
-    out << (flowable(j) ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
+    out << (yamlFlowStyle(j) ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
     for (const auto& item : j) emit(out, item);
     out << YAML::EndSeq;
   } else {
-    out << (flowable(j) ? YAML::Flow : YAML::Block) << YAML::BeginMap;
+    out << (yamlFlowStyle(j) ? YAML::Flow : YAML::Block) << YAML::BeginMap;
     for (const auto& [key, value] : j.items()) {
       out << YAML::Key << key << YAML::Value;
       emit(out, value);
@@ -110,7 +114,31 @@ void emit(YAML::Emitter& out, const nlohmann::ordered_json& j) {
   }
 }
 
+/// Every collection in flow style: the value on one line.
+void emitFlow(YAML::Emitter& out, const nlohmann::ordered_json& j) {
+  if (j.is_array()) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (const auto& item : j) emitFlow(out, item);
+    out << YAML::EndSeq;
+  } else if (j.is_object()) {
+    out << YAML::Flow << YAML::BeginMap;
+    for (const auto& [key, value] : j.items()) {
+      out << YAML::Key << key << YAML::Value;
+      emitFlow(out, value);
+    }
+    out << YAML::EndMap;
+  } else {
+    emit(out, j);
+  }
+}
+
 }  // namespace
+
+std::string jsonToYamlFlow(const nlohmann::ordered_json& value) {
+  YAML::Emitter out;
+  emitFlow(out, value);
+  return out.c_str();
+}
 
 Result<nlohmann::ordered_json> yamlToJson(std::string_view text, const std::string& source) {
   const yaml::Context context(source);

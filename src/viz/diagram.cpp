@@ -39,12 +39,12 @@ std::string_view diagramViewName(DiagramView view) {
 ViewProjection ViewProjection::of(DiagramView view) {
   ViewProjection p;
   switch (view) {
-    case DiagramView::Front:
-      p.right = Vector3::UnitX();
+    case DiagramView::Front:  // the camera on +x looking at the base
+      p.right = Vector3::UnitY();
       p.up = Vector3::UnitZ();
       break;
-    case DiagramView::Side:
-      p.right = Vector3::UnitY();
+    case DiagramView::Side:  // the camera on -y
+      p.right = Vector3::UnitX();
       p.up = Vector3::UnitZ();
       break;
     case DiagramView::Top:

@@ -14,11 +14,11 @@ namespace {
 const char* viewNote(DiagramView view) {
   switch (view) {
     case DiagramView::Front:
-      return "looking along +y: x →, z ↑";
+      return "from +x, looking along −x: y →, z ↑";
     case DiagramView::Side:
-      return "looking along −x: y →, z ↑";
+      return "from −y, looking along +y: x →, z ↑";
     case DiagramView::Top:
-      return "looking down −z: x →, y ↑";
+      return "from above, looking down −z: x →, y ↑";
     case DiagramView::Iso:
       return "isometric, eye on (1, −1, 1): z ↑";
   }

@@ -128,13 +128,18 @@ TEST(Diagram, FrameOriginsAndAxesWhereFkPutsThem) {
 }
 
 TEST(Diagram, ViewsAreOrthonormalRightHandedAndAsDocumented) {
+  // front: the camera on +x; side: on -y; top: above with x right and y up (as the studio).
   const ViewProjection front = ViewProjection::of(DiagramView::Front);
-  EXPECT_TRUE(front.right.isApprox(Vector3::UnitX()));
+  EXPECT_TRUE(front.right.isApprox(Vector3::UnitY()));
   EXPECT_TRUE(front.up.isApprox(Vector3::UnitZ()));
-  EXPECT_TRUE(front.toward_viewer.isApprox(-Vector3::UnitY()));
+  EXPECT_TRUE(front.toward_viewer.isApprox(Vector3::UnitX()));
   const ViewProjection side = ViewProjection::of(DiagramView::Side);
-  EXPECT_TRUE(side.toward_viewer.isApprox(Vector3::UnitX()));
+  EXPECT_TRUE(side.right.isApprox(Vector3::UnitX()));
+  EXPECT_TRUE(side.up.isApprox(Vector3::UnitZ()));
+  EXPECT_TRUE(side.toward_viewer.isApprox(-Vector3::UnitY()));
   const ViewProjection top = ViewProjection::of(DiagramView::Top);
+  EXPECT_TRUE(top.right.isApprox(Vector3::UnitX()));
+  EXPECT_TRUE(top.up.isApprox(Vector3::UnitY()));
   EXPECT_TRUE(top.toward_viewer.isApprox(Vector3::UnitZ()));
   const ViewProjection iso = ViewProjection::of(DiagramView::Iso);
   EXPECT_TRUE(iso.toward_viewer.isApprox(Vector3(1, -1, 1).normalized()));
@@ -151,12 +156,12 @@ TEST(Diagram, ViewsAreOrthonormalRightHandedAndAsDocumented) {
   }
 }
 
-TEST(Diagram, FrontViewOfSeed6rHomeIsToScale) {
+TEST(Diagram, SideViewOfSeed6rHomeIsToScale) {
   // At home the upper arm is vertical: frames 2 and 3 are 150 mm apart in z, and the flange is
   // 90 mm in +x from the wrist centre: the page distances must be those lengths times scale.
   const RobotModel model = test::robot("seed6r");
   DiagramOptions options;
-  options.view = DiagramView::Front;
+  options.view = DiagramView::Side;
   const Diagram d = kinematicDiagram(model, JointVector::Zero(), options);
   auto origin = [&](const std::string& id) {
     const auto group = groupText(d.svg, id);

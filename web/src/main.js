@@ -8,6 +8,10 @@ import { linkFrames, rpyFromMatrix, matrixFromXyzRpy, DEG, RAD } from './kinemat
 import { Plots } from './plots.js';
 import { Program } from './program.js';
 import { Playback } from './playback.js';
+import { CartesianJog } from './cartesian_jog.js';
+import { Timeline } from './timeline.js';
+import { Targets } from './targets.js';
+import { ReachView } from './reach.js';
 import { $, $$, el, showBanner, clearBanner, setStatus, fmt } from './ui.js';
 
 window.studioStarted = true;
@@ -29,6 +33,18 @@ let scene;
 let plots;
 let program;
 let playback;
+let timeline;
+let targets = null;
+let reach = null;
+
+/// The path, plots and timeline on screen belong to the last plan, not to the document as
+/// edited (its last edit did not plan): marked as stale until it plans again.
+function setStale(stale) {
+  scene?.setPathStale(stale);
+  plots.setStale(stale);
+  $('#stale-note').hidden = !stale;
+  $('#view-pane').dataset.stale = String(stale);
+}
 
 async function start() {
   try {
@@ -51,8 +67,17 @@ async function start() {
   });
   buildTarget();
   bindViewTools();
+  new CartesianJog({
+    getJoints: () => state.q.slice(),
+    frames: taskFrames,
+    onMoved: (q) => {
+      playback?.detach();
+      setJoints(q);
+    },
+  });
 
   plots = new Plots($('#plots'), (t) => playback.seek(t));
+  timeline = new Timeline({ seek: (t) => playback.seek(t) });
   playback = new Playback({
     onFrame: (frame) => {
       setJoints(frame.q, { fromPlayback: true });
@@ -60,6 +85,7 @@ async function start() {
       for (const o of frame.objects) scene?.setObjectPose(o.name, o.matrix, o.held);
       plots.setTime(frame.t);
       program.highlightStage(frame.stage);
+      timeline.setStage(frame.stage);
     },
   });
   program = new Program({
@@ -74,14 +100,26 @@ async function start() {
       }
       scene?.setScene(plan.tableZ, plan.objects);
       scene?.setPath(plan.path);
+      targets?.setPlan(plan);
+      reach?.setSingularity(plan);
+      updateReach();
       plots.setData(plan.t, plan.plotSeries);
+      setStale(false);
+      timeline.setPlan(plan);
       playback.setPlan(plan);
     },
-    onSceneOnly: (tableZ, objects) => scene?.setScene(tableZ, objects),
+    onStale: () => setStale(true),
+    onRun: (run) => timeline.setRun(run),
+    onSceneOnly: (tableZ, objects) => {
+      scene?.setScene(tableZ, objects);
+      targets?.labelObjects(objects);
+    },
     getTcp: () => state.kin.tcp.clone(),
     getJoints: () => state.q.slice(),
     seek: (t) => playback.seek(t),
   });
+  if (scene) targets = new Targets({ scene, document: program.document });
+  if (scene) reach = new ReachView(scene);
   setJoints(robot.home);
   await program.init();
   setStatus('ready');
@@ -205,6 +243,16 @@ function updateReadout() {
   }
 }
 
+/// The robot, tool and base (4x4 rows, m) of the task as the page draws it: every IK and jog
+/// request solves for the task's TCP, as the planner does.
+function taskFrames() {
+  return {
+    robot: state.robot.name,
+    tool: state.robot.tool.matrix,
+    base: state.robot.base.matrix,
+  };
+}
+
 // ---------------------------------------------------------------- DH table (the report's figure 1)
 
 function buildDhTable(robot) {
@@ -325,8 +373,17 @@ function targetFromFields() {
   scene?.setTarget(state.target, state.ik?.reachable ?? true);
 }
 
+/// The reach envelope (if shown) of the robot as the task has it, its section at the IK
+/// target's height (or the TCP's without a target).
+function updateReach() {
+  if (!reach || !$('#show-reach').checked) return reach?.show(false);
+  const z = (state.target ?? state.kin.tcp).elements[14];
+  reach.show(true, state.robot, z);
+}
+
 function setTarget(matrix, { fromGizmo = false } = {}) {
   state.target = matrix;
+  updateReach();
   const e = matrix.elements;
   const rpy = rpyFromMatrix(matrix);
   const values = {
@@ -361,7 +418,14 @@ async function solveTarget() {
   const rows = [0, 1, 2, 3].map((r) => [0, 1, 2, 3].map((c) => e[c * 4 + r]));
   rows[3] = [0, 0, 0, 1];
   try {
-    const answer = await api('/api/ik', { pose: { matrix: rows }, reference: state.q });
+    const { robot, tool, base } = taskFrames();
+    const answer = await api('/api/ik', {
+      pose: { matrix: rows },
+      reference: state.q,
+      robot,
+      tool: { matrix: tool },
+      base: { matrix: base },
+    });
     if (ikPending) return; // a newer target waits: it is solved next (finally)
     state.ik = answer;
     scene?.setTargetReachable(answer.reachable);
@@ -431,6 +495,7 @@ function bindViewTools() {
   $('#show-frames').addEventListener('change', (e) => scene?.setFramesVisible(e.target.checked));
   $('#show-labels').addEventListener('change', (e) => scene?.setLabelsVisible(e.target.checked));
   $('#show-path').addEventListener('change', (e) => scene?.setPathVisible(e.target.checked));
+  $('#show-reach').addEventListener('change', () => updateReach());
   $('#show-target').addEventListener('change', (e) => {
     if (e.target.checked && !state.target) {
       setTarget(state.kin.tcp.clone());
@@ -460,6 +525,30 @@ window.studio = {
     const m = scene?.objectMeshes?.get(name)?.matrix.elements;
     return m ? [m[12], m[13], m[14]] : null;
   },
+  /// Where the world's x, y and z axes point on screen in the current view: [right, up] per
+  /// axis, a unit step from the view's centre projected (for the views' definitions).
+  screenAxes: () => {
+    if (!scene) return null;
+    // The camera as setView left it: its world matrix is otherwise brought up to date only by
+    // the next render (a frame later).
+    scene.camera.updateMatrixWorld();
+    const c = scene.controls.target.clone();
+    const at = (p) => p.clone().project(scene.camera);
+    const o = at(c);
+    return Object.fromEntries(
+      ['x', 'y', 'z'].map((k, i) => {
+        const p = c.clone();
+        p.setComponent(i, p.getComponent(i) + 0.1);
+        const s = at(p);
+        const dx = s.x - o.x,
+          dy = s.y - o.y;
+        const n = Math.hypot(dx, dy) || 1;
+        return [k, [dx / n, dy / n]];
+      }),
+    );
+  },
+  /// An object's colour as drawn (hex, no '#'), for the browser test.
+  objectColor: (name) => scene?.objectMeshes?.get(name)?.material.color.getHexString() ?? null,
   tcpPosition: () => {
     const e = state.kin.tcp.elements;
     return [e[12], e[13], e[14]];
@@ -469,6 +558,12 @@ window.studio = {
   },
   get playback() {
     return playback;
+  },
+  get targets() {
+    return targets;
+  },
+  get reach() {
+    return reach;
   },
 };
 

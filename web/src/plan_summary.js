@@ -3,6 +3,7 @@
 // to jump to it; the failing stage marked). #plan-summary carries the revision of the document
 // its answer belongs to (data-revision).
 import { matrixFromRows, DEG } from './kinematics.js';
+import { JOINT_COLORS } from './colors.js';
 import { $, $$, el, fmt } from './ui.js';
 
 /// The objects of the answer's scene with their poses as matrices.
@@ -21,13 +22,8 @@ export function normalizePlan(answer, robot) {
   const q = samples.q ?? [];
   const qd = samples.qd ?? [];
   const qdd = samples.qdd ?? [];
-  const column = (rows, j, scale) => rows.map((r) => r[j] * scale);
-  const joints = (rows) => [0, 1, 2, 3, 4, 5].map((j) => column(rows, j, DEG));
-  const plotSeries = [
-    { title: 'joint position q', unit: 'deg', joints: joints(q) },
-    { title: 'joint velocity qd', unit: 'deg/s', joints: joints(qd) },
-    { title: 'joint acceleration qdd', unit: 'deg/s²', joints: joints(qdd) },
-  ];
+  const model = answer.robot_model ?? robot;
+  const plotSeries = plotSeriesOf(samples, model);
   const stages = (answer.stages ?? []).map((s, i) => ({
     index: i,
     name: s.name,
@@ -43,7 +39,7 @@ export function normalizePlan(answer, robot) {
     (_, i, a) => i % Math.max(1, Math.ceil(a.length / 2000)) === 0 || i === a.length - 1,
   );
   return {
-    robot: answer.robot_model ?? robot,
+    robot: model,
     t,
     q,
     duration: answer.cycle_time_s,
@@ -54,6 +50,78 @@ export function normalizePlan(answer, robot) {
     plotSeries,
     answer,
   };
+}
+
+/// The plots of a plan (plots.js): q, qd, qdd of the six joints in degrees with the joints'
+/// limits, and the TCP speed [mm/s] with the gripper (0 open .. 1 closed).
+export function plotSeriesOf(samples, model) {
+  const t = samples.t ?? [];
+  const joints = (rows) =>
+    [0, 1, 2, 3, 4, 5].map((j) => ({
+      label: `J${j + 1}`,
+      color: JOINT_COLORS[j],
+      values: rows.map((r) => r[j] * DEG),
+    }));
+  const limits = (min, max) =>
+    (model?.joints ?? []).flatMap((j, i) =>
+      [min(j), max(j)]
+        .filter((v) => Number.isFinite(v))
+        .map((v) => ({ value: v * DEG, color: JOINT_COLORS[i] })),
+    );
+  const tcp = samples.tcp ?? [];
+  const speed = tcp.map((p, i) => {
+    const k = i === 0 ? 1 : i; // the first sample: the speed of the first interval
+    if (tcp.length < 2) return 0;
+    const dt = t[k] - t[k - 1];
+    const d = Math.hypot(...tcp[k].map((v, c) => v - tcp[k - 1][c]));
+    return dt > 0 ? (d / dt) * 1000 : 0;
+  });
+  const gripper = samples.gripper ?? t.map(() => 0);
+  return [
+    {
+      key: 'q',
+      title: 'joint position q',
+      unit: 'deg',
+      lines: joints(samples.q ?? []),
+      limits: limits(
+        (j) => j.min,
+        (j) => j.max,
+      ),
+    },
+    {
+      key: 'qd',
+      title: 'joint velocity qd',
+      unit: 'deg/s',
+      lines: joints(samples.qd ?? []),
+      limits: limits(
+        (j) => -j.max_velocity,
+        (j) => j.max_velocity,
+      ),
+      includeLimits: true,
+    },
+    {
+      key: 'qdd',
+      title: 'joint acceleration qdd',
+      unit: 'deg/s²',
+      lines: joints(samples.qdd ?? []),
+      limits: limits(
+        (j) => -j.max_acceleration,
+        (j) => j.max_acceleration,
+      ),
+      includeLimits: true,
+      stepped: true,
+    },
+    {
+      key: 'tcp',
+      title: 'TCP speed, gripper',
+      unit: 'mm/s; 0 open … 1 closed',
+      lines: [
+        { label: 'TCP speed', color: '#343a40', values: speed },
+        { label: 'gripper', color: '#c2255c', values: gripper, scale: 'g' },
+      ],
+      scale2: { range: () => [-0.05, 1.05] },
+    },
+  ];
 }
 
 export class PlanSummary {

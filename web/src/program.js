@@ -21,12 +21,15 @@ const PLAN_PATH = '/api/plan?max_samples=1000&decimals=6';
 
 export class Program {
   /// onPlanned(plan): a plan of the document as it stands; onSceneOnly(tableZ, objects): the
-  /// scene of a document that did not plan; getTcp, getJoints: the arm as the page shows it;
-  /// seek(t): playback to time t [s].
-  constructor({ robot, onPlanned, onSceneOnly, getTcp, getJoints, seek }) {
+  /// scene of a document that did not plan; onStale(): the plan shown is no longer the
+  /// document's (its edit did not plan); onRun(run): a simulated run; getTcp, getJoints: the
+  /// arm as the page shows it; seek(t): playback to time t [s].
+  constructor({ robot, onPlanned, onSceneOnly, onStale, onRun, getTcp, getJoints, seek }) {
     this.robot = robot;
     this.onPlanned = onPlanned;
     this.onSceneOnly = onSceneOnly;
+    this.onStale = onStale;
+    this.failed = null; // the error the document as it stands answers, or null
     this.plan = null;
     const document = new TaskDocument();
     this.document = document;
@@ -39,7 +42,7 @@ export class Program {
       onTeachStep: (i) => teachStep(document, this.arm, i),
     });
     this.summary = new PlanSummary({ seek });
-    this.files = new TaskFiles({ document });
+    this.files = new TaskFiles({ document, whyNot: () => this.failed });
     this.replanner = new Replanner({
       document,
       path: PLAN_PATH,
@@ -60,8 +63,11 @@ export class Program {
     $('#save-yaml').addEventListener('click', () => this.files.saveYaml());
     $('#export-csv').addEventListener('click', () => this.files.exportCsv());
     $('#export-json').addEventListener('click', () => this.files.exportJson());
+    $('#export-program').addEventListener('click', () =>
+      this.files.exportProgram($('#export-format').value),
+    );
     $('#reset-program').addEventListener('click', () => this.files.loadDefault());
-    $('#simulate').addEventListener('click', () => simulate(document));
+    $('#simulate').addEventListener('click', () => simulate(document, { seek, onRun }));
     $('#teach-pick').addEventListener('click', () => this.teach('pick'));
     $('#teach-place').addEventListener('click', () => this.teach('place'));
   }
@@ -72,10 +78,11 @@ export class Program {
     await this.replanner.now();
   }
 
-  /// The task document as JSON, the request the page plans with, and which revision of the
-  /// document the shown answer belongs to (for the console and the browser test).
+  /// The body the page plans with (the task document, or its edit envelope for a loaded
+  /// file: TaskDocument.body), the request's path, and which revision of the document the
+  /// shown answer belongs to (for the console and the browser test).
   get doc() {
-    return this.document.data;
+    return this.document.body();
   }
   get planPath() {
     return PLAN_PATH;
@@ -93,6 +100,7 @@ export class Program {
   }
 
   showPlan(answer, revision) {
+    this.failed = null;
     this.form.clearErrors();
     clearBanner();
     this.plan = normalizePlan(answer, this.robot);
@@ -105,6 +113,9 @@ export class Program {
   showError(error, revision) {
     const explicitProgram = Array.isArray(this.document.data.program);
     const place = errorPlace(error.body, { message: error.message, explicitProgram });
+    this.failed = place.message;
+    // The path and plots on screen are the last plan's, not this document's.
+    if (this.plan) this.onStale?.();
     this.form.clearErrors();
     this.form.showError(place);
     this.summary.showError(place, revision);

@@ -59,7 +59,7 @@ export class Replanner {
     let answer;
     let error = null;
     try {
-      answer = await this.request(this.path, this.document.data, { signal: controller.signal });
+      answer = await this.request(this.path, this.document.body(), { signal: controller.signal });
     } catch (e) {
       error = e;
     }

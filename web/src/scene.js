@@ -54,6 +54,7 @@ export class StudioScene {
     this.scene.add(sun);
 
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.zoomToCursor = true; // the wheel zooms toward the point under the cursor
     this.controls.addEventListener('change', () => this.requestRender());
 
     this.world = new THREE.Group();
@@ -341,6 +342,18 @@ export class StudioScene {
     }
     this.requestRender();
   }
+  /// The path of a plan the document no longer has (its last edit did not plan): grey, dashed.
+  setPathStale(stale) {
+    this.pathStale = stale;
+    if (!this.pathLine) return;
+    const material = stale
+      ? new THREE.LineDashedMaterial({ color: 0x98a2b3, dashSize: 0.01, gapSize: 0.008 })
+      : new THREE.LineBasicMaterial({ color: 0xd6336c });
+    this.pathLine.material.dispose();
+    this.pathLine.material = material;
+    if (stale) this.pathLine.computeLineDistances();
+    this.requestRender();
+  }
   setPathVisible(on) {
     this.pathVisible = on;
     if (this.pathLine) this.pathLine.visible = on;
@@ -368,6 +381,9 @@ export class StudioScene {
     this.requestRender();
   }
 
+  /// front: the camera on +x looking at the base (y right, z up); side: on -y (x right, z up);
+  /// top: above, x right and y up on screen (the camera a hair toward -y so that z-up orbit
+  /// controls keep +y up); as `pickplace diagram --view`.
   setView(name) {
     const reach = this.reach ?? 0.5;
     const s = reach * 1.25;
@@ -376,11 +392,9 @@ export class StudioScene {
       iso: new THREE.Vector3(s * 0.9, -s * 0.75, s * 0.65),
       front: new THREE.Vector3(s * 1.3, 0, c.z),
       side: new THREE.Vector3(0, -s * 1.3, c.z),
-      top: new THREE.Vector3(c.x, 0.0001, s * 1.4),
+      top: new THREE.Vector3(0, -0.0001, s * 1.4),
     };
-    this.camera.position
-      .copy(positions[name] ?? positions.iso)
-      .add(name === 'top' ? new THREE.Vector3(0, 0, 0) : new THREE.Vector3(c.x, 0, 0));
+    this.camera.position.copy(positions[name] ?? positions.iso).add(new THREE.Vector3(c.x, 0, 0));
     this.controls.target.copy(c);
     this.controls.update();
     this.requestRender();

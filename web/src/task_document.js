@@ -73,6 +73,7 @@ export class TaskDocument {
   constructor() {
     this.data = {};
     this.source = '';
+    this.original = null; // {yaml, source}: the user's file, when the document came from one
     this.revision = 0;
     this.listeners = [];
   }
@@ -89,11 +90,20 @@ export class TaskDocument {
   }
 
   /// A new document (loaded, parsed, the default): its program steps in their mapping form.
-  replace(data, source) {
+  /// yaml: the text it was read from; the server then reads every edit as that text edited in
+  /// place (body()), so saving keeps the file's comments and key order and errors name its lines.
+  replace(data, source, yaml = null) {
     this.data = data && typeof data === 'object' ? data : {};
     this.source = source;
+    this.original = typeof yaml === 'string' ? { yaml, source } : null;
     if (Array.isArray(this.data.program)) this.data.program = this.data.program.map(normalizeStep);
     this.changed(true, true);
+  }
+
+  /// What the server is sent (docs/studio.md): the edit envelope {task, original} of a document
+  /// read from a file, the document itself otherwise.
+  body() {
+    return this.original ? { task: this.data, original: this.original } : this.data;
   }
 
   get(path) {

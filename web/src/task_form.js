@@ -3,6 +3,7 @@
 // An input edits the document; a change of the document's shape draws the form again. Errors
 // are shown at the field or the section they belong to (error_place.js says where).
 import { STEP_KINDS, pathKey, stepKind, targetMode } from './task_document.js';
+import { renderRest } from './task_form_rest.js';
 import { $, $$, el } from './ui.js';
 
 const PROFILES = ['cubic', 'quintic', 'lspb', 'scurve'];
@@ -101,6 +102,7 @@ export class TaskForm {
       errorBox('general'),
     );
     form.append(general);
+    renderRest(this);
   }
 
   taskFieldset(task, i, objectNames) {

@@ -14,6 +14,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, mkdirSync, readFileSync, writeFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { pendantChecks } from './browser_pendant.mjs';
 
 const [url, artifacts, pickplace] = process.argv.slice(2);
 if (!url || !artifacts || !pickplace) {
@@ -707,7 +708,7 @@ try {
 
   const c2 = await edit('moving step 8 up', () => page.click('button[data-step-up="7"]'));
   const order = await page.evaluate(() => [
-    window.studio.program.doc.program[6].wait,
+    window.studio.program.document.data.program[6].wait,
     window.studio.program.plan.stages[6].name,
   ]);
   check(
@@ -726,7 +727,7 @@ try {
     await page.fill('input[data-path="program.5.movel.rpy.1"]', '0');
     await page.fill('input[data-path="program.5.movel.rpy.2"]', '0');
   });
-  const target = await page.evaluate(() => window.studio.program.doc.program[5].movel);
+  const target = await page.evaluate(() => window.studio.program.document.data.program[5].movel);
   check(
     'a move retargeted to a typed TCP pose',
     JSON.stringify(target) === JSON.stringify({ xyz: [0, 170, 10], rpy: [180, 0, 0] }) && c3 !== c2,
@@ -852,6 +853,19 @@ try {
       `attached ${grip.attached}, gap ${(gap * 1000).toFixed(4)} mm, cube ${(moved * 1000).toFixed(4)} mm from its start`,
     );
   }
+
+  // 10. The studio as a teach pendant (browser_pendant.mjs).
+  await pendantChecks({
+    page,
+    check,
+    waitFor,
+    edit,
+    shot,
+    work,
+    WAIT,
+    pickplace,
+    setExpectHttpErrors: (on) => (expectHttpErrors = on),
+  });
 
   check('no console errors', consoleErrors.length === 0, consoleErrors.join(' | '));
 } catch (e) {

@@ -5,10 +5,11 @@
 // dimension annotations, and an inset with the DH table. Everything is computed from the model
 // and linkFrames(), so the picture cannot drift from the kinematics.
 //
-// Views are orthographic (world z up):
-//   front  looking along +y: x to the right, z up (the arm's plane at q1 = 0, as in the report)
-//   side   looking along -x: y to the right, z up
-//   top    looking along -z: x to the right, y up
+// Views are orthographic (world z up), the studio's (docs/studio.md): one definition everywhere.
+//   front  the camera on the +x axis looking at the base (along -x): y to the right, z up
+//   side   the camera on the -y axis (looking along +y): x to the right, z up (the arm's plane
+//          at q1 = 0, as in the report)
+//   top    the camera above (looking along -z): x to the right, y up
 //   iso    isometric, the eye on the (1, -1, 1) diagonal: z up, x to the lower right
 #include <Eigen/Core>
 #include <string>

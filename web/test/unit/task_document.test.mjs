@@ -92,3 +92,16 @@ test('target modes and pose names', () => {
     'ready',
   ]);
 });
+
+test('a document read from a file is sent as the edit envelope of that file', () => {
+  const doc = new TaskDocument();
+  doc.replace({ robot: 'seed6r' }, 'bare');
+  assert.deepEqual(doc.body(), { robot: 'seed6r' });
+  const yaml = '# mine\nrobot: seed6r\n';
+  doc.replace({ robot: 'seed6r' }, 'my.yaml', yaml);
+  doc.set(['home'], [0, 0, 0, 0, 0, 0]);
+  assert.deepEqual(doc.body(), {
+    task: { robot: 'seed6r', home: [0, 0, 0, 0, 0, 0] },
+    original: { yaml, source: 'my.yaml' },
+  });
+});
