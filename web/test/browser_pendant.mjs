@@ -225,7 +225,8 @@ export async function pendantChecks(t) {
       ['roll', 'pitch', 'yaw'].every((k) => angle(r2[k], r1[k]) <= 0.0011),
     `${tool.state}: ${JSON.stringify(moved)} vs ${JSON.stringify(toolX.map((v) => 10 * v))}`,
   );
-  // Holding a button repeats the step: held until three more answers came, each moved 1 mm.
+  // Holding a button repeats the step: held until three more steps moved, each 1 mm down (away
+  // from the stretched arm: the pose is a few mm from the reach up).
   await page.fill('input[data-jog-step]', '1');
   await page.selectOption('select[data-jog-frame]', 'base');
   const h0 = await readout();
@@ -233,11 +234,11 @@ export async function pendantChecks(t) {
     Number(e.dataset.count ?? 0),
     Number(e.dataset.moved ?? 0),
   ]);
-  const box = await page.locator('button[data-jog="+z"]').boundingBox();
+  const box = await page.locator('button[data-jog="-z"]').boundingBox();
   await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
   await page.mouse.down();
   await waitFor(
-    'three repeats of a held +z',
+    'three repeats of a held -z',
     (m) => Number(document.querySelector('#jog-status').dataset.moved) >= m + 3,
     m0,
   );
@@ -255,9 +256,9 @@ export async function pendantChecks(t) {
   const h1 = await readout();
   const steps = held.moved - m0;
   check(
-    'holding +z repeats the step: z moves 1.000 mm per step that moved, x and y stay',
+    'holding -z repeats the step: z moves 1.000 mm down per step that moved, x and y stay',
     steps >= 3 &&
-      Math.abs(h1.z - h0.z - steps) <= 0.0011 * steps &&
+      Math.abs(h0.z - h1.z - steps) <= 0.0011 * steps &&
       Math.abs(h1.x - h0.x) <= 0.0011 &&
       Math.abs(h1.y - h0.y) <= 0.0011,
     `${held.answers - n0} answers, ${steps} moved, last ${held.state}: ${held.text}; z ${h0.z} -> ${h1.z}`,
