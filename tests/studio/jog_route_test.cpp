@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "default_studio.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/formats/robot_file.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
@@ -18,8 +19,7 @@ namespace {
 using nlohmann::json;
 
 const Studio& studio() {
-  static const Studio instance = *Studio::create(StudioConfig{});
-  return instance;
+  return test::defaultStudio();
 }
 
 json post(const std::string& path, const json& body, int status = 200) {

@@ -9,16 +9,17 @@
 #include <random>
 #include <thread>
 
+#include "default_studio.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/formats/plan_json.hpp"
 #include "pickplace/formats/robot_file.hpp"
 #include "pickplace/formats/task_file.hpp"
+#include "pickplace/formats/yaml_json.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 #include "pickplace/program/planner.hpp"
 #include "studio/plan_json.hpp"
 #include "studio/server.hpp"
 #include "studio/studio.hpp"
-#include "pickplace/formats/yaml_json.hpp"
 // Last: httplib.h brings <resolv.h>, whose `_res` macro breaks Eigen's headers.
 #include <httplib.h>
 
@@ -28,8 +29,7 @@ namespace {
 using nlohmann::json;
 
 const Studio& studio() {
-  static const Studio instance = *Studio::create(StudioConfig{});
-  return instance;
+  return test::defaultStudio();
 }
 
 Response call(const std::string& method, const std::string& path, const std::string& body = "",

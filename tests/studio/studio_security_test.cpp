@@ -12,6 +12,7 @@
 #include <future>
 #include <nlohmann/json.hpp>
 
+#include "default_studio.hpp"
 #include "pickplace/formats/document_limits.hpp"
 #include "studio/studio.hpp"
 
@@ -21,8 +22,7 @@ namespace {
 using nlohmann::json;
 
 const Studio& studio() {
-  static const Studio instance = *Studio::create(StudioConfig{});
-  return instance;
+  return test::defaultStudio();
 }
 
 Response post(const std::string& path, const std::string& body) {
