@@ -24,14 +24,42 @@ void die(const Error& error) {
   die(error.message, exitCodeOf(error.kind));
 }
 
+namespace {
+/// --tip and --mesh-path of the one command a process runs.
+RobotLoadOptions& robotLoadOptions() {
+  static RobotLoadOptions options;
+  return options;
+}
+}  // namespace
+
 void addRobotOption(CLI::App& command, std::string& robot) {
   robot = kDefaultRobot;
-  command.add_option("--robot", robot, "built-in robot name or robot file (YAML)")
+  command.add_option("--robot", robot, "built-in robot name or robot file (YAML, or URDF: .urdf)")
       ->capture_default_str();
+  addUrdfOptions(command);
+}
+
+void addUrdfOptions(CLI::App& command) {
+  RobotLoadOptions& options = robotLoadOptions();
+  command.add_option("--tip", options.tip,
+                     "URDF: the link the chain ends at (default: the last link of the only chain)");
+  command.add_option(
+      "--mesh-path", options.mesh_paths,
+      "URDF: a folder to find meshes in (package:// and relative paths); repeatable");
+}
+
+const RobotLoadOptions& urdfOptions() {
+  return robotLoadOptions();
 }
 
 RobotModel loadRobotOrDie(const std::string& name_or_file) {
-  return orDie(loadRobot(name_or_file));
+  std::vector<std::string> warnings;
+  RobotLoadOptions options = robotLoadOptions();
+  options.warnings = &warnings;
+  auto model = loadRobot(name_or_file, options);
+  for (const std::string& warning : warnings)
+    std::cerr << "pickplace: warning: " << warning << "\n";
+  return orDie(std::move(model));
 }
 
 std::optional<std::vector<double>> parseNumbers(const std::string& text) {

@@ -10,6 +10,7 @@
 #include "pickplace/core/error.hpp"
 #include "pickplace/core/types.hpp"
 #include "pickplace/formats/json.hpp"
+#include "pickplace/formats/robot_file.hpp"
 #include "pickplace/robot/robot_model.hpp"
 
 namespace pickplace::cli {
@@ -31,8 +32,12 @@ T orDie(Result<T> result) {
   if constexpr (!std::is_void_v<T>) return std::move(*result);
 }
 
-/// Adds --robot NAME|FILE (default seed6r) and returns the bound string.
+/// Adds --robot NAME|FILE (default seed6r) and the URDF options, and returns the bound string.
 void addRobotOption(CLI::App& command, std::string& robot);
+/// Adds --tip LINK and --mesh-path DIR (URDF robots; urdfOptions() holds them).
+void addUrdfOptions(CLI::App& command);
+const RobotLoadOptions& urdfOptions();
+/// The robot (built-in name or file, with --tip and --mesh-path); warnings go to stderr.
 RobotModel loadRobotOrDie(const std::string& name_or_file);
 
 /// Numbers separated by commas and/or spaces; nullopt if anything else is there.

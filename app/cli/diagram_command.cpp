@@ -49,6 +49,13 @@ void addDiagramCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([options] {
     const RobotModel model = loadRobotOrDie(options->robot);
+    if (!model.hasDh()) {
+      die(
+          fmt::format("{}: the diagram draws DH frames, and this robot is a general chain (URDF); "
+                      "`pickplace robot export --format dh-yaml` writes its DH rows where it has "
+                      "them",
+                      options->robot));
+    }
     const JointVector q =
         options->q.empty()
             ? model.home()

@@ -14,6 +14,7 @@ namespace pickplace::cli {
 namespace {
 
 std::string robotText(const RobotModel& model) {
+  if (!model.hasDh()) return chainText(model);
   const bool modified = model.convention() == DhConvention::Modified;
   std::string out =
       fmt::format("robot {} ({} DH)\n\n", model.name(), modified ? "modified (Craig)" : "standard");
@@ -61,6 +62,7 @@ void addRobotCommand(CLI::App& app) {
       std::cout << robotText(model);
     }
   });
+  addRobotExportCommand(*robot);
   auto* list = robot->add_subcommand("list", "list the built-in robots");
   list->callback([] {
     for (const auto& name : builtinRobotNames()) std::cout << name << "\n";

@@ -27,6 +27,9 @@ struct ServeOptions {
 void runServe(const ServeOptions& options) {
   studio::StudioConfig config;
   config.robot = options.robot;
+  config.tip = urdfOptions().tip;
+  config.mesh_paths = urdfOptions().mesh_paths;
+  (void)loadRobotOrDie(options.robot);  // its warnings on stderr before the studio starts
   config.task_file = options.task;
   config.web_root = options.web_root;
   config.max_body_bytes = options.max_body_kib * 1024;

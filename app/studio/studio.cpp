@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cstdint>
 #include <cstdlib>
@@ -11,7 +13,9 @@
 #include <optional>
 #include <sstream>
 
+#include "pickplace/formats/atomic_file.hpp"
 #include "pickplace/formats/embedded_files.hpp"
+#include "pickplace/formats/json.hpp"
 #include "pickplace/formats/robot_file.hpp"
 #include "studio/routes.hpp"
 
@@ -79,10 +83,44 @@ ApiResult<std::optional<std::size_t>> queryCount(const Request& request, const c
 
 }  // namespace
 
+/// The mesh files of the start-up robot (a URDF's), read at start-up: the only files the mesh
+/// route serves, by their index in robotMeshFiles.
+struct MeshFile {
+  std::string content_type;
+  std::string bytes;  ///< empty: not readable or over the size limit (404)
+};
+
+constexpr std::size_t kMaxMeshBytes = 64u << 20;
+
+std::string meshContentType(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".stl") return "model/stl";
+  if (ext == ".dae") return "model/vnd.collada+xml";
+  if (ext == ".obj") return "model/obj";
+  return "application/octet-stream";
+}
+
+std::vector<MeshFile> readMeshFiles(const RobotModel& model) {
+  std::vector<MeshFile> meshes;
+  for (const std::string& path : robotMeshFiles(model)) {
+    MeshFile mesh{meshContentType(path), {}};
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size <= kMaxMeshBytes) {
+      if (auto text = readTextFile(path)) mesh.bytes = std::move(*text);
+    }
+    meshes.push_back(std::move(mesh));
+  }
+  return meshes;
+}
+
 struct Studio::Impl {
   StudioConfig config;
   TaskSource task;
   std::shared_ptr<const RobotEntry> default_robot;
+  std::vector<MeshFile> meshes;
   mutable std::mutex mutex;
   mutable std::map<std::string, std::shared_ptr<const RobotEntry>> robots;
 
@@ -122,9 +160,10 @@ const StudioConfig& Studio::config() const {
 Result<Studio> Studio::create(const StudioConfig& config) {
   auto impl = std::make_unique<Impl>();
   impl->config = config;
-  auto model = loadRobot(config.robot);
+  auto model = loadRobot(config.robot, {config.tip, config.mesh_paths, nullptr});
   if (!model) return tl::unexpected(model.error());
   impl->default_robot = std::make_shared<const RobotEntry>(std::move(*model));
+  impl->meshes = readMeshFiles(impl->default_robot->model);
   if (!config.task_file.empty()) {
     std::ifstream in(config.task_file, std::ios::binary);
     if (!in) return fail(fmt::format("{}: cannot open the task file", config.task_file));
@@ -199,7 +238,8 @@ Response Studio::Impl::api(const Request& request) const {
       {"/api/health", "GET"},     {"/api/robot", "GET"},       {"/api/robots", "GET"},
       {"/api/task", "GET"},       {"/api/fk", "POST"},         {"/api/ik", "POST"},
       {"/api/plan", "POST"},      {"/api/plan/csv", "POST"},   {"/api/simulate", "POST"},
-      {"/api/task/yaml", "POST"}, {"/api/task/parse", "POST"}, {"/api/export", "POST"}};
+      {"/api/task/yaml", "POST"}, {"/api/task/parse", "POST"}, {"/api/export", "POST"},
+      {"/api/robot/mesh", "GET"}};
   const Route* route = nullptr;
   for (const Route& r : kRoutes) {
     if (path == r.path) route = &r;
@@ -225,6 +265,23 @@ Response Studio::Impl::api(const Request& request) const {
   if (path == "/api/robots") {
     return jsonResponse(
         {{"robots", builtinRobotNames()}, {"default", default_robot->model.name()}});
+  }
+
+  // A mesh of the start-up robot, by its index (read at start-up: no request opens a file).
+  if (path == "/api/robot/mesh") {
+    auto index = queryCount(request, "index", SIZE_MAX);
+    if (!index) return fromError(index.error());
+    if (!*index) return errorResponse(kBadRequest, "index: the mesh's number is missing");
+    if (**index >= meshes.size() || meshes[**index].bytes.empty()) {
+      return errorResponse(kNotFound,
+                           fmt::format("no mesh {} (the robot has {} mesh file{} served)", **index,
+                                       meshes.size(), meshes.size() == 1 ? "" : "s"));
+    }
+    Response response;
+    response.content_type = meshes[**index].content_type;
+    response.body = meshes[**index].bytes;
+    response.headers["Cache-Control"] = "no-cache";
+    return response;
   }
 
   // JSON routes: fk and ik take a JSON object.

@@ -19,6 +19,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "pickplace/core/error.hpp"
 
@@ -40,8 +41,11 @@ struct Response {
 };
 
 struct StudioConfig {
-  /// The robot when a request names none: a built-in name or a robot file.
+  /// The robot when a request names none: a built-in name or a robot file (YAML or URDF).
   std::string robot = "seed6r";
+  /// For a URDF robot: the tip link (empty: the only chain's) and more mesh folders.
+  std::string tip;
+  std::vector<std::string> mesh_paths;
   /// The task file given to `serve TASK`; empty for the default program.
   std::string task_file;
   /// Serve the web bundle from this folder instead of the embedded copy (development).

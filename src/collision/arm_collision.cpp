@@ -35,13 +35,12 @@ Rotation basisWithZ(const Vector3& n) {
 // The model
 
 double ArmCollisionModel::defaultLinkRadius(const RobotModel& robot) {
-  double reach = 0;
-  for (int i = 0; i < kDof; ++i) reach += std::abs(robot.dh(i).a) + std::abs(robot.dh(i).d);
+  const double reach = robot.chainLength();
   return 0.03 * std::max(reach, 0.1);  // web/src/scene.js: reach * 0.03, reach >= 0.1 m
 }
 
 ArmCollisionModel::ArmCollisionModel(const RobotModel& robot)
-    : modified_(robot.convention() == DhConvention::Modified) {
+    : modified_(robot.convention() == DhConvention::Modified), general_(!robot.hasDh()) {
   const double fallback = defaultLinkRadius(robot);
   for (int k = 1; k <= kDof; ++k) {
     const double r = robot.joint(k - 1).link_radius;
@@ -66,7 +65,19 @@ ArmCollisionModel::ArmCollisionModel(const RobotModel& robot)
     piece.shape = base_mount ? ArmPiece::Shape::Cylinder : ArmPiece::Shape::Capsule;
     pieces_.push_back(piece);
   };
-  for (int row = 1; row <= kDof; ++row) {
+  for (int row = 1; general_ && row <= kDof; ++row) {
+    // General chain: joint frame row - 1 to joint row's origin, rigid in link row - 1; then, for
+    // the last joint, its origin to the flange (X_6F), rigid in link 6. A prismatic joint's
+    // stroke has no piece.
+    const int corner = 2 * row - 1;
+    const int link = row - 1;
+    add(link, corner - 1, robot.chainJoint(row - 1).origin.translation().norm(), link == 0,
+        linkRadius(link));
+    if (row == kDof) {
+      add(row, corner, robot.flangeInLastJoint().translation().norm(), false, linkRadius(row));
+    }
+  }
+  for (int row = 1; !general_ && row <= kDof; ++row) {
     const DhRow& dh = robot.dh(row - 1);
     // Modified: row i is a_{i-1} along x_{i-1}, then d_i along z_i, rigid in link i - 1.
     // Standard: row i is d_i along z_{i-1} (joint i's axis), then a_i along x_i: link i.
@@ -97,7 +108,11 @@ std::string ArmCollisionModel::linkLabel(int link) const {
 
 void ArmCollisionModel::points(const LinkFrames& frames, Points& out) const {
   out[0] = frames.X_W[0].translation();
-  for (size_t i = 1; i <= static_cast<size_t>(kDof); ++i) {
+  for (size_t i = 1; general_ && i <= static_cast<size_t>(kDof); ++i) {
+    out[2 * i - 1] = frames.axis_point[i - 1];  // joint i's origin, rigid in link i - 1
+    out[2 * i] = frames.X_W[i].translation();
+  }
+  for (size_t i = 1; !general_ && i <= static_cast<size_t>(kDof); ++i) {
     const Vector3 origin = frames.X_W[i].translation();
     const double d = d_[i - 1];
     out[2 * i - 1] =

@@ -1,5 +1,6 @@
 #include "pickplace/formats/json.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include "pickplace/core/rotation.hpp"
@@ -34,10 +35,94 @@ nlohmann::json poseJson(const Pose& X) {
           {"quaternion", {quat.w(), quat.x(), quat.y(), quat.z()}}};
 }
 
+namespace {
+
+nlohmann::json shapeJson(const LinkShape& shape, const std::vector<std::string>& mesh_files) {
+  static constexpr const char* kKinds[] = {"box", "cylinder", "sphere", "mesh"};
+  nlohmann::json j{{"kind", kKinds[static_cast<int>(shape.kind)]},
+                   {"origin", matrixJson(shape.origin)}};
+  switch (shape.kind) {
+    case LinkShape::Kind::Box:
+      j["size"] = vectorJson(shape.size);
+      break;
+    case LinkShape::Kind::Cylinder:
+      j["radius"] = shape.radius;
+      j["length"] = shape.length;
+      break;
+    case LinkShape::Kind::Sphere:
+      j["radius"] = shape.radius;
+      break;
+    case LinkShape::Kind::Mesh: {
+      j["uri"] = shape.mesh_uri;
+      j["scale"] = vectorJson(shape.scale);
+      const auto it = std::find(mesh_files.begin(), mesh_files.end(), shape.mesh_path);
+      j["file"] = shape.mesh_path.empty() ? nlohmann::json() : nlohmann::json(shape.mesh_path);
+      j["mesh"] =
+          it == mesh_files.end() ? nlohmann::json() : nlohmann::json(it - mesh_files.begin());
+      break;
+    }
+  }
+  j["rgba"] = shape.rgba;
+  return j;
+}
+
+/// A general chain: per joint its origin (4x4), axis and type; the flange in joint frame 6;
+/// every link's geometry on its chain frame.
+void addChainJson(const RobotModel& model, nlohmann::json& j) {
+  nlohmann::json chain{{"joints", nlohmann::json::array()},
+                       {"flange", matrixJson(model.flangeInLastJoint())}};
+  for (int i = 0; i < kDof; ++i) {
+    const ChainJoint& joint = model.chainJoint(i);
+    chain["joints"].push_back(
+        {{"origin", matrixJson(joint.origin)},
+         {"axis", vectorJson(joint.axis)},
+         {"type", joint.type == JointType::Prismatic ? "prismatic" : "revolute"}});
+  }
+  j["chain"] = std::move(chain);
+  j["root_link"] = model.spec().root_link;
+  j["tip_link"] = model.spec().tip_link;
+  j["source"] = model.spec().source_file;
+  const std::vector<std::string> mesh_files = robotMeshFiles(model);
+  j["links"] = nlohmann::json::array();
+  for (const LinkGeometry& link : model.spec().links) {
+    nlohmann::json entry{{"name", link.name},
+                         {"frame", link.frame},
+                         {"X_frame_link", matrixJson(link.X_frame_link)},
+                         {"visual", nlohmann::json::array()},
+                         {"collision", nlohmann::json::array()}};
+    for (const LinkShape& shape : link.visual)
+      entry["visual"].push_back(shapeJson(shape, mesh_files));
+    for (const LinkShape& shape : link.collision) {
+      entry["collision"].push_back(shapeJson(shape, mesh_files));
+    }
+    j["links"].push_back(std::move(entry));
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> robotMeshFiles(const RobotModel& model) {
+  std::vector<std::string> files;
+  for (const LinkGeometry& link : model.spec().links) {
+    for (const auto* shapes : {&link.visual, &link.collision}) {
+      for (const LinkShape& shape : *shapes) {
+        if (shape.kind != LinkShape::Kind::Mesh || shape.mesh_path.empty()) continue;
+        if (std::find(files.begin(), files.end(), shape.mesh_path) == files.end()) {
+          files.push_back(shape.mesh_path);
+        }
+      }
+    }
+  }
+  return files;
+}
+
 nlohmann::json robotJson(const RobotModel& model) {
   nlohmann::json j;
   j["name"] = model.name();
-  j["convention"] = model.convention() == DhConvention::Modified ? "modified" : "standard";
+  j["convention"] = !model.hasDh()                                 ? "chain"
+                    : model.convention() == DhConvention::Modified ? "modified"
+                                                                   : "standard";
+  j["chain_length"] = model.chainLength();
   j["units"] = {{"length", "m"},
                 {"angle", "rad"},
                 {"velocity", "rad/s"},
@@ -64,6 +149,7 @@ nlohmann::json robotJson(const RobotModel& model) {
   j["poses"] = nlohmann::json::object();
   for (const auto& [name, q] : model.namedPoses()) j["poses"][name] = vectorJson(q);
   j["home_tcp"] = poseJson(forwardKinematics(model, model.home()));
+  if (!model.hasDh()) addChainJson(model, j);
   return j;
 }
 

@@ -8,6 +8,7 @@
 #include "pickplace/core/units.hpp"
 #include "pickplace/formats/atomic_file.hpp"
 #include "pickplace/formats/embedded_files.hpp"
+#include "pickplace/formats/urdf_file.hpp"
 
 namespace pickplace {
 namespace {
@@ -122,9 +123,9 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
   const yaml::Context ctx(source);
   PICKPLACE_TRY(const YAML::Node root, yaml::parse(text, ctx));
   PICKPLACE_CHECK(yaml::requireDocument(ctx, root, "robot"));
-  PICKPLACE_CHECK(ctx.checkKeys(
-      root, "", {"name", "units", "convention", "joints", "base", "tool", "poses", "description",
-                 "controllers"}));
+  PICKPLACE_CHECK(ctx.checkKeys(root, "",
+                                {"name", "units", "convention", "joints", "base", "tool", "poses",
+                                 "description", "controllers"}));
   PICKPLACE_TRY(const UnitScale scale, yaml::readUnits(ctx, root));
 
   RobotSpec spec;
@@ -163,8 +164,8 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
     PICKPLACE_TRY(spec.controllers,
                   readControllerConventions(controllers, ctx, scale.angle,
                                             [&](const YAML::Node& node, std::string_view field) {
-                                              return yaml::readXyzRpy(ctx, node, std::string(field), scale,
-                                                                     {.keys = kFrameKeys});
+                                              return yaml::readXyzRpy(ctx, node, std::string(field),
+                                                                      scale, {.keys = kFrameKeys});
                                             }));
   }
   // The reader has checked everything RobotModel checks, each at its line; this is the net.
@@ -173,7 +174,19 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
   return model;
 }
 
-Result<RobotModel> loadRobotFile(const std::string& path) {
+Result<RobotModel> loadRobotFile(const std::string& path, const RobotLoadOptions& options) {
+  if (namesUrdfFile(path)) {
+    PICKPLACE_TRY(UrdfRobot robot,
+                  loadUrdfFile(path, UrdfOptions{options.tip, options.mesh_paths, {}, {}}));
+    if (options.warnings) {
+      options.warnings->insert(options.warnings->end(), robot.warnings.begin(),
+                               robot.warnings.end());
+    }
+    return std::move(robot.model);
+  }
+  if (!options.tip.empty()) {
+    return fail(fmt::format("{}: --tip {} applies to URDF robots only", path, options.tip));
+  }
   PICKPLACE_TRY(const std::string text, readTextFile(path));
   return parseRobotYaml(text, path);
 }
@@ -195,11 +208,14 @@ Result<std::string> builtinRobotYaml(const std::string& name) {
 
 bool namesRobotFile(std::string_view name_or_file) {
   return name_or_file.find('/') != std::string_view::npos || name_or_file.ends_with(".yaml") ||
-         name_or_file.ends_with(".yml");
+         name_or_file.ends_with(".yml") || namesUrdfFile(name_or_file);
 }
 
-Result<RobotModel> loadRobot(const std::string& name_or_file) {
-  if (namesRobotFile(name_or_file)) return loadRobotFile(name_or_file);
+Result<RobotModel> loadRobot(const std::string& name_or_file, const RobotLoadOptions& options) {
+  if (namesRobotFile(name_or_file)) return loadRobotFile(name_or_file, options);
+  if (!options.tip.empty()) {
+    return fail(fmt::format("--tip {}: built-in robot {} is no URDF", options.tip, name_or_file));
+  }
   PICKPLACE_TRY(const std::string text, builtinRobotYaml(name_or_file));
   return parseRobotYaml(text, "robots/" + name_or_file + ".yaml");
 }

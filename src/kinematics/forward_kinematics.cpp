@@ -1,5 +1,6 @@
 #include "pickplace/kinematics/forward_kinematics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/sincos.hpp"
@@ -69,13 +70,31 @@ inline void applyRow(const RobotModel& model, int i, double ct, double st, Rotat
   }
 }
 
-// All six sines and cosines of theta = q + offset, two at a time.
-inline void jointSinCos(const RobotModel& model, const JointVector& q, std::array<double, kDof>& s,
-                        std::array<double, kDof>& c) {
-  std::array<double, kDof> theta{};
+// (R, p) <- (R, p) * origin * Motion(q) for a general chain joint, given cos and sin of q.
+inline void applyJoint(const RobotModel::PackedJoint& joint, double q, double c, double s,
+                       Rotation& R, Vector3& p) {
+  p += R * joint.p;
+  R = R * joint.R;
+  if (joint.prismatic) {
+    p += q * (R * joint.axis);
+  } else if (joint.u >= 0) {
+    rotateColumns(R, joint.u, joint.v, c, joint.sign * s);
+  } else {
+    R = R * Eigen::AngleAxisd(q, joint.axis).toRotationMatrix();
+  }
+}
+
+inline void applyFlange(const RobotModel& model, Rotation& R, Vector3& p) {
+  const Pose& X_6F = model.flangeInLastJoint();
+  p += R * X_6F.translation();
+  R = R * X_6F.linear();
+}
+
+// All six sines and cosines of theta, two at a time.
+inline void sinCos(const std::array<double, kDof>& theta, std::array<double, kDof>& s,
+                   std::array<double, kDof>& c) {
   bool reducible = true;
   for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
-    theta[i] = q[static_cast<Eigen::Index>(i)] + model.packedRow(static_cast<int>(i)).theta_offset;
     reducible = reducible && std::abs(theta[i]) < detail::kMaxReducible;
   }
   // One range check for all six keeps the sine-cosine loop branch-free.
@@ -88,6 +107,24 @@ inline void jointSinCos(const RobotModel& model, const JointVector& q, std::arra
   }
 }
 
+// All six sines and cosines of theta = q + offset (DH models).
+inline void jointSinCos(const RobotModel& model, const JointVector& q, std::array<double, kDof>& s,
+                        std::array<double, kDof>& c) {
+  std::array<double, kDof> theta{};
+  for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
+    theta[i] = q[static_cast<Eigen::Index>(i)] + model.packedRow(static_cast<int>(i)).theta_offset;
+  }
+  sinCos(theta, s, c);
+}
+
+// The sines and cosines of q itself (general chains: offsets are in the origins).
+inline void chainSinCos(const JointVector& q, std::array<double, kDof>& s,
+                        std::array<double, kDof>& c) {
+  std::array<double, kDof> theta{};
+  for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) theta[i] = q[static_cast<Eigen::Index>(i)];
+  sinCos(theta, s, c);
+}
+
 // The chain X_B6 composed onto (R, p), with all six sines and cosines taken first.
 template <DhConvention kConvention>
 inline void composeChain(const RobotModel& model, const JointVector& q, Rotation& R, Vector3& p) {
@@ -98,8 +135,22 @@ inline void composeChain(const RobotModel& model, const JointVector& q, Rotation
   }
 }
 
+// The general chain X_B6 X_6F composed onto (R, p).
+inline void composeGeneralChain(const RobotModel& model, const JointVector& q, Rotation& R,
+                                Vector3& p) {
+  std::array<double, kDof> s{}, c{};
+  chainSinCos(q, s, c);
+  for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
+    applyJoint(model.packedJoint(static_cast<int>(i)), q[static_cast<Eigen::Index>(i)], c[i], s[i],
+               R, p);
+  }
+  applyFlange(model, R, p);
+}
+
 inline void composeChain(const RobotModel& model, const JointVector& q, Rotation& R, Vector3& p) {
-  if (model.convention() == DhConvention::Modified) {
+  if (!model.hasDh()) {
+    composeGeneralChain(model, q, R, p);
+  } else if (model.convention() == DhConvention::Modified) {
     composeChain<DhConvention::Modified>(model, q, R, p);
   } else {
     composeChain<DhConvention::Standard>(model, q, R, p);
@@ -113,6 +164,26 @@ Pose dhTransform(const RobotModel& model, int joint, double q) {
   Pose X = Pose::Identity();
   X.linear() = T.R;
   X.translation() = T.p;
+  return X;
+}
+
+Pose chainJointTransform(const RobotModel& model, int joint, double q) {
+  Rotation R = Rotation::Identity();
+  Vector3 p = Vector3::Zero();
+  applyJoint(model.packedJoint(joint), q, std::cos(q), std::sin(q), R, p);
+  Pose X = Pose::Identity();
+  X.linear() = R;
+  X.translation() = p;
+  return X;
+}
+
+Pose forwardKinematicsGeneral(const RobotModel& model, const JointVector& q) {
+  Rotation R = model.baseFrame().linear();
+  Vector3 p = model.baseFrame().translation();
+  composeGeneralChain(model, q, R, p);
+  Pose X = Pose::Identity();
+  X.translation() = p + R * model.toolFrame().translation();
+  X.linear() = R * model.toolFrame().linear();
   return X;
 }
 
@@ -137,7 +208,38 @@ Pose forwardKinematics(const RobotModel& model, const JointVector& q) {
   return X;
 }
 
+namespace {
+
+void computeGeneralLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out) {
+  out.X_W[0] = model.baseFrame();
+  Rotation R = model.baseFrame().linear();
+  Vector3 p = model.baseFrame().translation();
+  std::array<double, kDof> sines{}, cosines{};
+  chainSinCos(q, sines, cosines);
+  for (int i = 0; i < kDof; ++i) {
+    const auto k = static_cast<size_t>(i);
+    const RobotModel::PackedJoint& joint = model.packedJoint(i);
+    out.axis_point[k] = p + R * joint.p;
+    applyJoint(joint, q[i], cosines[k], sines[k], R, p);
+    out.axis_direction[k] = R * joint.axis;
+    out.prismatic[k] = joint.prismatic;
+    if (i + 1 == kDof) applyFlange(model, R, p);
+    Pose& X = out.X_W[k + 1];
+    X.linear() = R;
+    X.translation() = p;
+    X.makeAffine();
+  }
+  out.X_W[kDof + 1] = out.X_W[kDof] * model.toolFrame();
+}
+
+}  // namespace
+
 void computeLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out) {
+  if (!model.hasDh()) {
+    computeGeneralLinkFrames(model, q, out);
+    return;
+  }
+  out.prismatic = {};
   out.X_W[0] = model.baseFrame();
   Rotation R = model.baseFrame().linear();
   Vector3 p = model.baseFrame().translation();
@@ -172,6 +274,11 @@ Jacobian jacobian(const LinkFrames& frames) {
   for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
     const Vector3& z = frames.axis_direction[i];
     const auto c = static_cast<Eigen::Index>(i);
+    if (frames.prismatic[i]) {
+      J.block<3, 1>(0, c) = z;
+      J.block<3, 1>(3, c).setZero();
+      continue;
+    }
     J.block<3, 1>(0, c) = z.cross(p_tcp - frames.axis_point[i]);
     J.block<3, 1>(3, c) = z;
   }
@@ -190,7 +297,9 @@ double jacobianDeterminant(const LinkFrames& frames) {
   // c: the point of axis 4 nearest to axis 5.
   const Vector3 n = z[3].cross(z[4]);
   const double n2 = n.squaredNorm();
-  if (n2 > 1e-12) {
+  const bool revolute = std::none_of(frames.prismatic.begin(), frames.prismatic.end(),
+                                     [](bool prismatic) { return prismatic; });
+  if (revolute && n2 > 1e-12) {
     const Vector3 c = p[3] + ((p[4] - p[3]).cross(z[4]).dot(n) / n2) * z[3];
     const double scale = 1.0 + (c - p[0]).norm();
     const double off5 = std::abs((c - p[4]).dot(n)) / std::sqrt(n2);

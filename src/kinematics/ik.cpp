@@ -17,6 +17,7 @@
 #include "kinematics/joint_representatives.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/kinematics/analytic_ik.hpp"
+#include "pickplace/kinematics/dh_of_chain.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 #include "pickplace/kinematics/numeric_ik.hpp"
 
@@ -160,17 +161,23 @@ struct IkSolver::Impl {
   JointRanges ranges;
 
   Impl(const RobotModel& m, const IkOptions& o) : model(m), options(o) {
-    X_BW = model.baseFrame().inverse(Eigen::Isometry);
-    X_TF = model.toolFrame().inverse(Eigen::Isometry);
-    base_is_identity = X_BW.matrix() == Eigen::Matrix4d::Identity();
-    tool_is_identity = X_TF.matrix() == Eigen::Matrix4d::Identity();
     for (int j = 0; j < kDof; ++j)
       ranges[static_cast<size_t>(j)] = detail::jointRange(model.limits(j));
     if (options.force_numeric) {
       why_not = "the numeric solver was requested";
       return;
     }
-    auto solver = AnalyticIk::create(model);
+    // A general chain (URDF) is solved on its DH rows: the same joints, base and tool moved.
+    auto dh = closedFormModel(model);
+    if (!dh) {
+      why_not = dh.error().message;
+      return;
+    }
+    X_BW = dh->baseFrame().inverse(Eigen::Isometry);
+    X_TF = dh->toolFrame().inverse(Eigen::Isometry);
+    base_is_identity = X_BW.matrix() == Eigen::Matrix4d::Identity();
+    tool_is_identity = X_TF.matrix() == Eigen::Matrix4d::Identity();
+    auto solver = AnalyticIk::create(*dh);
     if (solver) {
       analytic = *solver;
     } else {

@@ -189,8 +189,7 @@ NumericIkResult solveNumericIk(const RobotModel& model, const Pose& X_WT, const 
 }
 
 double reachExcess(const RobotModel& model, const Pose& X_WT) {
-  double bound = model.toolFrame().translation().norm();
-  for (int i = 0; i < kDof; ++i) bound += std::hypot(model.dh(i).a, model.dh(i).d);
+  const double bound = model.toolFrame().translation().norm() + model.reachBound();
   const Vector3 p_B = model.baseFrame().inverse() * X_WT.translation();
   return p_B.norm() - bound;
 }

@@ -10,6 +10,7 @@
 
 #include "motion/lin_passes.hpp"
 #include "pickplace/core/units.hpp"
+#include "pickplace/kinematics/dh_of_chain.hpp"
 
 namespace pickplace::detail {
 namespace {
@@ -21,12 +22,14 @@ constexpr double kMaxKnotStep = 0.05;  ///< rad: joint change that triggers bise
 LineIk::LineIk(const RobotModel& model, const IkSolver& ik, const LinLine& line,
                const Branch& branch, const LinFailure& failure)
     : ik_(ik), line_(line), failure_(failure), branch_(branch) {
-  if (ik.isAnalytic()) {
-    auto a = AnalyticIk::create(model);
+  // The closed form works in the frames of the model's DH rows (a URDF's differ from its own).
+  const auto dh = closedFormModel(model);
+  if (ik.isAnalytic() && dh) {
+    auto a = AnalyticIk::create(*dh);
     if (a) raw_ = std::move(*a);
   }
-  X_BW = model.baseFrame().inverse();
-  X_TF = model.toolFrame().inverse();
+  X_BW = dh ? dh->baseFrame().inverse() : model.baseFrame().inverse();
+  X_TF = dh ? dh->toolFrame().inverse() : model.toolFrame().inverse();
   branch_index_ = branchIndex(branch);
   q_min_ = model.minPositions();
   q_max_ = model.maxPositions();

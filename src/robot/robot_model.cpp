@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "pickplace/core/rotation.hpp"
@@ -53,24 +54,109 @@ Result<void> checkJoint(size_t index, const JointSpec& joint) {
   return {};
 }
 
-Result<void> checkFrame(const char* field, const Pose& X) {
+Result<void> checkFrame(const std::string& field, const Pose& X) {
   if (!X.matrix().allFinite()) return fail(fmt::format("{}: must be finite", field));
   if (!isRotation(X.linear())) return fail(fmt::format("{}: rotation is not orthonormal", field));
   return {};
 }
 
+/// A general chain's joint: a finite frame and a unit axis (made unit here).
+Result<void> checkChainJoint(size_t index, JointSpec& joint) {
+  const std::string where = jointLabel(index, joint);
+  PICKPLACE_CHECK(checkFrame(where + ": origin", joint.chain.origin));
+  const double norm = joint.chain.axis.norm();
+  if (!std::isfinite(norm) || norm < 1e-9) {
+    return fail(fmt::format("{}: the axis must be a finite, non-zero vector", where));
+  }
+  joint.chain.axis /= norm;
+  return {};
+}
+
+/// Exact zeros for the right angles DH tables are made of keep FK free of 1e-17 noise.
+double cosOfDhAngle(double angle) {
+  return std::abs(std::abs(angle) - kPi / 2) < 1e-15 ? 0.0 : std::cos(angle);
+}
+double sinOfDhAngle(double angle) {
+  return std::abs(angle) < 1e-15 ? 0.0 : std::sin(angle);
+}
+
+/// RotX(alpha) with the exact zeros of the FK path's packed rows.
+Pose dhRotX(double angle) {
+  Pose X = Pose::Identity();
+  const double c = cosOfDhAngle(angle), s = sinOfDhAngle(angle);
+  X.linear() << 1, 0, 0, 0, c, -s, 0, s, c;
+  return X;
+}
+
+/// The axis index k when `axis` is +-e_k exactly, else -1.
+int unitAxisIndex(const Vector3& axis, double& sign) {
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(std::abs(axis[k]) - 1.0) < 1e-15 && axis.norm() - std::abs(axis[k]) < 1e-15) {
+      sign = axis[k] < 0 ? -1.0 : 1.0;
+      return k;
+    }
+  }
+  return -1;
+}
+
 }  // namespace
 
+void dhToChain(DhConvention convention, std::vector<JointSpec>& joints, Pose& X_6F) {
+  // Modified: RotX(alpha) TransX(a) RotZ(offset) TransZ(d) RotZ(q), since RotZ(q) commutes with
+  // TransZ(d). Standard: the product of RotZ(q + offset) T_i, T_i = TransZ(d) TransX(a)
+  // RotX(alpha), regrouped as RotZ(offset_1) RotZ(q_1) [T_1 RotZ(offset_2)] RotZ(q_2) ... T_6.
+  Pose previous = Pose::Identity();  // standard: T_{i-1}
+  for (JointSpec& joint : joints) {
+    const DhRow& dh = joint.dh;
+    joint.chain = ChainJoint{};
+    if (convention == DhConvention::Modified) {
+      joint.chain.origin = dhRotX(dh.alpha) * transX(dh.a) * rotZ(dh.theta_offset) * transZ(dh.d);
+    } else {
+      joint.chain.origin = previous * rotZ(dh.theta_offset);
+      previous = transZ(dh.d) * transX(dh.a) * dhRotX(dh.alpha);
+    }
+  }
+  X_6F = previous;
+}
+
 RobotModel::RobotModel(RobotSpec spec) : spec_(std::move(spec)) {
+  const bool dh = spec_.form == ChainForm::Dh;
+  if (dh) dhToChain(spec_.convention, spec_.joints, spec_.X_6F);
   for (size_t i = 0; i < spec_.joints.size() && i < packed_.size(); ++i) {
-    const DhRow& dh = spec_.joints[i].dh;
-    // Exact zeros for the right angles DH tables are made of keep FK free of 1e-17 noise.
-    packed_[i].cos_alpha =
-        std::abs(std::abs(dh.alpha) - kPi / 2) < 1e-15 ? 0.0 : std::cos(dh.alpha);
-    packed_[i].sin_alpha = std::abs(dh.alpha) < 1e-15 ? 0.0 : std::sin(dh.alpha);
-    packed_[i].a = dh.a;
-    packed_[i].d = dh.d;
-    packed_[i].theta_offset = dh.theta_offset;
+    const JointSpec& joint = spec_.joints[i];
+    if (dh) {
+      const DhRow& row = joint.dh;
+      packed_[i].cos_alpha = cosOfDhAngle(row.alpha);
+      packed_[i].sin_alpha = sinOfDhAngle(row.alpha);
+      packed_[i].a = row.a;
+      packed_[i].d = row.d;
+      packed_[i].theta_offset = row.theta_offset;
+      chain_length_ += std::abs(row.a) + std::abs(row.d);
+      reach_bound_ += std::hypot(row.a, row.d);
+    } else {
+      const double length = joint.chain.origin.translation().norm();
+      chain_length_ += length;
+      reach_bound_ += length;
+      if (joint.chain.type == JointType::Prismatic) {
+        reach_bound_ += std::max(std::abs(joint.limits.min), std::abs(joint.limits.max));
+      }
+    }
+    PackedJoint& packed = packed_joints_[i];
+    packed.R = joint.chain.origin.linear();
+    packed.p = joint.chain.origin.translation();
+    packed.axis = joint.chain.axis;
+    packed.prismatic = joint.chain.type == JointType::Prismatic;
+    const int k = unitAxisIndex(packed.axis, packed.sign);
+    // A turn about e_z mixes columns (0, 1), about e_x (1, 2), about e_y (2, 0).
+    if (k >= 0) {
+      packed.u = (k + 1) % 3;
+      packed.v = (k + 2) % 3;
+    }
+  }
+  if (!dh) {
+    const double length = spec_.X_6F.translation().norm();
+    chain_length_ += length;
+    reach_bound_ += length;
   }
 }
 
@@ -81,9 +167,11 @@ Result<RobotModel> RobotModel::create(RobotSpec spec) {
   }
   for (size_t i = 0; i < spec.joints.size(); ++i) {
     if (auto ok = checkJoint(i, spec.joints[i]); !ok) return tl::unexpected(ok.error());
+    if (spec.form == ChainForm::General) PICKPLACE_CHECK(checkChainJoint(i, spec.joints[i]));
   }
   if (auto ok = checkFrame("base", spec.X_WB); !ok) return tl::unexpected(ok.error());
   if (auto ok = checkFrame("tool", spec.X_FT); !ok) return tl::unexpected(ok.error());
+  if (auto ok = checkFrame("flange", spec.X_6F); !ok) return tl::unexpected(ok.error());
   if (!spec.named_poses.contains("home")) spec.named_poses["home"] = JointVector::Zero();
   RobotModel model(std::move(spec));
   for (const auto& [pose_name, q] : model.spec_.named_poses) {
@@ -118,6 +206,12 @@ bool RobotModel::withinLimits(const JointVector& q, double tol) const {
     if (!(q[i] >= limits(i).min - tol && q[i] <= limits(i).max + tol)) return false;
   }
   return true;
+}
+
+Result<RobotModel> asGeneralChain(const RobotModel& model) {
+  RobotSpec spec = model.spec();  // its chain and X_6F are filled for DH models too
+  spec.form = ChainForm::General;
+  return RobotModel::create(std::move(spec));
 }
 
 Result<RobotModel> RobotModel::withFrames(const Pose& X_WB, const Pose& X_FT) const {

@@ -1,6 +1,7 @@
 // Forward kinematics of a DH chain in the browser, for drawing at 60 frames per second without
 // a round trip (the server's /api/fk is the reference; the browser test compares the two).
 import * as THREE from 'three';
+import { chainLinkFrames } from './robot_chain.js';
 
 export function matrixFromRows(rows) {
   const m = new THREE.Matrix4();
@@ -64,6 +65,7 @@ export function dhTransform(robot, i, q) {
 export function linkFrames(robot, q) {
   const base = robot._base ?? (robot._base = matrixFromRows(robot.base.matrix));
   const tool = robot._tool ?? (robot._tool = matrixFromRows(robot.tool.matrix));
+  if (robot.chain) return chainLinkFrames(robot, q, base, tool); // a URDF robot
   const frames = [base.clone()];
   for (let i = 0; i < 6; i++) frames.push(frames[i].clone().multiply(dhTransform(robot, i, q[i])));
   frames.push(frames[6].clone().multiply(tool));

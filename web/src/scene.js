@@ -5,6 +5,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { TransformControls } from 'three/examples/jsm/controls/TransformControls.js';
 import { CSS2DRenderer, CSS2DObject } from 'three/examples/jsm/renderers/CSS2DRenderer.js';
+import { RobotMeshes } from './robot_meshes.js';
 
 const Y = new THREE.Vector3(0, 1, 0);
 const LINK_COLOR = 0xf08c2b;
@@ -126,7 +127,9 @@ export class StudioScene {
     this.frameGroup.clear();
     let reach = 0;
     for (const j of robot.joints) reach += Math.abs(j.a) + Math.abs(j.d);
+    if (robot.chain) reach = robot.chain_length; // a URDF robot: no DH rows
     this.reach = Math.max(reach, 0.1);
+    this.meshes = new RobotMeshes(this.arm, robot, () => this.requestRender());
     const r = this.reach * 0.03;
     this.linkRadius = r;
     const linkMaterial = new THREE.MeshStandardMaterial({
@@ -228,6 +231,9 @@ export class StudioScene {
         p.clone().addScaledVector(dir, half),
       );
     }
+    this.meshes.update(frames);
+    if (this.meshes.drawsArm)
+      for (const s of [...this.segments.flat(), ...this.joints]) s.mesh.visible = false;
     this.gripper.matrix.copy(frames[7]);
     this.gripper.matrixWorldNeedsUpdate = true;
     for (let i = 0; i < 8; i++) {

@@ -7,7 +7,10 @@
 // base frame's origin through every frame origin to the flange, then the tool from the flange
 // to the TCP. A piece belongs to the link it is rigid in: link k is the body joint k moves,
 // between joint axis k and joint axis k + 1 (modified DH: row k + 1; standard DH: row k);
-// link 0 is the base up to joint 1's axis (modified DH only), the tool piece is link 6.
+// link 0 is the base up to joint 1's axis (modified DH only), the tool piece is link 6. A
+// general chain (URDF) has one piece per joint, from joint frame i - 1 to joint i's origin
+// (link i - 1), and joint 6's origin to the flange (link 6); the URDF's own collision shapes
+// (RobotSpec::links) are carried in the model but not used here yet.
 // Pieces shorter than 1 um are dropped. Each piece is a capsule of the link's radius (the
 // rounded ends cover the joints between pieces), except the last piece, which ends at the TCP
 // with a flat face (a cylinder: the flange or the tool face touches the grasped object's top
@@ -90,6 +93,7 @@ class ArmCollisionModel {
   std::array<std::string, kDof + 1> link_names_;
   std::array<double, kDof> d_{};
   bool modified_ = true;
+  bool general_ = false;  ///< a general chain: points from the joint origins
 };
 
 struct ArmCheckOptions {

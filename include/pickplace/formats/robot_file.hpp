@@ -1,5 +1,6 @@
 #pragma once
-// Robot files (YAML) and the built-in robots. Schema: docs/robot-file.md.
+// Robot files (YAML, or URDF: formats/urdf_file.hpp) and the built-in robots. Schema:
+// docs/robot-file.md.
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,15 +13,24 @@ namespace pickplace {
 /// Parses robot YAML text; `source` names it in messages ("file:line:col: field: reason").
 Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& source);
 
-/// Reads a robot file from disk.
-Result<RobotModel> loadRobotFile(const std::string& path);
+/// How a robot file is read: for a URDF, the tip link and more mesh folders
+/// (formats/urdf_file.hpp); where its warnings go (nowhere when null).
+struct RobotLoadOptions {
+  std::string tip;
+  std::vector<std::string> mesh_paths;
+  std::vector<std::string>* warnings = nullptr;
+};
+
+/// Reads a robot file from disk: a URDF when it ends in .urdf, robot YAML otherwise.
+Result<RobotModel> loadRobotFile(const std::string& path, const RobotLoadOptions& options = {});
 
 /// A built-in robot by name ("seed6r", "puma560", "ur5", ...), or a robot file when the
-/// argument names a file (namesRobotFile).
-Result<RobotModel> loadRobot(const std::string& name_or_file);
+/// argument names a file (namesRobotFile). `options` apply to URDFs.
+Result<RobotModel> loadRobot(const std::string& name_or_file,  // as namesRobotFile tells
+                             const RobotLoadOptions& options = {});
 
-/// Whether a robot argument names a file (contains '/' or ends in .yaml/.yml) rather than a
-/// built-in robot.
+/// Whether a robot argument names a file (contains '/' or ends in .yaml/.yml/.urdf) rather than
+/// a built-in robot.
 bool namesRobotFile(std::string_view name_or_file);
 
 /// The default robot everywhere: seed6r.

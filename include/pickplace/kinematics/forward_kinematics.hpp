@@ -10,19 +10,28 @@ namespace pickplace {
 
 /// Every frame of the chain in the world, for drawing and for the Jacobian.
 struct LinkFrames {
-  /// [0] DH frame 0 (the base frame), [1..6] DH frames 1..6 (6 = flange), [7] the TCP.
+  /// [0] DH frame 0 (the base frame), [1..6] DH frames 1..6 (6 = flange), [7] the TCP. For a
+  /// general chain [1..5] are the joint frames 1..5 and [6] the flange (joint frame 6 * X_6F).
   std::array<Pose, kDof + 2> X_W;
   /// Joint i's axis (0-based) in the world: a point on it and its unit direction. In the
   /// modified convention that is frame i+1's z axis, in the standard one frame i's.
   std::array<Vector3, kDof> axis_point;
   std::array<Vector3, kDof> axis_direction;
+  /// Joint i moves along its axis instead of turning about it (general chains only).
+  std::array<bool, kDof> prismatic{};
 
   const Pose& tcp() const { return X_W[kDof + 1]; }
   const Pose& flange() const { return X_W[kDof]; }
 };
 
-/// The transform of one DH row at joint angle q (theta = q + offset): X_{i-1,i}.
+/// The transform of one DH row at joint angle q (theta = q + offset): X_{i-1,i}. DH models only.
 Pose dhTransform(const RobotModel& model, int joint, double q);
+
+/// The transform of one chain joint at q: X_{i-1,i} = origin * Motion(q) (any model).
+Pose chainJointTransform(const RobotModel& model, int joint, double q);
+
+/// X_WT computed on the general chain whatever the model's form (the DH path's check).
+Pose forwardKinematicsGeneral(const RobotModel& model, const JointVector& q);
 
 /// X_WT = X_WB * X_B6(q) * X_FT.
 Pose forwardKinematics(const RobotModel& model, const JointVector& q);
