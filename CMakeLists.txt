@@ -34,6 +34,7 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(fcl 0.7 REQUIRED)  # Debian libfcl-dev: the imported target `fcl`
 find_package(urdfdom REQUIRED)  # Debian liburdfdom-dev: URDF robots (src/formats/urdf_*.cpp)
+find_package(assimp REQUIRED)  # Debian libassimp-dev: URDF collision meshes (collision module)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
@@ -58,7 +59,7 @@ target_compile_definitions(pickplace_core PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16
 pickplace_module(robot)
 pickplace_module(kinematics)
 pickplace_module(motion)
-pickplace_module(collision PRIVATE fcl)
+pickplace_module(collision PRIVATE fcl assimp::assimp)
 pickplace_module(program)
 pickplace_module(sim)
 pickplace_module(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp

@@ -4,12 +4,16 @@
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/halfspace.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include "pickplace/collision/link_collision_shapes.hpp"
 
 namespace pickplace {
 namespace {
@@ -27,6 +31,77 @@ Rotation basisWithZ(const Vector3& n) {
   R.col(1) << b, sign + n.y() * n.y() * a, -n.y();
   R.col(2) = n;
   return R;
+}
+
+/// The depth of a shape in contact with the table's half-space (fcl::collide's deepest contact).
+double tableDepth(const fcl::CollisionGeometryd& shape, const fcl::Transform3d& X_WS,
+                  const fcl::Halfspaced& table) {
+  const fcl::CollisionRequestd contact_request(1, true);
+  fcl::CollisionResultd contact;
+  fcl::collide(&shape, X_WS, &table, fcl::Transform3d::Identity(), contact_request, contact);
+  double depth = 0;
+  for (size_t c = 0; c < contact.numContacts(); ++c) {
+    depth = std::max(depth, contact.getContact(c).penetration_depth);
+  }
+  return depth;
+}
+
+/// FCL's distance between a shape and a box, and in contact (negative) the depth by the signed
+/// distance, GJK + EPA: ~70 us, paid only on pairs in contact. {distance, 0} or {0, depth}.
+std::pair<double, double> boxDistance(const fcl::CollisionGeometryd& shape,
+                                      const fcl::Transform3d& X_WS, const fcl::Boxd& box,
+                                      const fcl::Transform3d& X_WO) {
+  const fcl::DistanceRequestd distance_request;  // unsigned: negative when they intersect
+  fcl::DistanceResultd distance_result;
+  const double distance =
+      fcl::distance(&shape, X_WS, &box, X_WO, distance_request, distance_result);
+  if (distance >= 0) return {distance, 0.0};
+  fcl::DistanceRequestd depth_request;  // signed: GJK + EPA, the least translation
+  depth_request.enable_signed_distance = true;
+  depth_request.enable_nearest_points = true;
+  fcl::DistanceResultd signed_result;
+  return {0.0, -fcl::distance(&shape, X_WS, &box, X_WO, depth_request, signed_result)};
+}
+
+/// A URDF collision shape as FCL geometry.
+std::unique_ptr<fcl::CollisionGeometryd> fclShape(const LinkCollisionShape& s) {
+  switch (s.kind) {
+    case LinkCollisionShape::Kind::Box:
+      return std::make_unique<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+    case LinkCollisionShape::Kind::Cylinder:
+      return std::make_unique<fcl::Cylinderd>(s.radius, s.length);
+    case LinkCollisionShape::Kind::Sphere:
+      break;
+  }
+  return std::make_unique<fcl::Sphered>(s.radius);
+}
+
+/// The lowest point's height of a URDF shape placed at X_WS, m (exact for all three kinds).
+double lowestZ(const LinkCollisionShape& s, const Pose& X_WS) {
+  const Vector3 zc = X_WS.linear().row(2).transpose();  // world z in the shape's axes
+  switch (s.kind) {
+    case LinkCollisionShape::Kind::Box:
+      return X_WS.translation().z() - 0.5 * s.size.dot(zc.cwiseAbs());
+    case LinkCollisionShape::Kind::Cylinder:
+      return X_WS.translation().z() - 0.5 * s.length * std::abs(zc.z()) -
+             s.radius * std::sqrt(std::max(0.0, 1 - zc.z() * zc.z()));
+    case LinkCollisionShape::Kind::Sphere:
+      break;
+  }
+  return X_WS.translation().z() - s.radius;
+}
+
+/// The radius of a ball around a URDF shape's centre that holds it, m.
+double boundingRadius(const LinkCollisionShape& s) {
+  switch (s.kind) {
+    case LinkCollisionShape::Kind::Box:
+      return 0.5 * s.size.norm();
+    case LinkCollisionShape::Kind::Cylinder:
+      return std::hypot(s.radius, 0.5 * s.length);
+    case LinkCollisionShape::Kind::Sphere:
+      break;
+  }
+  return s.radius;
 }
 
 }  // namespace
@@ -148,6 +223,9 @@ struct ArmCollisionChecker::Impl {
         shapes.push_back(std::make_unique<fcl::Cylinderd>(piece.radius, piece.length));
       }
     }
+    link_shapes = linkCollisionShapes(robot);
+    for (const LinkCollisionShape& shape : link_shapes.shapes)
+      link_geometry.push_back(fclShape(shape));
     for (const ObjectSpec& o : objects) {
       Obstacle obstacle{fcl::Boxd(o.size.x(), o.size.y(), o.size.z()), o.size / 2, Pose::Identity(),
                         o.size.z()};
@@ -166,6 +244,9 @@ struct ArmCollisionChecker::Impl {
   ArmCheckOptions options;
   std::optional<double> table;
   std::vector<std::unique_ptr<fcl::CollisionGeometryd>> shapes;
+  /// A URDF's collision shapes, which replace the capsules of the links they cover.
+  LinkCollisionShapes link_shapes;
+  std::vector<std::unique_ptr<fcl::CollisionGeometryd>> link_geometry;
   fcl::Halfspaced halfspace;
   std::vector<Obstacle> obstacles;
 };
@@ -203,12 +284,6 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   m.model.points(frames, p);
   const double cutoff = std::max(query.distance_cutoff, 0.0);
 
-  const fcl::DistanceRequestd distance_request;  // unsigned: negative when they intersect
-  fcl::DistanceRequestd depth_request;           // signed: GJK + EPA, the least translation
-  depth_request.enable_signed_distance = true;
-  depth_request.enable_nearest_points = true;
-  const fcl::CollisionRequestd contact_request(1, true);
-
   auto record = [&](int link, int object, double distance, double depth, double tolerance) {
     if (depth > tolerance) {
       auto same = std::find_if(out.hits.begin(), out.hits.end(), [&](const ArmHit& h) {
@@ -230,6 +305,11 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   const auto& pieces = m.model.pieces();
   for (size_t k = 0; k < pieces.size(); ++k) {
     const ArmPiece& piece = pieces[k];
+    // A link the URDF gives collision shapes is checked with them (below); the tool stays.
+    if (m.link_shapes.covered[static_cast<size_t>(piece.link)] &&
+        piece.to != ArmCollisionModel::kPoints - 1) {
+      continue;
+    }
     const Vector3& a = p[static_cast<size_t>(piece.from)];
     const Vector3& b = p[static_cast<size_t>(piece.to)];
     const Vector3 u = (b - a) / piece.length;
@@ -257,14 +337,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
         if (height <= cutoff) record(piece.link, -1, height, 0, 0);
       } else {
         place();
-        fcl::CollisionResultd contact;
-        fcl::collide(&shape, X_WS, &m.halfspace, fcl::Transform3d::Identity(), contact_request,
-                     contact);
-        double depth = 0;
-        for (size_t c = 0; c < contact.numContacts(); ++c) {
-          depth = std::max(depth, contact.getContact(c).penetration_depth);
-        }
-        record(piece.link, -1, 0, depth, m.options.table_tolerance);
+        record(piece.link, -1, 0, tableDepth(shape, X_WS, m.halfspace), m.options.table_tolerance);
       }
     }
     for (size_t j = 0; j < m.obstacles.size(); ++j) {
@@ -283,19 +356,42 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       fcl::Transform3d X_WO = fcl::Transform3d::Identity();
       X_WO.linear() = R;
       X_WO.translation() = o.X_WC.translation();
-      // FCL's distance; in contact (negative) the signed distance, GJK + EPA, for the depth:
-      // ~70 us, paid only on pairs in contact.
-      fcl::DistanceResultd distance_result;
-      const double distance =
-          fcl::distance(&shape, X_WS, &o.box, X_WO, distance_request, distance_result);
-      if (distance >= 0) {
-        record(piece.link, object, distance, 0, 0);
+      const auto [distance, depth] = boxDistance(shape, X_WS, o.box, X_WO);
+      record(piece.link, object, distance, depth, depth > 0 ? m.options.object_tolerance : 0);
+    }
+  }
+
+  // The URDF's collision shapes: the base link's do not count against the table (its mount),
+  // the flange link's not against the gripped or held object (as the flange end's pieces).
+  for (size_t k = 0; k < m.link_shapes.shapes.size(); ++k) {
+    const LinkCollisionShape& s = m.link_shapes.shapes[k];
+    const Pose X = shapeInWorld(frames, s);
+    fcl::Transform3d X_WS = fcl::Transform3d::Identity();
+    X_WS.linear() = X.linear();
+    X_WS.translation() = X.translation();
+    const fcl::CollisionGeometryd& shape = *m.link_geometry[k];
+    if (m.table && s.link != 0) {
+      const double height = lowestZ(s, X) - *m.table;
+      if (height > 0) {
+        if (height <= cutoff) record(s.link, -1, height, 0, 0);
       } else {
-        fcl::DistanceResultd signed_result;
-        const double depth =
-            -fcl::distance(&shape, X_WS, &o.box, X_WO, depth_request, signed_result);
-        record(piece.link, object, 0, depth, m.options.object_tolerance);
+        record(s.link, -1, 0, tableDepth(shape, X_WS, m.halfspace), m.options.table_tolerance);
       }
+    }
+    const double bound = boundingRadius(s);
+    for (size_t j = 0; j < m.obstacles.size(); ++j) {
+      const int object = static_cast<int>(j);
+      if (s.link == kDof && (object == query.held || object == query.gripped)) continue;
+      const Impl::Obstacle& o = m.obstacles[j];
+      // The ball around the shape against the box, in the box's frame: a lower bound.
+      const Vector3 c_C = o.X_WC.linear().transpose() * (X.translation() - o.X_WC.translation());
+      const Vector3 gap = (c_C.cwiseAbs() - o.half).cwiseMax(0.0);
+      if (gap.norm() - bound > cutoff) continue;
+      fcl::Transform3d X_WO = fcl::Transform3d::Identity();
+      X_WO.linear() = o.X_WC.linear();
+      X_WO.translation() = o.X_WC.translation();
+      const auto [distance, depth] = boxDistance(shape, X_WS, o.box, X_WO);
+      record(s.link, object, distance, depth, depth > 0 ? m.options.object_tolerance : 0);
     }
   }
 }

@@ -21,10 +21,10 @@ using task_reader::Draft;
 Result<TaskFile> readTaskFile(const yaml::Context& ctx, const TaskReadOptions& options,
                               const YAML::Node& root) {
   PICKPLACE_CHECK(yaml::requireDocument(ctx, root, "task"));
-  PICKPLACE_CHECK(
-      ctx.checkKeys(root, "",
-                    {"name", "description", "robot", "units", "tool", "home", "objects", "table",
-                     "frames", "poses", "tasks", "program", "motion", "checks", "io"}));
+  PICKPLACE_CHECK(ctx.checkKeys(
+      root, "",
+      {"name", "description", "robot", "robot_tip", "units", "tool", "home", "objects", "table",
+       "frames", "poses", "tasks", "program", "motion", "checks", "io"}));
   Draft draft(ctx, options);
   PICKPLACE_TRY(draft.scale, yaml::readUnits(ctx, root));
   PICKPLACE_TRY(draft.robot, task_reader::readRobot(draft, root));

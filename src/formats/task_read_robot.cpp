@@ -1,11 +1,12 @@
 // The robot of a task file: `robot` (a built-in robot or a robot file, relative to the task
-// file's folder) and `tool`, the TCP on its flange.
+// file's folder; `robot_tip` for a URDF's tip link) and `tool`, the TCP on its flange.
 #include <fmt/format.h>
 
 #include <filesystem>
 
 #include "formats/task_reader.hpp"
 #include "pickplace/formats/robot_file.hpp"
+#include "pickplace/formats/urdf_file.hpp"
 
 namespace pickplace::task_reader {
 
@@ -16,13 +17,21 @@ Result<RobotModel> readRobot(const Draft& draft, const YAML::Node& root) {
   if (node) {
     PICKPLACE_TRY(name, ctx.string(node, "robot"));
   }
+  RobotLoadOptions load;  // robot_tip: the tip link of a URDF robot (docs/urdf.md)
+  if (const YAML::Node tip = root["robot_tip"]) {
+    PICKPLACE_TRY(load.tip, ctx.string(tip, "robot_tip"));
+    if (!namesUrdfFile(name)) {
+      return ctx.error(tip, "robot_tip", "applies to a URDF robot only (robot: FILE.urdf)");
+    }
+  }
   std::string path = name;
   if (namesRobotFile(name) && !draft.options.base_dir.empty() &&
       std::filesystem::path(name).is_relative()) {
     path = (std::filesystem::path(draft.options.base_dir) / name).string();
   }
   // A lookup (the studio's) is asked by the very value read here, and opens no file.
-  auto model = draft.options.robot_lookup ? draft.options.robot_lookup(name) : loadRobot(path);
+  auto model =
+      draft.options.robot_lookup ? draft.options.robot_lookup(name) : loadRobot(path, load);
   if (!model && draft.options.robot_lookup) {
     return ctx.error(node, "robot", model.error().message);
   }

@@ -111,4 +111,16 @@ import json, sys
 j = json.load(open(sys.argv[1]))
 assert j["ok"] is True and j["robot"] == "arm_fixed", (j.get("ok"), j.get("robot"))' "$WORK/plan.json"
 
+# robot_tip: a tree URDF in a task file, and the key refused for a robot that is no URDF.
+cp "$DATA/tree.urdf" "$WORK/cell/"
+sed -e 's/^robot: arm_fixed.urdf$/robot: tree.urdf/' "$WORK/cell/task.yaml" >"$WORK/cell/tree_notip.yaml"
+sed -e 's/^robot: arm_fixed.urdf$/robot: tree.urdf\nrobot_tip: tool0/' "$WORK/cell/task.yaml" >"$WORK/cell/tree_task.yaml"
+check "a task file takes robot_tip for a tree URDF" \
+  "$PICKPLACE" plan "$WORK/cell/tree_task.yaml" --json "$WORK/tree_plan.json"
+expect_fail "a tree URDF in a task file without robot_tip names its tips" \
+  "robot: .*several tips \(camera, tool0\)" "$PICKPLACE" plan "$WORK/cell/tree_notip.yaml"
+printf 'robot: seed6r\nrobot_tip: tool0\nobjects: []\nprogram:\n  - movej: home\n' >"$WORK/cell/bad_tip.yaml"
+expect_fail "robot_tip for a built-in robot" "robot_tip: applies to a URDF robot only" \
+  "$PICKPLACE" plan "$WORK/cell/bad_tip.yaml"
+
 finish

@@ -118,11 +118,12 @@ TEST(UrdfExport, OpwArmsFromUrdfGetTheSameClosedFormSolutions) {
       const Pose X = forwardKinematics(dh, q);
       const IkResult a = from_dh.solveAll(X, q), b = from_urdf.solveAll(X, q);
       ASSERT_EQ(a.solutions.size(), b.solutions.size()) << name;
-      for (size_t s = 0; s < a.solutions.size(); ++s) {
-        const IkSolution &sa = a.solutions[s], &sb = b.solutions[s];
-        EXPECT_EQ(branchIndex(sa.branch), branchIndex(sb.branch)) << name;
-        EXPECT_EQ(sa.within_limits, sb.within_limits);
-        EXPECT_LT((sa.q - sb.q).cwiseAbs().maxCoeff(), 1e-9) << name << " case " << k;
+      // The same solutions (the chain's DH rows may label the shoulder's sides the other way).
+      for (const IkSolution& sa : a.solutions) {
+        const bool found = std::any_of(b.solutions.begin(), b.solutions.end(), [&](auto& sb) {
+          return (sa.q - sb.q).cwiseAbs().maxCoeff() < 1e-9 && sa.within_limits == sb.within_limits;
+        });
+        EXPECT_TRUE(found) << name << " case " << k;
         ++compared;
       }
     }

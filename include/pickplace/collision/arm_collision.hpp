@@ -9,8 +9,8 @@
 // between joint axis k and joint axis k + 1 (modified DH: row k + 1; standard DH: row k);
 // link 0 is the base up to joint 1's axis (modified DH only), the tool piece is link 6. A
 // general chain (URDF) has one piece per joint, from joint frame i - 1 to joint i's origin
-// (link i - 1), and joint 6's origin to the flange (link 6); the URDF's own collision shapes
-// (RobotSpec::links) are carried in the model but not used here yet.
+// (link i - 1), and joint 6's origin to the flange (link 6). A link the URDF gives collision
+// shapes is checked with those instead (collision/link_collision_shapes.hpp; the tool stays).
 // Pieces shorter than 1 um are dropped. Each piece is a capsule of the link's radius (the
 // rounded ends cover the joints between pieces), except the last piece, which ends at the TCP
 // with a flat face (a cylinder: the flange or the tool face touches the grasped object's top
