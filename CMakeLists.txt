@@ -39,6 +39,8 @@ find_package(ompl 1.5 REQUIRED)
 # OMPL_LIBRARIES lists libompl first, then Boost's development links, which libompl-dev does not
 # install; libompl alone is linked (it brings its Boost libraries at run time).
 list(GET OMPL_LIBRARIES 0 PICKPLACE_OMPL_LIBRARY)
+find_package(urdfdom REQUIRED)  # Debian liburdfdom-dev: URDF robots (src/formats/urdf_*.cpp)
+find_package(assimp REQUIRED)  # Debian libassimp-dev: URDF collision meshes (collision module)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
@@ -63,12 +65,13 @@ target_compile_definitions(pickplace_core PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16
 pickplace_module(robot)
 pickplace_module(kinematics)
 pickplace_module(motion)
-pickplace_module(collision PRIVATE fcl)
+pickplace_module(collision PRIVATE fcl assimp::assimp)
 pickplace_module(planning PRIVATE ${PICKPLACE_OMPL_LIBRARY})
 target_include_directories(pickplace_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 pickplace_module(program)
 pickplace_module(sim)
 pickplace_module(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp
+                 urdfdom::urdfdom_model
                  SOURCES ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp
                          ${CMAKE_BINARY_DIR}/generated/embedded_examples.cpp)
 pickplace_module(viz)

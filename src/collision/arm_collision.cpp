@@ -12,6 +12,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include "pickplace/collision/link_collision_shapes.hpp"
 
 namespace pickplace {
 namespace {
@@ -31,19 +34,59 @@ Rotation basisWithZ(const Vector3& n) {
   return R;
 }
 
+/// A URDF collision shape as FCL geometry.
+std::shared_ptr<fcl::CollisionGeometryd> fclShape(const LinkCollisionShape& s) {
+  switch (s.kind) {
+    case LinkCollisionShape::Kind::Box:
+      return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+    case LinkCollisionShape::Kind::Cylinder:
+      return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    case LinkCollisionShape::Kind::Sphere:
+      break;
+  }
+  return std::make_shared<fcl::Sphered>(s.radius);
+}
+
+/// The lowest point's height of a URDF shape placed at X_WS, m (exact for all three kinds).
+double lowestZ(const LinkCollisionShape& s, const Pose& X_WS) {
+  const Vector3 zc = X_WS.linear().row(2).transpose();  // world z in the shape's axes
+  switch (s.kind) {
+    case LinkCollisionShape::Kind::Box:
+      return X_WS.translation().z() - 0.5 * s.size.dot(zc.cwiseAbs());
+    case LinkCollisionShape::Kind::Cylinder:
+      return X_WS.translation().z() - 0.5 * s.length * std::abs(zc.z()) -
+             s.radius * std::sqrt(std::max(0.0, 1 - zc.z() * zc.z()));
+    case LinkCollisionShape::Kind::Sphere:
+      break;
+  }
+  return X_WS.translation().z() - s.radius;
+}
+
+/// The radius of a ball around a URDF shape's centre that holds it, m.
+double boundingRadius(const LinkCollisionShape& s) {
+  switch (s.kind) {
+    case LinkCollisionShape::Kind::Box:
+      return 0.5 * s.size.norm();
+    case LinkCollisionShape::Kind::Cylinder:
+      return std::hypot(s.radius, 0.5 * s.length);
+    case LinkCollisionShape::Kind::Sphere:
+      break;
+  }
+  return s.radius;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // The model
 
 double ArmCollisionModel::defaultLinkRadius(const RobotModel& robot) {
-  double reach = 0;
-  for (int i = 0; i < kDof; ++i) reach += std::abs(robot.dh(i).a) + std::abs(robot.dh(i).d);
+  const double reach = robot.chainLength();
   return 0.03 * std::max(reach, 0.1);  // web/src/scene.js: reach * 0.03, reach >= 0.1 m
 }
 
 ArmCollisionModel::ArmCollisionModel(const RobotModel& robot)
-    : modified_(robot.convention() == DhConvention::Modified) {
+    : modified_(robot.convention() == DhConvention::Modified), general_(!robot.hasDh()) {
   const double fallback = defaultLinkRadius(robot);
   for (int k = 1; k <= kDof; ++k) {
     const double r = robot.joint(k - 1).link_radius;
@@ -68,7 +111,19 @@ ArmCollisionModel::ArmCollisionModel(const RobotModel& robot)
     piece.shape = base_mount ? ArmPiece::Shape::Cylinder : ArmPiece::Shape::Capsule;
     pieces_.push_back(piece);
   };
-  for (int row = 1; row <= kDof; ++row) {
+  for (int row = 1; general_ && row <= kDof; ++row) {
+    // General chain: joint frame row - 1 to joint row's origin, rigid in link row - 1; then, for
+    // the last joint, its origin to the flange (X_6F), rigid in link 6. A prismatic joint's
+    // stroke has no piece.
+    const int corner = 2 * row - 1;
+    const int link = row - 1;
+    add(link, corner - 1, robot.chainJoint(row - 1).origin.translation().norm(), link == 0,
+        linkRadius(link));
+    if (row == kDof) {
+      add(row, corner, robot.flangeInLastJoint().translation().norm(), false, linkRadius(row));
+    }
+  }
+  for (int row = 1; !general_ && row <= kDof; ++row) {
     const DhRow& dh = robot.dh(row - 1);
     // Modified: row i is a_{i-1} along x_{i-1}, then d_i along z_i, rigid in link i - 1.
     // Standard: row i is d_i along z_{i-1} (joint i's axis), then a_i along x_i: link i.
@@ -99,7 +154,11 @@ std::string ArmCollisionModel::linkLabel(int link) const {
 
 void ArmCollisionModel::points(const LinkFrames& frames, Points& out) const {
   out[0] = frames.X_W[0].translation();
-  for (size_t i = 1; i <= static_cast<size_t>(kDof); ++i) {
+  for (size_t i = 1; general_ && i <= static_cast<size_t>(kDof); ++i) {
+    out[2 * i - 1] = frames.axis_point[i - 1];  // joint i's origin, rigid in link i - 1
+    out[2 * i] = frames.X_W[i].translation();
+  }
+  for (size_t i = 1; !general_ && i <= static_cast<size_t>(kDof); ++i) {
     const Vector3 origin = frames.X_W[i].translation();
     const double d = d_[i - 1];
     out[2 * i - 1] =
@@ -195,6 +254,7 @@ struct ArmCollisionChecker::Impl {
     Vector3 half;  ///< solids: the box the bound sphere encloses
     bool primitive;
     bool cylinder;  ///< a solid that is a cylinder (radius half.x, along its z)
+    int urdf_shape;  ///< index into link_shapes.shapes for a URDF collision shape, else -1
   };
   static constexpr size_t kMaxParts = 32;
 
@@ -207,6 +267,10 @@ struct ArmCollisionChecker::Impl {
       } else {
         shapes.push_back(std::make_shared<fcl::Cylinderd>(piece.radius, piece.length));
       }
+    }
+    link_shapes = linkCollisionShapes(robot);
+    for (const LinkCollisionShape& shape : link_shapes.shapes) {
+      link_geometry.push_back(fclShape(shape));
     }
     for (const ToolShape& s : tool.shapes) {
       Solid solid;
@@ -339,6 +403,9 @@ struct ArmCollisionChecker::Impl {
   ArmCheckOptions options;
   std::optional<double> table;
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> shapes;
+  /// A URDF's collision shapes: they replace the capsules of the links they cover.
+  LinkCollisionShapes link_shapes;
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> link_geometry;
   ToolGeometry tool;
   std::vector<Solid> tool_solids;
   std::vector<Solid> objects;
@@ -526,7 +593,13 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   const auto& pieces = m.model.pieces();
   for (size_t k = 0; k < pieces.size() && count < Impl::kMaxParts; ++k) {
     const ArmPiece& piece = pieces[k];
+    // A link the URDF gives collision shapes is checked with them (below); the tool piece stays.
+    if (m.link_shapes.covered[static_cast<size_t>(piece.link)] &&
+        piece.to != ArmCollisionModel::kPoints - 1) {
+      continue;
+    }
     Impl::Part& part = parts[count++];
+    part.urdf_shape = -1;
     part.id = {ArmPart::Kind::Link, piece.link};
     part.link = piece.link;
     part.piece = static_cast<int>(k);
@@ -542,6 +615,30 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     part.X_W.linear() = basisWithZ((part.b - part.a) / piece.length);
     part.X_W.translation() = (part.a + part.b) / 2;
   }
+  // The URDF's collision shapes, as solids of their links: the base link's does not count
+  // against the table (its mount), the flange link's not against the gripped or held object.
+  for (size_t s = 0; s < m.link_shapes.shapes.size() && count < Impl::kMaxParts; ++s) {
+    const LinkCollisionShape& shape = m.link_shapes.shapes[s];
+    Impl::Part& part = parts[count++];
+    part.id = {ArmPart::Kind::Link, shape.link};
+    part.link = shape.link;
+    part.piece = -1;
+    part.urdf_shape = static_cast<int>(s);
+    part.flange_end = shape.link == kDof;
+    part.base_mount = shape.link == 0;
+    part.X_WC = shapeInWorld(frames, shape);
+    part.a = part.b = part.X_WC.translation();
+    part.bound = boundingRadius(shape);
+    part.half = shape.kind == LinkCollisionShape::Kind::Box
+                    ? Vector3(shape.size / 2)
+                    : Vector3(shape.radius, shape.radius,
+                              shape.kind == LinkCollisionShape::Kind::Sphere ? shape.radius
+                                                                             : shape.length / 2);
+    part.cylinder = shape.kind == LinkCollisionShape::Kind::Cylinder;
+    part.primitive = true;
+    part.geometry = m.link_geometry[s].get();
+    part.X_W = toFcl(part.X_WC);
+  }
   const Pose& X_WF = frames.flange();
   for (size_t s = 0; s < m.tool_solids.size() && count < Impl::kMaxParts; ++s) {
     const Solid& solid = m.tool_solids[s];
@@ -549,6 +646,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     part.id = {ArmPart::Kind::Tool, static_cast<int>(s)};
     part.link = kDof;
     part.piece = -1;
+    part.urdf_shape = -1;
     part.flange_end = true;
     part.base_mount = false;
     part.X_WC = X_WF * m.tool.shapes[s].at(query.gripper_closed);
@@ -569,6 +667,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     part.id = {ArmPart::Kind::Held, query.held};
     part.link = kDof;
     part.piece = -1;
+    part.urdf_shape = -1;
     part.flange_end = true;  // the tool holds it
     part.base_mount = false;
     part.X_WC = X_WC;
@@ -599,6 +698,9 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
                                ? r
                                : r * std::sqrt(std::max(0.0, 1 - u.z() * u.z()));
         height = std::min(part.a.z(), part.b.z()) - rim - *m.table;
+      } else if (part.urdf_shape >= 0) {
+        height = lowestZ(m.link_shapes.shapes[static_cast<size_t>(part.urdf_shape)], part.X_WC) -
+                 *m.table;
       } else {
         // A solid's lowest point: a box's lowest corner, a cylinder's lowest rim point.
         const Rotation& R = part.X_WC.linear();
@@ -642,11 +744,13 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     if (!query.self) continue;
     for (size_t j = 0; j < count; ++j) {
       const Impl::Part& other = parts[j];
-      if (other.piece < 0 || (is_piece && j >= k)) continue;
+      const bool urdf = part.urdf_shape >= 0;
+      if ((other.piece < 0 && other.urdf_shape < 0) || ((is_piece || urdf) && j >= k)) continue;
       if (!m.self_checked[static_cast<size_t>(part.link)][static_cast<size_t>(other.link)]) {
         continue;
       }
-      if (!is_piece && other.flange_end) continue;  // the tool sits on it, holds beneath it
+      // The tool sits on the flange end and holds beneath it.
+      if (!is_piece && !urdf && other.flange_end) continue;
       (void)held;
       const double bound =
           segmentDistance(part.a, part.b, other.a, other.b) - part.bound - other.bound;
