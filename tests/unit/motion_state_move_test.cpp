@@ -17,11 +17,12 @@ ProfileLimits jointLimits(const RobotModel& model, int i) {
   return {l.max_velocity, l.max_acceleration, l.max_jerk};
 }
 
-/// A state within the limits that need not pass the velocity limit (that is refused).
+/// A state within the limits that need not pass the velocity limit (that is refused), up to
+/// 0.14 rad from the +-pi limits of joints 1 to 5 (so some moves cannot stop in time).
 JointState randomState(const RobotModel& model, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1, 1);
   JointState s;
-  s.q = test::randomConfiguration(model, rng, 2.5);
+  s.q = test::randomConfiguration(model, rng, 3.0);
   for (int i = 0; i < kDof; ++i) {
     const JointLimits& l = model.limits(i);
     s.qd[i] = 0.7 * l.max_velocity * u(rng);
@@ -34,7 +35,7 @@ TEST(StateMove, RandomStatesFinishTogetherAtTheSmallestCommonDuration) {
   const RobotModel model = test::robot("seed6r");
   std::mt19937_64 rng(23);
   const int n = test::caseCount(20000);
-  int planned = 0, later = 0, position_refused = 0;
+  int planned = 0, position_refused = 0;
   for (int c = 0; c < n; ++c) {
     StateMoveRequest r;
     r.from = randomState(model, rng);
@@ -75,7 +76,6 @@ TEST(StateMove, RandomStatesFinishTogetherAtTheSmallestCommonDuration) {
     }
     if (T > slowest) {
       // Blocked for some joint at the slowest minimum: no duration in between works for all.
-      ++later;
       for (int g = 0; g < 50; ++g) {
         const double t = slowest + (T - slowest) * g / 50;
         bool all = true;
@@ -89,8 +89,60 @@ TEST(StateMove, RandomStatesFinishTogetherAtTheSmallestCommonDuration) {
     }
   }
   EXPECT_GT(planned, n / 2);
-  EXPECT_GT(later, 0);             // blocked intervals happen ...
-  EXPECT_GT(position_refused, 0);  // ... and so do moves that would leave the joint range
+  EXPECT_GT(position_refused, 0);  // moves that would leave the joint range happen
+  // Blocked durations that push the common duration out are rare here (the slowest joint is
+  // usually far slower than the others' blocked intervals): the next test builds one.
+}
+
+TEST(StateMove, ABlockedDurationOfOneJointPushesTheCommonDurationToItsNextInterval) {
+  // Joint 1 moving, with a blocked interval just after its minimum time; joint 2 at rest to
+  // rest over a distance whose double S takes a duration inside that interval: the move takes
+  // the next duration joint 1 can take, and no duration before it works for both.
+  const RobotModel model = test::robot("seed6r");
+  const ProfileLimits l0 = jointLimits(model, 0), l1 = jointLimits(model, 1);
+  std::mt19937_64 rng(43);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int attempt = 0; attempt < 100000; ++attempt) {
+    const KinematicState a{u(rng), 0.9 * l0.max_velocity * u(rng),
+                           0.9 * l0.max_acceleration * u(rng)};
+    const KinematicState b{u(rng), 0.9 * l0.max_velocity * u(rng), 0};
+    FeasibleDurations starts;
+    auto own = JerkProfile::minimumTime(a, b, l0, &starts);
+    if (!own || starts.count < 2) continue;
+    const double blocked = own->duration() * 1.02;
+    if (blocked >= starts.start[1] || JerkProfile::withDuration(a, b, blocked, l0)) continue;
+    // Joint 2's distance for a double S of exactly `blocked` (bisection on the distance).
+    double lo = 0, hi = 3;
+    if (SCurveProfile::minimumTime(0, hi, l1)->duration() < blocked) continue;
+    for (int it = 0; it < 200; ++it) {
+      const double mid = (lo + hi) / 2;
+      (SCurveProfile::minimumTime(0, mid, l1)->duration() < blocked ? lo : hi) = mid;
+    }
+    StateMoveRequest r;
+    r.from.q[0] = a.position, r.from.qd[0] = a.velocity, r.from.qdd[0] = a.acceleration;
+    r.to.q[0] = b.position, r.to.qd[0] = b.velocity;
+    r.to.q[1] = hi;
+    auto move = planStateMove(model, r);
+    if (!move) continue;  // e.g. joint 1 would leave its range
+    const double joint2 = SCurveProfile::minimumTime(0, hi, l1)->duration();
+    ASSERT_GE(joint2, blocked);
+    EXPECT_GT(move->duration, joint2);
+    EXPECT_EQ(move->leading_joint, 0);
+    bool found = false;
+    for (int c = 1; c < starts.count; ++c)
+      found = found || starts.start[static_cast<size_t>(c)] == move->duration;
+    EXPECT_TRUE(found) << "the common duration is a start of one of joint 1's intervals";
+    for (int g = 0; g < 20; ++g) {  // nothing in between works for joint 1
+      const double t = joint2 + (move->duration - joint2) * g / 20;
+      EXPECT_FALSE(JerkProfile::withDuration(a, b, t, l0)) << t;
+    }
+    const JointState end = move->at(std::nextafter(move->duration, 0.0));
+    EXPECT_NEAR(end.q[0], b.position, 1e-9);
+    EXPECT_NEAR(end.qd[0], b.velocity, 1e-9);
+    EXPECT_NEAR(end.q[1], hi, 1e-9);
+    return;
+  }
+  FAIL() << "no blocked interval found";
 }
 
 TEST(StateMove, RestToRestIsTheSlowestDoubleS) {
@@ -100,11 +152,13 @@ TEST(StateMove, RestToRestIsTheSlowestDoubleS) {
   auto move = planStateMove(model, r);
   ASSERT_TRUE(move);
   double slowest = 0;
-  for (int i = 0; i < kDof; ++i)
-    slowest = std::max(slowest,
-                       SCurveProfile::minimumTime(0, r.to.q[i], jointLimits(model, i))->duration());
+  int lead = -1;
+  for (int i = 0; i < kDof; ++i) {
+    const double t = SCurveProfile::minimumTime(0, r.to.q[i], jointLimits(model, i))->duration();
+    if (t > slowest) slowest = t, lead = i;  // the first of equally slow joints
+  }
   EXPECT_EQ(move->duration, slowest);
-  EXPECT_EQ(move->leading_joint, 5);
+  EXPECT_EQ(move->leading_joint, lead);
 }
 
 TEST(StateMove, PlanningAndEvaluationDoNotAllocate) {
@@ -157,6 +211,8 @@ TEST(PtpBoundary, TheIssuesQuinticOverThePiLimitIsRefused) {
   for (ProfileType type : {ProfileType::Quintic, ProfileType::Cubic, ProfileType::SCurve}) {
     r.profile = type;
     for (bool fixed : {false, true}) {
+      // The minimum-time cubic brakes hard enough to stay below pi (3.117 rad): checked, kept.
+      if (type == ProfileType::Cubic && !fixed) continue;
       if (fixed)
         r.duration = 3.0;
       else
@@ -170,8 +226,13 @@ TEST(PtpBoundary, TheIssuesQuinticOverThePiLimitIsRefused) {
           << move.error().message;
     }
   }
-  r.profile = ProfileType::Quintic;
+  r.profile = ProfileType::Cubic;
   r.duration.reset();
+  auto cubic = planJointMove(model, r);
+  ASSERT_TRUE(cubic) << cubic.error().message;
+  EXPECT_LE(cubic->joints[0].positionRange().second, model.limits(0).max);
+  EXPECT_GT(cubic->joints[0].positionRange().second, 3.1);  // it does overshoot 3.0
+  r.profile = ProfileType::Quintic;
   auto quintic = planJointMove(model, r);
   EXPECT_NE(quintic.error().message.find("peaks at 3.18"), std::string::npos)
       << quintic.error().message;
