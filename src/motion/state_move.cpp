@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "pickplace/core/units.hpp"
+#include "pickplace/motion/profiles.hpp"
 
 namespace pickplace {
 namespace {
@@ -36,6 +37,10 @@ Result<void> checkPositionRange(const RobotModel& model, int i, const JerkProfil
                             "limit {:.2f} deg",
                             jointName(model, i), lo, lo * kRadToDeg, l.min * kRadToDeg));
   return {};
+}
+
+bool atRest(const KinematicState& s) {
+  return s.velocity == 0 && s.acceleration == 0;
 }
 
 }  // namespace
@@ -112,6 +117,13 @@ Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest&
       if (fastest[k].duration() == T) {
         move.joints[k] = fastest[k];
         continue;
+      }
+      if (atRest(from[k]) && atRest(to[k])) {  // the closed-form double S, stretched
+        auto s = SCurveProfile::withDuration(from[k].position, to[k].position, T, limits[k]);
+        if (s) {
+          move.joints[k] = JerkProfile::fromSCurve(*s);
+          continue;
+        }
       }
       auto p = JerkProfile::withDuration(from[k], to[k], T, limits[k]);
       if (p)
