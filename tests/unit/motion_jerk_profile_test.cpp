@@ -197,8 +197,11 @@ TEST(JerkProfile, BangBangProfilesTakeTheirAnalyticMinimumTime) {
   const int n = generalCaseCount() / 5;
   for (int c = 0; c < n; ++c) {
     const double J = 1 + 100 * m(rng), sigma = c % 2 == 0 ? 1.0 : -1.0;
-    const double t[3] = {c % 5 == 0 ? 0.0 : 0.5 * m(rng), 0.5 * m(rng),
-                         c % 7 == 0 ? 0.0 : 0.5 * m(rng)};
+    // Arcs of 0 or at least 10 ms. Where an arc (nearly) vanishes the duration varies as the
+    // square root of the distance equation's residual (resolved to about 1e-16 of the move):
+    // hence 1e-7 of the duration, far below the misses this test is for (percents).
+    const double t[3] = {c % 5 == 0 ? 0.0 : 0.01 + 0.49 * m(rng), 0.01 + 0.49 * m(rng),
+                         c % 7 == 0 ? 0.0 : 0.01 + 0.49 * m(rng)};
     const bool backwards = c % 3 == 0;
     const KinematicState rest{2 * u(rng), 0, 0};
     KinematicState s = rest;
@@ -220,7 +223,7 @@ TEST(JerkProfile, BangBangProfilesTakeTheirAnalyticMinimumTime) {
     const double T = t[0] + t[1] + t[2];
     auto p = JerkProfile::minimumTime(start, target, l);
     ASSERT_TRUE(p) << "case " << c << ": " << p.error().message;
-    ASSERT_NEAR(p->duration(), T, 1e-9 * (1 + T))
+    ASSERT_NEAR(p->duration(), T, 1e-7 * (1 + T))
         << "case " << c << " sigma " << sigma << " t " << t[0] << " " << t[1] << " " << t[2];
     expectValid(*p, {start, target, l}, "case " + std::to_string(c));
   }
