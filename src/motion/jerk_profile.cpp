@@ -38,7 +38,7 @@ namespace {
 /// Relative distance accuracy of the roots [u per u moved].
 constexpr double kDistanceTolerance = 1e-15;
 /// The distance error [u per u moved] below which a bracketed root is a root, not a jump.
-constexpr double kRootCheck = 3e-10;
+constexpr double kRootCheck = 1.5e-10;
 
 struct Ramp {
   double duration = 0, jerk = 0;
