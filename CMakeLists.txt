@@ -33,6 +33,7 @@ find_package(tl-expected REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(fcl 0.7 REQUIRED)  # Debian libfcl-dev: the imported target `fcl`
+find_package(assimp REQUIRED)  # Debian libassimp-dev: STL meshes of obstacles (assimp::assimp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
@@ -60,7 +61,7 @@ pickplace_module(motion)
 pickplace_module(collision PRIVATE fcl)
 pickplace_module(program)
 pickplace_module(sim)
-pickplace_module(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp
+pickplace_module(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp assimp::assimp
                  SOURCES ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp
                          ${CMAKE_BINARY_DIR}/generated/embedded_examples.cpp)
 pickplace_module(viz)

@@ -8,7 +8,7 @@ packages=(
   clang-14 libclang-rt-14-dev
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libspdlog-dev
   libexpected-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
-  libcpp-httplib-dev libfcl-dev liburdfdom-dev
+  libcpp-httplib-dev libfcl-dev liburdfdom-dev libassimp-dev
   gnuplot-nox chromium stress-ng
 )
 # Node.js and npm for the studio's web bundle and browser tests; a machine that already has

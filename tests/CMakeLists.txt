@@ -1,7 +1,8 @@
 include(GoogleTest)
 file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(unit_tests ${unit_sources})
-target_link_libraries(unit_tests PRIVATE pickplace_lib GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp)
+target_link_libraries(unit_tests PRIVATE pickplace_lib GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp
+                      fcl)  # fcl: the collision checker's reference (collision_fcl_reference_test)
 target_include_directories(unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/app)
 target_compile_definitions(unit_tests PRIVATE PICKPLACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 pickplace_warnings(unit_tests)

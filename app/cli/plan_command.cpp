@@ -27,22 +27,31 @@ struct PlanArgs {
   std::string json;
   double dt = 0;
   bool samples = false;
+  /// plan: the collision pass fails a colliding plan; simulate leaves contacts to the
+  /// simulator, which reports every one as a violation with the same model and words.
+  bool check_collisions = true;
 };
 
-Result<Plan> loadAndPlan(const PlanArgs& args) {
+Result<Plan> loadAndPlan(const PlanArgs& args, std::vector<PlanCollision>& collisions) {
   PICKPLACE_TRY(const TaskFile task, args.task.empty() ? defaultTask() : loadTaskFile(args.task));
   PlanOptions options;
   options.dt = args.dt;
+  options.check_collisions = args.check_collisions;
+  options.collisions_out = &collisions;
   return planProgram(task, options);
 }
 
 /// The task planned, or the command dies with the error (the exit code of its kind) after
-/// writing it to --json as {"ok": false, "error": {kind, message, location}} for scripts.
+/// writing it to --json as {"ok": false, "error": {kind, message, location}} for scripts, with
+/// "collisions" (collisionsJson) when the plan failed on one.
 Plan planOrDie(const PlanArgs& args) {
-  auto plan = loadAndPlan(args);
+  std::vector<PlanCollision> collisions;
+  auto plan = loadAndPlan(args, collisions);
   if (plan) return std::move(*plan);
   if (!args.json.empty()) {
-    const nlohmann::json answer = {{"ok", false}, {"error", errorJson(plan.error())}};
+    nlohmann::json answer = {{"ok", false}, {"error", errorJson(plan.error())}};
+    if (plan.error().kind == ErrorKind::Collision)
+      answer["collisions"] = collisionsJson(collisions);
     const std::string text =
         answer.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     if (args.json == "-") {
@@ -196,6 +205,7 @@ void addPlan(CLI::App& app) {
 
 void addSimulate(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
+  args->check_collisions = false;
   CLI::App* cmd = addProgramCommand(
       app, *args,
       {.name = "simulate",

@@ -460,9 +460,11 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   out.self_part = {};
   out.self_body = {CellBody::Kind::Link, -2};
   out.signed_clearance = std::numeric_limits<double>::infinity();
+  out.self_signed_clearance = std::numeric_limits<double>::infinity();
   ArmCollisionModel::Points p;
   m.model.points(frames, p);
   const double cutoff = std::max(query.distance_cutoff, 0.0);
+  const double self_cutoff = std::clamp(query.self_distance_cutoff, 0.0, cutoff);
 
   const fcl::DistanceRequestd distance_request;  // unsigned: negative when they intersect
   fcl::DistanceRequestd depth_request;           // signed: GJK + EPA, the least translation
@@ -472,7 +474,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
 
   auto record = [&](const ArmPart& part, int link, const CellBody& body, double distance,
                     double depth) {
-    out.signed_clearance = std::min(out.signed_clearance, depth > 0 ? -depth : distance);
+    const double signed_distance = depth > 0 ? -depth : distance;
     if (depth > m.tolerance(body)) {
       auto same = std::find_if(out.hits.begin(), out.hits.end(),
                                [&](const ArmHit& h) { return h.part == part && h.body == body; });
@@ -484,12 +486,19 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       }
     }
     if (body.kind == CellBody::Kind::Link) {
+      out.self_signed_clearance = std::min(out.self_signed_clearance, signed_distance);
       if (distance < out.self_clearance) {
         out.self_clearance = distance;
         out.self_part = part;
         out.self_body = body;
       }
-    } else if (distance < out.clearance) {
+      return;
+    }
+    out.signed_clearance = std::min(out.signed_clearance, signed_distance);
+    // The held object sits on its support when gripped and let go: no approach to report.
+    const bool on_support =
+        part.kind == ArmPart::Kind::Held && body.kind != CellBody::Kind::Obstacle;
+    if (!on_support && distance < out.clearance) {
       out.clearance = distance;
       out.clearance_link = link;
       out.clearance_object = body.kind == CellBody::Kind::Object ? body.index : -1;
@@ -650,7 +659,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       (void)held;
       const double bound =
           segmentDistance(part.a, part.b, other.a, other.b) - part.bound - other.bound;
-      if (bound > cutoff) continue;
+      if (bound > self_cutoff) continue;
       double distance = 0, depth = 0;
       measure(*part.geometry, part.X_W, *other.geometry, other.X_W, part.primitive, distance,
               depth);

@@ -12,25 +12,15 @@ namespace {
 constexpr double kMinDisplacement = 1e-7;
 constexpr int kMaxDepth = 40;
 
-double tolerance(const CellBody& body, const ArmCheckOptions& options) {
-  return body.kind == CellBody::Kind::Table ? options.table_tolerance : options.object_tolerance;
-}
-
 }  // namespace
 
 double motionMargin(const ArmCheckResult& result, const ArmCheckOptions& options, double cutoff) {
-  double margin = cutoff;
-  // The hits and contacts within tolerance: signed_clearance is their (negative) depth.
+  // Against the cell: a pair at signed distance s touches deeper than its tolerance only after
+  // a point moved s + tolerance (the smaller tolerance: the pair may be the table's).
   const double smallest_tolerance = std::min(options.table_tolerance, options.object_tolerance);
-  if (result.signed_clearance <= 0) {
-    margin = std::min(margin, result.signed_clearance + smallest_tolerance);
-  }
-  if (result.clearance_body.index != -2) {
-    margin = std::min(margin, result.clearance + tolerance(result.clearance_body, options));
-  }
-  if (result.self_body.index != -2) {
-    margin = std::min(margin, (result.self_clearance + options.object_tolerance) / 2);
-  }
+  double margin = std::min(cutoff, result.signed_clearance + smallest_tolerance);
+  // The arm against itself: both sides move, each by at most the bound.
+  margin = std::min(margin, (result.self_signed_clearance + options.object_tolerance) / 2);
   return margin;
 }
 
@@ -157,7 +147,7 @@ bool CollisionChecker::collides(const JointVector& q) const {
 
 double CollisionChecker::clearance(const JointVector& q) const {
   const ArmCheckResult result = check(q);
-  return std::min({result.signed_clearance, result.clearance, result.self_clearance});
+  return std::min(result.signed_clearance, result.self_signed_clearance);
 }
 
 SegmentCheck CollisionChecker::checkSegment(const JointVector& q0, const JointVector& q1) const {

@@ -257,6 +257,47 @@ json poseToJson(const Pose& X) {
   return {{"matrix", matrixJson(X)}, {"position", vectorJson(Vector3(X.translation()))}};
 }
 
+json collisionsJson(const std::vector<PlanCollision>& collisions) {
+  json out = json::array();
+  for (const PlanCollision& c : collisions) {
+    out.push_back({{"stage", c.stage},
+                   {"part", c.part},
+                   {"obstacle", c.obstacle},
+                   {"t_s", c.t_s},
+                   {"first_t_s", c.first_t_s},
+                   {"depth_m", c.depth_m}});
+  }
+  return out;
+}
+
+json obstaclesJson(const std::vector<Obstacle>& obstacles) {
+  json out = json::array();
+  for (const Obstacle& o : obstacles) {
+    json item = {{"name", o.name},
+                 {"shape", obstacleShapeName(o.shape)},
+                 {"pose", poseToJson(o.X_WO)},
+                 {"color", o.color.empty() ? json(nullptr) : json(o.color)}};
+    switch (o.shape) {
+      case Obstacle::Shape::Box:
+        item["size"] = vec(o.size);
+        break;
+      case Obstacle::Shape::Cylinder:
+        item["radius"] = o.radius;
+        item["height"] = o.height;
+        break;
+      case Obstacle::Shape::Sphere:
+        item["radius"] = o.radius;
+        break;
+      case Obstacle::Shape::Mesh:
+        item["mesh"] = o.mesh_file;
+        item["triangles"] = o.mesh.triangles.size();
+        break;
+    }
+    out.push_back(std::move(item));
+  }
+  return out;
+}
+
 json planToJson(const Plan& plan, bool with_samples) {
   const PlanReport& report = plan.report;
   json out;
@@ -309,6 +350,15 @@ json planToJson(const Plan& plan, bool with_samples) {
   }
   out["objects"] = objects;
   out["home"] = vec(plan.task.home);
+  out["obstacles"] = obstaclesJson(plan.task.obstacles);
+  out["collisions"] = collisionsJson(report.collisions);
+  const PlanClearance& clearance = report.clearance;
+  out["clearance_m"] = number(clearance.distance_m);
+  out["clearance_at"] = std::isinf(clearance.distance_m) ? json(nullptr)
+                                                         : json({{"part", clearance.part},
+                                                                 {"obstacle", clearance.obstacle},
+                                                                 {"t_s", clearance.t_s},
+                                                                 {"stage", clearance.stage}});
   if (with_samples) {
     json t = json::array(), q = json::array(), qd = json::array(), qdd = json::array(),
          tcp = json::array(), stage = json::array();

@@ -116,15 +116,41 @@ Result<std::map<std::string, JointVector>> readPoses(const YAML::Node& root,
   return poses;
 }
 
+/// `collision: {ignore: [[1, 3], ...]}`: pairs of links (0 base .. 6) the self-collision check
+/// leaves out.
+Result<std::vector<std::array<int, 2>>> readCollisionIgnore(const YAML::Node& node,
+                                                            const yaml::Context& ctx) {
+  PICKPLACE_CHECK(ctx.checkKeys(node, "collision", {"ignore"}));
+  std::vector<std::array<int, 2>> pairs;
+  const YAML::Node ignore = node["ignore"];
+  if (!ignore) return pairs;
+  PICKPLACE_CHECK(ctx.requireSequence(ignore, "collision.ignore"));
+  for (size_t i = 0; i < ignore.size(); ++i) {
+    const std::string field = child("collision.ignore", i);
+    PICKPLACE_TRY(const auto links, ctx.numbers(ignore[i], field, 2));
+    std::array<int, 2> pair{};
+    for (size_t k = 0; k < 2; ++k) {
+      if (links[k] < 0 || links[k] > kDof || links[k] != static_cast<int>(links[k])) {
+        return ctx.error(
+            ignore[i][k], child(field, k),
+            fmt::format("expected a link number from 0 (base) to {}, got {:g}", kDof, links[k]));
+      }
+      pair[k] = static_cast<int>(links[k]);
+    }
+    pairs.push_back(pair);
+  }
+  return pairs;
+}
+
 }  // namespace
 
 Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& source) {
   const yaml::Context ctx(source);
   PICKPLACE_TRY(const YAML::Node root, yaml::parse(text, ctx));
   PICKPLACE_CHECK(yaml::requireDocument(ctx, root, "robot"));
-  PICKPLACE_CHECK(ctx.checkKeys(
-      root, "", {"name", "units", "convention", "joints", "base", "tool", "poses", "description",
-                 "controllers"}));
+  PICKPLACE_CHECK(ctx.checkKeys(root, "",
+                                {"name", "units", "convention", "joints", "base", "tool", "poses",
+                                 "description", "controllers", "collision"}));
   PICKPLACE_TRY(const UnitScale scale, yaml::readUnits(ctx, root));
 
   RobotSpec spec;
@@ -163,9 +189,12 @@ Result<RobotModel> parseRobotYaml(std::string_view text, const std::string& sour
     PICKPLACE_TRY(spec.controllers,
                   readControllerConventions(controllers, ctx, scale.angle,
                                             [&](const YAML::Node& node, std::string_view field) {
-                                              return yaml::readXyzRpy(ctx, node, std::string(field), scale,
-                                                                     {.keys = kFrameKeys});
+                                              return yaml::readXyzRpy(ctx, node, std::string(field),
+                                                                      scale, {.keys = kFrameKeys});
                                             }));
+  }
+  if (const YAML::Node collision = root["collision"]) {
+    PICKPLACE_TRY(spec.collision_ignore, readCollisionIgnore(collision, ctx));
   }
   // The reader has checked everything RobotModel checks, each at its line; this is the net.
   auto model = RobotModel::create(std::move(spec));

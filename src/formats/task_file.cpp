@@ -21,10 +21,10 @@ using task_reader::Draft;
 Result<TaskFile> readTaskFile(const yaml::Context& ctx, const TaskReadOptions& options,
                               const YAML::Node& root) {
   PICKPLACE_CHECK(yaml::requireDocument(ctx, root, "task"));
-  PICKPLACE_CHECK(
-      ctx.checkKeys(root, "",
-                    {"name", "description", "robot", "units", "tool", "home", "objects", "table",
-                     "frames", "poses", "tasks", "program", "motion", "checks", "io"}));
+  PICKPLACE_CHECK(ctx.checkKeys(
+      root, "",
+      {"name", "description", "robot", "units", "tool", "home", "objects", "obstacles", "table",
+       "frames", "poses", "tasks", "program", "motion", "checks", "io"}));
   Draft draft(ctx, options);
   PICKPLACE_TRY(draft.scale, yaml::readUnits(ctx, root));
   PICKPLACE_TRY(draft.robot, task_reader::readRobot(draft, root));
@@ -37,6 +37,11 @@ Result<TaskFile> readTaskFile(const yaml::Context& ctx, const TaskReadOptions& o
   PICKPLACE_CHECK(task_reader::readHome(draft, root));
   PICKPLACE_CHECK(task_reader::readObjects(draft, root));
   PICKPLACE_CHECK(task_reader::readTable(draft, root));
+  PICKPLACE_CHECK(task_reader::readObstacles(draft, root));
+  if (const YAML::Node tool = root["tool"]; tool && tool.IsMap() && tool["geometry"]) {
+    PICKPLACE_TRY(draft.tool_geometry,
+                  task_reader::readToolGeometry(draft, tool["geometry"], "tool.geometry"));
+  }
   const YAML::Node tasks = root["tasks"];
   const YAML::Node program = root["program"];
   if (tasks && program) {
@@ -63,7 +68,9 @@ Result<TaskFile> readTaskFile(const yaml::Context& ctx, const TaskReadOptions& o
                   .tasks = std::move(draft.tasks),
                   .program = std::move(draft.program),
                   .explicit_program = static_cast<bool>(program),
-                  .io = io};
+                  .io = io,
+                  .obstacles = std::move(draft.obstacles),
+                  .tool_geometry = std::move(draft.tool_geometry)};
 }
 
 constexpr const char* kDefaultSource = "<default program>";

@@ -35,7 +35,7 @@ Result<RobotModel> readRobot(const Draft& draft, const YAML::Node& root) {
   }
   Pose X_FT = model->toolFrame();
   if (const YAML::Node tool = root["tool"]) {
-    static constexpr std::string_view kKeys[] = {"xyz", "rpy"};
+    static constexpr std::string_view kKeys[] = {"xyz", "rpy", "geometry"};  // task_read_obstacles
     PICKPLACE_TRY(X_FT, yaml::readXyzRpy(ctx, tool, "tool", draft.scale, {.keys = kKeys}));
   }
   auto with_tool = model->withFrames(model->baseFrame(), X_FT);

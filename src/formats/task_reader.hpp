@@ -37,6 +37,8 @@ struct Draft {
   std::map<std::string, Target> poses;
   std::map<std::string, Pose> pose_frames;  ///< the frame each Cartesian named pose is in
   std::vector<ObjectSpec> objects;
+  std::vector<Obstacle> obstacles;
+  ToolGeometry tool_geometry;                              ///< the tool's solids (tool.geometry)
   std::map<std::string, std::vector<std::string>> groups;  ///< pattern name -> its objects
   std::optional<double> table_z;
   MotionSettings motion;
@@ -90,6 +92,13 @@ Result<Pattern> readPattern(const Draft& draft, const YAML::Node& node, const st
 /// An error unless `name` is an object of the file.
 Result<void> requireObject(const Draft& draft, const YAML::Node& node, const std::string& field,
                            const std::string& name);
+
+// task_read_obstacles.cpp: the fixed obstacles and the tool's solids.
+/// `obstacles:` (after the objects: their names are taken).
+Result<void> readObstacles(Draft& draft, const YAML::Node& root);
+/// `tool.geometry`: boxes and cylinders in the flange frame, fingers with an `open` offset.
+Result<ToolGeometry> readToolGeometry(const Draft& draft, const YAML::Node& node,
+                                      const std::string& field);
 
 // task_read_motion.cpp: motion settings (the file's, a task's, a move's) and the checks.
 Result<void> readMotion(const Draft& draft, const YAML::Node& node, const std::string& field,

@@ -12,3 +12,19 @@ inline std::string mm(double metres) {
 }
 
 }  // namespace pickplace
+
+namespace pickplace {
+
+/// A contact as the planner and the simulator say it: "task 1 (pick cube): link 3 (j3) hits
+/// obstacle 'post' (penetration 12.0 mm) at t = 1.234 s in stage 'above place' (in contact from
+/// t = 1.200 s)".
+inline std::string hitSentence(const std::string& context, const std::string& part,
+                               const std::string& body, double depth, double t,
+                               const std::string& stage_name, double first_t) {
+  std::string message = fmt::format("{}: {} hits {} (penetration {}) at t = {:.3f} s in stage '{}'",
+                                    context, part, body, mm(depth), t, stage_name);
+  if (t > first_t) message += fmt::format(" (in contact from t = {:.3f} s)", first_t);
+  return message;
+}
+
+}  // namespace pickplace

@@ -7,6 +7,7 @@
 // and the planner names the task and the stage.
 #include <array>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -66,5 +67,28 @@ std::optional<SampleFailure> checkJointLimits(const Plan& plan, SampleRange rang
 /// `min_clearance`: the lowest TCP or held-object point above the table so far [m] (stays
 /// infinite without a table). @pre the samples' X_WT computed.
 std::optional<SampleFailure> checkTable(const Plan& plan, SampleRange range, double& min_clearance);
+
+/// The arm, the tool and the held object against the cell and the arm itself, at every sample
+/// and on the straight joint line to the next (the continuous bound of collision/checker.hpp),
+/// with what the gripper timeline holds and the simulator's exclusions for the object being
+/// gripped (plan_collisions.cpp). Passes go through the plan in order.
+class CollisionPass {
+ public:
+  explicit CollisionPass(const Plan& plan);
+  ~CollisionPass();
+  /// Checks the samples `range` and the lines from each to the next.
+  void run(const Plan& plan, SampleRange range);
+  /// The collisions found so far, in the order first found; the first sample in contact.
+  const std::vector<PlanCollision>& collisions() const;
+  std::optional<size_t> firstSample() const;
+  const PlanClearance& clearance() const;
+  /// The simulator's sentence for collision i: "task 1 (pick cube): link 3 (j3) hits obstacle
+  /// 'post' (penetration 12.0 mm) at t = 1.234 s in stage 'above place'".
+  std::string sentence(const Plan& plan, size_t i) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace pickplace

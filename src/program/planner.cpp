@@ -55,8 +55,15 @@ struct Planner {
   Plan plan;
   std::vector<int> segment_stage;  ///< stage index of each trajectory segment
 
-  Planner(const TaskFile& task_in, double dt_in)
-      : task(task_in), model(task_in.robot), ik(task_in.robot), dt(dt_in), plan{.task = task_in} {}
+  PlanOptions options;
+
+  Planner(const TaskFile& task_in, double dt_in, const PlanOptions& options_in)
+      : task(task_in),
+        model(task_in.robot),
+        ik(task_in.robot),
+        dt(dt_in),
+        plan{.task = task_in},
+        options(options_in) {}
 
   /// Index of the stage being planned (run() pushes it when its move is done).
   int currentStage() const { return static_cast<int>(plan.stages.size()); }
@@ -66,6 +73,7 @@ struct Planner {
   Result<void> run(std::vector<Step> steps);
   void sample();
   Result<void> check();
+  Result<void> failOnCollision(const CollisionPass& pass);
 };
 
 Result<JointVector> Planner::solveTarget(const Step& step, const JointVector& q) const {
@@ -301,6 +309,31 @@ void Planner::sample() {
   }
 }
 
+/// A plan that collides: the first collision found (in time order of first contact), said as
+/// the simulator says it, with the task, the stage and the time of its deepest point.
+Result<void> Planner::failOnCollision(const CollisionPass& pass) {
+  const std::vector<PlanCollision>& found = pass.collisions();
+  if (options.collisions_out) *options.collisions_out = found;
+  size_t first = 0;
+  for (size_t i = 1; i < found.size(); ++i) {
+    if (found[i].first_t_s < found[first].first_t_s) first = i;
+  }
+  const PlanCollision& c = found[first];
+  const Step& step = plan.steps[static_cast<size_t>(c.stage)];
+  ErrorLocation location;
+  location.task = step.task;
+  location.step = step.program_step;
+  location.stage = c.stage;
+  location.stage_name = step.name;
+  location.time_s = c.t_s;
+  std::string message = pass.sentence(plan, first);
+  if (found.size() > 1) {
+    message += fmt::format(" ({} more contact{} in the plan)", found.size() - 1,
+                           found.size() == 2 ? "" : "s");
+  }
+  return fail(ErrorKind::Collision, message, std::move(location));
+}
+
 /// The gripper timeline, then the passes over the samples (plan_checks.hpp), one block after
 /// another: the first failure in time is the one reported, at one sample the joint limits
 /// before the table.
@@ -313,6 +346,8 @@ Result<void> Planner::check() {
   report.min_table_clearance = std::numeric_limits<double>::infinity();
   PathKinematics path;
   LimitPeaks peaks;
+  std::optional<CollisionPass> collisions;
+  if (options.check_collisions) collisions.emplace(plan);
   // 256 samples, ~90 KB: a block stays in the L2 cache from one pass to the next.
   constexpr size_t kBlock = 256;
   for (SampleRange block{0, 0}; block.begin < n; block.begin = block.end) {
@@ -323,11 +358,26 @@ Result<void> Planner::check() {
     const std::optional<SampleFailure> table = checkTable(plan, block, report.min_table_clearance);
     const std::optional<SampleFailure>& first =
         table && (!limits || table->sample < limits->sample) ? table : limits;
+    if (collisions) collisions->run(plan, block);
+    const std::optional<size_t> contact = collisions ? collisions->firstSample() : std::nullopt;
+    if (contact && (!first || *contact <= first->sample)) {
+      // The first failure is a collision: the rest of the plan for the whole list, then fail.
+      for (SampleRange rest{block.end, 0}; rest.begin < n; rest.begin = rest.end) {
+        rest.end = std::min(n, rest.begin + kBlock);
+        collisions->run(plan, rest);
+      }
+      return failOnCollision(*collisions);
+    }
     if (first) {
+      if (collisions && options.collisions_out) *options.collisions_out = collisions->collisions();
       const int stage = plan.stage_of_sample[first->sample];
       return failAt(first->kind, plan.steps[static_cast<size_t>(stage)], stage, first->why,
                     plan.samples[first->sample].t);
     }
+  }
+  if (collisions) {
+    report.clearance = collisions->clearance();
+    if (options.collisions_out) options.collisions_out->clear();
   }
   report.peak_speed_fraction = peaks.speed_fraction;
   report.peak_acceleration_fraction = peaks.acceleration_fraction;
@@ -417,7 +467,7 @@ Result<Plan> planProgram(const TaskFile& task, const PlanOptions& options) {
   }
   auto steps = expandProgram(task);
   if (!steps) return tl::unexpected(steps.error());
-  Planner planner(task, dt);
+  Planner planner(task, dt, options);
   if (auto ok = planner.run(std::move(*steps)); !ok) return tl::unexpected(ok.error());
   planner.sample();
   if (auto ok = planner.check(); !ok) return tl::unexpected(ok.error());

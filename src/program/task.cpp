@@ -41,4 +41,8 @@ const ObjectSpec* TaskFile::findObject(std::string_view name) const {
   return nullptr;
 }
 
+Cell cellOf(const TaskFile& task) {
+  return Cell{task.table_z, task.objects, task.obstacles};
+}
+
 }  // namespace pickplace

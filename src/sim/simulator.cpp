@@ -30,36 +30,6 @@ Box boxOf(const ObjectSpec& object, const Pose& X_WG, double shrink) {
   return box;
 }
 
-/// Separating-axis test of two oriented boxes (Gottschalk et al., "OBBTree", 1996).
-bool overlap(const Box& a, const Box& b) {
-  const Rotation R = a.axes.transpose() * b.axes;
-  const Vector3 t = a.axes.transpose() * (b.centre - a.centre);
-  Rotation absR;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) absR(i, j) = std::abs(R(i, j)) + 1e-12;
-  }
-  for (int i = 0; i < 3; ++i) {
-    const double ra = a.half[i];
-    const double rb = b.half.dot(absR.row(i));
-    if (std::abs(t[i]) > ra + rb) return false;
-  }
-  for (int j = 0; j < 3; ++j) {
-    const double ra = a.half.dot(absR.col(j));
-    const double rb = b.half[j];
-    if (std::abs(t.dot(R.col(j))) > ra + rb) return false;
-  }
-  for (int i = 0; i < 3; ++i) {
-    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
-    for (int j = 0; j < 3; ++j) {
-      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-      const double ra = a.half[i1] * absR(i2, j) + a.half[i2] * absR(i1, j);
-      const double rb = b.half[j1] * absR(i, j2) + b.half[j2] * absR(i, j1);
-      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb) return false;
-    }
-  }
-  return true;
-}
-
 bool inside(const Box& box, const Vector3& p_W) {
   const Vector3 p = box.axes.transpose() * (p_W - box.centre);
   return (p.cwiseAbs() - box.half).maxCoeff() < 0;
@@ -72,7 +42,7 @@ class Simulator {
         model_(plan.task.robot),
         checks_(plan.task.checks),
         world_(plan.task.objects, plan.task.checks, plan.task.table_z),
-        arm_(plan.task.robot, plan.task.table_z, plan.task.objects,
+        arm_(plan.task.robot, cellOf(plan.task), plan.task.tool_geometry,
              {.table_tolerance = plan.task.checks.table_clearance,
               .object_tolerance = plan.task.checks.support_distance}) {
     run_.dt = options.dt > 0 ? options.dt : plan.dt;
@@ -101,8 +71,7 @@ class Simulator {
   void close(const GripperAction& action);
   void open(const GripperAction& action);
   void checkStep(double t, int stage, const Pose& X_WT);
-  void checkArm(double t, int stage, const LinkFrames& frames, const Pose& X_WT);
-  int linedUp(const Pose& X_WT) const;
+  void checkArm(double t, int stage, double gripper, const LinkFrames& frames, const Pose& X_WT);
 
   const Plan& plan_;
   const RobotModel& model_;
@@ -115,12 +84,14 @@ class Simulator {
   std::set<std::tuple<std::string, std::string, int>> reported_;
   ArmCollisionChecker arm_;
   ArmCheckResult arm_result_;
-  /// A link hit once per link, obstacle and stage: where its events are and how deep it went.
-  struct LinkHit {
+  ArmCheckResult self_result_;
+  std::vector<Pose> poses_;
+  /// A hit once per part, body and stage: where its events are and how deep it went.
+  struct PartHit {
     size_t event = 0, violation = 0;
     double first_t = 0, deepest_t = 0, deepest = 0;
   };
-  std::map<std::tuple<int, int, int>, LinkHit> link_hits_;
+  std::map<std::tuple<ArmPart::Kind, int, CellBody::Kind, int, int>, PartHit> part_hits_;
 };
 
 /// The gripper has closed: the timeline says what it holds now, or why nothing.
@@ -202,20 +173,9 @@ void Simulator::checkStep(double t, int stage, const Pose& X_WT) {
                 fmt::format("{}: the TCP is {} below the table top at t = {:.3f} s", where(stage),
                             mm(table - X_WT.translation().z()), t));
     }
-    if (held_ >= 0) {
-      double low = std::numeric_limits<double>::infinity();
-      for (const Vector3& p : boxCorners(world_.object(held_), world_.pose(held_))) {
-        low = std::min(low, p.z());
-      }
-      if (low < table - clearance) {
-        violation("table", t, stage, world_.object(held_).name,
-                  fmt::format("{}: the held object '{}' is {} below the table top at t = {:.3f} s",
-                              where(stage), world_.object(held_).name, mm(table - low), t));
-      }
-    }
   }
-  std::optional<Box> held_box;
-  if (held_ >= 0) held_box = boxOf(world_.object(held_), world_.pose(held_), margin);
+  // The held object against the table and the resting objects is the collision model's
+  // (checkArm): the held object is one of the arm's parts there.
   for (int j = 0; j < world_.size(); ++j) {
     if (j == held_) continue;
     const Box box = boxOf(world_.object(j), world_.pose(j), margin);
@@ -224,74 +184,59 @@ void Simulator::checkStep(double t, int stage, const Pose& X_WT) {
                 fmt::format("{}: the TCP is inside '{}' at t = {:.3f} s", where(stage),
                             world_.object(j).name, t));
     }
-    if (held_box && overlap(*held_box, box)) {
-      violation("collision", t, stage, world_.object(j).name,
-                fmt::format("{}: the held object '{}' collides with '{}' at t = {:.3f} s",
-                            where(stage), world_.object(held_).name, world_.object(j).name, t));
-    }
   }
 }
 
-/// The object the tool is lined up to grip (or has just let go of): the TCP on its grasp
-/// frame's z axis within checks.attach_distance, the tool within attach_angle of it, above its
-/// top face or at most attach_distance into it; the nearest if several, -1 for none. The flange
-/// end comes down onto that face, so it does not count as an obstacle for it.
-int Simulator::linedUp(const Pose& X_WT) const {
-  int best = -1;
-  double best_depth = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < world_.size(); ++j) {
-    const Pose& X_WG = world_.pose(j);
-    const Vector3 p_G = X_WG.linear().transpose() * (X_WT.translation() - X_WG.translation());
-    if (p_G.head<2>().norm() > checks_.attach_distance || p_G.z() > checks_.attach_distance) {
-      continue;
-    }
-    if (world_.angle(j, X_WT) > checks_.attach_angle) continue;
-    if (std::abs(p_G.z()) < best_depth) {
-      best_depth = std::abs(p_G.z());
-      best = j;
-    }
-  }
-  return best;
-}
-
-void Simulator::checkArm(double t, int stage, const LinkFrames& frames, const Pose& X_WT) {
+/// The arm, the tool and the held object against the cell and the arm itself, with the
+/// collision model's rules (collision/arm_collision.hpp), said as the planner says it.
+void Simulator::checkArm(double t, int stage, double gripper, const LinkFrames& frames,
+                         const Pose& X_WT) {
   if (held_ >= 0) arm_.setObjectPose(held_, world_.pose(held_));
   ArmQuery query;
   query.held = held_;
-  query.gripped = held_ >= 0 ? -1 : linedUp(X_WT);
-  query.distance_cutoff = run_.arm_clearance.distance;
-  arm_.check(frames, query, arm_result_);
-  const ArmCollisionModel& model = arm_.model();
-  auto obstacleName = [&](int object) {
-    return object < 0 ? std::string("table") : world_.object(object).name;
-  };
-  if (arm_result_.clearance < run_.arm_clearance.distance) {
-    run_.arm_clearance = {arm_result_.clearance, model.linkLabel(arm_result_.clearance_link),
-                          obstacleName(arm_result_.clearance_object), t, stage};
+  if (held_ < 0) {
+    std::vector<Pose>& X_WG = poses_;
+    X_WG.resize(static_cast<size_t>(world_.size()));
+    for (int j = 0; j < world_.size(); ++j) X_WG[static_cast<size_t>(j)] = world_.pose(j);
+    query.gripped = linedUpObject(X_WG, X_WT, checks_.attach_distance, checks_.attach_angle);
   }
-  for (const ArmHit& hit : arm_result_.hits) {
-    const Stage& s = plan_.stages[static_cast<size_t>(stage)];
-    const std::string what = hit.object < 0 ? std::string("the table")
-                                            : fmt::format("object '{}'", obstacleName(hit.object));
-    auto [entry, first] = link_hits_.try_emplace({hit.link, hit.object, stage});
-    LinkHit& h = entry->second;
-    if (!first && hit.penetration <= h.deepest) continue;
-    if (first) h.first_t = t;
-    h.deepest = hit.penetration;
-    h.deepest_t = t;
-    std::string message =
-        fmt::format("{}: {} hits {} (penetration {}) at t = {:.3f} s in stage '{}'", s.context,
-                    model.linkLabel(hit.link), what, mm(h.deepest), h.deepest_t, s.name);
-    if (h.deepest_t > h.first_t)
-      message += fmt::format(" (in contact from t = {:.3f} s)", h.first_t);
-    if (first) {
-      h.event = run_.events.size();
-      h.violation = run_.violations.size();
-      add(SimEvent::Kind::Violation, t, stage, hit.object < 0 ? "" : obstacleName(hit.object),
-          std::move(message));
-    } else {
-      run_.events[h.event].message = message;
-      run_.violations[h.violation].message = std::move(message);
+  query.gripper_closed = gripper;
+  query.distance_cutoff = run_.arm_clearance.distance;
+  query.self = false;  // the arm against the cell here: the clearance below is the cell's
+  arm_.check(frames, query, arm_result_);
+  if (arm_result_.clearance < run_.arm_clearance.distance) {
+    run_.arm_clearance = {arm_result_.clearance, arm_.partLabel(arm_result_.clearance_part),
+                          arm_.bodyName(arm_result_.clearance_body), t, stage};
+  }
+  // The arm against itself: hits only, measured no farther than contact.
+  query.distance_cutoff = 0;
+  query.self = true;
+  arm_.check(frames, query, self_result_);
+  for (const ArmCheckResult* result : {&arm_result_, &self_result_}) {
+    for (const ArmHit& hit : result->hits) {
+      if (result == &self_result_ && hit.body.kind != CellBody::Kind::Link) continue;
+      const Stage& s = plan_.stages[static_cast<size_t>(stage)];
+      auto [entry, first] = part_hits_.try_emplace(
+          {hit.part.kind, hit.part.index, hit.body.kind, hit.body.index, stage});
+      PartHit& h = entry->second;
+      if (!first && hit.penetration <= h.deepest) continue;
+      if (first) h.first_t = t;
+      h.deepest = hit.penetration;
+      h.deepest_t = t;
+      std::string message =
+          hitSentence(s.context, arm_.partLabel(hit.part), arm_.bodyLabel(hit.body), h.deepest,
+                      h.deepest_t, s.name, h.first_t);
+      if (first) {
+        h.event = run_.events.size();
+        h.violation = run_.violations.size();
+        const bool named =
+            hit.body.kind == CellBody::Kind::Object || hit.body.kind == CellBody::Kind::Obstacle;
+        add(SimEvent::Kind::Violation, t, stage, named ? arm_.bodyName(hit.body) : "",
+            std::move(message));
+      } else {
+        run_.events[h.event].message = message;
+        run_.violations[h.violation].message = std::move(message);
+      }
     }
   }
 }
@@ -355,7 +300,8 @@ Run Simulator::run() {
     if (held_ >= 0) world_.setPose(held_, X_WT * X_TO_);
     const int stage_index = static_cast<int>(stage);
     checkStep(t, stage_index, X_WT);
-    checkArm(t, stage_index, frames, X_WT);
+    checkArm(t, stage_index, plan_.gripper_timeline.closedAt(t, static_cast<int>(next_action) - 1),
+             frames, X_WT);
     if (record_) {
       run_.samples.push_back({t, state.joints.q, X_WT,
                               plan_.gripper_timeline.closedAt(t, static_cast<int>(next_action) - 1),

@@ -15,8 +15,12 @@ program:
   - movej: [0, 120, -90, 0, 0, 0]
   - movej: home
 YAML
-check "the folded program plans (the TCP stays above the table)" \
-  bash -c '"$0" plan folded.yaml >/dev/null' "$PICKPLACE"
+# The planner checks the links too (docs/collision.md): the same sentence, exit code 1.
+expect_fail "plan refuses the folded program, naming the link, the table and the stage" \
+  "link 2 \(j2\) hits the table \(penetration 10\.0 mm\) at t = [0-9.]+ s in stage '" \
+  "$PICKPLACE" plan folded.yaml
+check "plan exits 1 on a collision" bash -c '"$0" plan folded.yaml 2>/dev/null; test $? -eq 1' \
+  "$PICKPLACE"
 expect_fail "a link in the table fails the run, naming the link, the table and the stage" \
   "link 2 \(j2\) hits the table \(penetration 10\.0 mm\) at t = [0-9.]+ s in stage '" \
   "$PICKPLACE" simulate folded.yaml --json folded.json

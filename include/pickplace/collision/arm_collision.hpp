@@ -105,6 +105,9 @@ struct ArmQuery {
   int gripped = -1;
   /// Pairs farther than this are not measured (the result's clearance then stays above it).
   double distance_cutoff = std::numeric_limits<double>::infinity();
+  /// The same for the arm against itself, when smaller (the planner measures its own links
+  /// only as far as the motion to the next sample needs).
+  double self_distance_cutoff = std::numeric_limits<double>::infinity();
   /// 0 open .. 1 closed: where the tool's fingers are (ToolShape::open_offset).
   double gripper_closed = 1;
   /// The held object's grasp frame in the world for this check; null: its pose as set by
@@ -148,6 +151,8 @@ struct ArmCheckResult {
   std::vector<ArmHit> hits;  ///< at most one per part and body, deepest piece
   /// The smallest distance of a checked part-body pair against the cell (table, objects,
   /// obstacles), m (0 in contact), and that pair; infinity when every pair lay beyond the cutoff.
+  /// The closest approach as reports say it: the held object counts against the obstacles only
+  /// (it rests on the table or an object when it is gripped and let go).
   double clearance = std::numeric_limits<double>::infinity();
   int clearance_link = -1;
   int clearance_object = -2;  ///< -1 table, -2 none or not an object
@@ -157,9 +162,12 @@ struct ArmCheckResult {
   double self_clearance = std::numeric_limits<double>::infinity();
   ArmPart self_part;
   CellBody self_body{CellBody::Kind::Link, -2};
-  /// The signed clearance over both, m: the least distance when nothing touches, minus the
-  /// deepest penetration when something does (within tolerance or not).
+  /// The signed clearance of every measured pair against the cell, the held object's included,
+  /// m: the least distance when nothing touches, minus the deepest penetration when something
+  /// does (within tolerance or not). The margin a motion has (motionMargin).
   double signed_clearance = std::numeric_limits<double>::infinity();
+  /// The same for the arm against itself.
+  double self_signed_clearance = std::numeric_limits<double>::infinity();
 };
 
 /// The model plus the cell (table top, objects, obstacles) and the tool's solids, FCL shapes

@@ -45,7 +45,7 @@ struct SegmentCheck {
 
 /// The margin a check leaves before anything can touch, m: the least over the measured pairs
 /// of (signed distance + the pair's tolerance), halved for the arm against itself (both sides
-/// move). At least `cutoff` when no pair was measured.
+/// move); at most `cutoff` (pairs beyond a check's cutoff are farther than it).
 double motionMargin(const ArmCheckResult& result, const ArmCheckOptions& options, double cutoff);
 
 /// The straight joint line q0 -> q1 checked with the continuous bound, the query (held object,

@@ -27,11 +27,23 @@ nlohmann::json poseToJson(const Pose& X);
 /// "closed_end" (0 open .. 1 closed, linear in between)}. Poses as poseToJson.
 nlohmann::json gripperTimelineJson(const Plan& plan);
 
+/// The collisions of a plan (PlanCollision): [{"stage", "part", "obstacle", "t_s" (deepest),
+/// "first_t_s", "depth_m"}]. In the plan report, and in the failure JSON of a plan that
+/// collides (docs/planning.md).
+nlohmann::json collisionsJson(const std::vector<PlanCollision>& collisions);
+
+/// The fixed obstacles: [{"name", "shape", "pose" (poseToJson of X_WO), "color" (or null),
+/// "size" (box), "radius" (cylinder, sphere), "height" (cylinder), "mesh", "triangles" (mesh)}].
+nlohmann::json obstaclesJson(const std::vector<Obstacle>& obstacles);
+
 /// The plan report: {"cycle_time_s", "stages": [{"name", "kind", "start_s", "end_s",
 /// "duration_s", "task", "context", "object"}], "gripper_events", "gripper_timeline"
 /// (gripperTimelineJson), "peak_speed_fraction" [6], "peak_acceleration_fraction" [6],
-/// "min_manipulability", "objects", "table_z", ...}; with samples also {"samples": {"t", "q",
-/// "qd", "qdd", "tcp", "gripper", "stage"}}.
+/// "min_manipulability", "objects", "table_z", "obstacles" (obstaclesJson), "collisions"
+/// (collisionsJson: empty for a plan), "clearance_m" (the closest approach of the arm, the tool
+/// and the held object to the cell or the arm itself; null when nothing was within reach) and
+/// "clearance_at" {"part", "obstacle", "t_s", "stage"} (or null), ...}; with samples also
+/// {"samples": {"t", "q", "qd", "qdd", "tcp", "gripper", "stage"}}.
 nlohmann::json planToJson(const Plan& plan, bool with_samples = false);
 
 /// How planToJsonText writes a plan.

@@ -8,6 +8,7 @@
 // the reason:
 //   "task 1 (pick cube), above pick: the point above the pick is out of reach by 312.0 mm".
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,29 @@ struct Stage {
   double duration() const { return end_s - start_s; }
 };
 
+/// A part of the arm (a link, a tool solid, the held object) in contact with something deeper
+/// than the tolerance, once per stage, part and body: its deepest point.
+struct PlanCollision {
+  int stage = 0;         ///< index into Plan::stages
+  std::string part;      ///< "link 3 (j3)", "tool 'finger_left'", "the held object 'cube'"
+  std::string obstacle;  ///< the body's name: "post", "cube", "table", "link 1 (j1)"
+  std::string body;      ///< the same as a sentence says it: "obstacle 'post'", "the table"
+  double t_s = 0;        ///< s, where it is deepest
+  double first_t_s = 0;  ///< s, the first contact found
+  double depth_m = 0;    ///< m, the penetration
+};
+
+/// The closest approach of the arm (links, tool, held object) to the cell or to itself over
+/// the plan, on the pairs the collision check measures.
+struct PlanClearance {
+  /// m; 0 in contact; infinity when nothing lay within reach of the check.
+  double distance_m = std::numeric_limits<double>::infinity();
+  std::string part;      ///< "link 5 (j5)"
+  std::string obstacle;  ///< "table", "post", "cube", "link 1 (j1)"
+  double t_s = 0;
+  int stage = 0;
+};
+
 /// Peaks over the whole plan and the place they occur.
 struct PlanReport {
   double cycle_time_s = 0;
@@ -40,15 +64,22 @@ struct PlanReport {
   double min_manipulability = 0;                          ///< lowest along the path [m^3]
   double min_manipulability_t = 0;                        ///< s
   int min_manipulability_stage = 0;
-  double min_table_clearance = 0;     ///< lowest TCP or held-object point above the table [m]
-  double tcp_path_length = 0;         ///< m
-  int ik_solves = 0;                  ///< IK solutions computed by the line planner
-  std::vector<std::string> warnings;  ///< e.g. a line slowed down near a singularity
+  double min_table_clearance = 0;         ///< lowest TCP or held-object point above the table [m]
+  double tcp_path_length = 0;             ///< m
+  int ik_solves = 0;                      ///< IK solutions computed by the line planner
+  std::vector<std::string> warnings;      ///< e.g. a line slowed down near a singularity
+  std::vector<PlanCollision> collisions;  ///< empty for a plan that is returned
+  PlanClearance clearance;                ///< with PlanOptions::check_collisions
 };
 
 struct PlanOptions {
   /// Sample time of the plan; 0 = the task file's motion.dt.
   double dt = 0;
+  /// Check the arm, the tool and the held object against the cell and itself at every sample
+  /// and between samples (docs/collision.md); a contact fails the plan (ErrorKind::Collision).
+  bool check_collisions = true;
+  /// When set, receives every collision found, also when the plan fails with one.
+  std::vector<PlanCollision>* collisions_out = nullptr;
 };
 
 struct Plan {

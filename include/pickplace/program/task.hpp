@@ -124,8 +124,14 @@ struct TaskFile {
   std::vector<Step> program;         ///< the explicit program form
   bool explicit_program = false;     ///< program (true) or tasks (false)
   IoSettings io;                     ///< the controller's outputs for exported programs
+  std::vector<Obstacle> obstacles;   ///< fixed things that are never picked, in file order
+  ToolGeometry tool_geometry;        ///< the tool's solids on the flange; empty: none
 
   const ObjectSpec* findObject(std::string_view name) const;
 };
+
+/// The cell as the collision checks see it: the table, the objects where they rest at the
+/// start, the obstacles.
+Cell cellOf(const TaskFile& task);
 
 }  // namespace pickplace
