@@ -15,3 +15,7 @@ if(PICKPLACE_BUILD_APPS)
 else()
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/studio_bench.cpp PROPERTIES HEADER_FILE_ONLY ON)
 endif()
+
+# collision_bench.cpp: our checker beside FCL on the same link poses, in the example post cell.
+target_link_libraries(pickplace_bench PRIVATE fcl)
+target_compile_definitions(pickplace_bench PRIVATE PICKPLACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

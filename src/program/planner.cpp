@@ -360,7 +360,9 @@ Result<void> Planner::check() {
         table && (!limits || table->sample < limits->sample) ? table : limits;
     if (collisions) collisions->run(plan, block);
     const std::optional<size_t> contact = collisions ? collisions->firstSample() : std::nullopt;
-    if (contact && (!first || *contact <= first->sample)) {
+    // A limit or the table found at the same moment keeps its own sentence ("goes 10.0 mm below
+    // the table top"): the contact found on the line into that sample is the same event.
+    if (contact && (!first || *contact + 1 < first->sample)) {
       // The first failure is a collision: the rest of the plan for the whole list, then fail.
       for (SampleRange rest{block.end, 0}; rest.begin < n; rest.begin = rest.end) {
         rest.end = std::min(n, rest.begin + kBlock);

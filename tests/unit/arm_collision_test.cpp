@@ -200,7 +200,11 @@ TEST(ArmCollision, TheFlangeEndIgnoresTheGrippedObjectOnly) {
 Run simulateText(const std::string& text, const std::string& source) {
   auto task = parseTaskYaml(text, source);
   if (!task) throw std::runtime_error(task.error().message);
-  auto plan = planProgram(*task);
+  // As `pickplace simulate` plans: without the planner's collision pass, so that the
+  // simulator's own report of the contacts is what these tests read.
+  PlanOptions plan_options;
+  plan_options.check_collisions = false;
+  auto plan = planProgram(*task, plan_options);
   if (!plan) throw std::runtime_error(plan.error().message);
   SimOptions options;
   options.record_samples = false;

@@ -333,9 +333,18 @@ objects:
 tasks:
   - {pick: box2, place: {xyz: [0, 170, 0]}}
 )");
-  const Plan plan = planOk(task);
-  const pickplace::Run run = simulate(plan);
-  // box1 sits on box2: the LIN down to box2 runs the TCP into box1.
+  // box1 sits on box2: the LIN down to box2 runs the TCP into box1. The planner's collision
+  // pass refuses it; planned without it (as `simulate` plans), the run fails on it.
+  auto refused = planProgram(task);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().kind, ErrorKind::Collision);
+  EXPECT_NE(refused.error().message.find("hits object 'box1'"), std::string::npos)
+      << refused.error().message;
+  PlanOptions unchecked;
+  unchecked.check_collisions = false;
+  auto plan = planProgram(task, unchecked);
+  ASSERT_TRUE(plan) << plan.error().message;
+  const pickplace::Run run = simulate(*plan);
   EXPECT_FALSE(run.ok());
   EXPECT_TRUE(hasEvent(run, SimEvent::Kind::Violation, "the TCP is inside 'box1'"));
 }

@@ -40,8 +40,8 @@ nlohmann::json obstaclesJson(const std::vector<Obstacle>& obstacles);
 /// "duration_s", "task", "context", "object"}], "gripper_events", "gripper_timeline"
 /// (gripperTimelineJson), "peak_speed_fraction" [6], "peak_acceleration_fraction" [6],
 /// "min_manipulability", "objects", "table_z", "obstacles" (obstaclesJson), "collisions"
-/// (collisionsJson: empty for a plan), "clearance_m" (the closest approach of the arm, the tool
-/// and the held object to the cell or the arm itself; null when nothing was within reach) and
+/// (collisionsJson: empty for a plan), "clearance_m" (the closest approach of the arm and the
+/// tool to the cell, of the held object to the obstacles; null when nothing was within reach) and
 /// "clearance_at" {"part", "obstacle", "t_s", "stage"} (or null), ...}; with samples also
 /// {"samples": {"t", "q", "qd", "qdd", "tcp", "gripper", "stage"}}.
 nlohmann::json planToJson(const Plan& plan, bool with_samples = false);

@@ -45,8 +45,9 @@ struct PlanCollision {
   double depth_m = 0;    ///< m, the penetration
 };
 
-/// The closest approach of the arm (links, tool, held object) to the cell or to itself over
-/// the plan, on the pairs the collision check measures.
+/// The closest approach of the arm (links, tool) to the cell and of the held object to the
+/// obstacles over the plan (ArmCheckResult::clearance; the arm against itself is checked for
+/// contact only).
 struct PlanClearance {
   /// m; 0 in contact; infinity when nothing lay within reach of the check.
   double distance_m = std::numeric_limits<double>::infinity();

@@ -1,0 +1,491 @@
+// The arm's collision checker (collision/arm_collision.hpp, collision/checker.hpp) against FCL as
+// the reference, on seeded random cells (a table, boxes, cylinders, spheres, a mesh, resting
+// objects, a tool with fingers, a held object) and random configurations: every pair the
+// checker's rules name is handed to FCL directly, without the checker's culling, its table
+// shortcut or its bookkeeping, and the answers must agree: collide or not (a hit deeper than the
+// tolerance), each hit's depth, and the least distance to the cell and of the arm to itself.
+// 2 * 10^4 configurations by default, 10^6 with PICKPLACE_DEEP=1 (make test-deep).
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+#include <tuple>
+
+#include "pickplace/collision/arm_collision.hpp"
+#include "pickplace/collision/checker.hpp"
+#include "pickplace/core/rotation.hpp"
+#include "pickplace/core/units.hpp"
+#include "pickplace/kinematics/forward_kinematics.hpp"
+#include "test_helpers.hpp"
+
+namespace pickplace {
+namespace {
+
+/// The answers agree within 20 um plus 0.5 % of the distance: FCL's GJK (libccd) answers a
+/// distance between curved shapes only approximately at range (the same pair in two frames
+/// differs by up to 0.13 % at 0.2 m, measured), and the table's reference is a 4 m block (the
+/// checker's table is exact). FCL's EPA depths likewise.
+constexpr double kDistanceTolerance = 2e-5;
+constexpr double kRelativeTolerance = 5e-3;
+double agreement(double distance) {
+  return kDistanceTolerance + kRelativeTolerance * distance;
+}
+/// m: a pair whose depth lies this close to the hit tolerance may fall either side.
+constexpr double kDepthBand = 1e-5;
+
+int referenceCases() {
+  const char* deep = std::getenv("PICKPLACE_DEEP");
+  return deep != nullptr && std::string(deep) == "1" ? 1'000'000 : 20'000;
+}
+
+fcl::Transform3d toFcl(const Pose& X) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = X.linear();
+  T.translation() = X.translation();
+  return T;
+}
+
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+Pose randomPose(std::mt19937_64& rng, double reach) {
+  Pose X = Pose::Identity();
+  X.linear() =
+      rotationFromRpy({uniform(rng, -kPi, kPi), uniform(rng, -kPi, kPi), uniform(rng, -kPi, kPi)});
+  X.translation() = Vector3(uniform(rng, -reach, reach), uniform(rng, -reach, reach),
+                            uniform(rng, -0.3 * reach, reach));
+  return X;
+}
+
+/// A box as 12 triangles about its centre: the mesh obstacle.
+TriangleMesh boxMesh(const Vector3& size) {
+  TriangleMesh mesh;
+  for (int i = 0; i < 8; ++i) {
+    mesh.vertices.emplace_back((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
+                               (i & 4 ? 0.5 : -0.5) * size.z());
+  }
+  mesh.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return mesh;
+}
+
+struct RandomCell {
+  Cell cell;
+  ToolGeometry tool;
+};
+
+RandomCell randomCell(std::mt19937_64& rng, double reach) {
+  RandomCell out;
+  if (uniform(rng, 0, 1) < 0.8) out.cell.table_z = uniform(rng, -0.3 * reach, 0.1 * reach);
+  const int objects = static_cast<int>(uniform(rng, 0, 3.99));
+  for (int i = 0; i < objects; ++i) {
+    ObjectSpec o;
+    o.name = "object " + std::to_string(i);
+    o.size = Vector3(uniform(rng, 0.01, 0.1), uniform(rng, 0.01, 0.1), uniform(rng, 0.01, 0.1)) *
+             reach / 0.5;
+    o.X_WG = randomPose(rng, reach);
+    out.cell.objects.push_back(o);
+  }
+  const int obstacles = static_cast<int>(uniform(rng, 1, 5.99));
+  for (int i = 0; i < obstacles; ++i) {
+    Obstacle o;
+    o.name = "obstacle " + std::to_string(i);
+    o.shape = static_cast<Obstacle::Shape>(static_cast<int>(uniform(rng, 0, 3.99)));
+    o.size =
+        Vector3(uniform(rng, 0.02, 0.3), uniform(rng, 0.02, 0.3), uniform(rng, 0.02, 0.3)) * reach;
+    o.radius = uniform(rng, 0.02, 0.15) * reach;
+    o.height = uniform(rng, 0.05, 0.4) * reach;
+    if (o.shape == Obstacle::Shape::Mesh) o.mesh = boxMesh(o.size);
+    o.X_WO = randomPose(rng, reach);
+    out.cell.obstacles.push_back(o);
+  }
+  if (uniform(rng, 0, 1) < 0.7) {
+    // A parallel gripper: a body and two fingers that open along y.
+    const double s = reach * 0.05;
+    ToolShape body{.name = "body", .shape = ToolShape::Shape::Box, .size = {s, 2 * s, s}};
+    body.X_FS.translation() = Vector3(0, 0, -s / 2);
+    ToolShape left{
+        .name = "finger_left", .shape = ToolShape::Shape::Box, .size = {s / 2, s / 4, s}};
+    left.X_FS.translation() = Vector3(0, s / 4, -1.5 * s);
+    left.open_offset = Vector3(0, s / 2, 0);
+    ToolShape right = left;
+    right.name = "finger_right";
+    right.X_FS.translation().y() = -s / 4;
+    right.open_offset.y() = -s / 2;
+    ToolShape pin{.name = "pin", .shape = ToolShape::Shape::Cylinder, .radius = s / 5, .height = s};
+    pin.X_FS = randomPose(rng, s);
+    out.tool.shapes = {body, left, right, pin};
+  }
+  return out;
+}
+
+/// One side of a pair as FCL sees it.
+struct Shape {
+  std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  fcl::Transform3d X = fcl::Transform3d::Identity();
+  bool primitive = true;
+};
+
+Shape obstacleShape(const Obstacle& o) {
+  Shape s;
+  const Pose X_centre = obstacleCentre(o);
+  s.X = toFcl(X_centre);
+  switch (o.shape) {
+    case Obstacle::Shape::Box:
+      s.geometry = std::make_shared<fcl::Boxd>(o.size);
+      break;
+    case Obstacle::Shape::Cylinder:
+      s.geometry = std::make_shared<fcl::Cylinderd>(o.radius, o.height);
+      break;
+    case Obstacle::Shape::Sphere:
+      s.geometry = std::make_shared<fcl::Sphered>(o.radius);
+      break;
+    case Obstacle::Shape::Mesh: {
+      auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      std::vector<fcl::Vector3d> points(o.mesh.vertices.begin(), o.mesh.vertices.end());
+      std::vector<fcl::Triangle> triangles;
+      for (const auto& t : o.mesh.triangles) {
+        triangles.emplace_back(static_cast<size_t>(t[0]), static_cast<size_t>(t[1]),
+                               static_cast<size_t>(t[2]));
+      }
+      mesh->beginModel();
+      mesh->addSubModel(points, triangles);
+      mesh->endModel();
+      s.geometry = mesh;
+      s.X = toFcl(o.X_WO);
+      s.primitive = false;
+      break;
+    }
+  }
+  return s;
+}
+
+Shape objectShape(const ObjectSpec& o, const Pose& X_WG) {
+  Pose X = X_WG;
+  X.translation() = X_WG * Vector3(0, 0, o.size.z() / 2);  // z into the box from its top face
+  return {std::make_shared<fcl::Boxd>(o.size), toFcl(X), true};
+}
+
+struct Pair {
+  double distance = 0;  ///< 0 in contact
+  double depth = 0;     ///< > 0 in contact
+};
+
+Pair measure(const Shape& a, const Shape& b) {
+  fcl::DistanceRequestd request;
+  fcl::DistanceResultd result;
+  Pair pair;
+  pair.distance = fcl::distance(a.geometry.get(), a.X, b.geometry.get(), b.X, request, result);
+  if (pair.distance >= 0) return pair;
+  pair.distance = 0;
+  if (a.primitive && b.primitive) {
+    fcl::DistanceRequestd signed_request;
+    signed_request.enable_signed_distance = true;
+    signed_request.enable_nearest_points = true;
+    fcl::DistanceResultd signed_result;
+    pair.depth = std::max(0.0, -fcl::distance(a.geometry.get(), a.X, b.geometry.get(), b.X,
+                                              signed_request, signed_result));
+  } else {
+    fcl::CollisionRequestd request_contacts(16, true);
+    fcl::CollisionResultd contacts;
+    fcl::collide(a.geometry.get(), a.X, b.geometry.get(), b.X, request_contacts, contacts);
+    for (size_t c = 0; c < contacts.numContacts(); ++c) {
+      pair.depth = std::max(pair.depth, contacts.getContact(c).penetration_depth);
+    }
+  }
+  return pair;
+}
+
+/// The reference: every pair the rules of collision/arm_collision.hpp name, each measured by
+/// FCL on its own.
+struct Reference {
+  std::set<std::tuple<int, int, int, int>> hits;       ///< part kind, index, body kind, index
+  std::set<std::tuple<int, int, int, int>> ambiguous;  ///< depth within kDepthBand of tolerance
+  std::map<std::tuple<int, int, int, int>, double> depth;
+  double clearance = std::numeric_limits<double>::infinity();
+  double self_clearance = std::numeric_limits<double>::infinity();
+  bool table_measured = false;
+};
+
+struct Part {
+  ArmPart id;
+  int link = 0;
+  bool piece = false;
+  bool flange_end = false;
+  bool base_mount = false;
+  Shape shape;
+};
+
+Reference reference(const RobotModel& robot, const ArmCollisionChecker& arm, const Cell& cell,
+                    const ToolGeometry& tool, const LinkFrames& frames, int held,
+                    const Pose& X_WG_held, double closed, const ArmCheckOptions& options) {
+  const ArmCollisionModel& model = arm.model();
+  ArmCollisionModel::Points p;
+  model.points(frames, p);
+  std::vector<Part> parts;
+  for (const ArmPiece& piece : model.pieces()) {
+    Part part;
+    part.id = {ArmPart::Kind::Link, piece.link};
+    part.link = piece.link;
+    part.piece = true;
+    part.flange_end = piece.flange_end;
+    part.base_mount = piece.base_mount;
+    const Vector3 a = p[static_cast<size_t>(piece.from)], b = p[static_cast<size_t>(piece.to)];
+    // Any frame with z along the piece: the shapes are round about it.
+    const Vector3 z = (b - a).normalized();
+    const Vector3 x = (std::abs(z.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY()).cross(z);
+    Pose X = Pose::Identity();
+    X.linear().col(0) = x.normalized();
+    X.linear().col(1) = z.cross(x.normalized());
+    X.linear().col(2) = z;
+    X.translation() = (a + b) / 2;
+    part.shape.X = toFcl(X);
+    if (piece.shape == ArmPiece::Shape::Capsule) {
+      part.shape.geometry = std::make_shared<fcl::Capsuled>(piece.radius, piece.length);
+    } else {
+      part.shape.geometry = std::make_shared<fcl::Cylinderd>(piece.radius, piece.length);
+    }
+    parts.push_back(part);
+  }
+  for (size_t s = 0; s < tool.shapes.size(); ++s) {
+    const ToolShape& solid = tool.shapes[s];
+    Part part;
+    part.id = {ArmPart::Kind::Tool, static_cast<int>(s)};
+    part.link = kDof;
+    part.flange_end = true;
+    part.shape.X = toFcl(frames.flange() * solid.at(closed));
+    if (solid.shape == ToolShape::Shape::Box) {
+      part.shape.geometry = std::make_shared<fcl::Boxd>(solid.size);
+    } else {
+      part.shape.geometry = std::make_shared<fcl::Cylinderd>(solid.radius, solid.height);
+    }
+    parts.push_back(part);
+  }
+  if (held >= 0) {
+    Part part;
+    part.id = {ArmPart::Kind::Held, held};
+    part.link = kDof;
+    part.flange_end = true;
+    part.shape = objectShape(cell.objects[static_cast<size_t>(held)], X_WG_held);
+    parts.push_back(part);
+  }
+  // The table as a block 4 m wide and deep under each part (a half-space to it; FCL's GJK
+  // loses accuracy with the size of the box, so it is no larger).
+  auto tableUnder = [&](const Shape& part) {
+    Pose X = Pose::Identity();
+    X.translation() =
+        Vector3(part.X.translation().x(), part.X.translation().y(), *cell.table_z - 2);
+    return Shape{std::make_shared<fcl::Boxd>(4, 4, 4), toFcl(X), true};
+  };
+  std::vector<Shape> obstacles;
+  for (const Obstacle& o : cell.obstacles) obstacles.push_back(obstacleShape(o));
+
+  Reference ref;
+  auto add = [&](const Part& part, const CellBody& body, const Pair& pair, double tolerance) {
+    const auto key = std::make_tuple(static_cast<int>(part.id.kind), part.id.index,
+                                     static_cast<int>(body.kind), body.index);
+    if (pair.depth > tolerance + kDepthBand) {
+      ref.hits.insert(key);
+      ref.depth[key] = std::max(ref.depth[key], pair.depth);
+    } else if (pair.depth > tolerance - kDepthBand) {
+      ref.ambiguous.insert(key);
+    }
+    // The table's distance is the checker's own (the lowest point, exact), which FCL's GJK
+    // against a block answers only roughly: contact is compared there, not the distance.
+    if (body.kind == CellBody::Kind::Table) {
+      ref.table_measured = true;
+      return;
+    }
+    // The held object's approach counts against the obstacles only (it rests on its support).
+    if (part.id.kind == ArmPart::Kind::Held && body.kind != CellBody::Kind::Obstacle &&
+        body.kind != CellBody::Kind::Link) {
+      return;
+    }
+    double& clearance = body.kind == CellBody::Kind::Link ? ref.self_clearance : ref.clearance;
+    clearance = std::min(clearance, pair.distance);
+  };
+  for (size_t k = 0; k < parts.size(); ++k) {
+    const Part& part = parts[k];
+    if (cell.table_z && !part.base_mount) {
+      add(part, {CellBody::Kind::Table, -1}, measure(part.shape, tableUnder(part.shape)),
+          options.table_tolerance);
+    }
+    for (size_t j = 0; j < cell.objects.size(); ++j) {
+      if (static_cast<int>(j) == held) continue;
+      add(part, {CellBody::Kind::Object, static_cast<int>(j)},
+          measure(part.shape, objectShape(cell.objects[j], cell.objects[j].X_WG)),
+          options.object_tolerance);
+    }
+    for (size_t j = 0; j < obstacles.size(); ++j) {
+      add(part, {CellBody::Kind::Obstacle, static_cast<int>(j)}, measure(part.shape, obstacles[j]),
+          options.object_tolerance);
+    }
+    for (size_t j = 0; j < parts.size(); ++j) {
+      const Part& other = parts[j];
+      if (!other.piece || (part.piece && j >= k)) continue;
+      if (!part.piece && other.flange_end) continue;
+      if (!arm.selfPairChecked(part.link, other.link)) continue;
+      add(part, {CellBody::Kind::Link, other.link}, measure(part.shape, other.shape),
+          options.object_tolerance);
+    }
+  }
+  (void)robot;
+  return ref;
+}
+
+TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
+  const std::vector<RobotModel> robots = {test::robot("seed6r"), test::robot("ur5"),
+                                          test::robot("puma560")};
+  std::mt19937_64 rng(20261223);
+  const int cases = referenceCases();
+  constexpr int kConfigurationsPerCell = 50;
+  const ArmCheckOptions options{.table_tolerance = 1e-6, .object_tolerance = 0.001};
+  int with_hits = 0, clean = 0, compared_depths = 0;
+  for (int done = 0; done < cases;) {
+    const RobotModel& robot = robots[static_cast<size_t>(done / kConfigurationsPerCell) % 3];
+    double reach = 0;
+    for (int i = 0; i < kDof; ++i) reach += std::abs(robot.dh(i).a) + std::abs(robot.dh(i).d);
+    reach *= 0.7;
+    const RandomCell random = randomCell(rng, reach);
+    const ArmCollisionChecker arm(robot, random.cell, random.tool, options);
+    for (int c = 0; c < kConfigurationsPerCell && done < cases; ++c, ++done) {
+      const JointVector q = test::randomConfiguration(robot, rng);
+      const LinkFrames frames = linkFrames(robot, q);
+      ArmQuery query;
+      query.gripper_closed = uniform(rng, 0, 1);
+      Pose X_WG_held = Pose::Identity();
+      if (!random.cell.objects.empty() && uniform(rng, 0, 1) < 0.5) {
+        query.held = static_cast<int>(rng() % random.cell.objects.size());
+        Pose X_TO = Pose::Identity();
+        X_TO.translation() = Vector3(0, 0, uniform(rng, -0.01, 0.01));
+        X_WG_held = frames.tcp() * X_TO;
+        query.X_WG_held = &X_WG_held;
+      }
+      const ArmCheckResult ours = arm.check(frames, query);
+      const Reference ref = reference(robot, arm, random.cell, random.tool, frames, query.held,
+                                      X_WG_held, query.gripper_closed, options);
+      std::set<std::tuple<int, int, int, int>> found;
+      for (const ArmHit& hit : ours.hits) {
+        const auto key = std::make_tuple(static_cast<int>(hit.part.kind), hit.part.index,
+                                         static_cast<int>(hit.body.kind), hit.body.index);
+        found.insert(key);
+        if (ref.ambiguous.contains(key)) continue;
+        ASSERT_TRUE(ref.hits.contains(key))
+            << "case " << done << ": the checker finds " << arm.partLabel(hit.part) << " in "
+            << arm.bodyLabel(hit.body) << " (" << hit.penetration << " m), FCL does not";
+        // The table's depth is the checker's own (the lowest point, exact); FCL's EPA against a
+        // block answers it only roughly: contact is compared there, depth elsewhere.
+        if (hit.body.kind == CellBody::Kind::Table) continue;
+        EXPECT_NEAR(hit.penetration, ref.depth.at(key),
+                    2e-5 + 0.02 * ref.depth.at(key))  // EPA: 2 %
+            << "case " << done << ": " << arm.partLabel(hit.part) << " in "
+            << arm.bodyLabel(hit.body);
+        ++compared_depths;
+      }
+      for (const auto& key : ref.hits) {
+        ASSERT_TRUE(found.contains(key))
+            << "case " << done << ": FCL finds part " << std::get<0>(key) << "/" << std::get<1>(key)
+            << " in body " << std::get<2>(key) << "/" << std::get<3>(key) << " ("
+            << ref.depth.at(key) << " m), the checker does not";
+      }
+      (ref.hits.empty() ? clean : with_hits) += 1;
+      // Distances: the least over the cell and over the arm itself.
+      if (ref.table_measured) {
+        // The least distance may be the table's: ours is at most FCL's over the other pairs.
+        EXPECT_LE(ours.clearance, ref.clearance + agreement(ref.clearance)) << "case " << done;
+      } else if (std::isinf(ref.clearance)) {
+        EXPECT_TRUE(std::isinf(ours.clearance)) << "case " << done;
+      } else {
+        ASSERT_NEAR(ours.clearance, ref.clearance, agreement(ref.clearance))
+            << "case " << done << ": " << arm.partLabel(ours.clearance_part) << " to "
+            << arm.bodyLabel(ours.clearance_body);
+      }
+      if (std::isinf(ref.self_clearance)) {
+        EXPECT_TRUE(std::isinf(ours.self_clearance)) << "case " << done;
+      } else {
+        ASSERT_NEAR(ours.self_clearance, ref.self_clearance, agreement(ref.self_clearance))
+            << "case " << done;
+      }
+    }
+  }
+  // The cells are neither all clear nor all in contact: both answers were compared.
+  EXPECT_GT(with_hits, cases / 10);
+  EXPECT_GT(clean, cases / 10);
+  EXPECT_GT(compared_depths, cases / 10);
+  RecordProperty("configurations", cases);
+}
+
+/// With a cutoff the checker measures less, never answers differently on contact: the hits are
+/// the same and a clearance under the cutoff is exact.
+TEST(CollisionFclReference, CutoffKeepsHitsAndNearDistances) {
+  const RobotModel robot = test::robot("seed6r");
+  std::mt19937_64 rng(7);
+  for (int cell_index = 0; cell_index < test::caseCount(200); ++cell_index) {
+    const RandomCell random = randomCell(rng, 0.35);
+    const ArmCollisionChecker arm(robot, random.cell, random.tool);
+    for (int c = 0; c < 20; ++c) {
+      const LinkFrames frames = linkFrames(robot, test::randomConfiguration(robot, rng));
+      const ArmCheckResult all = arm.check(frames);
+      ArmQuery near;
+      near.distance_cutoff = 0.02;
+      const ArmCheckResult cut = arm.check(frames, near);
+      ASSERT_EQ(all.hits.size(), cut.hits.size());
+      if (all.clearance <= 0.02) {
+        EXPECT_DOUBLE_EQ(cut.clearance, all.clearance);
+      }
+      if (all.self_clearance <= 0.02) {
+        EXPECT_DOUBLE_EQ(cut.self_clearance, all.self_clearance);
+      }
+    }
+  }
+}
+
+/// The continuous line check never passes a line on which a dense sampling finds a contact, and
+/// its bound holds: no point of the chain moves farther than displacementBound.
+TEST(CollisionFclReference, SegmentCheckMissesNoContactADenseSamplingFinds) {
+  const RobotModel robot = test::robot("seed6r");
+  std::mt19937_64 rng(11);
+  int blocked = 0, free_lines = 0;
+  for (int cell_index = 0; cell_index < test::caseCount(400); ++cell_index) {
+    const RandomCell random = randomCell(rng, 0.35);
+    const CollisionChecker checker(robot, random.cell, random.tool);
+    const JointVector q0 = test::randomConfiguration(robot, rng);
+    const JointVector q1 = q0 + 0.3 * (test::randomConfiguration(robot, rng) - q0);
+    const double bound = checker.displacementBound(q0, q1);
+    const ArmCollisionModel& model = checker.arm().model();
+    ArmCollisionModel::Points p0;
+    model.points(linkFrames(robot, q0), p0);
+    bool dense_hit = false;
+    constexpr int kSamples = 400;
+    for (int k = 0; k <= kSamples; ++k) {
+      const JointVector q = q0 + (q1 - q0) * (static_cast<double>(k) / kSamples);
+      ArmCollisionModel::Points p;
+      model.points(linkFrames(robot, q), p);
+      for (size_t i = 0; i < p.size(); ++i) ASSERT_LE((p[i] - p0[i]).norm(), bound + 1e-12);
+      if (checker.collides(q)) dense_hit = true;
+    }
+    const bool free = checker.segmentFree(q0, q1);
+    if (dense_hit) {
+      EXPECT_FALSE(free) << "cell " << cell_index << ": a sample in contact on a free line";
+    }
+    (free ? free_lines : blocked) += 1;
+  }
+  EXPECT_GT(blocked, 0);
+  EXPECT_GT(free_lines, 0);
+}
+
+}  // namespace
+}  // namespace pickplace
