@@ -70,7 +70,7 @@ pickplace_module(planning PRIVATE ${PICKPLACE_OMPL_LIBRARY})
 target_include_directories(pickplace_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 pickplace_module(program)
 pickplace_module(sim)
-pickplace_module(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp
+pickplace_module(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp assimp::assimp
                  urdfdom::urdfdom_model
                  SOURCES ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp
                          ${CMAKE_BINARY_DIR}/generated/embedded_examples.cpp)

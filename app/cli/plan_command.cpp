@@ -33,6 +33,9 @@ struct PlanArgs {
   double dt = 0;
   bool samples = false;
   bool no_avoid = false;  ///< --no-avoid: colliding joint moves are not routed
+  /// plan: the collision pass fails a colliding plan; simulate leaves contacts to the
+  /// simulator, which reports every one as a violation with the same model and words.
+  bool check_collisions = true;
 };
 
 Result<TaskFile> loadTask(const PlanArgs& args) {
@@ -47,21 +50,27 @@ Result<TaskFile> loadTask(const PlanArgs& args) {
   return parseTaskYaml(text, args.task, options);
 }
 
-Result<Plan> loadAndPlan(const PlanArgs& args) {
+Result<Plan> loadAndPlan(const PlanArgs& args, std::vector<PlanCollision>& collisions) {
   PICKPLACE_TRY(TaskFile task, loadTask(args));
   if (args.no_avoid) task.planning.avoid_collisions = false;
   PlanOptions options;
   options.dt = args.dt;
+  options.check_collisions = args.check_collisions;
+  options.collisions_out = &collisions;
   return planProgram(task, options);
 }
 
 /// The task planned, or the command dies with the error (the exit code of its kind) after
-/// writing it to --json as {"ok": false, "error": {kind, message, location}} for scripts.
+/// writing it to --json as {"ok": false, "error": {kind, message, location}} for scripts, with
+/// "collisions" (collisionsJson) when the plan failed on one.
 Plan planOrDie(const PlanArgs& args) {
-  auto plan = loadAndPlan(args);
+  std::vector<PlanCollision> collisions;
+  auto plan = loadAndPlan(args, collisions);
   if (plan) return std::move(*plan);
   if (!args.json.empty()) {
-    const nlohmann::json answer = {{"ok", false}, {"error", errorJson(plan.error())}};
+    nlohmann::json answer = {{"ok", false}, {"error", errorJson(plan.error())}};
+    if (plan.error().kind == ErrorKind::Collision)
+      answer["collisions"] = collisionsJson(collisions);
     const std::string text = dumpJson(answer, 2) + "\n";
     if (args.json == "-") {
       std::cout << text;
@@ -237,6 +246,7 @@ void addPlan(CLI::App& app) {
 
 void addSimulate(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
+  args->check_collisions = false;
   CLI::App* cmd = addProgramCommand(
       app, *args,
       {.name = "simulate",
