@@ -8,6 +8,9 @@ target_include_directories(pickplace_bench PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMA
                            ${CMAKE_CURRENT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(pickplace_bench PRIVATE pickplace_lib benchmark::benchmark_main
                       ${orocos_kdl_LIBRARIES} nlohmann_json::nlohmann_json)
+# route_bench.cpp: OMPL RRT-Connect + FCL, the peer of the router (OMPL's includes carry Eigen's).
+target_include_directories(pickplace_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(pickplace_bench PRIVATE ${PICKPLACE_OMPL_LIBRARY})
 
 # studio_bench.cpp: the studio's POST /api/plan round trip needs app/studio and the web bundle.
 if(PICKPLACE_BUILD_APPS)

@@ -1,60 +1,42 @@
 #include "pickplace/planning/arm_validity.hpp"
 
-#include <cmath>
-
-#include "pickplace/kinematics/forward_kinematics.hpp"
+#include <algorithm>
 
 namespace pickplace {
-namespace {
 
-/// r_i: the chain from joint i's axis to the TCP is at most the sum of the DH lengths from row
-/// i on (both conventions: row i's own lengths are included) plus the tool offset, and a link's
-/// surface lies its radius farther out.
-JointVector motionBoundOf(const RobotModel& robot, const ArmCollisionModel& model) {
-  double radius = 0;
-  for (const ArmPiece& piece : model.pieces()) radius = std::max(radius, piece.radius);
-  JointVector bound;
-  double beyond = robot.toolFrame().translation().norm() + radius;
-  for (int i = kDof - 1; i >= 0; --i) {
-    beyond += std::abs(robot.dh(i).a) + std::abs(robot.dh(i).d);
-    bound[i] = beyond;
+ArmValidity::ArmValidity(const RobotModel& robot, const Cell& cell, const ToolGeometry& tool,
+                         const HeldObject& held)
+    : checker_(robot, cell, tool, held) {
+  // The checker's bound is linear in |dq_i| and the same everywhere: r_i is its answer for one
+  // radian of joint i.
+  for (int i = 0; i < kDof; ++i) {
+    bound_[i] = checker_.displacementBound(JointVector::Zero(), JointVector::Unit(i));
   }
-  return bound;
-}
-
-}  // namespace
-
-ArmValidity::ArmValidity(const RobotModel& robot, std::optional<double> table_z,
-                         const std::vector<ObjectSpec>& objects, int held, int gripped)
-    : robot_(robot), checker_(robot, table_z, objects) {
-  for (const ObjectSpec& o : objects) names_.push_back(o.name);
-  query_.held = held;
-  query_.gripped = gripped;
-  bound_ = motionBoundOf(robot, checker_.model());
 }
 
 double ArmValidity::clearance(const JointVector& q, double cutoff) const {
-  LinkFrames frames;
-  computeLinkFrames(robot_, q, frames);
-  ArmQuery query = query_;
-  query.distance_cutoff = cutoff;
-  ArmCheckResult result;
-  checker_.check(frames, query, result);
-  if (!result.hits.empty()) return -result.hits.front().penetration;
-  return result.clearance;
-}
-
-int ArmValidity::closestObjectIndex(const JointVector& q) const {
-  const ArmCheckResult result = checker_.check(linkFrames(robot_, q), query_);
-  if (!result.hits.empty()) return result.hits.front().object;
-  return result.clearance_object;
+  const ArmCheckResult result = checker_.check(q, cutoff);
+  if (!result.hits.empty()) {
+    double deepest = 0;
+    for (const ArmHit& hit : result.hits) deepest = std::max(deepest, hit.penetration);
+    return -deepest;
+  }
+  return std::min(result.clearance, result.self_clearance / 2);
 }
 
 std::string ArmValidity::closestObstacle(const JointVector& q) const {
-  const int object = closestObjectIndex(q);
-  if (object == -1) return "table";
-  if (object < 0) return {};
-  return names_[static_cast<size_t>(object)];
+  const ArmCheckResult result = checker_.check(q);
+  const ArmCollisionChecker& arm = checker_.arm();
+  if (!result.hits.empty()) {
+    const auto deepest = std::max_element(
+        result.hits.begin(), result.hits.end(),
+        [](const ArmHit& a, const ArmHit& b) { return a.penetration < b.penetration; });
+    return arm.bodyName(deepest->body);
+  }
+  const bool self_closer = result.self_clearance / 2 < result.clearance;
+  if (self_closer && result.self_body.index != -2) return arm.bodyName(result.self_body);
+  if (result.clearance_body.index != -2) return arm.bodyName(result.clearance_body);
+  return {};
 }
 
 }  // namespace pickplace

@@ -58,12 +58,17 @@ void PtpRouting::gripperAction(const Step& step, const JointVector& q) {
 Result<std::optional<RoutedPtp>> PtpRouting::route(const Step& step, const JointMove& move) const {
   const PlanningSettings& settings = task_.planning;
   if (!settings.avoid_collisions) return std::nullopt;
-  std::vector<ObjectSpec> objects = task_.objects;
-  for (int i = 0; i < world_.size(); ++i) objects[static_cast<size_t>(i)].X_WG = world_.pose(i);
+  // The cell as the program has left it: every object where it rests now.
+  Cell cell{.table_z = task_.table_z, .objects = task_.objects, .obstacles = {}};
+  for (int i = 0; i < world_.size(); ++i)
+    cell.objects[static_cast<size_t>(i)].X_WG = world_.pose(i);
+  HeldObject held{.object = held_, .X_TO = X_TG_, .gripper_closed = std::nullopt, .gripped = -1};
   // The object the tool sits on at either end (an approach of zero) is touched on purpose.
-  int gripped = world_.objectAtTcp(forwardKinematics(task_.robot, move.start()), held_);
-  if (gripped < 0) gripped = world_.objectAtTcp(forwardKinematics(task_.robot, move.end()), held_);
-  const ArmValidity validity(task_.robot, task_.table_z, objects, held_, gripped);
+  held.gripped = world_.objectAtTcp(forwardKinematics(task_.robot, move.start()), held_);
+  if (held.gripped < 0) {
+    held.gripped = world_.objectAtTcp(forwardKinematics(task_.robot, move.end()), held_);
+  }
+  const ArmValidity validity(task_.robot, cell, ToolGeometry{}, held);
   ContinuousCheck check;
   check.clearance = settings.clearance;
   const double contact = firstContact(validity, move, check);

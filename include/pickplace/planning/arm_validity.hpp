@@ -1,35 +1,33 @@
 #pragma once
-// ConfigurationValidity over the arm's collision model (collision/arm_collision.hpp, FCL): the
-// arm's links and tool against the table and the objects of the cell, with the object held or
-// lined up on left out for the flange end, as the simulator checks it.
-#include <optional>
+// ConfigurationValidity over the cell's collision checker (collision/checker.hpp, FCL): the
+// arm's links, the tool's solids and the held object against the table, the resting objects,
+// the obstacles and the arm itself, with the same exclusions as the planner's collision pass and
+// the simulator (the object held or lined up on left out for the flange end).
 #include <string>
-#include <vector>
 
-#include "pickplace/collision/arm_collision.hpp"
+#include "pickplace/collision/checker.hpp"
 #include "pickplace/planning/configuration_validity.hpp"
 
 namespace pickplace {
 
 class ArmValidity final : public ConfigurationValidity {
  public:
-  /// `objects` where they are now (ObjectSpec::X_WG); `held` the object the gripper holds (it
-  /// moves with the tool and is not an obstacle), `gripped` the one the tool is lined up on.
-  ArmValidity(const RobotModel& robot, std::optional<double> table_z,
-              const std::vector<ObjectSpec>& objects, int held = -1, int gripped = -1);
+  /// `cell` as it is during the move (objects where they rest now), `held` what the tool holds
+  /// (it moves with the tool) or is lined up on.
+  ArmValidity(const RobotModel& robot, const Cell& cell, const ToolGeometry& tool = {},
+              const HeldObject& held = {});
 
+  /// The least distance to the cell, and half the least distance of the arm to itself (both
+  /// sides of a self pair move, so the pair closes at most twice as fast as one point moves).
   double clearance(const JointVector& q, double cutoff) const override;
+  /// The body the arm is closest to (or deepest in) at q: "post", "table", "cube", "link 1 (j1)".
   std::string closestObstacle(const JointVector& q) const override;
   const JointVector& motionBound() const override { return bound_; }
 
-  /// The obstacle the arm is closest to at q: -1 the table, -2 none, else the object's index.
-  int closestObjectIndex(const JointVector& q) const;
+  const CollisionChecker& checker() const { return checker_; }
 
  private:
-  const RobotModel& robot_;
-  std::vector<std::string> names_;
-  ArmCollisionChecker checker_;
-  ArmQuery query_;
+  CollisionChecker checker_;
   JointVector bound_ = JointVector::Zero();
 };
 
