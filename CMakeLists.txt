@@ -39,6 +39,7 @@ find_package(ompl 1.5 REQUIRED)
 # OMPL_LIBRARIES lists libompl first, then Boost's development links, which libompl-dev does not
 # install; libompl alone is linked (it brings its Boost libraries at run time).
 list(GET OMPL_LIBRARIES 0 PICKPLACE_OMPL_LIBRARY)
+find_package(assimp REQUIRED)  # Debian libassimp-dev: STL meshes of obstacles (assimp::assimp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
@@ -68,7 +69,7 @@ pickplace_module(planning PRIVATE ${PICKPLACE_OMPL_LIBRARY})
 target_include_directories(pickplace_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 pickplace_module(program)
 pickplace_module(sim)
-pickplace_module(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp
+pickplace_module(formats PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp assimp::assimp
                  SOURCES ${CMAKE_BINARY_DIR}/generated/embedded_robots.cpp
                          ${CMAKE_BINARY_DIR}/generated/embedded_examples.cpp)
 pickplace_module(viz)

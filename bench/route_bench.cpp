@@ -44,7 +44,8 @@ tool: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
 home: [0, 0, 0, 0, 0, 0]
 objects:
   - {name: cube, size: [20, 20, 20], at: {xyz: [170, 0, 0], rpy: [180, 0, 0]}}
-  - {name: post, size: [30, 30, 80], at: {xyz: [120, 120, 80], rpy: [180, 0, 0]}}
+obstacles:
+  - {name: post, box: [30, 30, 100], at: {xyz: [120, 120, -20]}}
 tasks:
   - pick: cube
     place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}
@@ -60,9 +61,10 @@ tool: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
 home: [0, 0, 0, 0, 0, 0]
 objects:
   - {name: cube, size: [20, 20, 20], at: {xyz: [0, 170, 0], rpy: [180, 0, 0]}}
-  - {name: shelf_top, size: [80, 100, 10], at: {xyz: [170, 0, 210], rpy: [180, 0, 0]}}
-  - {name: shelf_left, size: [80, 10, 200], at: {xyz: [170, 45, 200], rpy: [180, 0, 0]}}
-  - {name: shelf_right, size: [80, 10, 200], at: {xyz: [170, -45, 200], rpy: [180, 0, 0]}}
+obstacles:
+  - {name: shelf_top, box: [80, 100, 10], at: {xyz: [170, 0, 200]}}
+  - {name: shelf_left, box: [80, 10, 220], at: {xyz: [170, 45, -20]}}
+  - {name: shelf_right, box: [80, 10, 220], at: {xyz: [170, -45, -20]}}
 tasks:
   - pick: cube
     place: {xyz: [170, 0, 0], rpy: [180, 0, 0]}
@@ -82,7 +84,9 @@ struct Problem {
 /// then (its grasp from the plan's gripper timeline) moving with the tool.
 Problem problem(const char* text, const std::string& stage) {
   Problem p{*parseTaskYaml(text, "bench.yaml")};
-  const Plan plan = *planProgram(p.task);
+  PlanOptions straight;  // the straight move collides: the collision pass would fail it
+  straight.check_collisions = false;
+  const Plan plan = *planProgram(p.task, straight);
   HeldObject held;
   for (const Stage& s : plan.stages) {
     if (s.name != stage) continue;
@@ -92,8 +96,8 @@ Problem problem(const char* text, const std::string& stage) {
     held.object = plan.gripper_timeline.heldAt(mid);
     held.X_TO = plan.gripper_timeline.graspAt(mid);
   }
-  const Cell cell{.table_z = p.task.table_z, .objects = p.task.objects, .obstacles = {}};
-  p.validity = std::make_unique<ArmValidity>(p.task.robot, cell, ToolGeometry{}, held);
+  p.validity =
+      std::make_unique<ArmValidity>(p.task.robot, cellOf(p.task), p.task.tool_geometry, held);
   return p;
 }
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # pickplace plan | simulate and routing (docs/routing.md): a joint move through a post is routed
 # around it (the summary and plan --json say so, simulate finds no link in the post), --no-avoid
-# keeps the straight move (simulate then sees the post hit), and a goal inside the post fails
+# keeps the straight move (plan then fails on the post, simulate sees it hit), and a goal inside the post fails
 # with exit code 1 naming it.
 source "$(dirname "$0")/lib.sh"
 cd "$WORK"
@@ -39,10 +39,12 @@ PY
 "$PICKPLACE" simulate post.yaml --json run.json >run.txt
 check "simulate: the routed plan runs without a violation" grep -q "the run completes" run.txt
 
-"$PICKPLACE" plan post.yaml --no-avoid --json straight.json >/dev/null
-check "plan --no-avoid: nothing routed" python3 -c "
+expect_fail "plan --no-avoid: the straight move fails the collision pass naming the post" \
+  "'post'" "$PICKPLACE" plan post.yaml --no-avoid --json straight.json
+check "plan --no-avoid --json: ok false, nothing routed" python3 -c "
 import json; d = json.load(open('straight.json'))
-assert not any('routed' in s for s in d['stages']), d['stages']"
+assert d['ok'] is False and d['error']['kind'] == 'collision', d['error']
+assert 'post' in d['error']['message'], d['error']"
 expect_fail "simulate --no-avoid: the straight move hits the post" "post" \
   "$PICKPLACE" simulate post.yaml --no-avoid
 

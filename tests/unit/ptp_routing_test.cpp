@@ -64,9 +64,35 @@ const Stage* stageNamed(const Plan& plan, const std::string& name) {
 }
 
 TEST(PtpRouting, TheStraightMoveThroughThePostCollides) {
-  const Plan plan = test::planOk(test::parse(postCell("planning: {avoid_collisions: false}\n")));
-  EXPECT_GT(deepestIntoPost(plan, plan.dt), 0.005);  // the cell is what the next tests need
-  for (const Stage& s : plan.stages) EXPECT_TRUE(s.routed_around.empty()) << s.name;
+  const TaskFile task = test::parse(postCell("planning: {avoid_collisions: false}\n"));
+  PlanOptions unchecked;
+  unchecked.check_collisions = false;
+  auto plan = planProgram(task, unchecked);
+  ASSERT_TRUE(plan) << plan.error().message;
+  EXPECT_GT(deepestIntoPost(*plan, plan->dt), 0.005);  // the cell is what the next tests need
+  for (const Stage& s : plan->stages) EXPECT_TRUE(s.routed_around.empty()) << s.name;
+  // Not routed, the planner's collision pass fails it naming the post.
+  auto checked = planProgram(task);
+  ASSERT_FALSE(checked);
+  EXPECT_EQ(checked.error().kind, ErrorKind::Collision);
+  EXPECT_NE(checked.error().message.find("'post'"), std::string::npos) << checked.error().message;
+}
+
+TEST(PtpRouting, AnObstacleOfTheTaskFileIsRoutedAroundAndThePlanPassesTheCollisionPass) {
+  // The post as a fixed obstacle of the task file (a box standing on the table).
+  std::string text = postCell();
+  text.replace(text.find("  - {name: post"), text.find("tasks:") - text.find("  - {name: post"),
+               "");
+  text.insert(text.find("tasks:"),
+              "obstacles:\n  - {name: post, box: [30, 30, 100], at: {xyz: [120, 120, -20]}}\n");
+  const Plan plan = test::planOk(test::parse(text));  // the collision pass checks it all
+  const Stage* above_place = stageNamed(plan, "above place");
+  ASSERT_NE(above_place, nullptr);
+  EXPECT_EQ(above_place->routed_around, std::vector<std::string>{"post"});
+  EXPECT_GT(plan.report.clearance.distance_m, 0);
+  for (const Stage& s : plan.stages) {
+    if (&s != above_place) EXPECT_TRUE(s.routed_around.empty()) << s.name;
+  }
 }
 
 TEST(PtpRouting, AColidingMoveIsRoutedAroundThePostFreeAtEverySampleAndBetween) {
