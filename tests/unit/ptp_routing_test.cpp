@@ -91,7 +91,9 @@ TEST(PtpRouting, AnObstacleOfTheTaskFileIsRoutedAroundAndThePlanPassesTheCollisi
   EXPECT_EQ(above_place->routed_around, std::vector<std::string>{"post"});
   EXPECT_GT(plan.report.clearance.distance_m, 0);
   for (const Stage& s : plan.stages) {
-    if (&s != above_place) EXPECT_TRUE(s.routed_around.empty()) << s.name;
+    if (&s != above_place) {
+      EXPECT_TRUE(s.routed_around.empty()) << s.name;
+    }
   }
 }
 
