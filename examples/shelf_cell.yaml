@@ -8,7 +8,7 @@ robot: seed6r
 units: {length: mm, angle: deg}
 table: {z: -20}
 poses:
-  in_front:    {xyz: [160, 0, 0], rpy: [0, 90, 0]}   # the held cube clear of the shelf
+  in_front:    {xyz: [140, 0, 0], rpy: [0, 90, 0]}   # the held cube clear of the shelf
   pick:        {xyz: [260, 0, 0], rpy: [0, 90, 0]}   # the cube's face towards the robot
   above_place: {xyz: [0, 170, 80], rpy: [180, 0, 90]}
   place:       {xyz: [0, 170, 20], rpy: [180, 0, 90]}

@@ -15,15 +15,19 @@ program:
   - movej: [0, 120, -90, 0, 0, 0]
   - movej: home
 YAML
-# The planner checks the links too (docs/collision.md): the same sentence, exit code 1.
+# The planner checks the links too (docs/collision.md): the same sentence, exit code 1
+# (--no-avoid: the straight move as written; routing would first look for a way around).
 expect_fail "plan refuses the folded program, naming the link, the table and the stage" \
   "link 2 \(j2\) hits the table \(penetration 10\.0 mm\) at t = [0-9.]+ s in stage '" \
+  "$PICKPLACE" plan folded.yaml --no-avoid
+check "plan exits 1 on a collision" \
+  bash -c '"$0" plan folded.yaml --no-avoid 2>/dev/null; test $? -eq 1' "$PICKPLACE"
+expect_code "with routing on, a goal in the table is refused naming the table and the stage" 1 \
+  "stage 'movej joints': the joint move to joints runs into the table .*the goal collides with the table" \
   "$PICKPLACE" plan folded.yaml
-check "plan exits 1 on a collision" bash -c '"$0" plan folded.yaml 2>/dev/null; test $? -eq 1' \
-  "$PICKPLACE"
 expect_fail "a link in the table fails the run, naming the link, the table and the stage" \
   "link 2 \(j2\) hits the table \(penetration 10\.0 mm\) at t = [0-9.]+ s in stage '" \
-  "$PICKPLACE" simulate folded.yaml --json folded.json
+  "$PICKPLACE" simulate folded.yaml --no-avoid --json folded.json
 check "the run's JSON has the link violation" python3 - <<'PY'
 import json
 d = json.load(open("folded.json"))
@@ -45,7 +49,8 @@ tasks:
     approach: 50
 YAML
 expect_fail "a link through an object fails the run, naming the link and the object" \
-  "link 3 \(j3\) hits object 'post' \(penetration [0-9.]+ mm\)" "$PICKPLACE" simulate post.yaml
+  "link 3 \(j3\) hits object 'post' \(penetration [0-9.]+ mm\)" "$PICKPLACE" simulate post.yaml \
+  --no-avoid
 
 "$PICKPLACE" simulate --json run.json >sim.txt
 check "the default program: no link collision, arm_clearance_m in the JSON and the summary" \

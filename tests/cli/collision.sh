@@ -38,9 +38,10 @@ tasks:
 YAML
 expect_fail "a plan through the post fails naming task, part, obstacle, depth, time and stage" \
   "task 1 \(pick cube\): [a-z0-9 ()'_]+ hits obstacle 'post' \(penetration [0-9.]+ mm\) at t = [0-9.]+ s in stage '[a-z ]+'" \
-  "$PICKPLACE" plan post.yaml
-check "its exit code is 1" bash -c '"$0" plan post.yaml 2>/dev/null; test $? -eq 1' "$PICKPLACE"
-"$PICKPLACE" plan post.yaml --json post.json 2>/dev/null || true
+  "$PICKPLACE" plan post.yaml --no-avoid
+check "its exit code is 1" bash -c '"$0" plan post.yaml --no-avoid 2>/dev/null; test $? -eq 1' \
+  "$PICKPLACE"
+"$PICKPLACE" plan post.yaml --no-avoid --json post.json 2>/dev/null || true
 check "the failure JSON names the collisions" python3 - <<'PY'
 import json
 d = json.load(open("post.json"))
@@ -50,7 +51,17 @@ assert c and all(set(x) >= {"stage", "part", "obstacle", "t_s", "depth_m"} for x
 assert any(x["obstacle"] == "post" and x["depth_m"] > 0.001 for x in c), c
 PY
 expect_fail "simulate reports the same contact with the same model and words" \
-  "hits obstacle 'post' \(penetration [0-9.]+ mm\)" "$PICKPLACE" simulate post.yaml
+  "hits obstacle 'post' \(penetration [0-9.]+ mm\)" "$PICKPLACE" simulate post.yaml --no-avoid
+# Routing on (the default): the same cell plans, the colliding joint move routed around the post.
+check "with routing the joint move goes around the post and the plan is clean" \
+  bash -c '"$0" plan post.yaml --json routed.json >/dev/null && python3 - <<PY
+import json
+d = json.load(open("routed.json"))
+assert d["collisions"] == [], d["collisions"]
+assert any("post" in s.get("routed", {}).get("around", []) for s in d["stages"]), d["stages"]
+PY' "$PICKPLACE"
+check "simulate of the routed cell reports no violation" \
+  bash -c '"$0" simulate post.yaml >/dev/null' "$PICKPLACE"
 
 # An STL mesh beside the task file, in the file's unit; far from the arm.
 cat >jig.stl <<'STL'

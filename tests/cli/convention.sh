@@ -58,9 +58,13 @@ for cmd in "ik --robot far_tool_robot.yaml --mm --deg --pose 170,0,0,180,0,0" "r
 done
 
 # --- plan and simulate take --robot (the file's tool stays) ---
-"$P" plan --robot ur5 --json plan_ur5.json >/dev/null
-check "plan --robot ur5 plans the default program with ur5" python3 -c '
-import json; d = json.load(open("plan_ur5.json")); assert d["ok"] is True and d["robot"] == "ur5", d'
+"$P" plan --robot ur5e --json plan_ur5e.json >/dev/null
+check "plan --robot ur5e plans the default program with ur5e" python3 -c '
+import json; d = json.load(open("plan_ur5e.json")); assert d["ok"] is True and d["robot"] == "ur5e", d'
+# The ur5 at the program's home (q = 0) has its wrist below the table top: the collision pass
+# says so instead of planning through it.
+expect_code "plan --robot ur5: the start in the table is refused, naming it" 1 \
+  "the start collides with the table" "$P" plan --robot ur5
 "$P" plan --json plan_default.json >/dev/null
 "$P" simulate --robot seed6r --json sim_seed6r.json >/dev/null
 "$P" simulate --json sim_default.json >/dev/null

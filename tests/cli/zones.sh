@@ -26,7 +26,7 @@ for a, b in zip(zones["stages"], zones["stages"][1:]):
 assert zones["stages"][-1]["zone_m"] == 0 and zones["stages"][-1]["blend"] is None
 assert abs(zones["stages"][-1]["end_s"] - zones["cycle_time_s"]) < 1e-12
 assert zones["cycle_time_s"] < stopped["cycle_time_s"], (zones["cycle_time_s"], stopped["cycle_time_s"])
-assert zones["warnings"] == [], zones["warnings"]
+assert not [w for w in zones["warnings"] if "zone" in w], zones["warnings"]  # none shrunk
 PY
 check "the text report shows the zones" grep -q "zone 10.0 mm: blended into the next stage" summary.txt
 

@@ -171,7 +171,10 @@ TEST(ZonePlan, TenMillimetreZonesRoundEveryIntermediatePoint) {
     EXPECT_NEAR(stage.zone_m, want ? 0.010 : 0.0, 1e-15)
         << stage.name << ": fine at grip, release, end";
   }
-  EXPECT_TRUE(blended.report.warnings.empty()) << blended.report.warnings.front();
+  // No zone shrunk or refused (the cycle's other warnings, as the stopped plan's, may stay).
+  for (const std::string& warning : blended.report.warnings) {
+    EXPECT_EQ(warning.find("zone"), std::string::npos) << warning;
+  }
   expectBlendedPlan(blended, stopped);
 }
 

@@ -248,6 +248,7 @@ tasks:
   - pick: cube
     place: {xyz: [0, 170, 0]}
     approach: 50
+planning: {avoid_collisions: false}  # the straight joint move, as it is, through the post
 )");
   std::vector<PlanCollision> collisions;
   PlanOptions options;
@@ -311,6 +312,7 @@ program:
     }
     if (sample_hit) continue;
     ++between;
+    task.planning.avoid_collisions = false;  // the straight move must fail, not be routed
     auto plan = planProgram(task);
     ASSERT_FALSE(plan) << "a plate at " << azimuth << " deg between two samples is missed";
     EXPECT_EQ(plan.error().kind, ErrorKind::Collision);
