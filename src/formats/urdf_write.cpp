@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "pickplace/core/rotation.hpp"
+#include "pickplace/core/text.hpp"
 #include "pickplace/formats/urdf_file.hpp"
 
 namespace pickplace {
@@ -22,29 +23,6 @@ std::string origin(const Pose& X) {
   const Vector3 p = X.translation();
   return fmt::format(R"(<origin xyz="{} {} {}" rpy="{} {} {}"/>)", number(p.x()), number(p.y()),
                      number(p.z()), number(rpy.roll), number(rpy.pitch), number(rpy.yaw));
-}
-
-std::string escapeXml(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 /// A cylinder from the frame's origin to `to` (both in the link's frame), as a visual.

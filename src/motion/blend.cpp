@@ -118,8 +118,11 @@ Result<Blend> planBlend(const RobotModel& model, const Segment& previous, const 
   const double half = std::min(
       {0.5 * previous.duration, previous.duration - previous.overlap, 0.5 * next.duration});
   const double horizon = std::min(previous.duration - previous.overlap, next.duration);
-  const double before = timeInside(model, previous, corner, request.radius, step, horizon, true);
-  const double after = timeInside(model, next, corner, request.radius, step, horizon, false);
+  // The overlap is sought a hair (1 ppm) inside the zone, so that the check of the superposed
+  // path against the zone itself does not hinge on the last bits of the FK (-O0 and -O2 differ).
+  const double inner = request.radius * (1 - 1e-6);
+  const double before = timeInside(model, previous, corner, inner, step, horizon, true);
+  const double after = timeInside(model, next, corner, inner, step, horizon, false);
   Blend blend;
   blend.zone_overlap = std::min(before, after);
   blend.overlap = std::max(0.0, std::min(blend.zone_overlap, half));

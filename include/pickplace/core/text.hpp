@@ -26,4 +26,7 @@ TextPosition textPosition(std::string_view text, std::size_t offset);
 /// control bytes and bytes that are not UTF-8 as \n, \t, \xNN; no quotes added.
 std::string quoteInput(std::string_view text, std::size_t max_chars = kMaxQuotedChars);
 
+/// Escapes &, <, >, " and ' for text nodes and attribute values.
+std::string escapeXml(std::string_view text);
+
 }  // namespace pickplace

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "pickplace/core/text.hpp"  // escapeXml
+
 namespace pickplace {
 
 struct SvgPoint {
@@ -17,9 +19,6 @@ struct SvgPoint {
 
 /// Attributes in the order given, e.g. {{"stroke", "#d62728"}, {"class", "axis-x"}}.
 using SvgAttrs = std::vector<std::pair<std::string, std::string>>;
-
-/// Escapes &, <, >, " and ' for text nodes and attribute values.
-std::string escapeXml(std::string_view text);
 
 /// A number as SVG writes it: fixed, `decimals` places, trailing zeros and "-0" removed.
 std::string svgNumber(double value, int decimals = 2);
