@@ -53,9 +53,9 @@ std::string label(const IkSolution& s) {
 }
 
 std::string solvedText(const IkSolver& solver, const Pose& X, const Solved& s, bool all, bool deg) {
-  std::string out = fmt::format("robot {} ({} solver: {}), TCP pose in the world:\n",
-                                quoteInput(solver.model().name()),
-                                s.result.diagnostics.analytic ? "analytic" : "numeric", solver.solverClass());
+  std::string out = fmt::format(
+      "robot {} ({} solver: {}), TCP pose in the world:\n", quoteInput(solver.model().name()),
+      s.result.diagnostics.analytic ? "analytic" : "numeric", solver.solverClass());
   out += formatPose(X);
   size_t inside = 0;
   for (const IkSolution& sol : s.result) inside += sol.within_limits ? 1 : 0;

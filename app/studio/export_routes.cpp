@@ -39,9 +39,9 @@ ApiResult<Response> exportRoute(const StudioConfig& config, const TaskSource& st
   }
   const std::string part = queryValue(query, "part", *format == ExportFormat::Krl ? "src" : "");
   if (*format == ExportFormat::Krl ? part != "src" && part != "dat" : !part.empty()) {
-    return apiFail(kBadRequest, fmt::format("part: '{}' is not a part of a {} export{}", part,
-                                            format_name,
-                                            *format == ExportFormat::Krl ? " (src or dat)" : ""));
+    return apiFail(kBadRequest,
+                   fmt::format("part: '{}' is not a part of a {} export{}", part, format_name,
+                               *format == ExportFormat::Krl ? " (src or dat)" : ""));
   }
   auto plan = planRequest(config, startup, body);
   if (!plan) return tl::unexpected(plan.error());
@@ -52,13 +52,11 @@ ApiResult<Response> exportRoute(const StudioConfig& config, const TaskSource& st
 
   const ExportedFile& file = exported->files[part == "dat" ? 1 : 0];
   Response response;
-  response.content_type = *format == ExportFormat::JointTrajectory
-                              ? "application/json"
-                              : "text/plain; charset=utf-8";
+  response.content_type =
+      *format == ExportFormat::JointTrajectory ? "application/json" : "text/plain; charset=utf-8";
   response.body = file.text;
-  response.headers["Content-Disposition"] =
-      fmt::format("attachment; filename=\"{}{}\"", safeFileName(options.program_name),
-                  file.extension);
+  response.headers["Content-Disposition"] = fmt::format(
+      "attachment; filename=\"{}{}\"", safeFileName(options.program_name), file.extension);
   response.headers["X-Pickplace-Convention"] = exported->convention_known ? "known" : "unknown";
   if (!exported->notes.empty()) {
     std::string note = exported->notes.front();

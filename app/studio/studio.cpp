@@ -235,11 +235,11 @@ Response Studio::Impl::api(const Request& request) const {
     const char* method;
   };
   static constexpr Route kRoutes[] = {
-      {"/api/health", "GET"},     {"/api/robot", "GET"},       {"/api/robots", "GET"},
-      {"/api/task", "GET"},       {"/api/fk", "POST"},         {"/api/ik", "POST"},
-      {"/api/jog", "POST"},       {"/api/plan", "POST"},       {"/api/plan/csv", "POST"},
-      {"/api/simulate", "POST"},  {"/api/task/yaml", "POST"},  {"/api/task/parse", "POST"},
-      {"/api/export", "POST"},    {"/api/robot/mesh", "GET"}};
+      {"/api/health", "GET"},    {"/api/robot", "GET"},      {"/api/robots", "GET"},
+      {"/api/task", "GET"},      {"/api/fk", "POST"},        {"/api/ik", "POST"},
+      {"/api/jog", "POST"},      {"/api/plan", "POST"},      {"/api/plan/csv", "POST"},
+      {"/api/simulate", "POST"}, {"/api/task/yaml", "POST"}, {"/api/task/parse", "POST"},
+      {"/api/export", "POST"},   {"/api/robot/mesh", "GET"}};
   const Route* route = nullptr;
   for (const Route& r : kRoutes) {
     if (path == r.path) route = &r;

@@ -253,7 +253,7 @@ struct ArmCollisionChecker::Impl {
     Pose X_WC;     ///< solids
     Vector3 half;  ///< solids: the box the bound sphere encloses
     bool primitive;
-    bool cylinder;  ///< a solid that is a cylinder (radius half.x, along its z)
+    bool cylinder;   ///< a solid that is a cylinder (radius half.x, along its z)
     int urdf_shape;  ///< index into link_shapes.shapes for a URDF collision shape, else -1
   };
   static constexpr size_t kMaxParts = 32;

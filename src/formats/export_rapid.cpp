@@ -51,16 +51,15 @@ std::string robTarget(const Pose& X, const JointVector& q) {
 std::string zoneName(const Instruction& ins, const std::string& data_name, std::string& data) {
   if (!(ins.zone_radius > 0)) return "fine";
   const double r = ins.zone_radius * 1e3;
-  data += fmt::format("  CONST zonedata {} := [FALSE, {}, {}, {}, {}, {}, {}];\n", data_name,
-                      fixed(r), fixed(1.5 * r), fixed(1.5 * r), fixed(0.15 * r), fixed(1.5 * r),
-                      fixed(0.15 * r));
+  data +=
+      fmt::format("  CONST zonedata {} := [FALSE, {}, {}, {}, {}, {}, {}];\n", data_name, fixed(r),
+                  fixed(1.5 * r), fixed(1.5 * r), fixed(0.15 * r), fixed(1.5 * r), fixed(0.15 * r));
   return data_name;
 }
 
 }  // namespace
 
-Result<ExportedProgram> writeRapid(const ControllerProgram& program,
-                                   const ExportOptions& options) {
+Result<ExportedProgram> writeRapid(const ControllerProgram& program, const ExportOptions& options) {
   PICKPLACE_TRY(const GripperOutputs io,
                 gripperOutputs(program.io, kFirstOutput, kLastOutput, "RAPID's do<n> signals"));
   const std::string module = sanitizedName(options.program_name, 32, "m");
@@ -97,15 +96,14 @@ Result<ExportedProgram> writeRapid(const ControllerProgram& program,
       }
       case InstructionKind::Lin: {
         data += fmt::format("  CONST robtarget p{} := {};\n", id, robTarget(ins.X_CT, ins.q));
-        data += fmt::format("  CONST speeddata v{} := [{}, {}, 5000, 1000];\n", id,
-                            fixed(ins.tcp_speed * 1e3, 6),
-                            fixed(ins.rotation_speed * kRadToDeg, 6));
+        data +=
+            fmt::format("  CONST speeddata v{} := [{}, {}, 5000, 1000];\n", id,
+                        fixed(ins.tcp_speed * 1e3, 6), fixed(ins.rotation_speed * kRadToDeg, 6));
         const std::string zone = zoneName(ins, "z" + id, data);
         if (ins.slowed) body += fmt::format("    ! {}\n", kSlowedLineNote);
         set_path_limit(fmt::format("PathAccLim TRUE \\AccMax:={}, TRUE \\DecelMax:={};\n",
                                    fixed(ins.tcp_acceleration, 6), fixed(ins.tcp_acceleration, 6)));
-        body +=
-            fmt::format("    MoveL p{}, v{}, {}, {} \\WObj:=wobj0;\n", id, id, zone, tool);
+        body += fmt::format("    MoveL p{}, v{}, {}, {} \\WObj:=wobj0;\n", id, id, zone, tool);
         break;
       }
       case InstructionKind::GripperClose:

@@ -14,8 +14,8 @@ constexpr int kLastOutput = 7;
 std::string pose(const Pose& X) {
   const Vector3 p = X.translation();
   const Vector3 r = rotationVector(X.linear());
-  return fmt::format("p[{}, {}, {}, {}, {}, {}]", fixed(p.x(), 9), fixed(p.y(), 9),
-                     fixed(p.z(), 9), fixed(r.x(), 9), fixed(r.y(), 9), fixed(r.z(), 9));
+  return fmt::format("p[{}, {}, {}, {}, {}, {}]", fixed(p.x(), 9), fixed(p.y(), 9), fixed(p.z(), 9),
+                     fixed(r.x(), 9), fixed(r.y(), 9), fixed(r.z(), 9));
 }
 
 std::string joints(const JointVector& q) {
@@ -33,9 +33,8 @@ std::string blend(const Instruction& ins) {
 
 Result<ExportedProgram> writeUrscript(const ControllerProgram& program,
                                       const ExportOptions& options) {
-  PICKPLACE_TRY(const GripperOutputs io,
-                gripperOutputs(program.io, kFirstOutput, kLastOutput,
-                               "URScript's set_digital_out"));
+  PICKPLACE_TRY(const GripperOutputs io, gripperOutputs(program.io, kFirstOutput, kLastOutput,
+                                                        "URScript's set_digital_out"));
   const std::string name = sanitizedName(options.program_name, 63, "p_");
   std::string out = fmt::format("def {}():\n", name);
   std::vector<std::string> header = program.header;
@@ -45,7 +44,8 @@ Result<ExportedProgram> writeUrscript(const ControllerProgram& program,
   header.emplace_back(
       "movej: a, v are the planned peak acceleration [rad/s^2] and speed [rad/s] of the joint "
       "that moves farthest (UR's leading axis)");
-  header.emplace_back("movel: a, v are the line's planned TCP acceleration [m/s^2] and speed [m/s]");
+  header.emplace_back(
+      "movel: a, v are the line's planned TCP acceleration [m/s^2] and speed [m/s]");
   header.push_back(gripperLine(io, [](int n) { return fmt::format("output {}", n); }));
   header.emplace_back("the task's tool: the TCP in the flange");
   out += commentBlock(header, "  # ");

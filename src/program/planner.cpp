@@ -17,8 +17,8 @@
 #include "program/message_format.hpp"
 #include "program/plan_blends.hpp"
 #include "program/plan_checks.hpp"
-#include "program/ptp_routing.hpp"
 #include "program/plausibility.hpp"
+#include "program/ptp_routing.hpp"
 
 namespace pickplace {
 namespace {

@@ -89,7 +89,8 @@ inline Pose poseFromRotationVector(const std::vector<double>& v) {
 inline Pose poseFromMmQuaternion(const std::vector<double>& p, const std::vector<double>& q) {
   Pose X = Pose::Identity();
   X.translation() = Vector3(p.at(0), p.at(1), p.at(2)) * 1e-3;
-  X.linear() = Eigen::Quaterniond(q.at(0), q.at(1), q.at(2), q.at(3)).normalized().toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(q.at(0), q.at(1), q.at(2), q.at(3)).normalized().toRotationMatrix();
   return X;
 }
 
@@ -142,8 +143,10 @@ inline std::string trim(const std::string& s) {
 
 inline ReadProgram readUrscript(const std::string& text) {
   using namespace readers;
-  static const std::regex movej(R"(^movej\(\[([^\]]*)\], a=([^,]+), v=([^,\)]+)(?:, r=([^\)]+))?\)$)");
-  static const std::regex movel(R"(^movel\(p\[([^\]]*)\], a=([^,]+), v=([^,\)]+)(?:, r=([^\)]+))?\)$)");
+  static const std::regex movej(
+      R"(^movej\(\[([^\]]*)\], a=([^,]+), v=([^,\)]+)(?:, r=([^\)]+))?\)$)");
+  static const std::regex movel(
+      R"(^movel\(p\[([^\]]*)\], a=([^,]+), v=([^,\)]+)(?:, r=([^\)]+))?\)$)");
   static const std::regex tcp(R"(^set_tcp\(p\[([^\]]*)\]\)$)");
   static const std::regex out(R"(^set_digital_out\((\d+), (True|False)\)$)");
   static const std::regex sleep(R"(^sleep\(([^\)]+)\)$)");
@@ -184,15 +187,18 @@ inline ReadProgram readUrscript(const std::string& text) {
 
 inline ReadProgram readRapid(const std::string& text) {
   using namespace readers;
-  static const std::regex jointtarget(R"(^CONST jointtarget (\w+) := \[\[([^\]]*)\], \[[^\]]*\]\];$)");
+  static const std::regex jointtarget(
+      R"(^CONST jointtarget (\w+) := \[\[([^\]]*)\], \[[^\]]*\]\];$)");
   static const std::regex robtarget(
       R"(^CONST robtarget (\w+) := \[\[([^\]]*)\], \[([^\]]*)\], \[([^\]]*)\], \[[^\]]*\]\];$)");
   static const std::regex speeddata(R"(^CONST speeddata (\w+) := \[([^\]]*)\];$)");
   static const std::regex zonedata(R"(^CONST zonedata (\w+) := \[FALSE, ([^\]]*)\];$)");
-  static const std::regex tooldata(R"(^PERS tooldata (\w+) := \[TRUE, \[\[([^\]]*)\], \[([^\]]*)\]\], .*\];$)");
+  static const std::regex tooldata(
+      R"(^PERS tooldata (\w+) := \[TRUE, \[\[([^\]]*)\], \[([^\]]*)\]\], .*\];$)");
   static const std::regex moveabsj(R"(^MoveAbsJ (\w+), (\w+)(?: \\T:=([^,]+))?, (\w+), (\w+);$)");
   static const std::regex movel(R"(^MoveL (\w+), (\w+), (\w+), (\w+) \\WObj:=wobj0;$)");
-  static const std::regex accel(R"(^PathAccLim TRUE \\AccMax:=([^,]+), TRUE \\DecelMax:=([^;]+);$)");
+  static const std::regex accel(
+      R"(^PathAccLim TRUE \\AccMax:=([^,]+), TRUE \\DecelMax:=([^;]+);$)");
   static const std::regex setdo(R"(^SetDO do(\d+), ([01]);$)");
   static const std::regex wait(R"(^WaitTime ([^;]+);$)");
   ReadProgram program;
@@ -306,7 +312,10 @@ inline ReadProgram readKrl(const std::string& src, const std::string& dat) {
         state[(var == "VEL_AXIS" ? "vel_axis" : "acc_axis") + m[2].str()] = number(value) / 100;
       } else if (var == "VEL" || var == "ACC") {
         const std::string sub = m[3];
-        const std::string key = (var == "VEL" ? "vel_" : "acc_") + std::string(sub == "CP" ? "cp" : sub == "ORI1" ? "ori1" : "ori2");
+        const std::string key =
+            (var == "VEL" ? "vel_" : "acc_") + std::string(sub == "CP"     ? "cp"
+                                                           : sub == "ORI1" ? "ori1"
+                                                                           : "ori2");
         state[key] = number(value) * (sub == "CP" ? 1.0 : kDeg);
       } else if (var == "APO") {
         state["cdis"] = number(value) * 1e-3;

@@ -17,7 +17,7 @@ namespace pickplace {
 /// and poses in the controller's base frame C with its flange frame E:
 ///   X_CE(q) = X_BC^-1 * X_BF(q) * X_FE   (B the model's base, F the last DH frame).
 struct ControllerConvention {
-  JointVector zero = JointVector::Zero();      ///< rad: the controller's angle at model q = 0
+  JointVector zero = JointVector::Zero();        ///< rad: the controller's angle at model q = 0
   std::array<int, kDof> sign{1, 1, 1, 1, 1, 1};  ///< +1 or -1
   Pose X_BC = Pose::Identity();  ///< the controller's base frame in the model's base frame
   Pose X_FE = Pose::Identity();  ///< the controller's flange (all-zero TCP) in the model's flange
