@@ -1,7 +1,8 @@
-# libFuzzer targets (clang only): the task-file and robot-file readers, the studio's request
+# libFuzzer targets (clang only): the task-file, robot-file and URDF readers, the studio's request
 # routes (Studio::handle), its HTTP head parser and the CLI's --batch lines. scripts/fuzz.sh builds and runs them; the
 # seeds are in fuzz/corpus/<target>/.
-set(PICKPLACE_FUZZ_TARGETS fuzz_task_file fuzz_robot_file fuzz_studio_request fuzz_http_head)
+set(PICKPLACE_FUZZ_TARGETS fuzz_task_file fuzz_robot_file fuzz_urdf fuzz_studio_request
+                            fuzz_http_head)
 foreach(target ${PICKPLACE_FUZZ_TARGETS})
   add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/${target}.cpp)
   target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/app)

@@ -16,7 +16,7 @@ fi
 cmake --build "$build" -j "${JOBS:-$(nproc)}" --target fuzz_targets
 mkdir -p "$build/artifacts"
 failed=()
-for target in fuzz_task_file fuzz_robot_file fuzz_studio_request fuzz_http_head fuzz_batch_line; do
+for target in fuzz_task_file fuzz_robot_file fuzz_urdf fuzz_studio_request fuzz_http_head fuzz_batch_line; do
   mkdir -p "$build/corpus/$target"
   echo "fuzz: $target for ${seconds} s"
   # allocator_may_return_null: a failed allocation throws bad_alloc, as it does outside ASan.

@@ -52,13 +52,25 @@ const RobotLoadOptions& urdfOptions() {
   return robotLoadOptions();
 }
 
+void printWarnings(const std::vector<std::string>& warnings) {
+  for (const std::string& warning : warnings)
+    std::cerr << "pickplace: warning: " << warning << "\n";
+}
+
+Result<TaskFile> loadTaskWarning(const std::string& path) {
+  if (path.empty()) return defaultTask();
+  std::vector<std::string> warnings;
+  auto task = loadTaskFile(path, &warnings);
+  printWarnings(warnings);
+  return task;
+}
+
 RobotModel loadRobotOrDie(const std::string& name_or_file) {
   std::vector<std::string> warnings;
   RobotLoadOptions options = robotLoadOptions();
   options.warnings = &warnings;
   auto model = loadRobot(name_or_file, options);
-  for (const std::string& warning : warnings)
-    std::cerr << "pickplace: warning: " << warning << "\n";
+  printWarnings(warnings);
   return orDie(std::move(model));
 }
 

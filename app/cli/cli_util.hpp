@@ -13,6 +13,7 @@
 #include "pickplace/core/types.hpp"
 #include "pickplace/formats/json.hpp"
 #include "pickplace/formats/robot_file.hpp"
+#include "pickplace/formats/task_file.hpp"
 #include "pickplace/robot/robot_model.hpp"
 
 namespace pickplace::cli {
@@ -39,6 +40,12 @@ void addRobotOption(CLI::App& command, std::string& robot);
 /// Adds --tip LINK and --mesh-path DIR (URDF robots; urdfOptions() holds them).
 void addUrdfOptions(CLI::App& command);
 const RobotLoadOptions& urdfOptions();
+/// Prints each warning of a reader on stderr ("pickplace: warning: ...").
+void printWarnings(const std::vector<std::string>& warnings);
+
+/// A task file (no path: the default program), its robot file's warnings on stderr.
+Result<TaskFile> loadTaskWarning(const std::string& path);
+
 /// The robot (built-in name or file, with --tip and --mesh-path); warnings go to stderr.
 RobotModel loadRobotOrDie(const std::string& name_or_file);
 

@@ -74,7 +74,7 @@ void addExportCommand(CLI::App& app) {
     for (const std::string& path : destination.paths) {
       if (path != "-") orDie(checkWritable(path));
     }
-    const TaskFile task = orDie(args->task.empty() ? defaultTask() : loadTaskFile(args->task));
+    const TaskFile task = orDie(loadTaskWarning(args->task));
     PlanOptions plan_options;
     plan_options.dt = args->dt;
     const Plan plan = orDie(planProgram(task, plan_options));

@@ -39,11 +39,18 @@ struct PlanArgs {
 };
 
 Result<TaskFile> loadTask(const PlanArgs& args) {
-  if (args.robot.empty()) return args.task.empty() ? defaultTask() : loadTaskFile(args.task);
+  if (args.robot.empty()) return loadTaskWarning(args.task);
   // --robot: the file's robot is replaced (its tool stays); no file it names is opened.
   TaskReadOptions options;
   const std::string robot = args.robot;
-  options.robot_lookup = [robot](const std::string&) { return loadRobot(robot); };
+  options.robot_lookup = [robot](const std::string&) {
+    std::vector<std::string> warnings;
+    RobotLoadOptions load;
+    load.warnings = &warnings;
+    auto model = loadRobot(robot, load);
+    printWarnings(warnings);
+    return model;
+  };
   if (args.task.empty()) return parseTaskYaml(defaultTaskYaml(), "<default program>", options);
   PICKPLACE_TRY(const std::string text, readTextFile(args.task));
   options.base_dir = std::filesystem::path(args.task).parent_path().string();

@@ -91,9 +91,10 @@ Result<TaskFile> parseTaskYaml(std::string_view text, const std::string& source,
   }
 }
 
-Result<TaskFile> loadTaskFile(const std::string& path) {
+Result<TaskFile> loadTaskFile(const std::string& path, std::vector<std::string>* warnings) {
   PICKPLACE_TRY(const std::string text, readTextFile(path));
   TaskReadOptions options;
+  options.warnings = warnings;
   options.base_dir = std::filesystem::path(path).parent_path().string();
   return parseTaskYaml(text, path, options);
 }

@@ -18,6 +18,7 @@ Result<RobotModel> readRobot(const Draft& draft, const YAML::Node& root) {
     PICKPLACE_TRY(name, ctx.string(node, "robot"));
   }
   RobotLoadOptions load;  // robot_tip: the tip link of a URDF robot (docs/urdf.md)
+  load.warnings = draft.options.warnings;
   if (const YAML::Node tip = root["robot_tip"]) {
     PICKPLACE_TRY(load.tip, ctx.string(tip, "robot_tip"));
     if (!namesUrdfFile(name)) {

@@ -111,6 +111,17 @@ import json, sys
 j = json.load(open(sys.argv[1]))
 assert j["ok"] is True and j["robot"] == "arm_fixed", (j.get("ok"), j.get("robot"))' "$WORK/plan.json"
 
+# The warnings of a task file's URDF reach stderr as they do for --robot (here: no side file).
+mkdir -p "$WORK/bare"
+cp "$DATA/arm_fixed.urdf" "$WORK/bare/"
+cp "$WORK/cell/task.yaml" "$WORK/bare/task.yaml"
+"$PICKPLACE" plan "$WORK/bare/task.yaml" >/dev/null 2>"$WORK/bare.err"
+check "a task file's URDF without side file: the default limits are warned" \
+  grep -q "warning: .*arm_fixed.urdf: .*no acceleration or jerk limit" "$WORK/bare.err"
+"$PICKPLACE" plan "$WORK/cell/task.yaml" >/dev/null 2>"$WORK/cell.err"
+check "with its side file: no warning about the limits" \
+  bash -c '! grep -q "acceleration" "$0"' "$WORK/cell.err"
+
 # robot_tip: a tree URDF in a task file, and the key refused for a robot that is no URDF.
 cp "$DATA/tree.urdf" "$WORK/cell/"
 sed -e 's/^robot: arm_fixed.urdf$/robot: tree.urdf/' "$WORK/cell/task.yaml" >"$WORK/cell/tree_notip.yaml"

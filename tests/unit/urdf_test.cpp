@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
@@ -53,11 +55,13 @@ RobotModel exportedAndReadBack(const RobotModel& dh) {
   return robot->model;
 }
 
-const char* const kBuiltins[] = {"seed6r", "puma560", "ur5"};
+/// Every built-in robot: the original three and the library of industrial arms.
+const std::vector<std::string> kBuiltins = builtinRobotNames();
 
 TEST(GeneralChain, DhModelsAsChainsGiveTheSameFkAndJacobian) {
   std::mt19937_64 rng(14);
-  for (const char* name : kBuiltins) {
+  ASSERT_GE(kBuiltins.size(), 11u);
+  for (const std::string& name : kBuiltins) {
     const RobotModel dh = test::robot(name);
     const RobotModel chain = *asGeneralChain(dh);
     ASSERT_TRUE(dh.hasDh());
@@ -83,7 +87,7 @@ TEST(GeneralChain, ClosedFormIsFoundFromTheChainGeometry) {
 
 TEST(UrdfExport, BuiltinRobotsReadBackWithTheSameFkAndLimits) {
   std::mt19937_64 rng(15);
-  for (const char* name : kBuiltins) {
+  for (const std::string& name : kBuiltins) {
     const RobotModel dh = test::robot(name);
     const RobotModel urdf = exportedAndReadBack(dh);
     ASSERT_FALSE(urdf.hasDh());
@@ -107,10 +111,14 @@ TEST(UrdfExport, BuiltinRobotsReadBackWithTheSameFkAndLimits) {
 
 TEST(UrdfExport, OpwArmsFromUrdfGetTheSameClosedFormSolutions) {
   std::mt19937_64 rng(16);
-  for (const char* name : {"seed6r", "puma560"}) {
+  int closed_form_arms = 0;
+  for (const std::string& name : kBuiltins) {
     const RobotModel dh = test::robot(name);
+    const IkSolver from_dh(dh);
+    if (!from_dh.isAnalytic()) continue;  // no closed form from the DH file either
+    ++closed_form_arms;
     const RobotModel urdf = exportedAndReadBack(dh);
-    const IkSolver from_dh(dh), from_urdf(urdf);
+    const IkSolver from_urdf(urdf);
     ASSERT_TRUE(from_urdf.isAnalytic()) << name << ": " << from_urdf.whyNotAnalytic();
     int compared = 0;
     for (int k = 0; k < test::caseCount(5000); ++k) {
@@ -129,6 +137,7 @@ TEST(UrdfExport, OpwArmsFromUrdfGetTheSameClosedFormSolutions) {
     }
     EXPECT_GT(compared, test::caseCount(5000) * 4) << name;  // most poses have 8
   }
+  EXPECT_EQ(closed_form_arms, 11);  // every built-in has a closed form (robot list: opw or ur)
 }
 
 TEST(UrdfExport, DhYamlOfAUrdfChainReproducesIt) {

@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "pickplace/core/error.hpp"
 #include "pickplace/program/planner.hpp"
@@ -19,14 +20,19 @@ struct TaskReadOptions {
   /// a robot file): the studio answers requests with it, so that no request makes it open a
   /// file. The error's message is the reason given after "robot: ".
   std::function<Result<RobotModel>(const std::string& name)> robot_lookup;
+  /// Where the robot file's reader puts what it chose for the file (a URDF's default
+  /// acceleration and jerk, meshes not found): the CLI prints them. Nowhere when null.
+  std::vector<std::string>* warnings = nullptr;
 };
 
 /// Parses task YAML or JSON text; `source` names it in messages.
 Result<TaskFile> parseTaskYaml(std::string_view text, const std::string& source,
                                const TaskReadOptions& options = {});
 
-/// Reads a task file from disk (robot files relative to the task file's folder).
-Result<TaskFile> loadTaskFile(const std::string& path);
+/// Reads a task file from disk (robot files relative to the task file's folder); the robot
+/// file's warnings go to `warnings` when given.
+Result<TaskFile> loadTaskFile(const std::string& path,
+                              std::vector<std::string>* warnings = nullptr);
 
 /// The built-in default program: the report's example. Pick a 20 mm cube at (170, 0, 0) mm and
 /// place it at (0, 170, 0) mm, tool pointing down, 50 mm approach, the TCP at the flange.
