@@ -36,8 +36,12 @@ ApiResult<ParsedTask> readTaskBody(const StudioConfig& config, const TaskSource&
 /// objects[i] and program[i]), else the task or program step the planner names; "" for none.
 std::string sectionOf(const ErrorLocation& location);
 
-/// The resolved scene of a task for drawing: objects (name, size [m], grasp frame matrix) and
-/// the table top [m] or null.
+/// The resolved scene of a task for drawing: objects (name, size [m], grasp frame matrix), the
+/// obstacles ({"name", "kind": "box"|"cylinder"|"sphere"|"mesh", "matrix": X_WO rows (a box's
+/// and a cylinder's bottom face centre, a sphere's centre, a mesh's origin; z up), "color" as
+/// written or null; box "size" [x, y, height]; cylinder "radius", "height"; sphere "radius";
+/// mesh "mesh" (its name as written), "vertices" [[x, y, z]] in X_WO and "triangles" [[i, j,
+/// k]]), all in m, and the table top [m] or null.
 nlohmann::json sceneJson(const TaskFile& task);
 
 }  // namespace pickplace::studio

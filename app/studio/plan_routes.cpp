@@ -1,6 +1,9 @@
 // POST /api/plan, /api/plan/csv, /api/simulate: a task body planned (and simulated) with the
 // library; the answers are the CLI's JSON (program/plan_json.hpp) plus what the browser draws.
+#include <algorithm>
 #include <chrono>
+#include <optional>
+#include <vector>
 
 #include "pickplace/formats/plan_json.hpp"
 #include "pickplace/program/planner.hpp"
@@ -47,21 +50,84 @@ struct Planned {
   Plan plan;
   double parse_ms = 0;
   double plan_ms = 0;
+  /// keep_colliding: the plan collided (this error); `plan` is the same plan without the
+  /// collision pass, its report's collisions and clearance those of the failed pass.
+  std::optional<Error> collision = std::nullopt;
+};
+
+struct PlanBodyOptions {
+  /// A plan that fails on a collision is planned again without the collision pass (the same
+  /// seeded routing, so the same path) and kept, for the page to play back and mark.
+  bool keep_colliding = false;
+  /// false: contacts are left to the simulator (as `pickplace simulate` does).
+  bool check_collisions = true;
 };
 
 ApiResult<Planned> planBody(const StudioConfig& config, const TaskSource& startup,
-                            const std::string& body) {
+                            const std::string& body, const PlanBodyOptions& how = {}) {
   const auto start = Clock::now();
   auto parsed = readTaskBody(config, startup, body);
   if (!parsed) return tl::unexpected(parsed.error());
   const double parse_ms = msSince(start);
   const auto plan_start = Clock::now();
-  auto plan = planProgram(*parsed->task);
-  if (!plan) return tl::unexpected(planError(*parsed->task, plan.error()));
-  return Planned{std::move(*parsed), std::move(*plan), parse_ms, msSince(plan_start)};
+  std::vector<PlanCollision> collisions;
+  PlanOptions options;
+  options.check_collisions = how.check_collisions;
+  options.collisions_out = &collisions;
+  auto plan = planProgram(*parsed->task, options);
+  std::optional<Error> collision;
+  if (!plan && how.keep_colliding && plan.error().kind == ErrorKind::Collision &&
+      !collisions.empty()) {
+    collision = plan.error();
+    options.check_collisions = false;
+    options.collisions_out = nullptr;
+    plan = planProgram(*parsed->task, options);
+    if (plan) {
+      plan->report.collisions = collisions;
+      // In contact: the clearance is 0, at the first contact found.
+      const PlanCollision& first =
+          *std::min_element(collisions.begin(), collisions.end(),
+                            [](const auto& a, const auto& b) { return a.first_t_s < b.first_t_s; });
+      plan->report.clearance = {0.0, first.part, first.obstacle, first.first_t_s, first.stage};
+    }
+  }
+  if (!plan) return tl::unexpected(planError(*parsed->task, collision ? *collision : plan.error()));
+  return Planned{std::move(*parsed), std::move(*plan), parse_ms, msSince(plan_start), collision};
 }
 
 }  // namespace
+
+nlohmann::json obstacleSceneJson(const Obstacle& o) {
+  nlohmann::json j = {
+      {"name", o.name},
+      {"kind", std::string(obstacleShapeName(o.shape))},
+      {"matrix", matrixJson(o.X_WO)},
+      {"color", o.color.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.color)}};
+  switch (o.shape) {
+    case Obstacle::Shape::Box:
+      j["size"] = vectorJson(o.size);
+      break;
+    case Obstacle::Shape::Cylinder:
+      j["radius"] = o.radius;
+      j["height"] = o.height;
+      break;
+    case Obstacle::Shape::Sphere:
+      j["radius"] = o.radius;
+      break;
+    case Obstacle::Shape::Mesh: {
+      // The triangles themselves (read at start-up): the page never asks for a file.
+      nlohmann::json vertices = nlohmann::json::array();
+      for (const Vector3& v : o.mesh.vertices) vertices.push_back({v.x(), v.y(), v.z()});
+      nlohmann::json triangles = nlohmann::json::array();
+      for (const auto& t : o.mesh.triangles) triangles.push_back({t[0], t[1], t[2]});
+      j["mesh"] = o.mesh_file;
+      j["vertices"] = std::move(vertices);
+      j["triangles"] = std::move(triangles);
+      break;
+    }
+  }
+  return j;
+}
 
 nlohmann::json sceneJson(const TaskFile& task) {
   nlohmann::json objects = nlohmann::json::array();
@@ -69,20 +135,31 @@ nlohmann::json sceneJson(const TaskFile& task) {
     objects.push_back(
         {{"name", o.name}, {"size", vectorJson(o.size)}, {"matrix", matrixJson(o.X_WG)}});
   }
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const Obstacle& o : task.obstacles) obstacles.push_back(obstacleSceneJson(o));
   return {{"objects", objects},
+          {"obstacles", obstacles},
           {"table_z", task.table_z ? nlohmann::json(*task.table_z) : nlohmann::json(nullptr)}};
 }
 
 ApiResult<std::string> planRoute(const StudioConfig& config, const TaskSource& startup,
                                  const std::string& body, const PlanAnswerOptions& options) {
-  auto planned = planBody(config, startup, body);
+  auto planned = planBody(config, startup, body, {.keep_colliding = true});
   if (!planned) return tl::unexpected(planned.error());
   const Plan& plan = planned->plan;
   PlanJsonOptions json_options;
   json_options.max_samples = options.max_samples;
   json_options.sample_decimals = options.decimals;
+  nlohmann::json collision = nullptr;
+  if (planned->collision) {
+    collision = {{"error", planned->collision->message},
+                 {"kind", std::string(errorKindName(planned->collision->kind))},
+                 {"location", errorLocationJson(planned->collision->location)}};
+  }
   const nlohmann::json extra = {{"scene", sceneJson(plan.task)},
                                 {"robot_model", robotJson(RobotEntry(plan.task.robot))},
+                                {"collides", planned->collision.has_value()},
+                                {"collision", collision},
                                 {"parse_time_ms", planned->parse_ms},
                                 {"planning_time_ms", planned->plan_ms}};
   return planToJsonText(plan, json_options, extra);
@@ -90,7 +167,8 @@ ApiResult<std::string> planRoute(const StudioConfig& config, const TaskSource& s
 
 ApiResult<nlohmann::json> simulateRoute(const StudioConfig& config, const TaskSource& startup,
                                         const std::string& body) {
-  auto planned = planBody(config, startup, body);
+  // As `pickplace simulate`: contacts are the simulator's violations, not a failed plan.
+  auto planned = planBody(config, startup, body, {.check_collisions = false});
   if (!planned) return tl::unexpected(planned.error());
   const auto start = Clock::now();
   const Run run = simulate(planned->plan);

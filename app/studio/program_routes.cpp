@@ -153,6 +153,17 @@ ApiResult<ParsedTask> readTaskBody(
                     "started with",
                     name, fmt::join(builtinRobotNames(), ", ")));
   };
+  // Meshes: only those of the start-up task, read at start-up (checkTask).
+  options.mesh_lookup = [&](const std::string& file) -> Result<TriangleMesh> {
+    if (auto it = startup.mesh_files.find(file); it != startup.mesh_files.end()) {
+      return *it->second;
+    }
+    return fail(fmt::format(
+        "'{}': the studio reads the mesh files the task it was started with names, at start-up "
+        "(and no other): start `pickplace serve` with a task that names it, or use a box, "
+        "cylinder or sphere",
+        file));
+  };
   auto task = parseTaskYaml(parsed.yaml, parsed.source, options);
   if (!task && robot_refused) return apiFail(kBadRequest, task.error().message);
   if (!task) {
@@ -250,9 +261,18 @@ std::optional<std::pair<std::string, std::string>> taskRobotFile(const TaskSourc
   return std::pair{name, path.string()};
 }
 
-Result<void> checkTask(const StudioConfig& config, const TaskSource& startup) {
+Result<void> checkTask(const StudioConfig& config, TaskSource& startup) {
   TaskReadOptions options;
-  options.base_dir = std::filesystem::path(startup.name).parent_path().string();
+  const std::filesystem::path base_dir = std::filesystem::path(startup.name).parent_path();
+  options.base_dir = base_dir.string();
+  // The meshes the file names, read here once, by the name as written (relative to its folder).
+  options.mesh_lookup = [&](const std::string& file) -> Result<TriangleMesh> {
+    std::filesystem::path path(file);
+    if (path.is_relative()) path = base_dir / path;
+    PICKPLACE_TRY(TriangleMesh mesh, readMeshFile(path.string()));
+    startup.mesh_files[file] = std::make_shared<const TriangleMesh>(mesh);
+    return mesh;
+  };
   auto task = parseTaskYaml(startup.text, startup.name, options);
   if (!task) return tl::unexpected(task.error());
   (void)config;

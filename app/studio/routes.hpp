@@ -33,6 +33,10 @@ struct TaskSource {
   /// The robot files a task body may name, read once at start-up (the start-up task's `robot:`
   /// and --robot), by the name given there: a request never makes the server open a file.
   std::map<std::string, std::shared_ptr<const RobotModel>> robot_files;
+  /// The mesh files of the start-up task's obstacles, read once at start-up (relative to its
+  /// folder), by the name written in `mesh:`, in the file's own numbers: a task body may name
+  /// these and no other (a request never makes the server open a file).
+  std::map<std::string, std::shared_ptr<const TriangleMesh>> mesh_files;
 };
 
 // kinematics_routes.cpp
@@ -95,7 +99,8 @@ ApiResult<Response> exportRoute(const StudioConfig& config, const TaskSource& st
                                 const std::string& body,
                                 const std::map<std::string, std::string>& query);
 
-/// Checks the start-up task; the error names the file, line and field.
-Result<void> checkTask(const StudioConfig& config, const TaskSource& startup);
+/// Checks the start-up task and reads the meshes its obstacles name into startup.mesh_files;
+/// the error names the file, line and field.
+Result<void> checkTask(const StudioConfig& config, TaskSource& startup);
 
 }  // namespace pickplace::studio

@@ -169,11 +169,11 @@ Result<Studio> Studio::create(const StudioConfig& config) {
     if (!in) return fail(fmt::format("{}: cannot open the task file", config.task_file));
     std::ostringstream text;
     text << in.rdbuf();
-    impl->task = TaskSource{text.str(), config.task_file, {}};
+    impl->task = TaskSource{text.str(), config.task_file, {}, {}};
     auto checked = checkTask(impl->config, impl->task);
     if (!checked) return tl::unexpected(checked.error());
   } else {
-    impl->task = TaskSource{"", "default", {}};
+    impl->task = TaskSource{"", "default", {}, {}};
   }
   // The robot files requests may name, read now (requests never open files).
   if (!isBuiltinName(config.robot)) {

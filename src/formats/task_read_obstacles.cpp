@@ -9,6 +9,7 @@
 #include <set>
 
 #include "formats/task_reader.hpp"
+#include "pickplace/formats/task_file.hpp"
 
 namespace pickplace::task_reader {
 namespace {
@@ -71,55 +72,30 @@ Result<std::string> shapeKey(const Draft& draft, const YAML::Node& node, const s
   return found;
 }
 
-/// An STL (or any mesh assimp reads) relative to the task file's folder, in the file's unit.
+/// An STL (or any mesh assimp reads) relative to the task file's folder (or looked up:
+/// TaskReadOptions::mesh_lookup), in the file's unit.
 Result<TriangleMesh> readMesh(const Draft& draft, const YAML::Node& node, const std::string& field,
                               const std::string& file) {
-  if (draft.options.robot_lookup) {
+  Result<TriangleMesh> mesh = tl::unexpected(Error{});
+  if (draft.options.mesh_lookup) {
+    mesh = draft.options.mesh_lookup(file);
+  } else if (draft.options.robot_lookup) {
     return draft.ctx.error(node, field,
                            "a mesh obstacle is read from a file, and this reader opens no files "
                            "(the studio): use a box, cylinder or sphere");
+  } else {
+    std::filesystem::path path(file);
+    if (path.is_relative() && !draft.options.base_dir.empty()) {
+      path = std::filesystem::path(draft.options.base_dir) / path;
+    }
+    mesh = readMeshFile(path.string());
   }
-  std::filesystem::path path(file);
-  if (path.is_relative() && !draft.options.base_dir.empty()) {
-    path = std::filesystem::path(draft.options.base_dir) / path;
-  }
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    auto refused = draft.ctx.error(node, field, fmt::format("no mesh file '{}'", path.string()));
-    refused.value().kind = ErrorKind::Io;
+  if (!mesh) {
+    auto refused = draft.ctx.error(node, field, mesh.error().message);
+    refused.value().kind = mesh.error().kind;
     return refused;
   }
-  Assimp::Importer importer;
-  const aiScene* scene =
-      importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
-  if (scene == nullptr || scene->mNumMeshes == 0) {
-    auto refused = draft.ctx.error(
-        node, field,
-        fmt::format("the mesh '{}' cannot be read: {}", path.string(),
-                    scene == nullptr ? importer.GetErrorString() : "it holds no mesh"));
-    refused.value().kind = ErrorKind::Io;
-    return refused;
-  }
-  TriangleMesh mesh;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* part = scene->mMeshes[m];
-    const int base = static_cast<int>(mesh.vertices.size());
-    for (unsigned v = 0; v < part->mNumVertices; ++v) {
-      const aiVector3D& p = part->mVertices[v];
-      mesh.vertices.emplace_back(Vector3(p.x, p.y, p.z) * draft.scale.length);
-    }
-    for (unsigned f = 0; f < part->mNumFaces; ++f) {
-      const aiFace& face = part->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines of a mesh are no solid
-      mesh.triangles.push_back({base + static_cast<int>(face.mIndices[0]),
-                                base + static_cast<int>(face.mIndices[1]),
-                                base + static_cast<int>(face.mIndices[2])});
-    }
-  }
-  if (mesh.triangles.empty()) {
-    return draft.ctx.error(node, field,
-                           fmt::format("the mesh '{}' has no triangles", path.string()));
-  }
+  for (Vector3& v : mesh->vertices) v *= draft.scale.length;
   return mesh;
 }
 
@@ -241,3 +217,42 @@ Result<ToolGeometry> readToolGeometry(const Draft& draft, const YAML::Node& node
 }
 
 }  // namespace pickplace::task_reader
+
+namespace pickplace {
+
+Result<TriangleMesh> readMeshFile(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    return fail(ErrorKind::Io, fmt::format("no mesh file '{}'", path));
+  }
+  Assimp::Importer importer;
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  if (scene == nullptr || scene->mNumMeshes == 0) {
+    return fail(ErrorKind::Io,
+                fmt::format("the mesh '{}' cannot be read: {}", path,
+                            scene == nullptr ? importer.GetErrorString() : "it holds no mesh"));
+  }
+  TriangleMesh mesh;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* part = scene->mMeshes[m];
+    const int base = static_cast<int>(mesh.vertices.size());
+    for (unsigned v = 0; v < part->mNumVertices; ++v) {
+      const aiVector3D& p = part->mVertices[v];
+      mesh.vertices.emplace_back(p.x, p.y, p.z);
+    }
+    for (unsigned f = 0; f < part->mNumFaces; ++f) {
+      const aiFace& face = part->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines of a mesh are no solid
+      mesh.triangles.push_back({base + static_cast<int>(face.mIndices[0]),
+                                base + static_cast<int>(face.mIndices[1]),
+                                base + static_cast<int>(face.mIndices[2])});
+    }
+  }
+  if (mesh.triangles.empty()) {
+    return fail(ErrorKind::BadInput, fmt::format("the mesh '{}' has no triangles", path));
+  }
+  return mesh;
+}
+
+}  // namespace pickplace

@@ -19,11 +19,18 @@ struct TaskReadOptions {
   /// a robot file): the studio answers requests with it, so that no request makes it open a
   /// file. The error's message is the reason given after "robot: ".
   std::function<Result<RobotModel>(const std::string& name)> robot_lookup;
+  /// When set, a mesh obstacle's file (`mesh:` as written) is looked up here instead of read:
+  /// the studio serves the meshes its start-up task names, read at start-up.
+  std::function<Result<TriangleMesh>(const std::string& file)> mesh_lookup;
 };
 
 /// Parses task YAML or JSON text; `source` names it in messages.
 Result<TaskFile> parseTaskYaml(std::string_view text, const std::string& source,
                                const TaskReadOptions& options = {});
+
+/// A mesh file as assimp reads it (an STL, ...): its triangles in the file's own numbers
+/// (unscaled). Io when it is missing or unreadable, BadInput when it has no triangles.
+Result<TriangleMesh> readMeshFile(const std::string& path);
 
 /// Reads a task file from disk (robot files relative to the task file's folder).
 Result<TaskFile> loadTaskFile(const std::string& path);
