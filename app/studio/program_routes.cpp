@@ -178,7 +178,7 @@ ApiResult<ParsedTask> readTaskBody(
 
 std::string sectionOf(const ErrorLocation& location) {
   // The field's first key when it is a list entry of one: "tasks[0].place.xyz" -> "tasks.0".
-  for (const std::string_view list : {"tasks", "objects", "program"}) {
+  for (const std::string_view list : {"tasks", "objects", "obstacles", "program"}) {
     const std::string_view field = location.field;
     if (!field.starts_with(list) || field.substr(list.size()).find('[') != 0) continue;
     const auto close = field.find(']', list.size());

@@ -265,6 +265,7 @@ json collisionsJson(const std::vector<PlanCollision>& collisions) {
                    {"obstacle", c.obstacle},
                    {"t_s", c.t_s},
                    {"first_t_s", c.first_t_s},
+                   {"last_t_s", c.last_t_s},
                    {"depth_m", c.depth_m}});
   }
   return out;

@@ -3,6 +3,7 @@
 // gripper timeline's held object and the objects where the timeline leaves them.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
 #include <tuple>
 
@@ -26,10 +27,11 @@ struct CollisionPass::State {
         {stage, hit.part.kind, hit.part.index, hit.body.kind, hit.body.index}, collisions.size());
     if (first) {
       collisions.push_back({stage, arm.partLabel(hit.part), arm.bodyName(hit.body),
-                            arm.bodyLabel(hit.body), t, t, hit.penetration});
+                            arm.bodyLabel(hit.body), t, t, hit.penetration, t});
       return;
     }
     PlanCollision& c = collisions[entry->second];
+    c.last_t_s = std::max(c.last_t_s, t);
     if (hit.penetration > c.depth_m) {
       c.depth_m = hit.penetration;
       c.t_s = t;

@@ -12,6 +12,7 @@ import { CartesianJog } from './cartesian_jog.js';
 import { Timeline } from './timeline.js';
 import { Targets } from './targets.js';
 import { ReachView } from './reach.js';
+import { ObstacleView } from './obstacles.js';
 import { $, $$, el, showBanner, clearBanner, setStatus, fmt } from './ui.js';
 
 window.studioStarted = true;
@@ -36,6 +37,7 @@ let playback;
 let timeline;
 let targets = null;
 let reach = null;
+let obstacles = null;
 
 /// The path, plots and timeline on screen belong to the last plan, not to the document as
 /// edited (its last edit did not plan): marked as stale until it plans again.
@@ -83,6 +85,8 @@ async function start() {
       setJoints(frame.q, { fromPlayback: true });
       scene?.setGripper(frame.gripperOpen, frame.gripperWidth);
       for (const o of frame.objects) scene?.setObjectPose(o.name, o.matrix, o.held);
+      scene?.setContacts(frame.contacts.parts);
+      obstacles?.setContacts(frame.contacts.obstacles);
       plots.setTime(frame.t);
       program.highlightStage(frame.stage);
       timeline.setStage(frame.stage);
@@ -99,6 +103,7 @@ async function start() {
         setJoints(plan.q[0] ?? plan.robot.home);
       }
       scene?.setScene(plan.tableZ, plan.objects);
+      obstacles?.set(plan.obstacles);
       scene?.setPath(plan.path);
       targets?.setPlan(plan);
       reach?.setSingularity(plan);
@@ -110,8 +115,9 @@ async function start() {
     },
     onStale: () => setStale(true),
     onRun: (run) => timeline.setRun(run),
-    onSceneOnly: (tableZ, objects) => {
+    onSceneOnly: (tableZ, objects, cell) => {
       scene?.setScene(tableZ, objects);
+      obstacles?.set(cell);
       targets?.labelObjects(objects);
     },
     getTcp: () => state.kin.tcp.clone(),
@@ -120,6 +126,7 @@ async function start() {
   });
   if (scene) targets = new Targets({ scene, document: program.document });
   if (scene) reach = new ReachView(scene);
+  if (scene) obstacles = new ObstacleView(scene);
   setJoints(robot.home);
   await program.init();
   setStatus('ready');
@@ -493,7 +500,10 @@ function bindViewTools() {
   for (const b of $$('button[data-view]'))
     b.addEventListener('click', () => scene?.setView(b.dataset.view));
   $('#show-frames').addEventListener('change', (e) => scene?.setFramesVisible(e.target.checked));
-  $('#show-labels').addEventListener('change', (e) => scene?.setLabelsVisible(e.target.checked));
+  $('#show-labels').addEventListener('change', (e) => {
+    scene?.setLabelsVisible(e.target.checked);
+    obstacles?.setLabelsVisible(e.target.checked);
+  });
   $('#show-path').addEventListener('change', (e) => scene?.setPathVisible(e.target.checked));
   $('#show-reach').addEventListener('change', () => updateReach());
   $('#show-target').addEventListener('change', (e) => {
@@ -547,6 +557,11 @@ window.studio = {
       }),
     );
   },
+  /// The obstacles as drawn: [{name, kind, color (hex), position [m], extent [m] (of its
+  /// geometry in its own frame), contact (red now), label (on the page)}].
+  obstacles: () => obstacles?.describe() ?? [],
+  /// The arm's parts drawn red now (the plan's collision part names).
+  contactParts: () => scene?.contactParts ?? [],
   /// An object's colour as drawn (hex, no '#'), for the browser test.
   objectColor: (name) => scene?.objectMeshes?.get(name)?.material.color.getHexString() ?? null,
   tcpPosition: () => {

@@ -15,6 +15,21 @@ export function sceneObjects(scene) {
   }));
 }
 
+/// The obstacles of the answer's scene (SI units) with their poses as matrices.
+export function sceneObstacles(scene) {
+  return (scene?.obstacles ?? []).map((o) => ({ ...o, matrix: matrixFromRows(o.matrix) }));
+}
+
+/// The plan's collisions ([{stage, part, obstacle, t_s, first_t_s, last_t_s, depth_m}]) with
+/// the span each is in contact [from, to] s.
+function collisionsOf(answer) {
+  return (answer.collisions ?? []).map((c) => ({
+    ...c,
+    from: c.first_t_s ?? c.t_s,
+    to: c.last_t_s ?? c.t_s,
+  }));
+}
+
 /// The plan answer of /api/plan, normalised for playback, plots and the view.
 export function normalizePlan(answer, robot) {
   const samples = answer.samples ?? {};
@@ -45,6 +60,10 @@ export function normalizePlan(answer, robot) {
     duration: answer.cycle_time_s,
     stages,
     objects: sceneObjects(scene),
+    obstacles: sceneObstacles(scene),
+    collisions: collisionsOf(answer),
+    collides: answer.collides === true,
+    collision: answer.collision ?? null,
     tableZ: scene.table_z,
     path,
     plotSeries,
@@ -139,6 +158,15 @@ export class PlanSummary {
     summary.dataset.cycleTime = String(plan.duration);
     delete summary.dataset.kind;
     summary.textContent = `cycle time ${fmt(plan.duration, 3)} s · ${plan.stages.length} stages · ${plan.t.length} samples`;
+    summary.dataset.collides = String(plan.collides);
+    if (plan.collides) {
+      // Planned straight through (planning.avoid_collisions: false, or no way around): shown
+      // to be played back and mended, not a valid cycle.
+      summary.className = 'bad';
+      summary.dataset.kind = 'collision';
+      summary.textContent = `collides: ${plan.collision?.error ?? 'the plan hits the cell'} · cycle time ${fmt(plan.duration, 3)} s`;
+    }
+    this.showCollisions(plan.collisions);
     this.list.textContent = '';
     for (const s of plan.stages) {
       const prefix = s.task >= 0 && multiTask ? `T${s.task + 1} ` : '';
@@ -153,9 +181,27 @@ export class PlanSummary {
     }
   }
 
+  /// The plan's collisions as a list under the summary (#collisions): a click jumps there.
+  showCollisions(collisions) {
+    const list = $('#collisions');
+    list.textContent = '';
+    list.hidden = collisions.length === 0;
+    for (const c of collisions) {
+      list.append(
+        el('li', {
+          class: 'bad',
+          dataset: { t: String(c.t_s), collision: c.obstacle },
+          text: `${fmt(c.t_s, 3)} s: ${c.part} hits ${c.obstacle} (${fmt(c.depth_m * 1000, 1)} mm deep, contact ${fmt(c.from, 3)}–${fmt(c.to, 3)} s)`,
+          onclick: () => this.seek(c.t_s),
+        }),
+      );
+    }
+  }
+
   /// The error answering the document at `revision` (place: error_place.js): the sentence under
   /// the summary, the expanded program's stages with the failing one marked.
   showError(place, revision) {
+    this.showCollisions([]);
     const summary = this.summary;
     summary.className = 'bad';
     summary.dataset.revision = String(revision);

@@ -134,7 +134,31 @@ export class Playback {
     }
     const size = this.plan.objects.find((o) => o.name === widthOf)?.size;
     const width = size ? size[1] : 0.03;
-    return { t, q, stage: stageIndex, gripperOpen: 1 - closed, gripperWidth: width, objects };
+    const contacts = this.contactsAt(t);
+    return {
+      t,
+      q,
+      stage: stageIndex,
+      gripperOpen: 1 - closed,
+      gripperWidth: width,
+      objects,
+      contacts,
+    };
+  }
+
+  /// The plan's collisions in contact at t (from the first to the last contact found, half a
+  /// sample either side so that a contact of one sample shows): {parts, obstacles} (Sets).
+  contactsAt(t) {
+    const parts = new Set();
+    const obstacles = new Set();
+    const n = this.plan.t.length;
+    const pad = n > 1 ? (0.5 * this.duration()) / (n - 1) : 0;
+    for (const c of this.plan.collisions ?? []) {
+      if (t < c.from - pad || t > c.to + pad) continue;
+      parts.add(c.part);
+      obstacles.add(c.obstacle);
+    }
+    return { parts, obstacles };
   }
 
   emit() {

@@ -3,7 +3,7 @@
 // (plan_summary.js, error_place.js), teach (teach.js), files in and out (task_files.js) and
 // simulate (simulation.js). This file only wires them together; main.js talks to it.
 import { errorPlace } from './error_place.js';
-import { PlanSummary, normalizePlan, sceneObjects } from './plan_summary.js';
+import { PlanSummary, normalizePlan, sceneObjects, sceneObstacles } from './plan_summary.js';
 import { Replanner } from './replanner.js';
 import { simulate } from './simulation.js';
 import { TaskDocument } from './task_document.js';
@@ -20,8 +20,8 @@ const REPLAN_DELAY_MS = 120;
 const PLAN_PATH = '/api/plan?max_samples=1000&decimals=6';
 
 export class Program {
-  /// onPlanned(plan): a plan of the document as it stands; onSceneOnly(tableZ, objects): the
-  /// scene of a document that did not plan; onStale(): the plan shown is no longer the
+  /// onPlanned(plan): a plan of the document as it stands; onSceneOnly(tableZ, objects,
+  /// obstacles): the scene of a document that did not plan; onStale(): the plan shown is no longer the
   /// document's (its edit did not plan); onRun(run): a simulated run; getTcp, getJoints: the
   /// arm as the page shows it; seek(t): playback to time t [s].
   constructor({ robot, onPlanned, onSceneOnly, onStale, onRun, getTcp, getJoints, seek }) {
@@ -100,10 +100,11 @@ export class Program {
   }
 
   showPlan(answer, revision) {
-    this.failed = null;
+    this.plan = normalizePlan(answer, this.robot);
+    // A plan that collides is shown (to play back and mend) but is no cycle to export.
+    this.failed = this.plan.collides ? (this.plan.collision?.error ?? 'the plan collides') : null;
     this.form.clearErrors();
     clearBanner();
-    this.plan = normalizePlan(answer, this.robot);
     this.summary.showPlan(this.plan, revision, this.document.list('tasks').length > 1);
     this.onPlanned(this.plan);
     setStatus(`planned in ${fmt(answer.planning_time_ms ?? NaN, 1)} ms`);
@@ -120,7 +121,7 @@ export class Program {
     this.form.showError(place);
     this.summary.showError(place, revision);
     const scene = error.body?.scene;
-    if (scene) this.onSceneOnly(scene.table_z, sceneObjects(scene));
+    if (scene) this.onSceneOnly(scene.table_z, sceneObjects(scene), sceneObstacles(scene));
     setStatus(error.status ? `error ${error.status}` : 'error');
   }
 

@@ -11,6 +11,12 @@ const Y = new THREE.Vector3(0, 1, 0);
 const LINK_COLOR = 0xf08c2b;
 const JOINT_COLOR = 0x3a4a5e;
 const OBJECT_COLORS = [0x2f9e44, 0x1c7ed6, 0xe8590c, 0x9c36b5, 0xf59f00, 0x0ca678];
+// A part of the arm in contact with the cell during playback.
+const CONTACT_MATERIAL = new THREE.MeshStandardMaterial({
+  color: 0xe03131,
+  emissive: 0x660000,
+  roughness: 0.5,
+});
 
 /// A cylinder between two points, reused as the arm moves.
 class Segment {
@@ -254,6 +260,38 @@ export class StudioScene {
     this.requestRender();
   }
 
+  /// The arm's parts in contact now (the plan's collision "part" names: "link 3 (j3)", "tool
+  /// 'finger'", "the held object 'cube'") drawn red, every other part in its own colour.
+  setContacts(parts) {
+    for (const [mesh, material] of this.contactDrawn ?? []) mesh.material = material;
+    this.contactDrawn = new Map();
+    this.contactParts = [...parts];
+    for (const part of parts) {
+      for (const mesh of this.partMeshes(part)) {
+        if (!this.contactDrawn.has(mesh)) this.contactDrawn.set(mesh, mesh.material);
+        mesh.material = CONTACT_MATERIAL;
+      }
+    }
+    this.requestRender();
+  }
+
+  /// The meshes that draw a collision part: link k the pieces of DH row k and its joint (link
+  /// 0 the pedestal), the tool its segment and the gripper, a held object its box.
+  partMeshes(part) {
+    const link = /^link (\d+)/.exec(part);
+    if (link && this.segments) {
+      const k = Number(link[1]);
+      if (k === 0) return [this.pedestal.mesh];
+      if (k > this.segments.length) return [this.toolSegment.mesh];
+      return [...this.segments[k - 1].map((s) => s.mesh), this.joints[k - 1].mesh];
+    }
+    if (part.startsWith('tool') && this.gripper)
+      return [this.toolSegment.mesh, ...this.gripper.children.filter((c) => c.isMesh)];
+    const held = /^the held object '(.*)'$/.exec(part);
+    const mesh = held && this.objectMeshes?.get(held[1]);
+    return mesh ? [mesh] : [];
+  }
+
   setFramesVisible(on) {
     this.frameGroup.visible = on;
     this.setLabelsVisible(this.showLabels);
@@ -267,6 +305,7 @@ export class StudioScene {
 
   /// Table top at z (or none), objects [{name, size:[x,y,z], matrix}] in the world.
   setScene(tableZ, objects) {
+    this.setContacts([]);
     this.objectGroup.clear();
     this.objectMeshes = new Map();
     let minX = -0.1,
@@ -327,7 +366,8 @@ export class StudioScene {
     if (!mesh) return;
     mesh.matrix.copy(matrix);
     mesh.matrixWorldNeedsUpdate = true;
-    mesh.material.emissive?.setHex(held ? 0x333300 : 0x000000);
+    if (mesh.material !== CONTACT_MATERIAL)
+      mesh.material.emissive?.setHex(held ? 0x333300 : 0x000000);
     this.requestRender();
   }
 

@@ -6,6 +6,21 @@
 // a stale one.
 
 export const STEP_KINDS = ['movej', 'movel', 'grip', 'release', 'wait'];
+/// An obstacle's shape keys (docs/task-file.md), one of them per obstacle.
+export const OBSTACLE_KINDS = ['box', 'cylinder', 'sphere', 'mesh'];
+/// The shape of each kind an obstacle becomes when the form switches it (the file's units).
+const OBSTACLE_SHAPES = {
+  box: () => [30, 30, 60],
+  cylinder: () => ({ radius: 15, height: 60 }),
+  sphere: () => ({ radius: 20 }),
+};
+
+/// The obstacle's shape key ('box' when it has none yet).
+export function obstacleKind(obstacle) {
+  return (
+    OBSTACLE_KINDS.find((k) => obstacle && typeof obstacle === 'object' && k in obstacle) ?? 'box'
+  );
+}
 
 /// A key path as an array: "tasks[0].place.xyz[1]" (the server's error fields) or
 /// "tasks.0.place.xyz.1" (the form's data-path) -> ['tasks', 0, 'place', 'xyz', 1].
@@ -172,6 +187,30 @@ export class TaskDocument {
       size: [20, 20, 20],
       at: { xyz: [150, -60 * n, 0], rpy: [180, 0, 0] },
     });
+  }
+
+  /// A new obstacle, a 30 x 30 x 60 box on the table (its z, else 0) behind the robot, away
+  /// from the default cycle, named obstacleN (N: the first number no obstacle uses).
+  addObstacle() {
+    const names = new Set(this.list('obstacles').map((o) => o.name));
+    let n = this.list('obstacles').length + 1;
+    while (names.has(`obstacle${n}`)) n++;
+    const z = Number.isFinite(this.data.table?.z) ? this.data.table.z : 0;
+    this.append('obstacles', {
+      name: `obstacle${n}`,
+      box: [30, 30, 60],
+      at: { xyz: [-200, -150, z] },
+    });
+  }
+
+  /// Obstacle i becomes a `kind` (box, cylinder, sphere) of the default size: its other shape
+  /// key goes, its name, `at` and colour stay.
+  setObstacleKind(i, kind) {
+    const obstacle = this.list('obstacles')[i];
+    if (!obstacle || !OBSTACLE_SHAPES[kind]) return;
+    for (const k of OBSTACLE_KINDS) delete obstacle[k];
+    obstacle[kind] = OBSTACLE_SHAPES[kind]();
+    this.changed(true);
   }
 
   addTask() {

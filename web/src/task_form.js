@@ -1,8 +1,15 @@
-// The form: the task document drawn as fieldsets (objects, tasks or the explicit program,
-// motion, robot/home/tool), each input bound to its key path (data-path="tasks.0.place.xyz.1").
+// The form: the task document drawn as fieldsets (objects, obstacles, tasks or the explicit
+// program, motion, robot/home/tool), each input bound to its key path (data-path="tasks.0.place.xyz.1").
 // An input edits the document; a change of the document's shape draws the form again. Errors
 // are shown at the field or the section they belong to (error_place.js says where).
-import { STEP_KINDS, pathKey, stepKind, targetMode } from './task_document.js';
+import {
+  OBSTACLE_KINDS,
+  STEP_KINDS,
+  obstacleKind,
+  pathKey,
+  stepKind,
+  targetMode,
+} from './task_document.js';
 import { renderRest } from './task_form_rest.js';
 import { $, $$, el } from './ui.js';
 
@@ -66,6 +73,15 @@ export class TaskForm {
       ),
     );
 
+    doc.list('obstacles').forEach((o, i) => form.append(this.obstacleFieldset(o, i)));
+    form.append(
+      el(
+        'div',
+        { class: 'row' },
+        button('add obstacle', () => doc.addObstacle(), { id: 'add-obstacle' }),
+      ),
+    );
+
     const tasks = doc.list('tasks');
     const names = objects.map((o) => o.name);
     tasks.forEach((t, i) => form.append(this.taskFieldset(t, i, names)));
@@ -103,6 +119,54 @@ export class TaskForm {
     );
     form.append(general);
     renderRest(this);
+  }
+
+  /// An obstacle (docs/task-file.md): its name, shape and size, where it stands (`at`: a box's
+  /// and a cylinder's bottom face centre, a sphere's centre, a mesh's origin; rpy [0, 0, 0] when
+  /// not given) and its colour.
+  obstacleFieldset(obstacle, i) {
+    const doc = this.document;
+    const { length, angle } = doc.units();
+    const section = `obstacles.${i}`;
+    const base = ['obstacles', i];
+    const kind = obstacleKind(obstacle);
+    const fs = sectionFieldset(section, `obstacle ${obstacle.name ?? i + 1}`);
+    fs.classList.add('obstacle');
+    fs.dataset.obstacle = String(i);
+    const kinds = OBSTACLE_KINDS.filter((k) => k !== 'mesh' || kind === 'mesh');
+    const shape = el(
+      'select',
+      { dataset: { obstacleKind: String(i) } },
+      ...kinds.map((k) => el('option', { value: k, selected: k === kind, text: k })),
+    );
+    shape.addEventListener('change', () => doc.setObstacleKind(i, shape.value));
+    fs.append(this.textField('name', [...base, 'name']), field('shape', shape));
+    if (kind === 'box') {
+      fs.append(this.vectorField(`box x, y, height [${length}]`, [...base, 'box'], [30, 30, 60]));
+    } else if (kind === 'cylinder') {
+      fs.append(
+        this.numberField(`radius [${length}]`, [...base, 'cylinder', 'radius'], 15),
+        this.numberField(`height [${length}]`, [...base, 'cylinder', 'height'], 60),
+      );
+    } else if (kind === 'sphere') {
+      fs.append(this.numberField(`radius [${length}]`, [...base, 'sphere', 'radius'], 20));
+    } else if (kind === 'mesh') {
+      fs.append(this.textField('mesh file', [...base, 'mesh']));
+    }
+    fs.append(
+      this.vectorField(`at xyz [${length}]`, [...base, 'at', 'xyz'], [0, 0, 0]),
+      this.vectorField(`at rpy [${angle}]`, [...base, 'at', 'rpy'], [0, 0, 0]),
+      this.textField('color', [...base, 'color'], { optional: true, placeholder: 'by name' }),
+      el(
+        'div',
+        { class: 'row' },
+        button('remove obstacle', () => doc.remove('obstacles', i), {
+          dataset: { removeObstacle: String(i) },
+        }),
+      ),
+      errorBox(section),
+    );
+    return fs;
   }
 
   taskFieldset(task, i, objectNames) {

@@ -8,7 +8,7 @@ import { pathKey } from './task_document.js';
 import { $$, el } from './ui.js';
 
 /// Items whose own fieldset (data-section "objects.0" ...) takes their remaining values.
-const LISTS = ['objects', 'tasks', 'program'];
+const LISTS = ['objects', 'obstacles', 'tasks', 'program'];
 
 /// The leaves of `value` below `path`: [path, value] of every number, text, boolean and vector
 /// of numbers (a vector is one leaf).

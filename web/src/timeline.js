@@ -1,8 +1,9 @@
 // The timeline under the playback slider: the plan's stages as coloured bands with their
-// names, and marks for the gripper's events (the plan), the point of least manipulability, and
-// the simulation's warnings and violations; a click on a band or a mark seeks there. The
+// names, and marks for the gripper's events (the plan), the point of least manipulability, the
+// plan's collisions, and the simulation's warnings and violations; a click on a band or a mark seeks there. The
 // current stage's name is shown over the 3D view (#stage-name).
-// Marks: button.mark[data-kind=gripper|singularity|warning|violation][data-t] (t in s).
+// Marks: button.mark[data-kind=gripper|singularity|collision|warning|violation][data-t] (t in
+// s); collision: the plan's collisions at their deepest point.
 import { $, el, fmt } from './ui.js';
 
 // Stage kinds' colours (a band of every other stage a shade lighter, so neighbours differ).
@@ -51,6 +52,12 @@ export class Timeline {
         kind: 'singularity',
         t: a.min_manipulability_t,
         text: `least manipulability ${a.min_manipulability.toExponential(2)} m³ at ${fmt(a.min_manipulability_t, 3)} s`,
+      });
+    for (const c of plan.collisions ?? [])
+      marks.push({
+        kind: 'collision',
+        t: c.t_s,
+        text: `collision ${fmt(c.t_s, 3)} s: ${c.part} hits ${c.obstacle} (${fmt(c.depth_m * 1000, 1)} mm)`,
       });
     for (const e of this.run?.events ?? []) {
       if (e.event !== 'warning' && e.event !== 'violation') continue;

@@ -4,8 +4,9 @@
 // the view and the TCP readout (against `pickplace fk`), editing a place pose replans and the
 // cycle time changes, playback reaches the end with the object carried, the exported CSV equals
 // `pickplace plan --csv` of the saved YAML, the explicit program form edited step by step, errors
-// at their field, section and stage (the server's answer and the error contract), and that a
-// slow answer to an older document never replaces the answer to a newer one.
+// at their field, section and stage (the server's answer and the error contract), that a
+// slow answer to an older document never replaces the answer to a newer one, the pendant
+// (browser_pendant.mjs) and the cell's obstacles and collisions (browser_cell.mjs).
 // Screenshots go to ARTIFACT_DIR. No timing checks, no fixed sleeps: every wait is for a
 // condition (the page's answer to the edit the test made: window.studio.program.revision and
 // answeredRevision), with a generous bound that names what it waited for when it expires.
@@ -15,6 +16,7 @@ import { mkdtempSync, mkdirSync, readFileSync, writeFileSync, rmSync } from 'nod
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pendantChecks } from './browser_pendant.mjs';
+import { cellChecks } from './browser_cell.mjs';
 
 const [url, artifacts, pickplace] = process.argv.slice(2);
 if (!url || !artifacts || !pickplace) {
@@ -866,6 +868,10 @@ try {
     pickplace,
     setExpectHttpErrors: (on) => (expectHttpErrors = on),
   });
+
+  // 11. The cell: obstacles drawn and edited in the form, collisions on the timeline
+  // (browser_cell.mjs).
+  await cellChecks({ page, check, waitFor, edit, shot });
 
   check('no console errors', consoleErrors.length === 0, consoleErrors.join(' | '));
 } catch (e) {

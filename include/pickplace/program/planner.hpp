@@ -60,6 +60,7 @@ struct PlanCollision {
   double t_s = 0;        ///< s, where it is deepest
   double first_t_s = 0;  ///< s, the first contact found
   double depth_m = 0;    ///< m, the penetration
+  double last_t_s = 0;   ///< s, the last contact found (the studio draws the part red till then)
 };
 
 /// The closest approach of the arm (links, tool) to the cell and of the held object to the

@@ -1,7 +1,14 @@
 // The task document without a browser: key paths, revisions, normalisation.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { TaskDocument, parsePath, pathKey, stepKind, targetMode } from '../../src/task_document.js';
+import {
+  TaskDocument,
+  obstacleKind,
+  parsePath,
+  pathKey,
+  stepKind,
+  targetMode,
+} from '../../src/task_document.js';
 
 test('key paths: the server error field form and the form data-path form', () => {
   assert.deepEqual(parsePath('tasks[0].place.xyz[1]'), ['tasks', 0, 'place', 'xyz', 1]);
@@ -104,4 +111,31 @@ test('a document read from a file is sent as the edit envelope of that file', ()
     task: { robot: 'seed6r', home: [0, 0, 0, 0, 0, 0] },
     original: { yaml, source: 'my.yaml' },
   });
+});
+
+test('obstacles: added on the table with a name of their own, switched from shape to shape', () => {
+  const { doc, log } = documentWithLog({
+    table: { z: -20 },
+    obstacles: [{ name: 'obstacle2', box: [30, 30, 60], at: { xyz: [120, 120, -20] } }],
+  });
+  doc.addObstacle();
+  const added = doc.list('obstacles')[1];
+  assert.equal(added.name, 'obstacle3'); // obstacle2 is taken
+  assert.deepEqual(added.box, [30, 30, 60]);
+  assert.equal(added.at.xyz[2], -20); // on the table top
+  assert.equal(obstacleKind(added), 'box');
+  doc.setObstacleKind(1, 'cylinder');
+  assert.deepEqual(doc.list('obstacles')[1], {
+    name: 'obstacle3',
+    at: added.at,
+    cylinder: { radius: 15, height: 60 },
+  });
+  assert.equal(obstacleKind(doc.list('obstacles')[1]), 'cylinder');
+  doc.setObstacleKind(1, 'sphere');
+  assert.equal(obstacleKind(doc.list('obstacles')[1]), 'sphere');
+  assert.equal('cylinder' in doc.list('obstacles')[1], false);
+  doc.setObstacleKind(1, 'teapot'); // no such shape: nothing changes
+  assert.equal(obstacleKind(doc.list('obstacles')[1]), 'sphere');
+  assert.equal(log.filter((c) => c.structural).length, 4); // replace, add, two switches
+  assert.equal(obstacleKind({ name: 'jig', mesh: 'jig.stl' }), 'mesh');
 });
