@@ -49,6 +49,8 @@ assert d["ok"] is False and d["error"]["kind"] == "collision", d
 c = d["collisions"]
 assert c and all(set(x) >= {"stage", "part", "obstacle", "t_s", "depth_m"} for x in c), c
 assert any(x["obstacle"] == "post" and x["depth_m"] > 0.001 for x in c), c
+# Each contact spans first_t_s .. last_t_s, its deepest point t_s inside.
+assert all(x["first_t_s"] <= x["t_s"] <= x["last_t_s"] for x in c), c
 PY
 expect_fail "simulate reports the same contact with the same model and words" \
   "hits obstacle 'post' \(penetration [0-9.]+ mm\)" "$PICKPLACE" simulate post.yaml --no-avoid

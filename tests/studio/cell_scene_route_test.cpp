@@ -106,6 +106,17 @@ tasks: [{pick: cube, place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}, approach: 50}]
   EXPECT_NEAR(obstacles[1]["matrix"][1][0].get<double>(), 1.0, 1e-12);
 }
 
+TEST(CellSceneRoute, ObstacleErrorBelongsToItsBoxInTheForm) {
+  std::string task = readText(kSource / "examples/post_cell.yaml");
+  const std::string box = "box: [30, 30, 60]";
+  task.replace(task.find(box), box.size(), "box: [30, -5, 60]");
+  const Response r = post(test::defaultStudio(), "/api/plan", task);
+  ASSERT_EQ(r.status, 422) << r.body.substr(0, 300);
+  const json j = json::parse(r.body);
+  EXPECT_EQ(j["section"], "obstacles.0") << j;
+  EXPECT_EQ(j["location"]["field"], "obstacles[0].box[1]") << j;
+}
+
 TEST(CellSceneRoute, CollidingPlanIsAnsweredWithItsPathAndContacts) {
   const std::string task = tallPostCell() + "planning: {avoid_collisions: false}\n";
   const Response r = post(test::defaultStudio(), "/api/plan", task);
@@ -123,6 +134,8 @@ TEST(CellSceneRoute, CollidingPlanIsAnsweredWithItsPathAndContacts) {
     EXPECT_GE(c["t_s"].get<double>(), 0);
     EXPECT_LE(c["t_s"].get<double>(), j["cycle_time_s"].get<double>());
     EXPECT_GT(c["depth_m"].get<double>(), 0);
+    EXPECT_LE(c["first_t_s"].get<double>(), c["t_s"].get<double>());
+    EXPECT_LE(c["t_s"].get<double>(), c["last_t_s"].get<double>());
   }
   EXPECT_TRUE(post_hit) << j["collisions"];
   EXPECT_EQ(j["clearance_m"], 0.0);
