@@ -203,6 +203,11 @@ function setJoints(q, { fromPlayback = false } = {}) {
   state.q = q.slice();
   state.kin = linkFrames(state.robot, state.q);
   scene?.setArm(state.kin);
+  // Red marks a contact of the plan at the playback time: the arm moved by hand has none.
+  if (!fromPlayback) {
+    scene?.setContacts([]);
+    obstacles?.setContacts(new Set());
+  }
   state.robot.joints.forEach((j, i) => {
     const deg = state.q[i] * DEG;
     const slider = $(`input[data-joint="${i + 1}"]`);
