@@ -111,6 +111,10 @@ tasks:
 YAML
 check "an STL obstacle plans and is in the JSON" bash -c '"$0" plan mesh.yaml --json m.json >/dev/null &&
   python3 -c "import json; o = json.load(open(\"m.json\"))[\"obstacles\"][0]; assert o[\"shape\"] == \"mesh\" and o[\"triangles\"] == 4, o"' "$PICKPLACE"
+check "with --robot the STL obstacle is read as well (beside the task file)" bash -c \
+  'cd / && "$0" plan "$1/mesh.yaml" --robot seed6r --json "$1/mr.json" >/dev/null &&
+  python3 -c "import json; o = json.load(open(\"$1/mr.json\"))[\"obstacles\"][0]; assert o[\"triangles\"] == 4, o"' \
+  "$PICKPLACE" "$PWD"
 sed 's/jig.stl/missing.stl/' mesh.yaml >missing.yaml
 expect_fail "a missing mesh is refused with its line and path" \
   "missing.yaml:6:[0-9]+: obstacles\[0\]\.mesh: no mesh file '.*missing.stl'" \

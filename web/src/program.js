@@ -52,7 +52,11 @@ export class Program {
       onFailed: (error, revision) => this.showError(error, revision),
     });
     document.onChange(({ replaced }) => {
-      if (replaced) $('#program-source').textContent = `task: ${document.source}`;
+      if (!replaced) return;
+      $('#program-source').textContent = `task: ${document.source}`;
+      // The last run was of another task.
+      $('#run-summary').textContent = '';
+      $('#run-summary').className = '';
     });
 
     $('#load-yaml').addEventListener('click', () => $('#file').click());
