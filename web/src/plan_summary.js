@@ -159,6 +159,13 @@ export class PlanSummary {
     delete summary.dataset.kind;
     summary.textContent = `cycle time ${fmt(plan.duration, 3)} s · ${plan.stages.length} stages · ${plan.t.length} samples`;
     summary.dataset.collides = String(plan.collides);
+    // The closest approach of the arm, the tool and the held object to the cell (null: nothing
+    // came within reach of the check).
+    const clearance = plan.answer.clearance_m;
+    const at = plan.answer.clearance_at;
+    summary.dataset.clearance = Number.isFinite(clearance) ? String(clearance) : '';
+    if (Number.isFinite(clearance) && at && !plan.collides)
+      summary.textContent += ` · clearance ${fmt(clearance * 1000, 1)} mm (${at.part} to ${at.obstacle} at ${fmt(at.t_s, 3)} s)`;
     if (plan.collides) {
       // Planned straight through (planning.avoid_collisions: false, or no way around): shown
       // to be played back and mended, not a valid cycle.

@@ -30,6 +30,18 @@ export async function cellChecks({ page, check, waitFor, edit, shot }) {
       /^[0-9a-f]{6}$/.test(post.color),
     JSON.stringify(drawn),
   );
+  const summary = await page.$eval('#plan-summary', (e) => ({
+    clearance: Number(e.dataset.clearance),
+    text: e.textContent,
+  }));
+  const answer = await page.evaluate(() => window.studio.program.plan.answer.clearance_m);
+  check(
+    "the summary gives the plan's clearance in mm",
+    summary.clearance === answer &&
+      answer > 0 &&
+      summary.text.includes(`clearance ${(answer * 1000).toFixed(1)} mm`),
+    summary.text,
+  );
   const labelText = await page.$$eval('.obstacle-label', (ls) => ls.map((l) => l.textContent));
   check('its label names it', labelText.join() === 'post', labelText.join());
   check(
