@@ -109,6 +109,18 @@ export class TaskForm {
       errorBox('motion'),
     );
     form.append(motion);
+    // Collision-free paths (docs/routing.md): the file's planning section, its defaults shown.
+    const planning = sectionFieldset('planning', 'planning around obstacles');
+    planning.append(
+      this.booleanField('route around obstacles', ['planning', 'avoid_collisions'], true),
+      this.numberField(`clearance [${length}]`, ['planning', 'clearance'], 0, 1, {
+        optional: true,
+      }),
+      this.numberField('seed', ['planning', 'seed'], 1, 1, { optional: true }),
+      this.numberField('time limit [s]', ['planning', 'time_limit'], 1, 0.1, { optional: true }),
+      errorBox('planning'),
+    );
+    form.append(planning);
     const general = sectionFieldset('general', 'robot, home, tool');
     general.append(
       field('robot', el('span', { text: String(doc.data.robot ?? this.robot().name) })),
@@ -407,6 +419,20 @@ export class TaskForm {
     if (!options.includes(value) && value !== undefined)
       select.prepend(el('option', { value, selected: true, text: value }));
     this.bindInput(select, path, (v) => v);
+    return field(label, select);
+  }
+
+  /// true / false, `fallback` shown when the file does not say.
+  booleanField(label, path, fallback) {
+    const value = this.document.get(path) ?? fallback;
+    const select = el(
+      'select',
+      {},
+      ...[true, false].map((b) =>
+        el('option', { value: String(b), selected: b === value, text: String(b) }),
+      ),
+    );
+    this.bindInput(select, path, (v) => v === 'true');
     return field(label, select);
   }
 

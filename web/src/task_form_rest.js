@@ -68,16 +68,6 @@ export function renderRest(form) {
 function fieldOf(form, label, path, value) {
   if (Array.isArray(value)) return form.vectorField(label, path, value.slice());
   if (typeof value === 'number') return form.numberField(label, path, value);
-  if (typeof value === 'boolean') {
-    const select = el(
-      'select',
-      {},
-      ...[true, false].map((b) =>
-        el('option', { value: String(b), selected: b === value, text: String(b) }),
-      ),
-    );
-    form.bindInput(select, path, (v) => v === 'true');
-    return el('div', { class: 'field' }, el('label', { text: label }), select);
-  }
+  if (typeof value === 'boolean') return form.booleanField(label, path, value);
   return form.textField(label, path);
 }

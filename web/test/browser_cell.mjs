@@ -97,16 +97,13 @@ export async function cellChecks({ page, check, waitFor, edit, shot }) {
   check('a removed obstacle is gone', names === 'post', names);
 
   // A colliding cell: the straight move through the tall post.
+  check(
+    'the form has the planning box, routing on by default',
+    (await page.inputValue('select[data-path="planning.avoid_collisions"]')) === 'true',
+  );
   await edit(
-    'planning.avoid_collisions: false',
-    () =>
-      page.evaluate(() =>
-        window.studio.program.document.set(
-          ['planning'],
-          { avoid_collisions: false },
-          { structural: true },
-        ),
-      ),
+    'route around obstacles: false (planning.avoid_collisions)',
+    () => page.selectOption('select[data-path="planning.avoid_collisions"]', 'false'),
     { error: true },
   );
   const collides = await page.evaluate(() => ({
@@ -168,14 +165,8 @@ export async function cellChecks({ page, check, waitFor, edit, shot }) {
   );
 
   // Routing back on: the plan is clean again, nothing red, no collision mark.
-  await edit('planning.avoid_collisions: true', () =>
-    page.evaluate(() =>
-      window.studio.program.document.set(
-        ['planning'],
-        { avoid_collisions: true },
-        { structural: true },
-      ),
-    ),
+  await edit('route around obstacles: true', () =>
+    page.selectOption('select[data-path="planning.avoid_collisions"]', 'true'),
   );
   const clean = await page.evaluate(() => ({
     marks: document.querySelectorAll('#timeline .mark[data-kind="collision"]').length,
