@@ -72,6 +72,21 @@ export async function cellChecks({ page, check, waitFor, edit, shot }) {
     tall.routed.length > 0 && tall.path !== before,
     `routed: ${tall.routed.join(', ')}`,
   );
+  // The edit goes into the user's own text: the post's line keeps its comment (save YAML).
+  const saved = await page.evaluate(async () => {
+    const r = await fetch('/api/task/yaml', {
+      method: 'POST',
+      headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify(window.studio.program.document.body()),
+    });
+    return (await r.json()).yaml;
+  });
+  const postLine = saved.split('\n').find((l) => l.includes('name: post')) ?? '';
+  check(
+    "the saved YAML has the new height on the post's own line, its comment kept",
+    postLine.includes('box: [30, 30, 120]') && postLine.includes('# x, y, height; on the table'),
+    postLine,
+  );
   await shot('09-cell-routed.png');
 
   // Add an obstacle, make it a cylinder, remove it: every edit replans and redraws.
