@@ -49,6 +49,8 @@ assert d["ok"] is False and d["error"]["kind"] == "collision", d
 c = d["collisions"]
 assert c and all(set(x) >= {"stage", "part", "obstacle", "t_s", "depth_m"} for x in c), c
 assert any(x["obstacle"] == "post" and x["depth_m"] > 0.001 for x in c), c
+# Each contact spans first_t_s .. last_t_s, its deepest point t_s inside.
+assert all(x["first_t_s"] <= x["t_s"] <= x["last_t_s"] for x in c), c
 PY
 expect_fail "simulate reports the same contact with the same model and words" \
   "hits obstacle 'post' \(penetration [0-9.]+ mm\)" "$PICKPLACE" simulate post.yaml --no-avoid
@@ -109,6 +111,10 @@ tasks:
 YAML
 check "an STL obstacle plans and is in the JSON" bash -c '"$0" plan mesh.yaml --json m.json >/dev/null &&
   python3 -c "import json; o = json.load(open(\"m.json\"))[\"obstacles\"][0]; assert o[\"shape\"] == \"mesh\" and o[\"triangles\"] == 4, o"' "$PICKPLACE"
+check "with --robot the STL obstacle is read as well (beside the task file)" bash -c \
+  'cd / && "$0" plan "$1/mesh.yaml" --robot seed6r --json "$1/mr.json" >/dev/null &&
+  python3 -c "import json; o = json.load(open(\"$1/mr.json\"))[\"obstacles\"][0]; assert o[\"triangles\"] == 4, o"' \
+  "$PICKPLACE" "$PWD"
 sed 's/jig.stl/missing.stl/' mesh.yaml >missing.yaml
 expect_fail "a missing mesh is refused with its line and path" \
   "missing.yaml:6:[0-9]+: obstacles\[0\]\.mesh: no mesh file '.*missing.stl'" \

@@ -20,6 +20,9 @@ struct TaskReadOptions {
   /// a robot file): the studio answers requests with it, so that no request makes it open a
   /// file. The error's message is the reason given after "robot: ".
   std::function<Result<RobotModel>(const std::string& name)> robot_lookup;
+  /// When set, a mesh obstacle's file (`mesh:` as written) is looked up here instead of read:
+  /// the studio serves the meshes its start-up task names, read at start-up.
+  std::function<Result<TriangleMesh>(const std::string& file)> mesh_lookup;
   /// Where the robot file's reader puts what it chose for the file (a URDF's default
   /// acceleration and jerk, meshes not found): the CLI prints them. Nowhere when null.
   std::vector<std::string>* warnings = nullptr;
@@ -28,6 +31,10 @@ struct TaskReadOptions {
 /// Parses task YAML or JSON text; `source` names it in messages.
 Result<TaskFile> parseTaskYaml(std::string_view text, const std::string& source,
                                const TaskReadOptions& options = {});
+
+/// A mesh file as assimp reads it (an STL, ...): its triangles in the file's own numbers
+/// (unscaled). Io when it is missing or unreadable, BadInput when it has no triangles.
+Result<TriangleMesh> readMeshFile(const std::string& path);
 
 /// Reads a task file from disk (robot files relative to the task file's folder); the robot
 /// file's warnings go to `warnings` when given.
