@@ -31,6 +31,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pickplace {
 namespace {
@@ -98,7 +99,80 @@ struct Problem {
     velocityChange(start.velocity, start.acceleration, vp, 0, A, J, s.up);
     velocityChange(vp, 0, target.velocity, target.acceleration, A, J, s.down);
   }
+  /// The root tolerance of the distance equations [u]: relative to the distances the move
+  /// involves (the distance to go, and what the boundary states cover while they stop), not
+  /// to 1 u: a move of a micrometre needs its roots to 1e-15 of a micrometre, or its time is
+  /// only known to 1e-10 of itself (the distance grows as the cube of a short move's time).
+  double rootTolerance() const {
+    const double v0 = start.velocity, v1 = target.velocity;
+    const double a0 = std::abs(start.acceleration), a1 = std::abs(target.acceleration);
+    const double scale = std::abs(target.position - start.position) + (v0 * v0 + v1 * v1) / A +
+                         (a0 * a0 * a0 + a1 * a1 * a1) / (J * J);
+    return kDistanceTolerance * scale;
+  }
 };
+
+/// A velocity change through its kink on the other side: from (va, aa) to (vb, ab), one of
+/// the accelerations 0, the ramp of the single-ramp change (aa -> ab) carried on past zero by
+/// q >= 0 and back (side s: the direction the acceleration first moves). Next to the single
+/// ramp the distance of the regular form varies as the square root of its peak velocity's
+/// distance from the kink, so that a root there is not resolved by vp (its distance can be
+/// off by 1e-9 between two neighbouring doubles); in q it is smooth. The velocity it reaches
+/// is off from vb by q^2 / J, below the rounding of vb where this is used.
+void overshootChange(double va, double aa, double ab, double s, double q, double J,
+                     VelocityChange& out) {
+  const double b0 = s * aa, b1 = s * ab;
+  out.ramps[0] = {(q - b0) / J, s * J};
+  out.ramps[1] = {0, 0};
+  out.ramps[2] = {(q - b1) / J, -s * J};
+  out.time = out.ramps[0].duration + out.ramps[2].duration;
+  double p = 0, v = va, a = aa;
+  for (const Ramp& r : out.ramps) integrate(p, v, a, r.jerk, r.duration);
+  out.distance = p;
+}
+
+/// Which velocity change of the shape through vp is at its single-ramp kink (1 the first, 2
+/// the second, 0 neither): vp within a few ulps of where it is.
+int kinkAt(const Problem& P, double vp) {
+  const double a0 = P.start.acceleration, a1 = P.target.acceleration;
+  const double near = 8 * std::numeric_limits<double>::epsilon() * (std::abs(vp) + P.V);
+  if (a0 != 0 && std::abs(vp - (P.start.velocity + a0 * std::abs(a0) / (2 * P.J))) <= near)
+    return 1;
+  if (a1 != 0 && std::abs(vp - (P.target.velocity - a1 * std::abs(a1) / (2 * P.J))) <= near)
+    return 2;
+  return 0;
+}
+
+/// The shape through vp with the change at `kink` carried past zero acceleration by q.
+void kinkShape(const Problem& P, double vp, int kink, double q, Shape& s) {
+  P.shape(vp, s);
+  const double a0 = P.start.acceleration, a1 = P.target.acceleration;
+  if (kink == 1)
+    overshootChange(P.start.velocity, a0, 0, a0 > 0 ? -1.0 : 1.0, q, P.J, s.up);
+  else if (kink == 2)
+    overshootChange(vp, 0, a1, a1 > 0 ? -1.0 : 1.0, q, P.J, s.down);
+}
+
+/// A root of the distance equation that the bracket could only put at a kink (|f| there over
+/// the tolerance): the overshoot q that solves it (secant steps from q = 0), or -1 when there
+/// is none on that side.
+double polishAtKink(const Problem& P, double vp, int kink, double dp, double ftol) {
+  Shape s;
+  auto F = [&](double q) {
+    kinkShape(P, vp, kink, q, s);
+    return s.distance() - dp;
+  };
+  double q0 = 0, f0 = F(0);
+  double q1 = 1e-9 * P.A, f1 = F(q1);
+  for (int it = 0; it < 30; ++it) {
+    if (std::abs(f1) <= ftol) return q1;
+    if (f1 == f0) return -1;
+    const double q2 = std::clamp(q1 - f1 * (q1 - q0) / (f1 - f0), 0.0, P.A);
+    q0 = q1, f0 = f1;
+    q1 = q2, f1 = F(q1);
+  }
+  return std::abs(f1) <= 100 * ftol && q1 > 0 ? q1 : -1;
+}
 
 /// A root of f in [lo, hi] where f(lo) and f(hi) have opposite signs (or one is zero):
 /// regula falsi with the Illinois modification, stopping at |f| <= ftol or a bracket of a few
@@ -307,6 +381,8 @@ void scanRoots(const Grid& g, F&& f, double ftol, Found&& found) {
 struct Candidate {
   int family = 0;
   double x = 0, cruise = 0, time = 0;
+  int kink = 0;     ///< family 0: the velocity change carried past its kink (kinkShape), or 0
+  double peak = 0;  ///< its overshoot q [u/s^2]
 };
 
 /// JerkProfile::build(start, target, limits, vp, cruise, duration) takes the peak-velocity
@@ -445,11 +521,12 @@ void scanSignChanges(const Grid& g, F&& f, double ftol, Found&& found) {
 /// then any tail-family profile faster than all of them (an isolated duration, first).
 int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidates>& out) {
   const double dp = P.target.position - P.start.position, V = P.V;
-  const double ftol = kDistanceTolerance * (1 + std::abs(dp));
+  const double ftol = P.rootTolerance();
   Shape shape;
   int n = 0;
-  auto add = [&](double vp, double cruise, double time) {
-    if (n < JerkProfile::kMaxCandidates) out[static_cast<size_t>(n++)] = {0, vp, cruise, time};
+  auto add = [&](double vp, double cruise, double time, int kink = 0, double peak = 0) {
+    if (n < JerkProfile::kMaxCandidates)
+      out[static_cast<size_t>(n++)] = {0, vp, cruise, time, kink, peak};
   };
   for (double vp : {V, -V}) {
     P.shape(vp, shape);
@@ -464,7 +541,19 @@ int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidat
   };
   scanRoots(grid, f, ftol, [&](double vp) {
     P.shape(vp, shape);
-    add(vp, 0, shape.time());
+    if (std::abs(shape.distance() - dp) <= ftol) {
+      add(vp, 0, shape.time());
+      return;
+    }
+    // The bracket closed on a kink, the root within an ulp of vp on its square-root side.
+    const int kink = kinkAt(P, vp);
+    const double q = kink != 0 ? polishAtKink(P, vp, kink, dp, ftol) : -1;
+    if (q >= 0) {
+      kinkShape(P, vp, kink, q, shape);
+      add(vp, 0, shape.time(), kink, q);
+    } else if (std::abs(shape.distance() - dp) <= kRootCheck * (1 + std::abs(dp))) {
+      add(vp, 0, shape.time());  // as before: the best the bracket has
+    }
   });
   std::sort(out.begin(), out.begin() + n,
             [](const Candidate& a, const Candidate& b) { return a.time < b.time; });
@@ -511,7 +600,7 @@ int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidat
 
 JerkProfile JerkProfile::build(const KinematicState& start, const KinematicState& target,
                                const ProfileLimits& limits, double vp, double cruise,
-                               double duration) {
+                               double duration, int kink, double kink_peak) {
   const int family = familyOfCruise(cruise);
   const double x = vp;
   const Problem P{start, target, limits.max_velocity, limits.max_acceleration, limits.max_jerk};
@@ -519,7 +608,7 @@ JerkProfile JerkProfile::build(const KinematicState& start, const KinematicState
   out.start_ = start, out.target_ = target;
   if (family == 0) {
     Shape shape;
-    P.shape(x, shape);
+    kinkShape(P, x, kink, kink_peak, shape);
     out.peak_velocity_ = x;
     for (const Ramp& r : shape.up.ramps) out.append(r.duration, r.jerk);
     out.append(cruise, 0);
@@ -563,7 +652,8 @@ Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
     for (int i = 0; i < n; ++i)
       durations->start[static_cast<size_t>(i)] = c[static_cast<size_t>(i)].time;
   }
-  return build(start, target, limits, c[0].x, cruiseArgument(c[0]), c[0].time);
+  return build(start, target, limits, c[0].x, cruiseArgument(c[0]), c[0].time, c[0].kink,
+               c[0].peak);
 }
 
 Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
@@ -573,7 +663,7 @@ Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
     return fail(fmt::format("jerk profile: duration must be >= 0 s, got {} s", duration));
   PICKPLACE_TRY(const auto problem, validate(start, target, limits));
   const double dp = target.position - start.position, T = duration;
-  const double ftol = kDistanceTolerance * (1 + std::abs(dp));
+  const double ftol = problem.rootTolerance();
   // A shape through vp plus a cruise at vp fills T when
   // G(vp) = distance(vp) + vp max(0, T - time(vp)) - dp = 0 with time(vp) <= T.
   Shape shape;
@@ -598,7 +688,7 @@ Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
   for (int i = 0; i < n; ++i) {
     const Candidate& k = c[static_cast<size_t>(i)];
     if (std::abs(k.time - T) <= 1e-12 * T)
-      return build(start, target, limits, k.x, cruiseArgument(k), T);
+      return build(start, target, limits, k.x, cruiseArgument(k), T, k.kink, k.peak);
   }
   if (n > 0 && T < c[0].time)
     return fail(ErrorKind::Limit,

@@ -273,5 +273,39 @@ TEST(JerkProfile, StatesThatCannotKeepTheLimitsAreRefused) {
   EXPECT_NE(shorter.error().message.find("shorter than the minimum"), std::string::npos);
 }
 
+TEST(JerkProfile, RootAtTheKinkOfASingleRampChange) {
+  // Case 4314884 of the deep random run: the arrival change (vp, 0) -> (v1, a1) is a single
+  // ramp at the root within an ulp of vp, where its distance varies as the square root of
+  // vp's distance from the kink: the bracket closed on that kink and the end missed the
+  // target by 1.5e-9. Now the kink's root is polished in the overshoot of the ramp, and the
+  // regular root just after it (7e-10 s later) is found too.
+  const Case k{{-0x1.f5611c48f3bdap-1, 0, 0},
+               {0x1.3b1f3f988885p-3, 0x1.17a06c309090dp+1, -0x1.bb82832d18e9cp-1},
+               {0x1.5de9cc940e66fp+1, 0x1.2d18f72da5468p+1, 0x1.4544ed955120ep+5}};
+  auto p = JerkProfile::minimumTime(k.start, k.target, k.limits);
+  ASSERT_TRUE(p);
+  expectValid(*p, k, "kink");
+  EXPECT_NEAR(p->at(std::nextafter(p->duration(), 0.0)).position, k.target.position, 1e-13);
+  for (double f : {1.01, 2.5}) {
+    auto q = JerkProfile::withDuration(k.start, k.target, p->duration() * f, k.limits);
+    ASSERT_TRUE(q);
+    expectValid(*q, k, "kink stretched");
+  }
+}
+
+TEST(JerkProfile, ATinyMoveIsTimedToItsOwnScale) {
+  // Case 82221 of the deep rest-to-rest run: a move of 1.1 um, from a start moving at 1e-300
+  // (the general path). Its roots were resolved to 1e-15 u, not to 1e-15 of the move, so the
+  // time was 1.2e-12 s (1.2e-10 of itself) short of the double S.
+  const ProfileLimits l{0x1.f0c2b68b8489dp-2, 0x1.f83dc018fdb24p+2, 0x1.074a58999bdefp+6};
+  const KinematicState a{-0x1.df9d60ded57a4p-1, 0, 0}, b{-0x1.df9da91f1424p-1, 0, 0};
+  const auto s = SCurveProfile::minimumTime(a.position, b.position, l);
+  ASSERT_TRUE(s);
+  const auto g = JerkProfile::minimumTime({a.position, 1e-300, 0}, b, l);
+  ASSERT_TRUE(g);
+  EXPECT_NEAR(g->duration(), s->duration(), 1e-11 * s->duration());
+  expectValid(*g, {{a.position, 1e-300, 0}, b, l}, "tiny");
+}
+
 }  // namespace
 }  // namespace pickplace

@@ -94,8 +94,11 @@ class JerkProfile {
   double phaseJerk(int k) const { return jerk_[static_cast<size_t>(k)]; }
 
  private:
+  /// `kink`, `kink_peak`: the velocity change carried past its single-ramp kink (1 the first,
+  /// 2 the second, 0 none) and by how much [u/s^2] (src/motion/jerk_profile.cpp).
   static JerkProfile build(const KinematicState& start, const KinematicState& target,
-                           const ProfileLimits& limits, double vp, double cruise, double duration);
+                           const ProfileLimits& limits, double vp, double cruise, double duration,
+                           int kink = 0, double kink_peak = 0);
   void append(double duration, double jerk);
   void finish(double duration);
 
