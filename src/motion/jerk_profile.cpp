@@ -103,12 +103,14 @@ struct Problem {
   /// involves (the distance to go, and what the boundary states cover while they stop), not
   /// to 1 u: a move of a micrometre needs its roots to 1e-15 of a micrometre, or its time is
   /// only known to 1e-10 of itself (the distance grows as the cube of a short move's time).
+  /// Never looser than 1e-15 (1 + |dp|): where a root sits at a vanishing arc the time varies
+  /// as the square root of the residual.
   double rootTolerance() const {
     const double v0 = start.velocity, v1 = target.velocity;
     const double a0 = std::abs(start.acceleration), a1 = std::abs(target.acceleration);
-    const double scale = std::abs(target.position - start.position) + (v0 * v0 + v1 * v1) / A +
-                         (a0 * a0 * a0 + a1 * a1 * a1) / (J * J);
-    return kDistanceTolerance * scale;
+    const double dp = std::abs(target.position - start.position);
+    const double scale = dp + (v0 * v0 + v1 * v1) / A + (a0 * a0 * a0 + a1 * a1 * a1) / (J * J);
+    return kDistanceTolerance * std::min(scale, 1 + dp);
   }
 };
 
@@ -570,6 +572,9 @@ int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidat
         std::abs(p - dp) <= kRootCheck * (1 + std::abs(dp)) && t < best.time)
       best = {static_cast<int>(sigma) * 3, a0, 0, t};
   }
+  // The bang-bang roots keep the tolerance in u: a tighter one lets the bracket close on the
+  // edge of a branch (where the distance jumps) instead of the root next to it.
+  const double tail_ftol = kDistanceTolerance * (1 + std::abs(dp));
   Tail tail;
   for (double sigma : {1.0, -1.0}) {
     tailGrid(P, sigma, grid);
@@ -578,7 +583,7 @@ int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidat
         tailShape(P, sigma, branch, x, tail);
         return tail.valid ? tail.distance() - dp : std::numeric_limits<double>::quiet_NaN();
       };
-      scanSignChanges(grid, g, ftol, [&](double x) {
+      scanSignChanges(grid, g, tail_ftol, [&](double x) {
         tailShape(P, sigma, branch, x, tail);
         // A root of a bracket can be the edge of the branch (the distance jumps there).
         if (tail.valid && std::abs(tail.distance() - dp) <= kRootCheck * (1 + std::abs(dp)) &&
