@@ -237,7 +237,11 @@ void runLin(const LinOptions& o) {
       "TCP limits: {:g} {}/s, {:g} {}/s^2, {:g} {}/s; branch {}; {} IK solutions\n",
       r.limits.speed / ls, length_unit, r.limits.acceleration / ls, length_unit,
       r.limits.rotation_speed / as, angle_unit,
-      ik.isAnalytic() ? branchLabel(move.branch()) : "numeric", move.ikSolves());
+      !ik.isAnalytic() ? "numeric"
+      : move.endBranch() == move.branch()
+          ? branchLabel(move.branch())
+          : branchLabel(move.branch()) + " to " + branchLabel(move.endBranch()),
+      move.ikSolves());
   const JointVector q0 = move.start() * kRadToDeg, q1 = move.end() * kRadToDeg;
   std::cout << fmt::format("start q [deg]: {:.4f}\n", fmt::join(q0.data(), q0.data() + kDof, ", "));
   std::cout << fmt::format("end   q [deg]: {:.4f}\n", fmt::join(q1.data(), q1.data() + kDof, ", "));

@@ -4,8 +4,10 @@
 // of src/motion/lin_passes.hpp in order:
 //  1. the request check and the IK branch of the start;
 //  2. the nominal path profile sigma(t) under the TCP limits (lspb or scurve, rest to rest);
-//  3. knot sampling: IK at the knots of the nominal time grid on the start branch, bisected
-//     where the joints jump, the failure located where the line cannot go on;
+//  3. knot sampling: IK at the knots of the nominal time grid on the start's shoulder and
+//     elbow, the wrist solution nearest to the knot before (through the wrist singularity the
+//     label flips), bisected where the joints jump, the failure located where the line cannot
+//     go on;
 //  4. dq/dsigma and d2q/dsigma2 at the knots;
 //  5. refinement: knots added where the interpolated TCP leaves the line;
 //  6. the joint velocity/acceleration check under the nominal timing; where it fails, sigma is
@@ -164,6 +166,7 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   CartesianMove m;
   m.line_ = detail::LinLine::between(r.from, r.to);
   PICKPLACE_TRY(m.branch_, detail::startBranch(ik, r));
+  m.end_branch_ = m.branch_;
   const detail::LinFailure fail_at(m.line_.length, failure);
 
   if (m.line_.length < 1e-12 && m.line_.angle < 1e-12) {  // nothing to do
@@ -179,8 +182,17 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   m.nominal_ = timing.profile;
 
   detail::LineIk line_ik(model, ik, m.line_, m.branch_, fail_at);
-  PICKPLACE_CHECK(
-      detail::sampleKnots(line_ik, timing, r.start, r.sample_period, fail_at, m.knots_));
+  std::vector<double> wrist_flips;
+  PICKPLACE_CHECK(detail::sampleKnots(line_ik, timing, r.start, r.sample_period, fail_at, m.knots_,
+                                      wrist_flips));
+  for (double sigma : wrist_flips) {
+    const Branch before = m.end_branch_;
+    m.end_branch_.wrist = before.wrist == Wrist::Flip ? Wrist::NoFlip : Wrist::Flip;
+    m.warnings_.push_back(fmt::format(
+        "lin passes through the wrist singularity at {:.3f} mm along the line: the joints go on "
+        "continuously, the branch changes from {} to {}",
+        sigma * m.line_.length * 1e3, branchLabel(before), branchLabel(m.end_branch_)));
+  }
   const detail::Twist twist = detail::lineTwist(m.line_);
   detail::differentiateKnots(model, twist, m.knots_);
   PICKPLACE_CHECK(

@@ -1,7 +1,10 @@
 // The line planner's knot sampling: IK at the knots sigma_k = sigma(k T / N), N = ceil(T /
 // sample_period), each on the start branch nearest to the previous knot. An interval whose
 // joints move more than kMaxKnotStep is bisected: a continuous fast passage gets denser knots,
-// a jump that does not shrink is a singularity crossing. Where IK fails (out of reach, a joint
+// a jump that does not shrink is a singularity crossing. Each knot takes whichever of the two
+// wrist solutions of the start's shoulder and elbow is nearest to the knot before: a line
+// through the wrist singularity that the joints follow continuously goes on, with the wrist
+// label flipped, and its flips are reported. Where IK fails (out of reach, a joint
 // limit), bisection locates where along the line.
 #include <fmt/format.h>
 
@@ -35,38 +38,85 @@ LineIk::LineIk(const RobotModel& model, const IkSolver& ik, const LinLine& line,
   q_max_ = model.maxPositions();
 }
 
+namespace {
+
+/// The raw solution moved to the 2 pi representatives nearest to `reference`, or why one of its
+/// joints is outside the limits.
+Result<IkSolution> nearestRepresentative(IkSolution sol, const JointVector& reference,
+                                         const JointVector& q_min, const JointVector& q_max) {
+  for (int i = 0; i < kDof; ++i) {
+    // The 2 pi representative nearest to the previous knot; another one within the limits
+    // would be a 2 pi jump, so a nearest one outside them ends the line.
+    double q = sol.q[i] + 2 * kPi * std::round((reference[i] - sol.q[i]) / (2 * kPi));
+    // A joint that jumps anyway (half a turn at a wrist singularity) is not stopped by its
+    // limit: take the representative within them and let the continuity check name the jump,
+    // whichever way the rounding put the jump.
+    const double other = q < q_min[i] ? q + 2 * kPi : q - 2 * kPi;
+    if ((q < q_min[i] || q > q_max[i]) && std::abs(q - reference[i]) > kPi / 2 &&
+        other >= q_min[i] && other <= q_max[i])
+      q = other;
+    if (q < q_min[i] || q > q_max[i])
+      return fail(ErrorKind::Limit,
+                  fmt::format("joint {} reaches its limit ({:.2f} deg, range [{:.1f}, "
+                              "{:.1f}] deg)",
+                              i + 1, q * kRadToDeg, q_min[i] * kRadToDeg, q_max[i] * kRadToDeg));
+    sol.q[i] = q;
+  }
+  sol.within_limits = true;
+  return sol;
+}
+
+double largestStep(const JointVector& a, const JointVector& b) {
+  return (a - b).cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
 Result<IkSolution> LineIk::solveAt(double sigma, const JointVector& reference) {
   ++solves_;
   const Pose X = line_.at(sigma);
+  // Both wrist solutions of the start's shoulder and elbow, the one nearest to the previous
+  // knot kept. Away from the wrist singularity the other is half a turn of joints 4 and 6
+  // away, so this is the start's branch; where the wrist straightens (joint 5 through its
+  // singular angle) the joints go on continuously while the branch label flips, and the
+  // nearest solution is the one on the other side. A line that needs a jump still gets one
+  // from both, and the continuity check of sampleKnots refuses it.
+  const int wrists[2] = {branch_index_, branch_index_ ^ 1};
   if (raw_) {
     raw_->solve(X_BW * X * X_TF, reference, scratch_, branch_index_);
-    if (scratch_.valid[static_cast<size_t>(branch_index_)]) {
-      IkSolution sol = scratch_.solutions[static_cast<size_t>(branch_index_)];
-      for (int i = 0; i < kDof; ++i) {
-        // The 2 pi representative nearest to the previous knot; another one within the
-        // limits would be a 2 pi jump, so a nearest one outside them ends the line.
-        double q = sol.q[i] + 2 * kPi * std::round((reference[i] - sol.q[i]) / (2 * kPi));
-        // A joint that jumps anyway (half a turn at a wrist singularity) is not stopped by
-        // its limit: take the representative within them and let the continuity check
-        // name the jump, whichever way the rounding put the jump.
-        const double other = q < q_min_[i] ? q + 2 * kPi : q - 2 * kPi;
-        if ((q < q_min_[i] || q > q_max_[i]) && std::abs(q - reference[i]) > kPi / 2 &&
-            other >= q_min_[i] && other <= q_max_[i])
-          q = other;
-        if (q < q_min_[i] || q > q_max_[i])
-          return fail(
-              ErrorKind::Limit,
-              fmt::format("joint {} reaches its limit ({:.2f} deg, range [{:.1f}, "
-                          "{:.1f}] deg)",
-                          i + 1, q * kRadToDeg, q_min_[i] * kRadToDeg, q_max_[i] * kRadToDeg));
-        sol.q[i] = q;
-      }
-      sol.within_limits = true;
-      return sol;
+    std::optional<Result<IkSolution>> best;
+    for (int index : wrists) {
+      if (!scratch_.valid[static_cast<size_t>(index)]) continue;
+      auto sol = nearestRepresentative(scratch_.solutions[static_cast<size_t>(index)], reference,
+                                       q_min_, q_max_);
+      if (!best ||
+          (sol && (!*best || largestStep(sol->q, reference) < largestStep((*best)->q, reference))))
+        best = std::move(sol);
+    }
+    if (best) return std::move(*best);
+  }
+  if (!ik_.isAnalytic()) return ik_.solveNearest(X, reference);
+  auto own = ik_.solveBranch(X, branch_, reference);
+  Branch flipped = branch_;
+  flipped.wrist = flipped.wrist == Wrist::Flip ? Wrist::NoFlip : Wrist::Flip;
+  auto other = ik_.solveBranch(X, flipped, reference);
+  if (other && (!own || largestStep(other->q, reference) < largestStep(own->q, reference)))
+    return other;
+  return own;
+}
+
+double LineIk::locateWristFlip(double before, JointVector q_before, double after, Wrist wrist) {
+  for (int it = 0; it < 40 && after - before > 1e-9; ++it) {
+    const double mid = 0.5 * (before + after);
+    auto s = solveAt(mid, q_before);
+    if (s && s->has_branch && s->branch.wrist == wrist) {
+      before = mid;
+      q_before = s->q;
+    } else {
+      after = mid;
     }
   }
-  if (ik_.isAnalytic()) return ik_.solveBranch(X, branch_, reference);
-  return ik_.solveNearest(X, reference);
+  return 0.5 * (before + after);
 }
 
 tl::unexpected<Error> LineIk::locateFailure(double good, JointVector q_good, double bad,
@@ -85,7 +135,8 @@ tl::unexpected<Error> LineIk::locateFailure(double good, JointVector q_good, dou
 }
 
 Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVector& start,
-                         double sample_period, const LinFailure& failure, LinKnots& knots) {
+                         double sample_period, const LinFailure& failure, LinKnots& knots,
+                         std::vector<double>& wrist_flips) {
   const double T_nominal = timing.duration;
   const Profile& nominal = timing.profile;
   if (!(T_nominal / sample_period <= kMaxLinKnots)) {
@@ -104,11 +155,13 @@ Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVec
     double sigma;
     JointVector q;
     double t;  ///< nominal time, NaN for inserted midpoints
+    Wrist wrist = Wrist::NoFlip;
   };
+  Wrist wrist = ik.branch().wrist;  // of the last accepted knot
   std::vector<Pending> stack;
   for (int k = n; k >= 1; --k) {
     const double sigma = k == n ? 1.0 : nominal.at(T_nominal * k / n).position;
-    stack.push_back({sigma, JointVector::Constant(NAN), T_nominal * k / n});
+    stack.push_back({sigma, JointVector::Constant(NAN), T_nominal * k / n, wrist});
   }
   while (!stack.empty()) {
     Pending next = stack.back();
@@ -126,7 +179,9 @@ Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVec
       auto s = ik.solveAt(next.sigma, prev.q);
       if (!s) return ik.locateFailure(prev.sigma, prev.q, next.sigma, s.error());
       next.q = s->q;
+      next.wrist = s->has_branch ? s->branch.wrist : wrist;
       stack.back().q = next.q;
+      stack.back().wrist = next.wrist;
     }
     const double step = (next.q - prev.q).cwiseAbs().maxCoeff();
     if (step > kMaxKnotStep) {
@@ -135,17 +190,27 @@ Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVec
         (next.q - prev.q).cwiseAbs().maxCoeff(&joint);
         return failure.at(prev.sigma,
                           fmt::format("passes through a singularity: joint {} jumps by {:.1f} deg "
-                                      "(the {} branch cannot be followed continuously)",
+                                      "(the {} branch cannot be followed continuously, with "
+                                      "either wrist)",
                                       joint + 1, step * 180 / 3.14159265358979323846,
                                       ik.analytic() ? branchLabel(ik.branch()) : "numeric"),
                           ErrorKind::Singularity);
       }
-      stack.push_back({0.5 * (prev.sigma + next.sigma), JointVector::Constant(NAN), NAN});
+      // The far knot is solved again from the knot before it once the midpoints are in: near
+      // the wrist singularity its nearest solution depends on how the joints got there (a
+      // half turn of joints 4 and 6 before it puts it on the other wrist).
+      stack.back().q = JointVector::Constant(NAN);
+      stack.push_back(
+          {0.5 * (prev.sigma + next.sigma), JointVector::Constant(NAN), NAN, Wrist::NoFlip});
       continue;
     }
     stack.pop_back();
     const double t_next =
         std::isnan(next.t) ? nominalTime(nominal, next.sigma, prev.t_nominal, T_nominal) : next.t;
+    if (next.wrist != wrist) {  // the wrist went through its singularity since the last knot
+      wrist_flips.push_back(ik.locateWristFlip(prev.sigma, prev.q, next.sigma, wrist));
+      wrist = next.wrist;
+    }
     knots.push_back({next.sigma, next.q, JointVector::Zero(), JointVector::Zero(), t_next});
   }
   return {};

@@ -82,13 +82,17 @@ class LineIk {
   LineIk(const RobotModel& model, const IkSolver& ik, const LinLine& line, const Branch& branch,
          const LinFailure& failure);
 
-  /// The configuration at sigma nearest to `reference` (the previous knot), or why there is
-  /// none: a joint limit, the workspace, the branch.
+  /// The configuration at sigma nearest to `reference` (the previous knot) of the two wrist
+  /// solutions of the branch's shoulder and elbow, or why there is none: a joint limit, the
+  /// workspace, the branch.
   Result<IkSolution> solveAt(double sigma, const JointVector& reference);
   /// Where IK starts failing between a good sigma and a failing one, by bisection; the reason
   /// of the sample that failed first (it says by how much).
   tl::unexpected<Error> locateFailure(double good, JointVector q_good, double bad,
                                       const Error& why);
+  /// Where the wrist label flips from `wrist` between sigma `before` (joints q_before) and
+  /// `after`, by bisection to 1e-9.
+  double locateWristFlip(double before, JointVector q_before, double after, Wrist wrist);
   /// IK solutions computed so far.
   int solves() const { return solves_; }
   const Branch& branch() const { return branch_; }
@@ -108,9 +112,12 @@ class LineIk {
 };
 
 /// The knots from `start` at sigma = 0 to the end: one per sample period of the nominal
-/// timing, bisected where the joints move more than kMaxKnotStep between two.
+/// timing, bisected where the joints move more than kMaxKnotStep between two. `wrist_flips`
+/// receives the sigma of every passage through the wrist singularity (the wrist label flips
+/// there while the joints go on continuously).
 Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVector& start,
-                         double sample_period, const LinFailure& failure, LinKnots& knots);
+                         double sample_period, const LinFailure& failure, LinKnots& knots,
+                         std::vector<double>& wrist_flips);
 
 // --- differentiation (lin_derivatives.cpp) ---
 

@@ -198,11 +198,12 @@ Result<void> Planner::planLin(const Step& step, JointVector& q) {
     return failAt(move.error().kind, step, currentStage(),
                   fmt::format("the line to {}: {}", step.target.description, move.error().message));
   }
-  // One branch along the line: the end configuration is on the start's branch.
+  // The end configuration is on the branch the line says it ends on (the start's, the wrist
+  // flipped where it passed the wrist singularity).
   const JointVector q_end = move->end();
   const IkResult at_end = ik.solveAll(forwardKinematics(model, q_end), q_end);
   for (const IkSolution& s : at_end) {
-    if (s.has_branch && jointDistance(s.q, q_end) < 1e-12 && !(s.branch == move->branch())) {
+    if (s.has_branch && jointDistance(s.q, q_end) < 1e-12 && !(s.branch == move->endBranch())) {
       return failAt(ErrorKind::Singularity, step, currentStage(),
                     fmt::format("the line starts on branch {} and ends on {}",
                                 branchLabel(move->branch()), branchLabel(s.branch)));

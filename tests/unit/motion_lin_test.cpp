@@ -173,7 +173,9 @@ TEST(Lin, AcrossTheWristSingularity) {
   JointVector qs;
   qs << 0.2, 0.25, 2.2, 0.0, -kPi / 2, 0.0;  // elbow well bent, wrist singular
   EXPECT_LT(manipulability(model, qs), 1e-9);
-  // A line whose midpoint is exactly singular: from one side of it to the other.
+  // A line whose midpoint is exactly singular: from one side of it to the other. The joints
+  // go through it continuously (joint 5 through -90 deg, joints 4 and 6 at 0) while the
+  // wrist label flips: planned, the end on the other wrist, a warning saying where.
   JointVector qa = qs, qb = qs;
   qa[4] += 0.3;
   qb[4] -= 0.3;
@@ -183,11 +185,46 @@ TEST(Lin, AcrossTheWristSingularity) {
   r.start = qa;
   CartesianFailure why;
   auto through = planCartesianMove(model, ik, r, &why);
-  ASSERT_FALSE(through);
-  EXPECT_NE(why.reason.find("singularity"), std::string::npos) << why.reason;
+  ASSERT_TRUE(through) << through.error().message;
+  const LineCheck t = checkLine(model, *through);
+  EXPECT_LT(t.max_off_line, 1e-6);
+  EXPECT_LT(t.max_orientation, 1e-6);
+  EXPECT_LE(t.max_joint_velocity_ratio, 1 + 1e-9);
+  EXPECT_LE(t.max_joint_acceleration_ratio, 1 + 1e-9);
+  EXPECT_LT(t.max_step, 0.05);  // no jump
+  EXPECT_LT((through->end() - qb).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(through->branch().wrist, Wrist::NoFlip);
+  EXPECT_EQ(through->endBranch().wrist, Wrist::Flip);
+  EXPECT_EQ(through->endBranch().elbow, through->branch().elbow);
+  ASSERT_EQ(through->warnings().size(), 1u);
+  const std::string& flip = through->warnings()[0];
+  EXPECT_NE(flip.find("wrist singularity at "), std::string::npos) << flip;
+  const double at_mm = std::stod(flip.substr(flip.find(" at ") + 4));
+  EXPECT_GT(at_mm, 0.3 * through->length() * 1e3) << flip;
+  EXPECT_LT(at_mm, 0.7 * through->length() * 1e3) << flip;
+  // Missing the singular pose (joint 4 at the goal 1e-4 rad off): joints 4 and 6 would have
+  // to swing half a turn within a hair of the line, faster than any re-timing allows:
+  // refused, saying where.
+  qb[3] = 1e-4;
+  r.to = forwardKinematics(model, qb);
+  auto miss = planCartesianMove(model, ik, r, &why);
+  ASSERT_FALSE(miss);
+  EXPECT_NE(why.reason.find("too close to a singularity"), std::string::npos) << why.reason;
   EXPECT_GT(why.fraction, 0.3);
   EXPECT_LT(why.fraction, 0.7);
-  EXPECT_NE(through.error().message.find("mm along the line"), std::string::npos);
+  EXPECT_NE(miss.error().message.find("mm along the line"), std::string::npos);
+  // Missing it by more (0.01 rad): the half turn is slow enough to follow, re-timed.
+  qb[3] = 0.01;
+  r.to = forwardKinematics(model, qb);
+  auto swing = planCartesianMove(model, ik, r, &why);
+  ASSERT_TRUE(swing) << swing.error().message;
+  EXPECT_TRUE(swing->timeScaled());
+  const LineCheck sw = checkLine(model, *swing);
+  EXPECT_LT(sw.max_off_line, 1e-6);
+  EXPECT_LT(sw.max_step, 0.05);
+  EXPECT_GT(std::abs(swing->end()[3] - swing->start()[3]), 3.0);  // the half turn
+  EXPECT_LE(sw.max_joint_velocity_ratio, 1 + 1e-9);
+  qb[3] = 0;
   // Passing near it (not through): the line slows down instead of failing.
   qa = qs, qb = qs;
   qa[4] += 0.03;

@@ -5,17 +5,20 @@
 // SLERP (shortest arc) on the same path parameter sigma in [0, 1]. A 1-D profile (lspb or
 // scurve) drives sigma under the TCP speed, acceleration (and jerk) limits and the rotation
 // speed/acceleration limits. The joints come from the analytic IK at every sample of the
-// planning period (1 ms by default), on the branch of the start configuration from start to
-// end, each sample the 2 pi representative nearest to the previous one; between samples the
+// planning period (1 ms by default), on the shoulder and elbow of the start configuration from
+// start to end, each sample the wrist solution and 2 pi representative nearest to the previous
+// one (so a line through the wrist singularity that the joints follow continuously goes on,
+// its wrist label flipped there, and a warning says where); between samples the
 // joint path is a quintic Hermite interpolant in sigma, and its TCP is checked to stay on the
 // line (planning refines the grid where it would not).
 //
 // Where the line needs more joint velocity or acceleration than the robot allows (near a
 // singularity), the path slows down there: sigma is re-timed along the path (forward/backward
 // passes over the sample grid under every joint's velocity and acceleration limit and the TCP
-// limits) and a warning says where. Where the line leaves the workspace, hits a joint limit or
-// passes through a singularity (the branch cannot be kept continuously), planning fails and
-// says where along the line (mm) and why.
+// limits) and a warning says where. Where the line leaves the workspace, hits a joint limit,
+// needs a joint to jump (neither wrist solution continues the joints) or unbounded joint speed
+// (it passes too close to a singularity for the limits), planning fails and says where along
+// the line (mm) and why.
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,7 +50,8 @@ struct CartesianMoveRequest {
   Pose from = Pose::Identity();  ///< X_WT at the start
   Pose to = Pose::Identity();    ///< X_WT at the end
   /// The joint configuration at `from` (it must reproduce `from` to 1e-6 m / 1e-6 rad); its
-  /// IK branch is kept along the whole line.
+  /// IK shoulder and elbow are kept along the whole line (its wrist too, except through the
+  /// wrist singularity).
   JointVector start = JointVector::Zero();
   ProfileType profile = ProfileType::Lspb;  ///< lspb or scurve
   CartesianLimits limits;
@@ -102,7 +106,11 @@ class CartesianMove {
   const Pose& to() const { return line_.to; }
   double length() const { return line_.length; }        ///< m
   double rotationAngle() const { return line_.angle; }  ///< rad
+  /// The IK branch of the start configuration.
   const Branch& branch() const { return branch_; }
+  /// The branch at the end: the start's, with the wrist label flipped once for every passage
+  /// through the wrist singularity (a warning says where).
+  const Branch& endBranch() const { return end_branch_; }
   JointVector start() const;
   JointVector end() const;
   /// True when the profile was slowed down for joint limits somewhere along the line.
@@ -137,7 +145,7 @@ class CartesianMove {
   detail::LinLine line_;
   double duration_ = 0;  ///< before the stretch
   double stretch_ = 1;
-  Branch branch_;
+  Branch branch_, end_branch_;
   bool time_scaled_ = false;
   int ik_solves_ = 0;
   std::vector<std::string> warnings_;
