@@ -87,9 +87,9 @@ format: format-js
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
 
 format-check: format-check-js
-	@bad=$$(git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run -Werror 2>&1 | grep -c warning || true); \
+	@bad=$$(git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run 2>&1 | grep -c clang-format-violations || true); \
 	if [ "$$bad" != "0" ]; then echo "clang-format: files need formatting (run 'make format'):"; \
-	  git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run 2>&1 | grep warning | cut -d: -f1 | sort -u; exit 1; fi
+	  git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run 2>&1 | grep clang-format-violations | cut -d: -f1 | sort -u; exit 1; fi
 
 # The library, its headers and its CMake package (find_package(pickplace)), and the command.
 install: build

@@ -33,7 +33,8 @@ ApiResult<ParsedTask> readTaskBody(const StudioConfig& config, const TaskSource&
                                    const std::string& body);
 
 /// The part of the form an error belongs to: "tasks.0" for a field under tasks[0] (likewise
-/// objects[i], obstacles[i] and program[i]), else the task or program step the planner names; "" for none.
+/// objects[i], obstacles[i] and program[i]), else the task or program step the planner names; ""
+/// for none.
 std::string sectionOf(const ErrorLocation& location);
 
 /// The resolved scene of a task for drawing: objects (name, size [m], grasp frame matrix), the

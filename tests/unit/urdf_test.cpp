@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -127,11 +128,22 @@ TEST(UrdfExport, OpwArmsFromUrdfGetTheSameClosedFormSolutions) {
       const IkResult a = from_dh.solveAll(X, q), b = from_urdf.solveAll(X, q);
       ASSERT_EQ(a.solutions.size(), b.solutions.size()) << name;
       // The same solutions (the chain's DH rows may label the shoulder's sides the other way).
+      // As configurations of the arm: a solution outside the limits, or one of more 2 pi
+      // representatives than kMaxIkSolutions holds (the UR arms' +-360 deg joints), may be
+      // listed as another representative, since the raw angles of the DH rows and of the
+      // chain differ by the rows' offsets. Every other one is listed exactly so.
       for (const IkSolution& sa : a.solutions) {
+        const bool exact = sa.within_limits && !a.diagnostics.truncated && !b.diagnostics.truncated;
         const bool found = std::any_of(b.solutions.begin(), b.solutions.end(), [&](auto& sb) {
-          return (sa.q - sb.q).cwiseAbs().maxCoeff() < 1e-9 && sa.within_limits == sb.within_limits;
+          const JointVector d = sa.q - sb.q;
+          const double gap = exact
+                                 ? d.cwiseAbs().maxCoeff()
+                                 : d.unaryExpr([](double x) { return std::remainder(x, 2 * kPi); })
+                                       .cwiseAbs()
+                                       .maxCoeff();
+          return gap < 1e-9 && sa.within_limits == sb.within_limits;
         });
-        EXPECT_TRUE(found) << name << " case " << k;
+        EXPECT_TRUE(found) << name << " case " << k << (exact ? "" : " (modulo 2 pi)");
         ++compared;
       }
     }

@@ -28,8 +28,8 @@ nlohmann::json poseToJson(const Pose& X);
 nlohmann::json gripperTimelineJson(const Plan& plan);
 
 /// The collisions of a plan (PlanCollision): [{"stage", "part", "obstacle", "t_s" (deepest),
-/// "first_t_s", "last_t_s" (the first and last contact found), "depth_m"}]. In the plan report, and in the failure JSON of a plan that
-/// collides (docs/planning.md).
+/// "first_t_s", "last_t_s" (the first and last contact found), "depth_m"}]. In the plan report, and
+/// in the failure JSON of a plan that collides (docs/planning.md).
 nlohmann::json collisionsJson(const std::vector<PlanCollision>& collisions);
 
 /// The fixed obstacles: [{"name", "shape", "pose" (poseToJson of X_WO), "color" (or null),
