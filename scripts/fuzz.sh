@@ -21,6 +21,7 @@ for target in fuzz_task_file fuzz_robot_file fuzz_urdf fuzz_studio_request fuzz_
   echo "fuzz: $target for ${seconds} s"
   # allocator_may_return_null: a failed allocation throws bad_alloc, as it does outside ASan.
   if ! ASAN_OPTIONS=allocator_may_return_null=1:detect_leaks=1 \
+    LSAN_OPTIONS=suppressions="$PWD/fuzz/lsan.supp":print_suppressions=0 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$build/bin/$target" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 \
     -max_len=16384 -print_final_stats=1 -artifact_prefix="$build/artifacts/$target-" \

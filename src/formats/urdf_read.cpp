@@ -88,7 +88,27 @@ Result<urdf::ModelInterfaceSharedPtr> parseXml(std::string_view text, const std:
   return model;
 }
 
-/// The joints from the root to `link`, root first.
+/// urdfdom builds the tree from the joints' parent and child names and does not refuse every
+/// loop (the fuzzer found one): a link whose chain of parents does not reach the root within as
+/// many steps as there are links is in a cycle, and pathTo would walk it for ever.
+Result<void> refuseCycles(const urdf::ModelInterface& model, const std::string& source) {
+  std::vector<urdf::LinkSharedPtr> links;
+  model.getLinks(links);
+  for (const auto& link : links) {
+    std::size_t steps = 0;
+    for (urdf::LinkConstSharedPtr at = link; at && at->parent_joint; at = at->getParent()) {
+      if (++steps > links.size()) {
+        return tl::unexpected(
+            urdfError(source, "",
+                      fmt::format("the links form a cycle through link '{}' (a URDF is a tree)",
+                                  link->name)));
+      }
+    }
+  }
+  return {};
+}
+
+/// The joints from the root to `link`, root first (refuseCycles has run).
 std::vector<urdf::JointConstSharedPtr> pathTo(const urdf::LinkConstSharedPtr& link) {
   std::vector<urdf::JointConstSharedPtr> path;
   for (urdf::LinkConstSharedPtr at = link; at && at->parent_joint; at = at->getParent()) {
@@ -280,6 +300,7 @@ Result<UrdfRobot> parseUrdf(std::string_view text, const std::string& source,
                             const UrdfOptions& options) {
   std::vector<std::string> warnings;
   PICKPLACE_TRY(const urdf::ModelInterfaceSharedPtr model, parseXml(text, source, warnings));
+  if (auto acyclic = refuseCycles(*model, source); !acyclic) return tl::unexpected(acyclic.error());
   PICKPLACE_TRY(const urdf::LinkConstSharedPtr tip, findTip(*model, source, options, warnings));
   UrdfChain chain;
   chain.joints = pathTo(tip);

@@ -360,6 +360,14 @@ TEST(UrdfRead, RefusalsNameTheFileAndTheElement) {
       << typo.error().message;
 }
 
+TEST(UrdfRead, ACycleOfLinksIsRefused) {
+  // Found by fuzz_urdf: joint j2 makes l2 its own parent; the chain walk never ended.
+  const Error error = fixtureError("cycle.urdf");
+  EXPECT_NE(error.message.find("cycle.urdf: the links form a cycle through link "),
+            std::string::npos)
+      << error.message;
+}
+
 TEST(UrdfRead, LoadRobotTakesUrdfFilesAndTheTip) {
   std::vector<std::string> warnings;
   auto model = loadRobot(kData + "ros_tips.urdf", {"tool0", {}, &warnings});
