@@ -65,13 +65,16 @@ Result<TaskFile> loadTaskWarning(const std::string& path) {
   return task;
 }
 
-RobotModel loadRobotOrDie(const std::string& name_or_file) {
+Result<RobotModel> loadRobotWarning(const std::string& name_or_file, RobotLoadOptions options) {
   std::vector<std::string> warnings;
-  RobotLoadOptions options = robotLoadOptions();
   options.warnings = &warnings;
   auto model = loadRobot(name_or_file, options);
   printWarnings(warnings);
-  return orDie(std::move(model));
+  return model;
+}
+
+RobotModel loadRobotOrDie(const std::string& name_or_file) {
+  return orDie(loadRobotWarning(name_or_file, robotLoadOptions()));
 }
 
 std::optional<std::vector<double>> parseNumbers(const std::string& text) {

@@ -46,6 +46,9 @@ void printWarnings(const std::vector<std::string>& warnings);
 /// A task file (no path: the default program), its robot file's warnings on stderr.
 Result<TaskFile> loadTaskWarning(const std::string& path);
 
+/// A robot (built-in name or file) read with `options`, its reader's warnings on stderr.
+Result<RobotModel> loadRobotWarning(const std::string& name_or_file, RobotLoadOptions options);
+
 /// The robot (built-in name or file, with --tip and --mesh-path); warnings go to stderr.
 RobotModel loadRobotOrDie(const std::string& name_or_file);
 

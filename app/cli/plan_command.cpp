@@ -43,14 +43,7 @@ Result<TaskFile> loadTask(const PlanArgs& args) {
   // --robot: the file's robot is replaced (its tool stays); no file it names is opened.
   TaskReadOptions options;
   const std::string robot = args.robot;
-  options.robot_lookup = [robot](const std::string&) {
-    std::vector<std::string> warnings;
-    RobotLoadOptions load;
-    load.warnings = &warnings;
-    auto model = loadRobot(robot, load);
-    printWarnings(warnings);
-    return model;
-  };
+  options.robot_lookup = [robot](const std::string&) { return loadRobotWarning(robot, {}); };
   if (args.task.empty()) return parseTaskYaml(defaultTaskYaml(), "<default program>", options);
   PICKPLACE_TRY(const std::string text, readTextFile(args.task));
   const std::filesystem::path base_dir = std::filesystem::path(args.task).parent_path();

@@ -142,13 +142,20 @@ export async function cellChecks({ page, check, waitFor, edit, shot }) {
   await page.evaluate(() => window.studio.playback.seek(0));
   const atStart = await page.evaluate(() => window.studio.contactParts());
   check('at t = 0 no part is drawn red', atStart.length === 0, atStart.join());
-  const mark = page.locator('#timeline .mark[data-kind="collision"]').first();
-  const markT = Number(await mark.getAttribute('data-t'));
-  await mark.click();
-  await waitFor(
-    'playback at the collision mark',
-    (t) => Math.abs(Number(document.querySelector('#time').dataset.time) - t) < 1e-9,
-    markT,
+  // A click on a mark or a list entry: playback moves to the time the element carries.
+  const clickAndWaitForItsTime = async (locator, what) => {
+    const t = Number(await locator.getAttribute('data-t'));
+    await locator.click();
+    await waitFor(
+      `playback at the ${what}`,
+      (want) => Math.abs(Number(document.querySelector('#time').dataset.time) - want) < 1e-9,
+      t,
+    );
+    return t;
+  };
+  const markT = await clickAndWaitForItsTime(
+    page.locator('#timeline .mark[data-kind="collision"]').first(),
+    'collision mark',
   );
   const atMark = await page.evaluate(() => ({
     parts: window.studio.contactParts(),
@@ -161,13 +168,9 @@ export async function cellChecks({ page, check, waitFor, edit, shot }) {
   );
   await shot('10-collision.png');
   await page.evaluate(() => window.studio.playback.seek(0));
-  const entry = page.locator('#collisions li').last();
-  const entryT = Number(await entry.getAttribute('data-t'));
-  await entry.click();
-  await waitFor(
-    'playback at the collision list entry',
-    (t) => Math.abs(Number(document.querySelector('#time').dataset.time) - t) < 1e-9,
-    entryT,
+  const entryT = await clickAndWaitForItsTime(
+    page.locator('#collisions li').last(),
+    'collision list entry',
   );
   const atEntry = await page.evaluate(() => ({
     t: Number(document.querySelector('#time').dataset.time),
