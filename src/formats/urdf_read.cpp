@@ -98,6 +98,12 @@ Result<void> refuseCycles(const urdf::ModelInterface& model, const std::string& 
     std::size_t steps = 0;
     for (urdf::LinkConstSharedPtr at = link; at && at->parent_joint; at = at->getParent()) {
       if (++steps > links.size()) {
+        // The links of a cycle own each other (child_links holds shared_ptrs): cut every
+        // link's edges so the model is freed with the refusal instead of leaking.
+        for (const auto& each : links) {
+          each->child_links.clear();
+          each->child_joints.clear();
+        }
         return tl::unexpected(
             urdfError(source, "",
                       fmt::format("the links form a cycle through link '{}' (a URDF is a tree)",
