@@ -567,6 +567,8 @@ window.studio = {
   obstacles: () => obstacles?.describe() ?? [],
   /// The arm's parts drawn red now (the plan's collision part names).
   contactParts: () => scene?.contactParts ?? [],
+  /// How many meshes are drawn red now and visible (a red part nobody can see is no mark).
+  contactMeshes: () => scene?.contactMeshCount ?? 0,
   /// An object's colour as drawn (hex, no '#'), for the browser test.
   objectColor: (name) => scene?.objectMeshes?.get(name)?.material.color.getHexString() ?? null,
   tcpPosition: () => {

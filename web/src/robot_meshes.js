@@ -97,6 +97,19 @@ export class RobotMeshes {
     }
   }
 
+  /// The meshes drawn for chain frame k, as loaded so far: the collision part "link k" of a URDF
+  /// robot (its solids sit in that frame).
+  meshesOf(frame) {
+    const out = [];
+    for (const node of this.links) {
+      if (node.userData.frame !== frame) continue;
+      node.traverse((o) => {
+        if (o.isMesh) out.push(o);
+      });
+    }
+    return out;
+  }
+
   dispose() {
     this.group.removeFromParent();
   }

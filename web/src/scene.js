@@ -263,24 +263,42 @@ export class StudioScene {
   /// The arm's parts in contact now (the plan's collision "part" names: "link 3 (j3)", "tool
   /// 'finger'", "the held object 'cube'") drawn red, every other part in its own colour.
   setContacts(parts) {
-    for (const [mesh, material] of this.contactDrawn ?? []) mesh.material = material;
+    for (const [mesh, was] of this.contactDrawn ?? []) {
+      mesh.material = was.material;
+      mesh.visible = was.visible;
+    }
     this.contactDrawn = new Map();
     this.contactParts = [...parts];
     for (const part of parts) {
       for (const mesh of this.partMeshes(part)) {
-        if (!this.contactDrawn.has(mesh)) this.contactDrawn.set(mesh, mesh.material);
+        if (!this.contactDrawn.has(mesh))
+          this.contactDrawn.set(mesh, { material: mesh.material, visible: mesh.visible });
         mesh.material = CONTACT_MATERIAL;
+        // A URDF link without a visual is drawn by its capsule while it is in contact.
+        mesh.visible = true;
       }
     }
     this.requestRender();
   }
 
+  /// How many meshes are drawn red now (each visible), for the browser test.
+  get contactMeshCount() {
+    let count = 0;
+    for (const mesh of this.contactDrawn?.keys() ?? []) {
+      if (mesh.visible && mesh.material === CONTACT_MATERIAL) count++;
+    }
+    return count;
+  }
+
   /// The meshes that draw a collision part: link k the pieces of DH row k and its joint (link
-  /// 0 the pedestal), the tool its segment and the gripper, a held object its box.
+  /// 0 the pedestal), or a URDF robot's visuals of chain frame k (the frame its collision
+  /// solids are in); the tool its segment and the gripper, a held object its box.
   partMeshes(part) {
     const link = /^link (\d+)/.exec(part);
     if (link && this.segments) {
       const k = Number(link[1]);
+      const visuals = this.meshes?.drawsArm ? this.meshes.meshesOf(k) : [];
+      if (visuals.length > 0) return visuals;
       if (k === 0) return [this.pedestal.mesh];
       if (k > this.segments.length) return [this.toolSegment.mesh];
       return [...this.segments[k - 1].map((s) => s.mesh), this.joints[k - 1].mesh];

@@ -140,8 +140,15 @@ export async function cellChecks({ page, check, waitFor, edit, shot }) {
     JSON.stringify(collides),
   );
   await page.evaluate(() => window.studio.playback.seek(0));
-  const atStart = await page.evaluate(() => window.studio.contactParts());
-  check('at t = 0 no part is drawn red', atStart.length === 0, atStart.join());
+  const atStart = await page.evaluate(() => ({
+    parts: window.studio.contactParts(),
+    red: window.studio.contactMeshes(),
+  }));
+  check(
+    'at t = 0 no part is drawn red',
+    atStart.parts.length === 0 && atStart.red === 0,
+    JSON.stringify(atStart),
+  );
   // A click on a mark or a list entry: playback moves to the time the element carries.
   const clickAndWaitForItsTime = async (locator, what) => {
     const t = Number(await locator.getAttribute('data-t'));
@@ -159,11 +166,12 @@ export async function cellChecks({ page, check, waitFor, edit, shot }) {
   );
   const atMark = await page.evaluate(() => ({
     parts: window.studio.contactParts(),
+    red: window.studio.contactMeshes(),
     post: window.studio.obstacles().find((o) => o.name === 'post').contact,
   }));
   check(
-    'a click on the collision mark jumps there: the colliding part red, the post in contact',
-    atMark.parts.length > 0 && atMark.post,
+    'a click on the collision mark jumps there: the colliding part red (and visible), the post in contact',
+    atMark.parts.length > 0 && atMark.red > 0 && atMark.post,
     `t = ${markT} s, ${JSON.stringify(atMark)}`,
   );
   await shot('10-collision.png');
