@@ -400,11 +400,18 @@ json runToJson(const Run& run, bool with_samples) {
   }
   out["objects"] = objects;
   auto event = [](const SimEvent& e) {
-    return json{{"t", e.t},
-                {"event", std::string(simEventName(e.kind))},
-                {"object", e.object.empty() ? json(nullptr) : json(e.object)},
-                {"message", e.message},
-                {"stage", e.stage}};
+    json j{{"t", e.t},
+           {"event", std::string(simEventName(e.kind))},
+           {"object", e.object.empty() ? json(nullptr) : json(e.object)},
+           {"message", e.message},
+           {"stage", e.stage}};
+    if (!e.part.empty()) {
+      // A collision: which part, how deep, and the contact's span (from t to contact_to_s).
+      j["part"] = e.part;
+      j["depth_m"] = e.depth;
+      j["contact_to_s"] = e.contact_to;
+    }
+    return j;
   };
   json events = json::array(), violations = json::array();
   for (const SimEvent& e : run.events) events.push_back(event(e));

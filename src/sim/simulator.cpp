@@ -53,7 +53,7 @@ class Simulator {
 
  private:
   void add(SimEvent::Kind kind, double t, int stage, std::string object, std::string message) {
-    SimEvent event{t, kind, std::move(object), std::move(message), stage};
+    SimEvent event{t, kind, std::move(object), std::move(message), stage, {}, 0, 0};
     if (kind == SimEvent::Kind::Violation) run_.violations.push_back(event);
     if (kind == SimEvent::Kind::Warning) ++run_.warnings;
     run_.events.push_back(std::move(event));
@@ -89,7 +89,7 @@ class Simulator {
   /// A hit once per part, body and stage: where its events are and how deep it went.
   struct PartHit {
     size_t event = 0, violation = 0;
-    double first_t = 0, deepest_t = 0, deepest = 0;
+    double first_t = 0, last_t = 0, deepest_t = 0, deepest = 0;
   };
   std::map<std::tuple<ArmPart::Kind, int, CellBody::Kind, int, int>, PartHit> part_hits_;
 };
@@ -219,23 +219,29 @@ void Simulator::checkArm(double t, int stage, double gripper, const LinkFrames& 
       auto [entry, first] = part_hits_.try_emplace(
           {hit.part.kind, hit.part.index, hit.body.kind, hit.body.index, stage});
       PartHit& h = entry->second;
-      if (!first && hit.penetration <= h.deepest) continue;
       if (first) h.first_t = t;
-      h.deepest = hit.penetration;
-      h.deepest_t = t;
-      std::string message =
-          hitSentence(s.context, arm_.partLabel(hit.part), arm_.bodyLabel(hit.body), h.deepest,
-                      h.deepest_t, s.name, h.first_t);
+      h.last_t = t;
+      const bool deeper = first || hit.penetration > h.deepest;
+      if (deeper) {
+        h.deepest = hit.penetration;
+        h.deepest_t = t;
+      }
       if (first) {
         h.event = run_.events.size();
         h.violation = run_.violations.size();
         const bool named =
             hit.body.kind == CellBody::Kind::Object || hit.body.kind == CellBody::Kind::Obstacle;
-        add(SimEvent::Kind::Violation, t, stage, named ? arm_.bodyName(hit.body) : "",
-            std::move(message));
-      } else {
-        run_.events[h.event].message = message;
-        run_.violations[h.violation].message = std::move(message);
+        add(SimEvent::Kind::Violation, t, stage, named ? arm_.bodyName(hit.body) : "", "");
+      }
+      // The event and its copy in the violations: the contact so far.
+      for (SimEvent* e : {&run_.events[h.event], &run_.violations[h.violation]}) {
+        e->part = arm_.partLabel(hit.part);
+        e->depth = h.deepest;
+        e->contact_to = h.last_t;
+        if (deeper) {
+          e->message = hitSentence(s.context, e->part, arm_.bodyLabel(hit.body), h.deepest,
+                                   h.deepest_t, s.name, h.first_t);
+        }
       }
     }
   }

@@ -34,6 +34,15 @@ d = json.load(open("folded.json"))
 assert d["ok"] is False
 texts = [v["message"] for v in d["violations"]]
 assert any("link 3 (j3) hits the table" in t for t in texts), texts
+# Each contact names its part, its depth and its span, in the violations and the events alike.
+# (once per stage: down into the table, then back up out of it)
+link2 = [v for v in d["violations"] if v.get("part") == "link 2 (j2)"]
+assert [v["stage"] for v in link2] == [0, 1], d["violations"]
+v = link2[0]
+assert abs(v["depth_m"] - 0.010) < 5e-5, v
+assert v["t"] <= v["contact_to_s"] and v["object"] is None, v
+assert any(e["event"] == "violation" and e.get("part") == "link 2 (j2)"
+           and e["contact_to_s"] == v["contact_to_s"] for e in d["events"]), d["events"]
 PY
 
 # A post where the forearm stands at home.

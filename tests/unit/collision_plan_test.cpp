@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -272,9 +273,25 @@ planning: {avoid_collisions: false}  # the straight joint move, as it is, throug
   EXPECT_TRUE(post);
   ASSERT_TRUE(plan.error().location.stage);
   ASSERT_TRUE(plan.error().location.time_s);
-  // Without the pass the same program plans (and the simulator would report it).
+  // Without the pass the same program plans, and the simulator reports the same contacts: each
+  // violation names the part, as deep and from the same time as the plan's collision.
   options.check_collisions = false;
-  EXPECT_TRUE(planProgram(task, options));
+  auto unchecked = planProgram(task, options);
+  ASSERT_TRUE(unchecked) << unchecked.error().message;
+  const pickplace::Run run = simulate(*unchecked);
+  ASSERT_FALSE(run.violations.empty());
+  for (const PlanCollision& c : collisions) {
+    const auto same = std::find_if(run.violations.begin(), run.violations.end(),
+                                   [&](const SimEvent& v) { return v.part == c.part; });
+    ASSERT_NE(same, run.violations.end()) << c.part << " is in no violation";
+    EXPECT_EQ(same->object, c.obstacle);
+    EXPECT_NE(same->message.find(c.part), std::string::npos) << same->message;
+    EXPECT_GT(same->depth, 0.001);
+    EXPECT_NEAR(same->depth, c.depth_m, 0.002);  // the plan also checks between samples
+    EXPECT_LE(same->t, c.t_s);
+    EXPECT_GE(same->contact_to, c.t_s - 1e-9);
+    EXPECT_LE(same->contact_to, unchecked->trajectory.duration());
+  }
 }
 
 TEST(CollisionPlan, ThinPlateBetweenTwoSamplesIsFound) {

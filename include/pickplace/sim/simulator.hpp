@@ -32,6 +32,11 @@ struct SimEvent {
   std::string object;   ///< the object concerned, may be empty
   std::string message;  ///< a sentence for people
   int stage = 0;        ///< index into Plan::stages
+  /// A collision: the arm's part in contact ("link 5 (j5)", "the held object 'cube'"), the
+  /// deepest penetration [m] and the last step still in contact [s] (`t` is the first).
+  std::string part;
+  double depth = 0;
+  double contact_to = 0;
 };
 
 /// "start" | "close" | "attach" | "open" | "release" | "warning" | "violation" | "end".
