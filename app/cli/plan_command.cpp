@@ -46,15 +46,8 @@ Result<TaskFile> loadTask(const PlanArgs& args) {
   options.robot_lookup = [robot](const std::string&) { return loadRobotWarning(robot, {}); };
   if (args.task.empty()) return parseTaskYaml(defaultTaskYaml(), "<default program>", options);
   PICKPLACE_TRY(const std::string text, readTextFile(args.task));
-  const std::filesystem::path base_dir = std::filesystem::path(args.task).parent_path();
-  options.base_dir = base_dir.string();
-  // Mesh obstacles as without --robot: relative to the task file (a robot_lookup alone would
-  // make the reader refuse every mesh, as the studio's reader must).
-  options.mesh_lookup = [base_dir](const std::string& file) {
-    std::filesystem::path path(file);
-    if (path.is_relative()) path = base_dir / path;
-    return readMeshFile(path.string());
-  };
+  // Mesh obstacles as without --robot: relative to the task file.
+  options.base_dir = std::filesystem::path(args.task).parent_path().string();
   return parseTaskYaml(text, args.task, options);
 }
 

@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "pickplace/formats/json.hpp"
 #include "pickplace/formats/plan_json.hpp"
 #include "pickplace/program/planner.hpp"
 #include "pickplace/sim/simulator.hpp"
@@ -97,48 +98,14 @@ ApiResult<Planned> planBody(const StudioConfig& config, const TaskSource& startu
 
 }  // namespace
 
-nlohmann::json obstacleSceneJson(const Obstacle& o) {
-  nlohmann::json j = {
-      {"name", o.name},
-      {"kind", std::string(obstacleShapeName(o.shape))},
-      {"matrix", matrixJson(o.X_WO)},
-      {"color", o.color.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.color)}};
-  switch (o.shape) {
-    case Obstacle::Shape::Box:
-      j["size"] = vectorJson(o.size);
-      break;
-    case Obstacle::Shape::Cylinder:
-      j["radius"] = o.radius;
-      j["height"] = o.height;
-      break;
-    case Obstacle::Shape::Sphere:
-      j["radius"] = o.radius;
-      break;
-    case Obstacle::Shape::Mesh: {
-      // The triangles themselves (read at start-up): the page never asks for a file.
-      nlohmann::json vertices = nlohmann::json::array();
-      for (const Vector3& v : o.mesh.vertices) vertices.push_back({v.x(), v.y(), v.z()});
-      nlohmann::json triangles = nlohmann::json::array();
-      for (const auto& t : o.mesh.triangles) triangles.push_back({t[0], t[1], t[2]});
-      j["mesh"] = o.mesh_file;
-      j["vertices"] = std::move(vertices);
-      j["triangles"] = std::move(triangles);
-      break;
-    }
-  }
-  return j;
-}
-
 nlohmann::json sceneJson(const TaskFile& task) {
   nlohmann::json objects = nlohmann::json::array();
   for (const ObjectSpec& o : task.objects) {
     objects.push_back(
         {{"name", o.name}, {"size", vectorJson(o.size)}, {"matrix", matrixJson(o.X_WG)}});
   }
-  nlohmann::json obstacles = nlohmann::json::array();
-  for (const Obstacle& o : task.obstacles) obstacles.push_back(obstacleSceneJson(o));
   return {{"objects", objects},
-          {"obstacles", obstacles},
+          {"obstacles", obstaclesJson(task.obstacles, ObstacleGeometry::ForDrawing)},
           {"table_z", task.table_z ? nlohmann::json(*task.table_z) : nlohmann::json(nullptr)}};
 }
 
@@ -150,12 +117,9 @@ ApiResult<std::string> planRoute(const StudioConfig& config, const TaskSource& s
   PlanJsonOptions json_options;
   json_options.max_samples = options.max_samples;
   json_options.sample_decimals = options.decimals;
-  nlohmann::json collision = nullptr;
-  if (planned->collision) {
-    collision = {{"error", planned->collision->message},
-                 {"kind", std::string(errorKindName(planned->collision->kind))},
-                 {"location", errorLocationJson(planned->collision->location)}};
-  }
+  // The planner's refusal, as every error reads (kind, message, location).
+  const nlohmann::json collision =
+      planned->collision ? errorJson(*planned->collision) : nlohmann::json(nullptr);
   const nlohmann::json extra = {{"scene", sceneJson(plan.task)},
                                 {"robot_model", robotJson(RobotEntry(plan.task.robot))},
                                 {"collides", planned->collision.has_value()},

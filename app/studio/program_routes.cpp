@@ -142,6 +142,7 @@ ApiResult<ParsedTask> readTaskBody(
   // the check cannot see another key than the reader, and no request opens a file.
   bool robot_refused = false;
   TaskReadOptions options;
+  options.opens_no_files = true;
   options.robot_lookup = [&](const std::string& name) -> Result<RobotModel> {
     if (auto it = startup.robot_files.find(name); it != startup.robot_files.end()) {
       return *it->second;

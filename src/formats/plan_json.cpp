@@ -271,31 +271,46 @@ json collisionsJson(const std::vector<PlanCollision>& collisions) {
   return out;
 }
 
-json obstaclesJson(const std::vector<Obstacle>& obstacles) {
-  json out = json::array();
-  for (const Obstacle& o : obstacles) {
-    json item = {{"name", o.name},
-                 {"shape", obstacleShapeName(o.shape)},
-                 {"pose", poseToJson(o.X_WO)},
-                 {"color", o.color.empty() ? json(nullptr) : json(o.color)}};
-    switch (o.shape) {
-      case Obstacle::Shape::Box:
-        item["size"] = vec(o.size);
-        break;
-      case Obstacle::Shape::Cylinder:
-        item["radius"] = o.radius;
-        item["height"] = o.height;
-        break;
-      case Obstacle::Shape::Sphere:
-        item["radius"] = o.radius;
-        break;
-      case Obstacle::Shape::Mesh:
-        item["mesh"] = o.mesh_file;
+json obstacleJson(const Obstacle& o, ObstacleGeometry geometry) {
+  json item = {{"name", o.name},
+               {"shape", obstacleShapeName(o.shape)},
+               {"pose", poseToJson(o.X_WO)},
+               {"color", o.color.empty() ? json(nullptr) : json(o.color)}};
+  const bool drawn = geometry == ObstacleGeometry::ForDrawing;
+  if (drawn) item["matrix"] = matrixJson(o.X_WO);
+  switch (o.shape) {
+    case Obstacle::Shape::Box:
+      item["size"] = vec(o.size);
+      break;
+    case Obstacle::Shape::Cylinder:
+      item["radius"] = o.radius;
+      item["height"] = o.height;
+      break;
+    case Obstacle::Shape::Sphere:
+      item["radius"] = o.radius;
+      break;
+    case Obstacle::Shape::Mesh: {
+      item["mesh"] = o.mesh_file;
+      if (!drawn) {
         item["triangles"] = o.mesh.triangles.size();
         break;
+      }
+      // The triangles themselves (read at start-up): a viewer never asks for a file.
+      json vertices = json::array();
+      for (const Vector3& v : o.mesh.vertices) vertices.push_back({v.x(), v.y(), v.z()});
+      json triangles = json::array();
+      for (const auto& t : o.mesh.triangles) triangles.push_back({t[0], t[1], t[2]});
+      item["vertices"] = std::move(vertices);
+      item["triangles"] = std::move(triangles);
+      break;
     }
-    out.push_back(std::move(item));
   }
+  return item;
+}
+
+json obstaclesJson(const std::vector<Obstacle>& obstacles, ObstacleGeometry geometry) {
+  json out = json::array();
+  for (const Obstacle& o : obstacles) out.push_back(obstacleJson(o, geometry));
   return out;
 }
 

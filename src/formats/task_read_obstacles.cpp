@@ -79,7 +79,7 @@ Result<TriangleMesh> readMesh(const Draft& draft, const YAML::Node& node, const 
   Result<TriangleMesh> mesh = tl::unexpected(Error{});
   if (draft.options.mesh_lookup) {
     mesh = draft.options.mesh_lookup(file);
-  } else if (draft.options.robot_lookup) {
+  } else if (draft.options.opens_no_files) {
     return draft.ctx.error(node, field,
                            "a mesh obstacle is read from a file, and this reader opens no files "
                            "(the studio): use a box, cylinder or sphere");

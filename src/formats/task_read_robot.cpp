@@ -30,6 +30,10 @@ Result<RobotModel> readRobot(const Draft& draft, const YAML::Node& root) {
       std::filesystem::path(name).is_relative()) {
     path = (std::filesystem::path(draft.options.base_dir) / name).string();
   }
+  if (!draft.options.robot_lookup && draft.options.opens_no_files && namesRobotFile(name)) {
+    return ctx.error(node, "robot",
+                     "a robot file, and this reader opens no files: a built-in robot");
+  }
   // A lookup (the studio's) is asked by the very value read here, and opens no file.
   auto model =
       draft.options.robot_lookup ? draft.options.robot_lookup(name) : loadRobot(path, load);

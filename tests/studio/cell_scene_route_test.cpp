@@ -44,7 +44,7 @@ TEST(CellSceneRoute, PostCellObstacleIsDrawableInMetres) {
   ASSERT_EQ(j["scene"]["obstacles"].size(), 1u) << j["scene"];
   const json& post_json = j["scene"]["obstacles"][0];
   EXPECT_EQ(post_json["name"], "post");
-  EXPECT_EQ(post_json["kind"], "box");
+  EXPECT_EQ(post_json["shape"], "box");
   EXPECT_TRUE(post_json["color"].is_null());
   // box: [30, 30, 60] mm at (120, 120, -20) mm: the bottom face's centre, z up.
   EXPECT_NEAR(post_json["size"][0].get<double>(), 0.030, 1e-12);
@@ -95,11 +95,11 @@ tasks: [{pick: cube, place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}, approach: 50}]
   ASSERT_EQ(r.status, 200) << r.body.substr(0, 400);
   const json obstacles = json::parse(r.body)["scene"]["obstacles"];
   ASSERT_EQ(obstacles.size(), 2u);
-  EXPECT_EQ(obstacles[0]["kind"], "cylinder");
+  EXPECT_EQ(obstacles[0]["shape"], "cylinder");
   EXPECT_EQ(obstacles[0]["color"], "#ff8800");
   EXPECT_NEAR(obstacles[0]["radius"].get<double>(), 0.015, 1e-12);
   EXPECT_NEAR(obstacles[0]["height"].get<double>(), 0.080, 1e-12);
-  EXPECT_EQ(obstacles[1]["kind"], "sphere");
+  EXPECT_EQ(obstacles[1]["shape"], "sphere");
   EXPECT_NEAR(obstacles[1]["radius"].get<double>(), 0.020, 1e-12);
   EXPECT_NEAR(obstacles[1]["matrix"][2][3].get<double>(), 0.150, 1e-12);
   // rpy [0, 0, 90] deg: x along +y.
@@ -125,7 +125,7 @@ TEST(CellSceneRoute, CollidingPlanIsAnsweredWithItsPathAndContacts) {
   EXPECT_TRUE(j["collides"].get<bool>());
   ASSERT_TRUE(j["collision"].is_object());
   EXPECT_EQ(j["collision"]["kind"], "collision");
-  EXPECT_NE(j["collision"]["error"].get<std::string>().find("post"), std::string::npos)
+  EXPECT_NE(j["collision"]["message"].get<std::string>().find("post"), std::string::npos)
       << j["collision"];
   ASSERT_FALSE(j["collisions"].empty());
   bool post_hit = false;
@@ -181,7 +181,7 @@ TEST(CellSceneRoute, MeshOfTheStartupTaskIsServedAsTriangles) {
   const Response r = post(*studio, "/api/plan", task);
   ASSERT_EQ(r.status, 200) << r.body.substr(0, 400);
   const json jig = json::parse(r.body)["scene"]["obstacles"][0];
-  EXPECT_EQ(jig["kind"], "mesh");
+  EXPECT_EQ(jig["shape"], "mesh");
   EXPECT_EQ(jig["mesh"], "jig.stl");
   ASSERT_FALSE(jig["triangles"].empty());
   for (const json& t : jig["triangles"]) {

@@ -125,6 +125,25 @@ TEST(CollisionCell, MeshObstacleIsReadFromAnStlBesideTheTaskFile) {
     std::fclose(t);
   }
   auto task = loadTaskFile((dir / "cell.yaml").string());
+  // A reader that opens no files (the studio's) refuses the mesh at its field, the file there.
+  TaskReadOptions closed;
+  closed.base_dir = dir.string();
+  closed.opens_no_files = true;
+  const std::string text =
+      "robot: seed6r\nobstacles:\n  - {name: jig, mesh: jig.stl, at: {xyz: [0, -150, -20]}}\n"
+      "program:\n  - movej: home\n";
+  auto refused = parseTaskYaml(text, "cell.yaml", closed);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("cell.yaml:3:"), std::string::npos)
+      << refused.error().message;
+  EXPECT_NE(refused.error().message.find("this reader opens no files"), std::string::npos);
+  auto robot_file =
+      parseTaskYaml("robot: arm.urdf\nprogram:\n  - movej: home\n", "cell.yaml", closed);
+  ASSERT_FALSE(robot_file);
+  EXPECT_NE(robot_file.error().message.find("opens no files"), std::string::npos)
+      << robot_file.error().message;
+  closed.opens_no_files = false;  // the same reader, allowed to open files, reads it
+  EXPECT_TRUE(parseTaskYaml(text, "cell.yaml", closed));
   std::filesystem::remove_all(dir);
   ASSERT_TRUE(task) << task.error().message;
   ASSERT_EQ(task->obstacles.size(), 1u);

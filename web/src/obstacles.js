@@ -20,18 +20,18 @@ export function obstacleColor(o) {
 
 /// The geometry of an obstacle in its own frame O (z up), or null for a kind it does not know.
 export function obstacleGeometry(o) {
-  if (o.kind === 'box') {
+  if (o.shape === 'box') {
     const [x, y, h] = o.size;
     return new THREE.BoxGeometry(x, y, h).translate(0, 0, h / 2);
   }
-  if (o.kind === 'cylinder') {
+  if (o.shape === 'cylinder') {
     // three.js's cylinder runs along y about its centre: turned onto z, its bottom face at O.
     return new THREE.CylinderGeometry(o.radius, o.radius, o.height, 32)
       .rotateX(Math.PI / 2)
       .translate(0, 0, o.height / 2);
   }
-  if (o.kind === 'sphere') return new THREE.SphereGeometry(o.radius, 32, 16);
-  if (o.kind === 'mesh' && Array.isArray(o.vertices) && Array.isArray(o.triangles)) {
+  if (o.shape === 'sphere') return new THREE.SphereGeometry(o.radius, 32, 16);
+  if (o.shape === 'mesh' && Array.isArray(o.vertices) && Array.isArray(o.triangles)) {
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute('position', new THREE.Float32BufferAttribute(o.vertices.flat(), 3));
     geometry.setIndex(o.triangles.flat());
@@ -51,7 +51,7 @@ export class ObstacleView {
     this.labelsVisible = true;
   }
 
-  /// obstacles: [{name, kind, matrix (THREE.Matrix4), size | radius, height | vertices,
+  /// obstacles: [{name, shape, matrix (THREE.Matrix4), size | radius, height | vertices,
   /// triangles, color}] from plan_summary.js's sceneObstacles.
   set(obstacles) {
     this.clear();
@@ -64,12 +64,12 @@ export class ObstacleView {
         new THREE.MeshStandardMaterial({
           color,
           roughness: 0.7,
-          side: o.kind === 'mesh' ? THREE.DoubleSide : THREE.FrontSide,
+          side: o.shape === 'mesh' ? THREE.DoubleSide : THREE.FrontSide,
         }),
       );
       mesh.matrixAutoUpdate = false;
       mesh.matrix.copy(o.matrix);
-      mesh.userData = { name: o.name, kind: o.kind, color: color.getHexString() };
+      mesh.userData = { name: o.name, kind: o.shape, color: color.getHexString() };
       geometry.computeBoundingBox();
       const box = geometry.boundingBox;
       const div = document.createElement('div');

@@ -171,7 +171,7 @@ export class PlanSummary {
       // to be played back and mended, not a valid cycle.
       summary.className = 'bad';
       summary.dataset.kind = 'collision';
-      summary.textContent = `collides: ${plan.collision?.error ?? 'the plan hits the cell'} · cycle time ${fmt(plan.duration, 3)} s`;
+      summary.textContent = `collides: ${plan.collision?.message ?? 'the plan hits the cell'} · cycle time ${fmt(plan.duration, 3)} s`;
     }
     this.showCollisions(plan.collisions);
     this.list.textContent = '';

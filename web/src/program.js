@@ -106,7 +106,7 @@ export class Program {
   showPlan(answer, revision) {
     this.plan = normalizePlan(answer, this.robot);
     // A plan that collides is shown (to play back and mend) but is no cycle to export.
-    this.failed = this.plan.collides ? (this.plan.collision?.error ?? 'the plan collides') : null;
+    this.failed = this.plan.collides ? (this.plan.collision?.message ?? 'the plan collides') : null;
     this.form.clearErrors();
     clearBanner();
     this.summary.showPlan(this.plan, revision, this.document.list('tasks').length > 1);

@@ -1,6 +1,7 @@
 #pragma once
 // Plans and runs as JSON (for the CLI's --json and the studio's /api/plan, /api/simulate) and a
 // plan's samples as CSV. SI units: s, rad, m. Poses as 4x4 matrices {"matrix": [[...]x4]}.
+#include <cstdint>
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -32,9 +33,18 @@ nlohmann::json gripperTimelineJson(const Plan& plan);
 /// in the failure JSON of a plan that collides (docs/planning.md).
 nlohmann::json collisionsJson(const std::vector<PlanCollision>& collisions);
 
-/// The fixed obstacles: [{"name", "shape", "pose" (poseToJson of X_WO), "color" (or null),
-/// "size" (box), "radius" (cylinder, sphere), "height" (cylinder), "mesh", "triangles" (mesh)}].
-nlohmann::json obstaclesJson(const std::vector<Obstacle>& obstacles);
+/// How much of an obstacle's shape the JSON carries: the report names a mesh and counts its
+/// triangles; a viewer (the studio's scene) gets X_WO as a 4x4 "matrix" and the mesh itself.
+enum class ObstacleGeometry : std::uint8_t { Summary, ForDrawing };
+
+/// A fixed obstacle: {"name", "shape" ("box", "cylinder", "sphere", "mesh"), "pose" (poseToJson
+/// of X_WO), "color" (or null), "size" (box), "radius" (cylinder, sphere), "height" (cylinder),
+/// "mesh" (the name written), "triangles" (mesh: their count, or ForDrawing [[i, j, k]] with
+/// "vertices" [[x, y, z]] in X_WO); ForDrawing adds "matrix" (X_WO, rows)}, lengths in m.
+nlohmann::json obstacleJson(const Obstacle& obstacle,
+                            ObstacleGeometry geometry = ObstacleGeometry::Summary);
+nlohmann::json obstaclesJson(const std::vector<Obstacle>& obstacles,
+                             ObstacleGeometry geometry = ObstacleGeometry::Summary);
 
 /// The plan report: {"cycle_time_s", "stages": [{"name", "kind", "start_s", "end_s",
 /// "duration_s", "task", "context", "object"}], "gripper_events", "gripper_timeline"

@@ -23,6 +23,9 @@ struct TaskReadOptions {
   /// When set, a mesh obstacle's file (`mesh:` as written) is looked up here instead of read:
   /// the studio serves the meshes its start-up task names, read at start-up.
   std::function<Result<TriangleMesh>(const std::string& file)> mesh_lookup;
+  /// The reader opens no file itself (the studio answering a request): a file the lookups above
+  /// do not answer for is refused at its field instead of read.
+  bool opens_no_files = false;
   /// Where the robot file's reader puts what it chose for the file (a URDF's default
   /// acceleration and jerk, meshes not found): the CLI prints them. Nowhere when null.
   std::vector<std::string>* warnings = nullptr;

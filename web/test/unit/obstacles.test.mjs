@@ -13,22 +13,22 @@ const bounds = (geometry) => {
 };
 
 test('a box stands on its bottom face: x, y about O, z from 0 to its height', () => {
-  const g = obstacleGeometry({ kind: 'box', size: [0.03, 0.04, 0.08] });
+  const g = obstacleGeometry({ shape: 'box', size: [0.03, 0.04, 0.08] });
   assert.deepEqual(bounds(g), [-0.015, -0.02, 0, 0.015, 0.02, 0.08]);
 });
 
 test("a cylinder's axis is z (three.js's is y), its bottom face at O", () => {
-  const g = obstacleGeometry({ kind: 'cylinder', radius: 0.015, height: 0.08 });
+  const g = obstacleGeometry({ shape: 'cylinder', radius: 0.015, height: 0.08 });
   assert.deepEqual(bounds(g), [-0.015, -0.015, 0, 0.015, 0.015, 0.08]);
 });
 
 test('a sphere about its centre; a mesh as its vertices and triangles', () => {
   assert.deepEqual(
-    bounds(obstacleGeometry({ kind: 'sphere', radius: 0.02 })),
+    bounds(obstacleGeometry({ shape: 'sphere', radius: 0.02 })),
     [-0.02, -0.02, -0.02, 0.02, 0.02, 0.02],
   );
   const mesh = obstacleGeometry({
-    kind: 'mesh',
+    shape: 'mesh',
     vertices: [
       [0, 0, 0],
       [0.04, 0, 0],
@@ -44,7 +44,7 @@ test('a sphere about its centre; a mesh as its vertices and triangles', () => {
   });
   assert.equal(mesh.index.count, 12);
   assert.deepEqual(bounds(mesh), [0, 0, 0, 0.04, 0.04, 0.04]);
-  assert.equal(obstacleGeometry({ kind: 'teapot' }), null);
+  assert.equal(obstacleGeometry({ shape: 'teapot' }), null);
 });
 
 test("colours: the file's (hex or CSS name), else the name's stable colour", () => {
