@@ -1,8 +1,8 @@
 #pragma once
 // Plans and runs as JSON (for the CLI's --json and the studio's /api/plan, /api/simulate) and a
 // plan's samples as CSV. SI units: s, rad, m. Poses as 4x4 matrices {"matrix": [[...]x4]}.
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
