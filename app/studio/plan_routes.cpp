@@ -51,14 +51,13 @@ struct Planned {
   Plan plan;
   double parse_ms = 0;
   double plan_ms = 0;
-  /// keep_colliding: the plan collided (this error); `plan` is the same plan without the
-  /// collision pass, its report's collisions and clearance those of the failed pass.
+  /// keep_colliding: the plan collided (this error); `plan` is the plan as checked
+  /// (PlanOptions::colliding_plan_out), its report's collisions and a clearance of 0.
   std::optional<Error> collision = std::nullopt;
 };
 
 struct PlanBodyOptions {
-  /// A plan that fails on a collision is planned again without the collision pass (the same
-  /// seeded routing, so the same path) and kept, for the page to play back and mark.
+  /// A plan that fails on a collision alone is kept, for the page to play back and mark.
   bool keep_colliding = false;
   /// false: contacts are left to the simulator (as `pickplace simulate` does).
   bool check_collisions = true;
@@ -75,22 +74,13 @@ ApiResult<Planned> planBody(const StudioConfig& config, const TaskSource& startu
   PlanOptions options;
   options.check_collisions = how.check_collisions;
   options.collisions_out = &collisions;
+  std::optional<Plan> colliding;
+  if (how.keep_colliding) options.colliding_plan_out = &colliding;
   auto plan = planProgram(*parsed->task, options);
   std::optional<Error> collision;
-  if (!plan && how.keep_colliding && plan.error().kind == ErrorKind::Collision &&
-      !collisions.empty()) {
+  if (!plan && colliding) {
     collision = plan.error();
-    options.check_collisions = false;
-    options.collisions_out = nullptr;
-    plan = planProgram(*parsed->task, options);
-    if (plan) {
-      plan->report.collisions = collisions;
-      // In contact: the clearance is 0, at the first contact found.
-      const PlanCollision& first =
-          *std::min_element(collisions.begin(), collisions.end(),
-                            [](const auto& a, const auto& b) { return a.first_t_s < b.first_t_s; });
-      plan->report.clearance = {0.0, first.part, first.obstacle, first.first_t_s, first.stage};
-    }
+    plan = std::move(*colliding);
   }
   if (!plan) return tl::unexpected(planError(*parsed->task, collision ? *collision : plan.error()));
   return Planned{std::move(*parsed), std::move(*plan), parse_ms, msSince(plan_start), collision};

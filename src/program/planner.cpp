@@ -396,6 +396,8 @@ Result<void> Planner::check() {
   LimitPeaks peaks;
   std::optional<CollisionPass> collisions;
   if (options.check_collisions) collisions.emplace(plan);
+  // A contact with colliding_plan_out set: the other checks go on, the plan is handed out.
+  bool collided = false;
   // 256 samples, ~90 KB: a block stays in the L2 cache from one pass to the next.
   constexpr size_t kBlock = 256;
   for (SampleRange block{0, 0}; block.begin < n; block.begin = block.end) {
@@ -410,13 +412,16 @@ Result<void> Planner::check() {
     const std::optional<size_t> contact = collisions ? collisions->firstSample() : std::nullopt;
     // A limit or the table found at the same moment keeps its own sentence ("goes 10.0 mm below
     // the table top"): the contact found on the line into that sample is the same event.
-    if (contact && (!first || *contact + 1 < first->sample)) {
-      // The first failure is a collision: the rest of the plan for the whole list, then fail.
-      for (SampleRange rest{block.end, 0}; rest.begin < n; rest.begin = rest.end) {
-        rest.end = std::min(n, rest.begin + kBlock);
-        collisions->run(plan, rest);
+    if (!collided && contact && (!first || *contact + 1 < first->sample)) {
+      collided = true;
+      if (!options.colliding_plan_out) {
+        // The first failure is a collision: the rest of the plan for the whole list, then fail.
+        for (SampleRange rest{block.end, 0}; rest.begin < n; rest.begin = rest.end) {
+          rest.end = std::min(n, rest.begin + kBlock);
+          collisions->run(plan, rest);
+        }
+        return failOnCollision(*collisions);
       }
-      return failOnCollision(*collisions);
     }
     if (first) {
       if (collisions && options.collisions_out) *options.collisions_out = collisions->collisions();
@@ -425,7 +430,7 @@ Result<void> Planner::check() {
                     plan.samples[first->sample].t);
     }
   }
-  if (collisions) {
+  if (collisions && !collided) {
     report.clearance = collisions->clearance();
     if (options.collisions_out) options.collisions_out->clear();
   }
@@ -439,6 +444,17 @@ Result<void> Planner::check() {
   }
   report.tcp_path_length = path.tcp_path_length;
   report.cycle_time_s = plan.trajectory.duration();
+  if (collided) {
+    report.collisions = collisions->collisions();
+    const PlanCollision& first =
+        *std::min_element(report.collisions.begin(), report.collisions.end(),
+                          [](const auto& a, const auto& b) { return a.first_t_s < b.first_t_s; });
+    // In contact: the clearance is 0, at the first contact found.
+    report.clearance = {0.0, first.part, first.obstacle, first.first_t_s, first.stage};
+    Result<void> failure = failOnCollision(*collisions);
+    *options.colliding_plan_out = std::move(plan);
+    return failure;
+  }
   return {};
 }
 

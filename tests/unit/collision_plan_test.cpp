@@ -297,6 +297,39 @@ planning: {avoid_collisions: false}  # the straight joint move, as it is, throug
   options.check_collisions = false;
   auto unchecked = planProgram(task, options);
   ASSERT_TRUE(unchecked) << unchecked.error().message;
+  // Kept as checked (colliding_plan_out): the same failure, and the very plan of the unchecked
+  // run with the collisions in its report and a clearance of 0 at the first contact.
+  PlanOptions keep;
+  std::vector<PlanCollision> kept_collisions;
+  std::optional<Plan> kept;
+  keep.collisions_out = &kept_collisions;
+  keep.colliding_plan_out = &kept;
+  auto failed = planProgram(task, keep);
+  ASSERT_FALSE(failed);
+  EXPECT_EQ(failed.error().message, message);
+  ASSERT_TRUE(kept.has_value());
+  ASSERT_EQ(kept->samples.size(), unchecked->samples.size());
+  for (size_t k = 0; k < kept->samples.size(); ++k) {
+    ASSERT_EQ(kept->samples[k].t, unchecked->samples[k].t);
+    ASSERT_EQ(kept->samples[k].q, unchecked->samples[k].q) << "sample " << k;
+  }
+  EXPECT_EQ(kept->report.cycle_time_s, unchecked->report.cycle_time_s);
+  EXPECT_EQ(kept->report.peak_speed_fraction, unchecked->report.peak_speed_fraction);
+  EXPECT_EQ(kept->report.min_manipulability, unchecked->report.min_manipulability);
+  EXPECT_EQ(kept->gripper, unchecked->gripper);
+  ASSERT_EQ(kept->report.collisions.size(), collisions.size());
+  EXPECT_EQ(kept_collisions.size(), collisions.size());
+  EXPECT_EQ(kept->report.clearance.distance_m, 0.0);
+  EXPECT_TRUE(unchecked->report.collisions.empty());
+  // A clean plan hands nothing out.
+  options.check_collisions = true;
+  std::optional<Plan> none;
+  PlanOptions clean_keep;
+  clean_keep.colliding_plan_out = &none;
+  TaskFile clean = task;
+  clean.obstacles.clear();
+  EXPECT_TRUE(planProgram(clean, clean_keep));
+  EXPECT_FALSE(none.has_value());
   const pickplace::Run run = simulate(*unchecked);
   ASSERT_FALSE(run.violations.empty());
   for (const PlanCollision& c : collisions) {

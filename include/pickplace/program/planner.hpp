@@ -98,6 +98,8 @@ inline constexpr double kMaxSampleTime = 0.1;
 /// with a limit error before any sample is made.
 inline constexpr double kMaxPlanSamples = 1e6;
 
+struct Plan;
+
 struct PlanOptions {
   /// Sample time of the plan, in [kMinSampleTime, kMaxSampleTime]; 0 = the file's motion.dt.
   double dt = 0;
@@ -106,6 +108,10 @@ struct PlanOptions {
   bool check_collisions = true;
   /// When set, receives every collision found, also when the plan fails with one.
   std::vector<PlanCollision>* collisions_out = nullptr;
+  /// When set and the plan fails on a collision alone (every other check passed), receives the
+  /// plan as checked: its report's collisions and a clearance of 0 at the first contact. A
+  /// viewer plays the collision back without planning again (the studio).
+  std::optional<Plan>* colliding_plan_out = nullptr;
 };
 
 struct Plan {
