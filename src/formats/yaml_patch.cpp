@@ -140,11 +140,15 @@ class Patcher {
     const size_t from = colon + 1;
     size_t to = from;
     if (value.IsDefined() && !value.IsNull()) to = contentEnd(key.Mark().line, end_line);
-    const std::string text = flowable(now)
-                                 ? " " + jsonToYamlFlow(now)
-                                 : "\n" + indented(blockYaml(now), columnOf(key) + 2, false);
-    std::string replacement = text;
-    if (!flowable(now) && replacement.back() == '\n') replacement.pop_back();
+    // Appended, not `" " + text`: GCC 12 at -O3 (make bench) warns a false -Wrestrict on the
+    // insert at the front that operator+ does.
+    std::string replacement = flowable(now) ? " " : "\n";
+    if (flowable(now)) {
+      replacement += jsonToYamlFlow(now);
+    } else {
+      replacement += indented(blockYaml(now), columnOf(key) + 2, false);
+      if (replacement.back() == '\n') replacement.pop_back();
+    }
     add(from, to, replacement);
     return true;
   }
