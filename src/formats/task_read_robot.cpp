@@ -32,7 +32,8 @@ Result<RobotModel> readRobot(const Draft& draft, const YAML::Node& root) {
   }
   if (!draft.options.robot_lookup && draft.options.opens_no_files && namesRobotFile(name)) {
     return ctx.error(node, "robot",
-                     "a robot file, and this reader opens no files: a built-in robot");
+                     "names a robot file, and this reader opens no files (the studio): use a "
+                     "built-in robot");
   }
   // A lookup (the studio's) is asked by the very value read here, and opens no file.
   auto model =
