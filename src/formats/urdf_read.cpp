@@ -66,8 +66,32 @@ std::string jointField(const urdf::Joint& joint) {
   return fmt::format("joint '{}'", joint.name);
 }
 
+/// The offset of the first byte that breaks UTF-8, or npos. TinyXML 2.6.2 (under urdfdom) steps
+/// over a multi-byte lead by its length without looking: a lead at the end of the text reads past
+/// it (found by fuzz_urdf), so only well-formed UTF-8 reaches it.
+size_t firstBadUtf8(std::string_view text) {
+  for (size_t i = 0; i < text.size();) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    const size_t length = lead < 0x80           ? 1
+                          : (lead >> 5) == 0x6  ? 2
+                          : (lead >> 4) == 0xE  ? 3
+                          : (lead >> 3) == 0x1E ? 4
+                                                : 0;
+    if (length == 0 || i + length > text.size()) return i;
+    for (size_t k = 1; k < length; ++k) {
+      if ((static_cast<unsigned char>(text[i + k]) >> 6) != 0x2) return i;
+    }
+    i += length;
+  }
+  return std::string_view::npos;
+}
+
 Result<urdf::ModelInterfaceSharedPtr> parseXml(std::string_view text, const std::string& source,
                                                std::vector<std::string>& warnings) {
+  if (const size_t bad = firstBadUtf8(text); bad != std::string_view::npos) {
+    return tl::unexpected(urdfError(
+        source, "", fmt::format("is not UTF-8 text: a broken byte sequence at byte {}", bad)));
+  }
   static std::mutex console_mutex;  // the output handler is process-wide
   std::lock_guard lock(console_mutex);
   CapturedLog log;

@@ -368,6 +368,22 @@ TEST(UrdfRead, ACycleOfLinksIsRefused) {
       << error.message;
 }
 
+TEST(UrdfRead, TextThatIsNotUtf8IsRefusedBeforeTinyXmlReadsIt) {
+  // Found by fuzz_urdf: TinyXML steps over a 3-byte lead (0xE3) at the end of the text and
+  // reads past it. Such text is refused, naming the byte; valid multi-byte text still reads.
+  const std::string text = "<robot name=\"x\"><link name=\"a\" iyz=\"\xe3\xe3\xe3\xe3";
+  auto cut = parseUrdf(text, "cut.urdf");
+  ASSERT_FALSE(cut.has_value());
+  EXPECT_NE(cut.error().message.find("cut.urdf: is not UTF-8 text: a broken byte sequence at "
+                                     "byte 36"),
+            std::string::npos)
+      << cut.error().message;
+  std::string named = robotToUrdf(test::robot("seed6r"));
+  named.insert(named.find("<robot") + 1, "!-- Stäubli, 6 axes ° --><");
+  auto utf8 = parseUrdf(named, "utf8.urdf");
+  EXPECT_TRUE(utf8.has_value()) << utf8.error().message;
+}
+
 TEST(UrdfRead, LoadRobotTakesUrdfFilesAndTheTip) {
   std::vector<std::string> warnings;
   auto model = loadRobot(kData + "ros_tips.urdf", {"tool0", {}, &warnings});

@@ -74,7 +74,7 @@
   </joint>
   <joint name="j5" type="revolute">
     <parent link="l4"/>
-    <child link="l5"/>ó    <origin xyz="0.15 0 0" rpy="0 0 0"/>
+    <child link="l5"/>?    <origin xyz="0.15 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-2.0" upper="2.0" velocity="3.0" effort="100"/>
     <dynamics damping="0.1" friction="0.0"/>
