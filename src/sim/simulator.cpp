@@ -232,10 +232,10 @@ void Simulator::checkArm(double t, int stage, double gripper, const LinkFrames& 
         const bool named =
             hit.body.kind == CellBody::Kind::Object || hit.body.kind == CellBody::Kind::Obstacle;
         add(SimEvent::Kind::Violation, t, stage, named ? arm_.bodyName(hit.body) : "", "");
+        run_.events[h.event].part = run_.violations[h.violation].part = arm_.partLabel(hit.part);
       }
-      // The event and its copy in the violations: the contact so far.
+      // The event and its copy in the violations: the contact so far (labels made once).
       for (SimEvent* e : {&run_.events[h.event], &run_.violations[h.violation]}) {
-        e->part = arm_.partLabel(hit.part);
         e->depth = h.deepest;
         e->contact_to = h.last_t;
         if (deeper) {
