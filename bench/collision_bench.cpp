@@ -115,6 +115,11 @@ struct FclScene {
       for (size_t b = a + 1; b < pieces.size(); ++b) {
         if (arm.selfPairChecked(pieces[a].link, pieces[b].link)) self_pairs.emplace_back(a, b);
       }
+      // The held object against the links, as ours (docs/collision.md): as link 6, not against
+      // the flange end that holds it.
+      if (!pieces[a].flange_end && arm.selfPairChecked(kDof, pieces[a].link)) {
+        held_pairs.push_back(a);
+      }
     }
   }
 
@@ -156,6 +161,13 @@ struct FclScene {
       manager.collide(links[k].get(), &data, callback);
     }
     if (!data.hit) manager.collide(held.get(), &data, callback);
+    for (const size_t a : held_pairs) {
+      if (data.hit) break;
+      fcl::CollisionRequestd request;
+      fcl::CollisionResultd result;
+      fcl::collide(held.get(), links[a].get(), request, result);
+      data.hit = result.isCollision();
+    }
     for (const auto& [a, b] : self_pairs) {
       if (data.hit) break;
       fcl::CollisionRequestd request;
@@ -172,6 +184,7 @@ struct FclScene {
   std::unique_ptr<fcl::CollisionObjectd> held;
   fcl::DynamicAABBTreeCollisionManagerd manager;
   std::vector<std::pair<size_t, size_t>> self_pairs;
+  std::vector<size_t> held_pairs;
   LinkFrames frames;
   ArmCollisionModel::Points points;
 };
@@ -179,7 +192,15 @@ struct FclScene {
 void BM_FclCollisionCheckOneConfiguration(benchmark::State& state) {
   const TaskFile& task = postCell();
   FclScene scene(task);
+  // The same question: how many of the configurations the two answer differently (ours counts
+  // a contact deeper than the tolerance, 1 mm; FCL any contact).
+  const CollisionChecker checker(task.robot, cellOf(task), task.tool_geometry, heldCube());
+  int differ = 0;
+  for (const JointVector& q : configurations(task.robot)) {
+    if (checker.collides(q) != scene.collides(q)) ++differ;
+  }
   checkEach(state, task.robot, [&](const JointVector& q) { return scene.collides(q); });
+  state.counters["answers_differ"] = differ;
 }
 BENCHMARK(BM_FclCollisionCheckOneConfiguration);
 

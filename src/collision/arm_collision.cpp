@@ -14,6 +14,7 @@
 #include <cmath>
 #include <utility>
 
+#include "convex_pair.hpp"
 #include "pickplace/collision/link_collision_shapes.hpp"
 
 namespace pickplace {
@@ -191,7 +192,30 @@ struct Solid {
   Vector3 centre_offset = Vector3::Zero();  ///< C in the solid's own frame (meshes)
   bool primitive = true;                    ///< FCL's signed distance works on it
   bool cylinder = false;                    ///< a cylinder along C's z, radius half.x()
+  bool sphere = false;                      ///< a sphere, radius half.x()
 };
+
+/// A box, cylinder (along z, radius half.x) or sphere (radius half.x) centred at X_WC, as the
+/// closed forms take it (X_WC must outlive it).
+convex::Primitive solidPrimitive(const Pose& X_WC, const Vector3& half, bool cylinder,
+                                 bool sphere) {
+  convex::Primitive p;
+  p.X_WC = &X_WC;
+  p.half = half;
+  p.radius = half.x();
+  p.a = p.b = X_WC.translation();
+  if (sphere) {
+    p.kind = convex::Primitive::Kind::Sphere;
+  } else if (cylinder) {
+    p.kind = convex::Primitive::Kind::Cylinder;
+    const Vector3 axis = half.z() * X_WC.linear().col(2);
+    p.a -= axis;
+    p.b += axis;
+  } else {
+    p.kind = convex::Primitive::Kind::Box;
+  }
+  return p;
+}
 
 /// The gap between a bounding capsule (segment a-b, radius r, in the world) and a solid's
 /// bounding box: a lower bound on their distance.
@@ -202,35 +226,6 @@ double boundGap(const Vector3& a, const Vector3& b, double r, const Solid& solid
   const Vector3 lo = a_C.cwiseMin(b_C) - Vector3::Constant(r);
   const Vector3 hi = a_C.cwiseMax(b_C) + Vector3::Constant(r);
   return (lo - solid.half).cwiseMax(-solid.half - hi).cwiseMax(0.0).norm();
-}
-
-/// The closest points of segments p0-p1 and q0-q1 (Ericson, "Real-Time Collision Detection",
-/// 5.1.9): their distance.
-double segmentDistance(const Vector3& p0, const Vector3& p1, const Vector3& q0, const Vector3& q1) {
-  const Vector3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0, t = 0;
-  if (a <= 1e-18 && e <= 1e-18) return r.norm();
-  if (a <= 1e-18) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= 1e-18) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > 1e-18 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0) {
-        t = 0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1) {
-        t = 1;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  return ((p0 + s * d1) - (q0 + t * d2)).norm();
 }
 
 }  // namespace
@@ -249,12 +244,21 @@ struct ArmCollisionChecker::Impl {
     Vector3 a, b;  ///< the bounding capsule's segment, world
     double bound;  ///< its radius
     const fcl::CollisionGeometryd* geometry;
-    fcl::Transform3d X_W;
     Pose X_WC;     ///< solids
     Vector3 half;  ///< solids: the box the bound sphere encloses
     bool primitive;
-    bool cylinder;   ///< a solid that is a cylinder (radius half.x, along its z)
-    int urdf_shape;  ///< index into link_shapes.shapes for a URDF collision shape, else -1
+    bool cylinder;            ///< a solid that is a cylinder (radius half.x, along its z)
+    int urdf_shape;           ///< index into link_shapes.shapes for a URDF collision shape, else -1
+    convex::Primitive shape;  ///< the closed forms' view of it (X_WC: this part's)
+
+    /// Its pose for FCL: a piece along its segment, a solid at its centre.
+    fcl::Transform3d fclPose() const {
+      if (piece < 0) return toFcl(X_WC);
+      fcl::Transform3d T = fcl::Transform3d::Identity();
+      T.linear() = basisWithZ((b - a).normalized());
+      T.translation() = (a + b) / 2;
+      return T;
+    }
   };
   static constexpr size_t kMaxParts = 32;
 
@@ -347,10 +351,12 @@ struct ArmCollisionChecker::Impl {
       case Obstacle::Shape::Cylinder:
         solid.geometry = std::make_shared<fcl::Cylinderd>(o.radius, o.height);
         solid.half = Vector3(o.radius, o.radius, o.height / 2);
+        solid.cylinder = true;
         break;
       case Obstacle::Shape::Sphere:
         solid.geometry = std::make_shared<fcl::Sphered>(o.radius);
         solid.half = Vector3::Constant(o.radius);
+        solid.sphere = true;
         break;
       case Obstacle::Shape::Mesh: {
         auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
@@ -533,8 +539,12 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   const double cutoff = std::max(query.distance_cutoff, 0.0);
   const double self_cutoff = std::clamp(query.self_distance_cutoff, 0.0, cutoff);
 
-  const fcl::DistanceRequestd distance_request;  // unsigned: negative when they intersect
-  fcl::DistanceRequestd depth_request;           // signed: GJK + EPA, the least translation
+  // FCL's default GJK tolerance (1e-6) stops up to 3 % short on a cylinder near a box
+  // (tests/unit/convex_pair_test.cpp): 1e-9 for the distance. Not for EPA: at 1e-9 FCL 0.7's
+  // EPA fails an assertion (gjk_libccd-inl.h, ComputeVisiblePatch).
+  fcl::DistanceRequestd distance_request;  // unsigned: negative when they intersect
+  distance_request.distance_tolerance = 1e-9;
+  fcl::DistanceRequestd depth_request;  // signed: GJK + EPA, the least translation
   depth_request.enable_signed_distance = true;
   depth_request.enable_nearest_points = true;
   const fcl::CollisionRequestd contact_request(16, true);
@@ -575,9 +585,9 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   };
   /// FCL's distance of a pair and, in contact, its depth: the signed distance (GJK + EPA) for
   /// two primitives, the deepest contact otherwise.
-  auto measure = [&](const fcl::CollisionGeometryd& a, const fcl::Transform3d& X_a,
-                     const fcl::CollisionGeometryd& b, const fcl::Transform3d& X_b, bool primitive,
-                     double& distance, double& depth) {
+  auto fclMeasure = [&](const fcl::CollisionGeometryd& a, const fcl::Transform3d& X_a,
+                        const fcl::CollisionGeometryd& b, const fcl::Transform3d& X_b,
+                        bool primitive, double& distance, double& depth) {
     fcl::DistanceResultd distance_result;
     distance = fcl::distance(&a, X_a, &b, X_b, distance_request, distance_result);
     depth = 0;
@@ -595,9 +605,31 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     }
     depth = std::max(depth, 0.0);
   };
+  /// A pair in closed form where that answers it (collision/convex_pair.hpp; a bound only when
+  /// the query allows one), otherwise with FCL. `other_shape` null: a mesh.
+  auto measure = [&](const Impl::Part& part, const convex::Primitive* other_shape,
+                     const fcl::CollisionGeometryd& other, auto&& other_pose, bool primitive,
+                     double tolerance, double& distance, double& depth) {
+    if (other_shape != nullptr) {
+      const convex::Answer answer = !query.distances_as_bounds ? convex::Answer::Exact
+                                    : query.first_hit          ? convex::Answer::Contact
+                                                               : convex::Answer::Bounds;
+      const std::optional<convex::PairMeasure> closed =
+          convex::measure(part.shape, *other_shape, answer, tolerance);
+      if (closed) {
+        distance = closed->distance;
+        depth = closed->depth;
+        return;
+      }
+    }
+    fclMeasure(*part.geometry, part.fclPose(), other, other_pose(), primitive && part.primitive,
+               distance, depth);
+  };
 
   // The parts at this configuration: the link pieces, the tool's solids, the held object.
-  std::array<Impl::Part, Impl::kMaxParts> parts;
+  // Per thread, not per call: 32 parts are 11 kB, and laying them out each check cost a fifth
+  // of it (measured). Every field a check reads is written first.
+  thread_local std::array<Impl::Part, Impl::kMaxParts> parts;
   size_t count = 0;
   const auto& pieces = m.model.pieces();
   for (size_t k = 0; k < pieces.size() && count < Impl::kMaxParts; ++k) {
@@ -620,9 +652,13 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     part.geometry = m.shapes[k].get();
     part.primitive = true;
     part.cylinder = false;
-    part.X_W = fcl::Transform3d::Identity();
-    part.X_W.linear() = basisWithZ((part.b - part.a) / piece.length);
-    part.X_W.translation() = (part.a + part.b) / 2;
+    part.shape.kind = piece.shape == ArmPiece::Shape::Capsule ? convex::Primitive::Kind::Capsule
+                                                              : convex::Primitive::Kind::Cylinder;
+    part.shape.a = part.a;
+    part.shape.b = part.b;
+    part.shape.radius = piece.radius;
+    part.shape.X_WC = nullptr;
+    part.shape.half = Vector3::Constant(piece.radius);
   }
   // The URDF's collision shapes, as solids of their links: the base link's does not count
   // against the table (its mount), the flange link's not against the gripped or held object.
@@ -646,7 +682,8 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     part.cylinder = shape.kind == LinkCollisionShape::Kind::Cylinder;
     part.primitive = true;
     part.geometry = m.link_geometry[s].get();
-    part.X_W = toFcl(part.X_WC);
+    part.shape = solidPrimitive(part.X_WC, part.half, part.cylinder,
+                                shape.kind == LinkCollisionShape::Kind::Sphere);
   }
   const Pose& X_WF = frames.flange();
   for (size_t s = 0; s < m.tool_solids.size() && count < Impl::kMaxParts; ++s) {
@@ -665,7 +702,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     part.cylinder = solid.cylinder;
     part.primitive = true;
     part.geometry = solid.geometry.get();
-    part.X_W = toFcl(part.X_WC);
+    part.shape = solidPrimitive(part.X_WC, part.half, part.cylinder, false);
   }
   if (query.held >= 0 && count < Impl::kMaxParts) {
     const auto h = static_cast<size_t>(query.held);
@@ -686,7 +723,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     part.primitive = true;
     part.cylinder = false;
     part.geometry = m.objects[h].geometry.get();
-    part.X_W = toFcl(X_WC);
+    part.shape = solidPrimitive(part.X_WC, part.half, false, false);
   }
 
   for (size_t k = 0; k < count; ++k) {
@@ -735,8 +772,17 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     auto against = [&](const Solid& solid, const CellBody& body) {
       if (boundGap(part.a, part.b, part.bound, solid) > cutoff) return;
       double distance = 0, depth = 0;
-      measure(*part.geometry, part.X_W, *solid.geometry, Impl::fclPose(solid), solid.primitive,
-              distance, depth);
+      if (solid.primitive) {
+        const convex::Primitive shape =
+            solidPrimitive(solid.X_WC, solid.half, solid.cylinder, solid.sphere);
+        measure(
+            part, &shape, *solid.geometry, [&] { return Impl::fclPose(solid); }, true,
+            m.tolerance(body), distance, depth);
+      } else {
+        measure(
+            part, nullptr, *solid.geometry, [&] { return Impl::fclPose(solid); }, false,
+            m.tolerance(body), distance, depth);
+      }
       record(part.id, part.link, body, distance, depth);
     };
     for (size_t j = 0; j < m.objects.size(); ++j) {
@@ -761,12 +807,24 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       // The tool sits on the flange end and holds beneath it.
       if (!is_piece && !urdf && other.flange_end) continue;
       (void)held;
+      // Their bounding spheres first (the segments' midpoints, half lengths plus radii): most
+      // pairs are farther apart than a check asks.
+      const double reach_part = 0.5 * (part.b - part.a).norm() + part.bound;
+      const double reach_other = 0.5 * (other.b - other.a).norm() + other.bound;
+      const double gap = self_cutoff + reach_part + reach_other;
+      if ((part.a + part.b - other.a - other.b).squaredNorm() > 4 * gap * gap) continue;
       const double bound =
-          segmentDistance(part.a, part.b, other.a, other.b) - part.bound - other.bound;
+          convex::segmentDistance(part.a, part.b, other.a, other.b) - part.bound - other.bound;
       if (bound > self_cutoff) continue;
-      double distance = 0, depth = 0;
-      measure(*part.geometry, part.X_W, *other.geometry, other.X_W, part.primitive, distance,
-              depth);
+      double distance = std::max(bound, 0.0), depth = std::max(-bound, 0.0);
+      // Two capsules: the bound is their signed distance.
+      const bool capsules = part.shape.kind == convex::Primitive::Kind::Capsule &&
+                            other.shape.kind == convex::Primitive::Kind::Capsule;
+      if (!capsules) {
+        measure(
+            part, &other.shape, *other.geometry, [&] { return other.fclPose(); }, true,
+            m.options.object_tolerance, distance, depth);
+      }
       record(part.id, part.link, {CellBody::Kind::Link, other.link}, distance, depth);
     }
     if (query.first_hit && !out.hits.empty()) return;

@@ -34,6 +34,7 @@ SegmentCheck checkSegment(const ArmCollisionChecker& arm, const RobotModel& robo
     computeLinkFrames(robot, q, frames);
     ArmQuery at = query;
     at.distance_cutoff = cutoff;
+    at.distances_as_bounds = true;  // margins only
     Pose X_WG = Pose::Identity();
     if (query.held >= 0) {
       X_WG = frames.tcp() * X_TO;
@@ -140,6 +141,7 @@ bool CollisionChecker::collides(const JointVector& q) const {
   if (held_.object >= 0) X_WG = frames.tcp() * held_.X_TO;
   ArmQuery at = query(0, held_.object >= 0 ? &X_WG : nullptr);
   at.first_hit = true;
+  at.distances_as_bounds = true;
   thread_local ArmCheckResult result;  // its hits keep their storage from call to call
   arm_.check(frames, at, result);
   return !result.hits.empty();

@@ -185,7 +185,10 @@ struct Pair {
 };
 
 Pair measure(const Shape& a, const Shape& b) {
+  // FCL's default GJK tolerance (1e-6) stops up to 3 % short on curved shapes near a box
+  // (measured: 65 um at 2 mm); the reference asks for 1e-9.
   fcl::DistanceRequestd request;
+  request.distance_tolerance = 1e-9;
   fcl::DistanceResultd result;
   Pair pair;
   pair.distance = fcl::distance(a.geometry.get(), a.X, b.geometry.get(), b.X, request, result);

@@ -120,8 +120,14 @@ struct ArmQuery {
   /// Also the arm against itself (pairs of links that are not adjacent, selfPairChecked).
   bool self = true;
   /// Stop at the first hit: the answer is only whether something touches (the hits then hold
-  /// one, the distances only what was measured before it).
+  /// one, the distances only what was measured before it; with distances_as_bounds its depth
+  /// may be less than the exact one).
   bool first_hit = false;
+  /// The distances may be bounds (a yes/no answer, a line check's margins): a pair without a
+  /// closed form (a cylinder, two boxes apart) is bounded instead of measured by FCL where the
+  /// bound already decides, so a distance may come out smaller and a depth larger, never a
+  /// different hit. Off: every distance within the cutoff is exact (reports, clearances).
+  bool distances_as_bounds = false;
 };
 
 /// The arm side of a pair: a link's pieces, one of the tool's solids, the held object.

@@ -1,0 +1,88 @@
+#pragma once
+// Closed-form distances and penetration depths between the convex primitives the arm's
+// collision model is made of: capsules and spheres (a segment or a point swept by a radius) and
+// boxes; a capsule or sphere against a cylinder by a search along its segment. A cylinder has no
+// closed form against a box or another cylinder; it is answered by its bounding capsule where
+// that already decides, and by FCL otherwise. FCL stays the fallback
+// (cylinders in contact, meshes, the distance between two boxes apart) and the reference the
+// answers are tested against (tests/unit/collision_fcl_reference_test.cpp).
+//
+// Depths are the least translation that separates the pair, as FCL's signed distance (GJK +
+// EPA) gives it, but exact: for polytope cores the least translation lies along a facet normal
+// of their Minkowski difference, and those are few (a box's face normals, and its edges crossed
+// with the segment or the other box's edges).
+#include <cstdint>
+#include <optional>
+
+#include "pickplace/core/types.hpp"
+
+namespace pickplace::convex {
+
+/// A primitive placed in the world. No default values: the checker lays out 32 per check and
+/// sets every field itself.
+struct Primitive {
+  enum class Kind : std::uint8_t { Capsule, Sphere, Box, Cylinder };
+  Kind kind;
+  /// Capsule: its segment; sphere: a = b = the centre; cylinder: the ends of its axis.
+  Vector3 a, b;
+  double radius;  ///< capsule, sphere, cylinder, m
+  /// Box: its centre frame (its edges along the frame's axes), cylinder: its centre frame (the
+  /// axis along z); unused for a capsule and a sphere.
+  const Pose* X_WC;
+  Vector3 half;  ///< box: half the edges, m
+};
+
+/// A pair's answer, m: the distance (0 when they meet) and the penetration depth (0 apart).
+struct PairMeasure {
+  double distance = 0;
+  double depth = 0;
+};
+
+/// The distance between segment a-b and the box [-h, h] (a, b in the box's frame), m; 0 when
+/// they meet.
+double segmentBoxDistance(const Vector3& a, const Vector3& b, const Vector3& h);
+
+/// The least translation that moves segment a-b out of the box [-h, h] it meets, m (along a
+/// face normal or a box edge crossed with the segment).
+double segmentBoxPenetration(const Vector3& a, const Vector3& b, const Vector3& h);
+
+/// The distance between point p and the solid cylinder of `radius` about the axis from a along
+/// the unit vector u for `length`, m; 0 inside.
+double pointCylinderDistance(const Vector3& p, const Vector3& a, const Vector3& u, double length,
+                             double radius);
+
+/// The distance between segment p0-p1 and the solid cylinder of `radius` about the axis a-b, m
+/// (a search over the segment: within 1e-10 of its length); 0 when they meet.
+double segmentCylinderDistance(const Vector3& p0, const Vector3& p1, const Vector3& a,
+                               const Vector3& b, double radius);
+
+/// The distance between segments p0-p1 and q0-q1, m (Ericson, "Real-Time Collision Detection",
+/// 5.1.9).
+double segmentDistance(const Vector3& p0, const Vector3& p1, const Vector3& q0, const Vector3& q1);
+
+/// The largest separation of two boxes over the 15 axes of the separating-axis test (their face
+/// normals and their edges crossed), m: > 0 they are apart and it is a lower bound on their
+/// distance; <= 0 they overlap and minus it is their penetration depth, exactly.
+double boxBoxSeparation(const Pose& X_WA, const Vector3& half_a, const Pose& X_WB,
+                        const Vector3& half_b);
+
+/// What a measure must give.
+enum class Answer : std::uint8_t {
+  /// The distance and the depth, exactly.
+  Exact,
+  /// A distance no larger and a depth no smaller than the exact ones, deeper than the tolerance
+  /// exactly when the exact depth is (a line check's margins); such a depth is exact.
+  Bounds,
+  /// As Bounds, but a depth beyond the tolerance may be one no larger than the exact one (a
+  /// yes/no answer: that they touch is all that counts).
+  Contact,
+};
+
+/// The pair measured in closed form, or nullopt where FCL must answer: a capsule or sphere whose
+/// core meets a cylinder (but for Contact); a cylinder against a box or a cylinder (Exact), one
+/// whose bounding capsule comes deeper than the tolerance (Bounds) and whose capsule inside it
+/// does not (Contact); two boxes apart (Exact).
+std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answer answer,
+                                   double tolerance);
+
+}  // namespace pickplace::convex

@@ -1,0 +1,309 @@
+// The closed-form pair measures (src/collision/convex_pair.hpp) against FCL, pair by pair, on
+// seeded random capsules, spheres, boxes and cylinders: the distance apart (FCL's GJK), the
+// depth in contact (FCL's signed distance, GJK + EPA), and for the bounds the direction of the
+// error only.
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/distance.h>
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <string>
+
+#include "collision/convex_pair.hpp"
+#include "pickplace/core/rotation.hpp"
+#include "pickplace/core/units.hpp"
+
+namespace pickplace {
+namespace {
+
+using convex::Primitive;
+
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+Pose randomPose(std::mt19937_64& rng, double spread) {
+  Pose X = Pose::Identity();
+  X.linear() =
+      rotationFromRpy({uniform(rng, -kPi, kPi), uniform(rng, -kPi, kPi), uniform(rng, -kPi, kPi)});
+  X.translation() = Vector3(uniform(rng, -spread, spread), uniform(rng, -spread, spread),
+                            uniform(rng, -spread, spread));
+  return X;
+}
+
+/// A primitive with its FCL twin.
+struct Shape {
+  Pose X = Pose::Identity();  ///< centre frame (a capsule's axis along z)
+  Primitive p;
+  std::shared_ptr<fcl::CollisionGeometryd> fcl;
+};
+
+Shape randomShape(std::mt19937_64& rng, Primitive::Kind kind) {
+  Shape s;
+  s.p.a = s.p.b = s.p.half = Vector3::Zero();
+  s.p.radius = 0;
+  s.p.X_WC = nullptr;
+  s.X = randomPose(rng, 0.06);
+  s.p.kind = kind;
+  const Vector3 c = s.X.translation();
+  switch (kind) {
+    case Primitive::Kind::Capsule: {
+      const double r = uniform(rng, 0.002, 0.03), length = uniform(rng, 0.0, 0.15);
+      s.p.radius = r;
+      s.p.a = c - length / 2 * s.X.linear().col(2);
+      s.p.b = c + length / 2 * s.X.linear().col(2);
+      s.fcl = std::make_shared<fcl::Capsuled>(r, length);
+      break;
+    }
+    case Primitive::Kind::Sphere:
+      s.p.radius = uniform(rng, 0.002, 0.05);
+      s.p.a = s.p.b = c;
+      s.fcl = std::make_shared<fcl::Sphered>(s.p.radius);
+      break;
+    case Primitive::Kind::Box: {
+      const Vector3 size(uniform(rng, 0.005, 0.12), uniform(rng, 0.005, 0.12),
+                         uniform(rng, 0.005, 0.12));
+      s.p.half = size / 2;
+      s.p.a = s.p.b = c;
+      s.fcl = std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z());
+      break;
+    }
+    case Primitive::Kind::Cylinder: {
+      const double r = uniform(rng, 0.005, 0.04), length = uniform(rng, 0.005, 0.15);
+      s.p.radius = r;
+      s.p.half = Vector3(r, r, length / 2);
+      s.p.a = c - length / 2 * s.X.linear().col(2);
+      s.p.b = c + length / 2 * s.X.linear().col(2);
+      s.fcl = std::make_shared<fcl::Cylinderd>(r, length);
+      break;
+    }
+  }
+  return s;
+}
+
+fcl::Transform3d toFcl(const Pose& X) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = X.linear();
+  T.translation() = X.translation();
+  return T;
+}
+
+/// FCL's signed distance of the pair: the distance apart, minus the depth in contact.
+double fclSigned(const Shape& a, const Shape& b) {
+  // At FCL's default tolerance (1e-6) libccd's GJK stops up to 65 um (3 %) short on a capsule
+  // 2 mm from a box (measured): 1e-9 makes it the reference.
+  fcl::DistanceRequestd plain;
+  plain.distance_tolerance = 1e-9;
+  fcl::DistanceResultd result;
+  const double d = fcl::distance(a.fcl.get(), toFcl(a.X), b.fcl.get(), toFcl(b.X), plain, result);
+  if (d >= 0) return d;
+  fcl::DistanceRequestd request;
+  request.enable_signed_distance = true;
+  request.enable_nearest_points = true;
+  fcl::DistanceResultd signed_result;
+  return std::min(0.0, fcl::distance(a.fcl.get(), toFcl(a.X), b.fcl.get(), toFcl(b.X), request,
+                                     signed_result));
+}
+
+/// The support function of a primitive: its farthest extent along the unit vector n.
+double support(const Primitive& p, const Vector3& n) {
+  switch (p.kind) {
+    case Primitive::Kind::Capsule:
+    case Primitive::Kind::Sphere:
+      return std::max(n.dot(p.a), n.dot(p.b)) + p.radius;
+    case Primitive::Kind::Box:
+      return n.dot(p.X_WC->translation()) +
+             p.half.dot((p.X_WC->linear().transpose() * n).cwiseAbs());
+    case Primitive::Kind::Cylinder:
+      break;
+  }
+  const double along = n.dot(p.X_WC->linear().col(2));
+  return n.dot(p.X_WC->translation()) + p.half.z() * std::abs(along) +
+         p.radius * std::sqrt(std::max(0.0, 1 - along * along));
+}
+
+/// The depth of two overlapping primitives from their support functions: the least over 2 * 10^5
+/// directions of how far one must move along it to clear the other, minus (a signed distance,
+/// as fclSigned). Never below the exact depth, above it by the sampling's angle squared times
+/// the sizes (< 10 um here).
+double sampledSigned(const Primitive& p, const Primitive& q) {
+  double least = std::numeric_limits<double>::infinity();
+  constexpr int kDirections = 200000;
+  for (int i = 0; i < kDirections; ++i) {  // a Fibonacci sphere
+    const double z = 1 - 2 * (i + 0.5) / kDirections, rho = std::sqrt(1 - z * z);
+    const double phi = i * 2.399963229728653;
+    const Vector3 n(rho * std::cos(phi), rho * std::sin(phi), z);
+    least = std::min(least, support(p, n) + support(q, -n));
+  }
+  return -least;
+}
+
+constexpr Primitive::Kind kKinds[] = {Primitive::Kind::Capsule, Primitive::Kind::Sphere,
+                                      Primitive::Kind::Box, Primitive::Kind::Cylinder};
+
+TEST(ConvexPair, SegmentBoxDistanceIsTheLeastOverTheSegment) {
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < 20000; ++k) {
+    const Vector3 h(uniform(rng, 0.001, 0.1), uniform(rng, 0.001, 0.1), uniform(rng, 0.001, 0.1));
+    const Vector3 a = Vector3::Random() * 0.2, b = Vector3::Random() * 0.2;
+    const double ours = convex::segmentBoxDistance(a, b, h);
+    // Dense sampling gives an upper bound within the sampling step times the speed.
+    double sampled = std::numeric_limits<double>::infinity();
+    constexpr int kSteps = 2000;
+    for (int i = 0; i <= kSteps; ++i) {
+      const Vector3 p = a + (b - a) * (static_cast<double>(i) / kSteps);
+      sampled = std::min(sampled, (p - p.cwiseMax(-h).cwiseMin(h)).norm());
+    }
+    ASSERT_LE(ours, sampled + 1e-12) << k;
+    ASSERT_GE(ours, sampled - (b - a).norm() / kSteps) << k;
+  }
+}
+
+TEST(ConvexPair, SegmentCylinderDistanceIsTheLeastOverTheSegment) {
+  std::mt19937_64 rng(12);
+  int meeting = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const Vector3 a = Vector3::Random() * 0.05, b = Vector3::Random() * 0.1;
+    const double radius = uniform(rng, 0.002, 0.05);
+    const Vector3 p0 = Vector3::Random() * 0.2, p1 = Vector3::Random() * 0.2;
+    const double ours = convex::segmentCylinderDistance(p0, p1, a, b, radius);
+    double sampled = std::numeric_limits<double>::infinity();
+    constexpr int kSteps = 20000;
+    const Vector3 u = (b - a).normalized();
+    for (int i = 0; i <= kSteps; ++i) {
+      const Vector3 p = p0 + (p1 - p0) * (static_cast<double>(i) / kSteps);
+      sampled = std::min(sampled, convex::pointCylinderDistance(p, a, u, (b - a).norm(), radius));
+    }
+    if (sampled == 0) ++meeting;
+    ASSERT_LE(ours, sampled + 1e-10) << k;
+    ASSERT_GE(ours, sampled - (p1 - p0).norm() / kSteps) << k;
+  }
+  EXPECT_GT(meeting, 100);
+}
+
+/// The point-cylinder distance against FCL's sphere-cylinder distance (a sphere of radius 0).
+TEST(ConvexPair, PointCylinderDistanceAgreesWithFcl) {
+  std::mt19937_64 rng(13);
+  for (int k = 0; k < 5000; ++k) {
+    Shape cylinder = randomShape(rng, Primitive::Kind::Cylinder);
+    const Vector3 p = Vector3::Random() * 0.15;
+    const Primitive& c = cylinder.p;
+    const double ours =
+        convex::pointCylinderDistance(p, c.a, (c.b - c.a).normalized(), (c.b - c.a).norm(), c.radius);
+    if (ours < 1e-4) continue;  // inside: FCL answers a depth
+    Shape point;
+    point.X = Pose::Identity();
+    point.X.translation() = p;
+    point.fcl = std::make_shared<fcl::Sphered>(1e-9);
+    ASSERT_NEAR(ours, fclSigned(cylinder, point), 2e-5 + 5e-3 * ours) << k;
+  }
+}
+
+/// Every pair the closed forms answer exactly agrees with FCL: the distance apart within FCL's
+/// GJK tolerance, the depth within EPA's.
+TEST(ConvexPair, ExactAnswersAgreeWithFcl) {
+  std::mt19937_64 rng(20261224);
+  int apart = 0, in_contact = 0, answered = 0, fcl_missed = 0;
+  double worst = 0, worst_relative = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const Shape a = randomShape(rng, kKinds[rng() % 4]);
+    const Shape b = randomShape(rng, kKinds[rng() % 4]);
+    Primitive pa = a.p, pb = b.p;
+    pa.X_WC = &a.X;
+    pb.X_WC = &b.X;
+    const auto ours = convex::measure(pa, pb, convex::Answer::Exact, 0.001);
+    const bool boxes = pa.kind == Primitive::Kind::Box && pb.kind == Primitive::Kind::Box;
+    const bool cylinder =
+        pa.kind == Primitive::Kind::Cylinder || pb.kind == Primitive::Kind::Cylinder;
+    if (!ours) {
+      ASSERT_TRUE(boxes || cylinder) << k << ": only boxes apart and cylinders go to FCL";
+      continue;
+    }
+    ++answered;
+    const double reference = fclSigned(a, b);
+    const double signed_ours = ours->depth > 0 ? -ours->depth : ours->distance;
+    if (reference > 0) {
+      ++apart;
+      worst = std::max(worst, reference - signed_ours);
+      worst_relative = std::max(worst_relative, (reference - signed_ours) / reference);
+      // libccd's GJK converges from above on a curved support and stops short even at FCL's
+      // tolerance 1e-9: never below ours, above by up to 42 um over these cases (printed below;
+      // one, a capsule 27 um into a box that FCL puts 10 um apart, at 1e-12 as well: dense
+      // sampling agrees with ours to 1e-12).
+      ASSERT_LE(signed_ours, reference + 1e-9) << k;
+      ASSERT_NEAR(signed_ours, reference, 5e-5 + 5e-3 * reference)
+          << k << " kinds " << static_cast<int>(pa.kind) << "," << static_cast<int>(pb.kind);
+    } else if (reference == 0) {
+      // FCL 0.7's signed distance answers 0 for some overlaps (measured: spheres, capsules and
+      // a sphere in a box, up to 3.3 mm deep): the reference is the support functions' instead.
+      ++fcl_missed;
+      ASSERT_NEAR(signed_ours, sampledSigned(pa, pb), 2e-5) << k;
+    } else {
+      ++in_contact;
+      // EPA answers the depth approximately (curved supports), and never below the exact one
+      // by more than its tolerance.
+      ASSERT_NEAR(signed_ours, reference, 2e-5 + 0.02 * std::abs(reference))
+          << k << " kinds " << static_cast<int>(pa.kind) << "," << static_cast<int>(pb.kind);
+    }
+  }
+  EXPECT_GT(apart, 10000);
+  EXPECT_GT(in_contact, 10000);
+  EXPECT_GT(answered, 60000);
+  EXPECT_GT(fcl_missed, 10);
+  RecordProperty("fcl_short_by_m", std::to_string(worst));
+  RecordProperty("fcl_short_by_relative", std::to_string(worst_relative));
+  std::printf("FCL's GJK short by at most %.3g m, %.3g of the distance; its depth 0 for %d of %d "
+              "overlaps\n",
+              worst, worst_relative, fcl_missed, fcl_missed + in_contact);
+}
+
+/// Bounds keep the decision: no larger distance, no smaller depth, deeper than the tolerance
+/// exactly when FCL's depth is; a contact answer keeps the decision only.
+TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
+  std::mt19937_64 rng(7);
+  constexpr double kTolerance = 0.001;
+  constexpr double kBand = 1e-4;  // FCL's EPA on a cylinder: a pair this close may go either way
+  int bounded = 0, decided = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const Shape a = randomShape(rng, kKinds[rng() % 4]);
+    const Shape b = randomShape(rng, kKinds[rng() % 4]);
+    Primitive pa = a.p, pb = b.p;
+    pa.X_WC = &a.X;
+    pb.X_WC = &b.X;
+    const double fcl_reference = fclSigned(a, b);
+    // Where FCL 0.7 misses the depth (above): the support functions'.
+    const double reference = fcl_reference == 0 ? sampledSigned(pa, pb) : fcl_reference;
+    for (const convex::Answer answer : {convex::Answer::Bounds, convex::Answer::Contact}) {
+      const auto ours = convex::measure(pa, pb, answer, kTolerance);
+      if (!ours) continue;
+      const double signed_ours = ours->depth > 0 ? -ours->depth : ours->distance;
+      if (answer == convex::Answer::Bounds) {
+        ++bounded;
+        // FCL's own error on curved shapes (GJK, EPA) as above.
+        ASSERT_LE(signed_ours, reference + 2e-5 + 5e-3 * std::abs(reference))
+            << k << " kinds " << static_cast<int>(pa.kind) << "," << static_cast<int>(pb.kind);
+      } else {
+        ++decided;
+      }
+      if (reference < -kTolerance - kBand) {
+        ASSERT_GT(ours->depth, kTolerance) << k;
+      } else if (reference > -kTolerance + kBand) {
+        ASSERT_LE(ours->depth, kTolerance)
+            << k << " kinds " << static_cast<int>(pa.kind) << "," << static_cast<int>(pb.kind)
+            << " answer " << static_cast<int>(answer) << " fcl " << reference;
+      }
+    }
+  }
+  EXPECT_GT(bounded, 70000);
+  EXPECT_GT(decided, bounded);
+}
+
+}  // namespace
+}  // namespace pickplace
