@@ -6,8 +6,8 @@
 //          (longest_valid_segment_fraction 0.005 of the space's extent), then OMPL's
 //          PathSimplifier::simplifyMax... as SimpleSetup::simplifySolution does (no timing).
 // on two cells: the post (a post on the arc from pick to place; the move above the place with
-// the cube held) and the shelf (a cube under a shelf's top between two sides; the move from
-// above the cube in front of the shelf into it).
+// the cube held) and the shelf (examples/shelf_cell.yaml's: from inside it, where the cube stood,
+// out to above the place).
 // Each benchmark plans one move for every seed 1..N (N = 100, PICKPLACE_DEEP=1: 1000) and
 // reports: median_ms (time per move, median over the seeds), success (fraction), length_x
 // (mean path length in joint space over the straight joint line), touching (paths of which
@@ -53,22 +53,24 @@ tasks:
 planning: {avoid_collisions: false}
 )";
 
-/// A shelf open towards the robot: a top and two sides round the place, the cube brought in
-/// from the pick at the side (the straight move swings it through the shelf's left side).
+/// The shelf of examples/shelf_cell.yaml (a top and two sides, open towards the robot): the tool
+/// level inside it where the cube stood, to above the place beside the robot. The straight move
+/// turns joint 1 with the wrist still in the shelf, through its left side: the way out is back
+/// along the opening first.
 const char* kShelfCell = R"(robot: seed6r
 units: {length: mm, angle: deg}
-tool: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
+table: {z: -20}
 home: [0, 0, 0, 0, 0, 0]
-objects:
-  - {name: cube, size: [20, 20, 20], at: {xyz: [0, 170, 0], rpy: [180, 0, 0]}}
+poses:
+  in_shelf:    {xyz: [260, 0, 0], rpy: [0, 90, 0]}
+  above_place: {xyz: [0, 170, 80], rpy: [180, 0, 90]}
 obstacles:
-  - {name: shelf_top, box: [80, 100, 10], at: {xyz: [170, 0, 200]}}
-  - {name: shelf_left, box: [80, 10, 220], at: {xyz: [170, 45, -20]}}
-  - {name: shelf_right, box: [80, 10, 220], at: {xyz: [170, -45, -20]}}
-tasks:
-  - pick: cube
-    place: {xyz: [170, 0, 0], rpy: [180, 0, 0]}
-    approach: 50
+  - {name: shelf_left,  box: [100, 10, 60],  at: {xyz: [280, 45, -20]}}
+  - {name: shelf_right, box: [100, 10, 60],  at: {xyz: [280, -45, -20]}}
+  - {name: shelf_top,   box: [100, 100, 10], at: {xyz: [280, 0, 40]}}
+program:
+  - movej: in_shelf
+  - movej: above_place
 planning: {avoid_collisions: false}
 )";
 
@@ -106,7 +108,7 @@ const Problem& postProblem() {
   return p;
 }
 const Problem& shelfProblem() {
-  static const Problem p = problem(kShelfCell, "above place");
+  static const Problem p = problem(kShelfCell, "movej 'above_place'");
   return p;
 }
 

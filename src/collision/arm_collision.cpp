@@ -538,6 +538,17 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   m.model.points(frames, p);
   const double cutoff = std::max(query.distance_cutoff, 0.0);
   const double self_cutoff = std::clamp(query.self_distance_cutoff, 0.0, cutoff);
+  // With bounds (a margin, a yes/no answer) only the least distances count: a pair whose bound
+  // lies beyond the least so far cannot change them and is not measured. Hits are never left
+  // out (their bound is 0).
+  auto cellCutoff = [&] {
+    if (!query.distances_as_bounds) return cutoff;
+    return std::clamp(std::max(out.clearance, out.signed_clearance), 0.0, cutoff);
+  };
+  auto selfCutoff = [&] {
+    if (!query.distances_as_bounds) return self_cutoff;
+    return std::clamp(std::max(out.self_clearance, out.self_signed_clearance), 0.0, self_cutoff);
+  };
 
   // FCL's default GJK tolerance (1e-6) stops up to 3 % short on a cylinder near a box
   // (tests/unit/convex_pair_test.cpp): 1e-9 for the distance. Not for EPA: at 1e-9 FCL 0.7's
@@ -609,13 +620,13 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   /// the query allows one), otherwise with FCL. `other_shape` null: a mesh.
   auto measure = [&](const Impl::Part& part, const convex::Primitive* other_shape,
                      const fcl::CollisionGeometryd& other, auto&& other_pose, bool primitive,
-                     double tolerance, double& distance, double& depth) {
+                     double tolerance, double within, double& distance, double& depth) {
     if (other_shape != nullptr) {
       const convex::Answer answer = !query.distances_as_bounds ? convex::Answer::Exact
                                     : query.first_hit          ? convex::Answer::Contact
                                                                : convex::Answer::Bounds;
       const std::optional<convex::PairMeasure> closed =
-          convex::measure(part.shape, *other_shape, answer, tolerance);
+          convex::measure(part.shape, *other_shape, answer, tolerance, within);
       if (closed) {
         distance = closed->distance;
         depth = closed->depth;
@@ -769,19 +780,25 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       if (query.first_hit && !out.hits.empty()) return;
     }
     // The objects and the obstacles.
+    const Vector3 part_centre = (part.a + part.b) / 2;
+    const double part_reach = 0.5 * (part.b - part.a).norm() + part.bound;
     auto against = [&](const Solid& solid, const CellBody& body) {
-      if (boundGap(part.a, part.b, part.bound, solid) > cutoff) return;
+      // Bounding spheres, then the part's bounding capsule against the solid's box.
+      const double within = cellCutoff();
+      const double gap = part_reach + solid.half.norm() + within;
+      if ((solid.X_WC.translation() - part_centre).squaredNorm() > gap * gap) return;
+      if (boundGap(part.a, part.b, part.bound, solid) > within) return;
       double distance = 0, depth = 0;
       if (solid.primitive) {
         const convex::Primitive shape =
             solidPrimitive(solid.X_WC, solid.half, solid.cylinder, solid.sphere);
         measure(
             part, &shape, *solid.geometry, [&] { return Impl::fclPose(solid); }, true,
-            m.tolerance(body), distance, depth);
+            m.tolerance(body), within, distance, depth);
       } else {
         measure(
             part, nullptr, *solid.geometry, [&] { return Impl::fclPose(solid); }, false,
-            m.tolerance(body), distance, depth);
+            m.tolerance(body), within, distance, depth);
       }
       record(part.id, part.link, body, distance, depth);
     };
@@ -811,11 +828,12 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       // pairs are farther apart than a check asks.
       const double reach_part = 0.5 * (part.b - part.a).norm() + part.bound;
       const double reach_other = 0.5 * (other.b - other.a).norm() + other.bound;
-      const double gap = self_cutoff + reach_part + reach_other;
+      const double within = selfCutoff();
+      const double gap = within + reach_part + reach_other;
       if ((part.a + part.b - other.a - other.b).squaredNorm() > 4 * gap * gap) continue;
       const double bound =
           convex::segmentDistance(part.a, part.b, other.a, other.b) - part.bound - other.bound;
-      if (bound > self_cutoff) continue;
+      if (bound > within) continue;
       double distance = std::max(bound, 0.0), depth = std::max(-bound, 0.0);
       // Two capsules: the bound is their signed distance.
       const bool capsules = part.shape.kind == convex::Primitive::Kind::Capsule &&
@@ -823,7 +841,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       if (!capsules) {
         measure(
             part, &other.shape, *other.geometry, [&] { return other.fclPose(); }, true,
-            m.options.object_tolerance, distance, depth);
+            m.options.object_tolerance, within, distance, depth);
       }
       record(part.id, part.link, {CellBody::Kind::Link, other.link}, distance, depth);
     }

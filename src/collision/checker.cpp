@@ -124,14 +124,24 @@ ArmQuery CollisionChecker::query(double cutoff, const Pose* X_WG_held) const {
   return q;
 }
 
-ArmCheckResult CollisionChecker::check(const JointVector& q, double cutoff) const {
+ArmCheckResult CollisionChecker::checkWith(const JointVector& q, double cutoff, bool bounds) const {
   LinkFrames frames;
   computeLinkFrames(robot_, q, frames);
   Pose X_WG = Pose::Identity();
   if (held_.object >= 0) X_WG = frames.tcp() * held_.X_TO;
+  ArmQuery at = query(cutoff, held_.object >= 0 ? &X_WG : nullptr);
+  at.distances_as_bounds = bounds;
   ArmCheckResult result;
-  arm_.check(frames, query(cutoff, held_.object >= 0 ? &X_WG : nullptr), result);
+  arm_.check(frames, at, result);
   return result;
+}
+
+ArmCheckResult CollisionChecker::check(const JointVector& q, double cutoff) const {
+  return checkWith(q, cutoff, false);
+}
+
+ArmCheckResult CollisionChecker::checkBounds(const JointVector& q, double cutoff) const {
+  return checkWith(q, cutoff, true);
 }
 
 bool CollisionChecker::collides(const JointVector& q) const {

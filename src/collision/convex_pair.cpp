@@ -21,20 +21,22 @@ PairMeasure fromSigned(double signed_distance) {
   return signed_distance >= 0 ? PairMeasure{signed_distance, 0} : PairMeasure{0, -signed_distance};
 }
 
-/// A swept core (capsule, sphere) against a box.
-PairMeasure sweptAgainstBox(const Primitive& p, const Pose& X_WB, const Vector3& half) {
+/// A swept core (capsule, sphere) against a box; `closest`: where on the segment the distance
+/// is least (0 at a, 1 at b).
+PairMeasure sweptAgainstBox(const Primitive& p, const Pose& X_WB, const Vector3& half,
+                            double* closest = nullptr) {
   const Rotation& R = X_WB.linear();
   const Vector3 a = R.transpose() * (p.a - X_WB.translation());
   const Vector3 b = R.transpose() * (p.b - X_WB.translation());
   // Rounding leaves a segment through the box some 1e-17 m away from it.
-  const double core = segmentBoxDistance(a, b, half);
+  const double core = segmentBoxDistance(a, b, half, closest);
   if (core > 1e-12) return fromSigned(core - p.radius);
   return {0, p.radius + segmentBoxPenetration(a, b, half)};
 }
 
 }  // namespace
 
-double segmentBoxDistance(const Vector3& a, const Vector3& b, const Vector3& h) {
+double segmentBoxDistance(const Vector3& a, const Vector3& b, const Vector3& h, double* closest) {
   // f(t) = |excess(a + t d)|^2 is convex and piecewise quadratic in t, so f' is piecewise linear
   // and nondecreasing with kinks where a coordinate crosses a face plane: its root is found
   // exactly between the two kinks where its sign changes.
@@ -69,6 +71,7 @@ double segmentBoxDistance(const Vector3& a, const Vector3& b, const Vector3& h) 
       s_prev = s;
     }
   }
+  if (closest != nullptr) *closest = t;
   return excess(a + t * d, h).norm();
 }
 
@@ -102,40 +105,65 @@ double pointCylinderDistance(const Vector3& p, const Vector3& a, const Vector3& 
 
 double segmentCylinderDistance(const Vector3& p0, const Vector3& p1, const Vector3& a,
                                const Vector3& b, double radius) {
-  // The distance to a convex solid is convex along the segment: a golden-section search for its
-  // least, to 1e-10 of the segment (the distance then within 1e-10 times the segment's length
-  // of the least).
+  // Where the segment comes closest to the axis at an inner point of it, the cylinder's
+  // nearest point lies on its side, as its bounding capsule's does: that distance is exact.
+  double s_axis = 0;
+  const double to_axis = segmentDistance(a, b, p0, p1, &s_axis, nullptr);
+  if (s_axis > 1e-9 && s_axis < 1 - 1e-9) return std::max(0.0, to_axis - radius);
+  // Otherwise the root of the slope along the segment: the distance to a convex solid is convex
+  // along it and smooth where positive, so its slope (the unit vector from the nearest point,
+  // dotted with the segment) rises monotonically through 0 at the least.
   const double length = (b - a).norm();
   const Vector3 u = length > 0 ? Vector3((b - a) / length) : Vector3::UnitZ();
   const Vector3 d = p1 - p0;
-  auto f = [&](double t) { return pointCylinderDistance(p0 + t * d, a, u, length, radius); };
-  constexpr double kInvPhi = 0.6180339887498949;
+  double least = std::numeric_limits<double>::infinity();
+  auto slope = [&](double t) {
+    const Vector3 w = p0 + t * d - a;
+    const double z = w.dot(u);
+    Vector3 radial = w - z * u;
+    const double rho = radial.norm();
+    if (rho > radius) radial *= radius / rho;
+    const Vector3 away = w - (std::clamp(z, 0.0, length) * u + radial);
+    const double distance = away.norm();
+    least = std::min(least, distance);
+    return distance > 0 ? away.dot(d) / distance : 0.0;
+  };
   double lo = 0, hi = 1;
-  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
-  double f1 = f(x1), f2 = f(x2);
-  while (hi - lo > 1e-10) {
-    if (f1 <= f2) {
-      hi = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = hi - kInvPhi * (hi - lo);
-      f1 = f(x1);
+  double s_lo = slope(lo);
+  if (least == 0 || s_lo >= 0) return least;
+  double s_hi = slope(hi);
+  if (least == 0 || s_hi <= 0) return least;
+  // Regula falsi with the Illinois step (the end that stays is halved): superlinear.
+  int kept = 0;
+  double t_last = -1;
+  for (int iteration = 0; iteration < 60 && hi - lo > 1e-12; ++iteration) {
+    const double t = lo + (hi - lo) * (-s_lo / (s_hi - s_lo));
+    const double s_t = slope(t);
+    // Settled: the distance is smooth there, so a step this small changes it by ~1e-20 m.
+    if (least == 0 || s_t == 0 || std::abs(t - t_last) < 1e-10) break;
+    t_last = t;
+    if (s_t < 0) {
+      lo = t;
+      s_lo = s_t;
+      if (kept == -1) s_hi /= 2;
+      kept = -1;
     } else {
-      lo = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = lo + kInvPhi * (hi - lo);
-      f2 = f(x2);
+      hi = t;
+      s_hi = s_t;
+      if (kept == 1) s_lo /= 2;
+      kept = 1;
     }
-    if (f1 == 0 || f2 == 0) return 0;  // it meets the cylinder
   }
-  return std::min({f1, f2, f(0), f(1)});
+  return least;
 }
 
-double segmentDistance(const Vector3& p0, const Vector3& p1, const Vector3& q0, const Vector3& q1) {
+double segmentDistance(const Vector3& p0, const Vector3& p1, const Vector3& q0, const Vector3& q1,
+                       double* s_out, double* t_out) {
   const Vector3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
   double s = 0, t = 0;
+  if (s_out != nullptr) *s_out = 0;
+  if (t_out != nullptr) *t_out = 0;
   if (a <= 1e-18 && e <= 1e-18) return r.norm();
   if (a <= 1e-18) {
     t = std::clamp(f / e, 0.0, 1.0);
@@ -156,6 +184,8 @@ double segmentDistance(const Vector3& p0, const Vector3& p1, const Vector3& q0, 
       }
     }
   }
+  if (s_out != nullptr) *s_out = s;
+  if (t_out != nullptr) *t_out = t;
   return ((p0 + s * d1) - (q0 + t * d2)).norm();
 }
 
@@ -183,6 +213,8 @@ double boxBoxSeparation(const Pose& X_WA, const Vector3& half_a, const Pose& X_W
   return largest;
 }
 
+namespace {
+
 /// The capsule inside a cylinder: its axis shortened by the capsule's radius at both ends, the
 /// radius the cylinder's or half its length, whichever is less.
 Primitive innerCapsule(const Primitive& cylinder) {
@@ -205,7 +237,20 @@ constexpr double kCoreTouch = 1e-8;
 /// A swept core (capsule, sphere) against a cylinder: exact while the core stays outside it.
 /// Inside, the depth is at least the radius: a contact answer takes that, the others FCL's.
 std::optional<PairMeasure> sweptAgainstCylinder(const Primitive& swept, const Primitive& cylinder,
-                                                Answer answer, double tolerance) {
+                                                Answer answer, double tolerance, double beyond) {
+  if (answer != Answer::Exact) {
+    // The capsules around and inside the cylinder decide most pairs without the search.
+    const PairMeasure outer = fromSigned(segmentDistance(swept.a, swept.b, cylinder.a, cylinder.b) -
+                                         swept.radius - cylinder.radius);
+    if (answer == Answer::Bounds && outer.distance > beyond) return outer;
+    if (answer == Answer::Contact) {
+      if (outer.depth <= tolerance) return outer;
+      const Primitive inner = innerCapsule(cylinder);
+      const PairMeasure in = fromSigned(segmentDistance(swept.a, swept.b, inner.a, inner.b) -
+                                        swept.radius - inner.radius);
+      if (in.depth > tolerance) return in;
+    }
+  }
   const double core =
       segmentCylinderDistance(swept.a, swept.b, cylinder.a, cylinder.b, cylinder.radius);
   if (core > kCoreTouch) return fromSigned(core - swept.radius);
@@ -213,26 +258,41 @@ std::optional<PairMeasure> sweptAgainstCylinder(const Primitive& swept, const Pr
   return std::nullopt;
 }
 
+}  // namespace
+
 std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answer answer,
-                                   double tolerance) {
+                                   double tolerance, double beyond) {
   using Kind = Primitive::Kind;
   if (p.kind == Kind::Cylinder || q.kind == Kind::Cylinder) {
     const bool p_cylinder = p.kind == Kind::Cylinder;
     const Primitive& cylinder = p_cylinder ? p : q;
     const Primitive& other = p_cylinder ? q : p;
-    if (sweptCore(other.kind)) return sweptAgainstCylinder(other, cylinder, answer, tolerance);
+    if (sweptCore(other.kind)) {
+      return sweptAgainstCylinder(other, cylinder, answer, tolerance, beyond);
+    }
     // A box or another cylinder. The cylinder's bounding capsule (its axis swept by its radius)
-    // holds it: a distance no larger, a depth no smaller. Where that capsule is not deeper than
-    // the tolerance, neither is the cylinder; where the capsule inside it is, so is the
-    // cylinder. Between, only FCL knows.
-    if (answer == Answer::Exact) return std::nullopt;
+    // holds it: a distance no larger, a depth no smaller. Where that capsule lies beyond what
+    // is asked, so does the cylinder; where it is not deeper than the tolerance, neither is the
+    // cylinder; where the capsule inside it is, so is the cylinder. Otherwise FCL.
     Primitive outer_capsule = cylinder;
     outer_capsule.kind = Kind::Capsule;
-    const std::optional<PairMeasure> outer = measure(outer_capsule, other, Answer::Bounds, tolerance);
+    if (other.kind == Kind::Box) {
+      // Apart, with the capsule's nearest point off the axis at an inner point of it: that
+      // point is on the cylinder's side, so the distance is the cylinder's, exactly.
+      double along = 0;
+      const PairMeasure capsule = sweptAgainstBox(outer_capsule, *other.X_WC, other.half, &along);
+      if (capsule.distance > 0 && along > 1e-9 && along < 1 - 1e-9) return capsule;
+    }
+    if (answer == Answer::Exact) return std::nullopt;
+    const std::optional<PairMeasure> outer =
+        measure(outer_capsule, other, Answer::Exact, tolerance, beyond);
+    if (answer == Answer::Bounds) {
+      if (outer && outer->distance > beyond) return outer;
+      return std::nullopt;
+    }
     if (outer && outer->depth <= tolerance) return outer;
-    if (answer != Answer::Contact) return std::nullopt;
     const std::optional<PairMeasure> inner =
-        measure(innerCapsule(cylinder), other, Answer::Contact, tolerance);
+        measure(innerCapsule(cylinder), other, Answer::Contact, tolerance, beyond);
     if (inner && inner->depth > tolerance) return inner;
     return std::nullopt;
   }
@@ -243,8 +303,11 @@ std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answe
   if (sweptCore(q.kind)) return sweptAgainstBox(q, *p.X_WC, p.half);
   const double separation = boxBoxSeparation(*p.X_WC, p.half, *q.X_WC, q.half);
   if (separation <= 0) return PairMeasure{0, -separation};
-  if (answer == Answer::Exact) return std::nullopt;  // apart: the exact distance is GJK's (FCL)
-  return PairMeasure{separation, 0};
+  // Apart: the exact distance is GJK's (FCL); the separating-axis gap is a lower bound.
+  if (answer == Answer::Contact || (answer == Answer::Bounds && separation > beyond)) {
+    return PairMeasure{separation, 0};
+  }
+  return std::nullopt;
 }
 
 }  // namespace pickplace::convex

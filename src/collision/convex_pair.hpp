@@ -12,6 +12,7 @@
 // of their Minkowski difference, and those are few (a box's face normals, and its edges crossed
 // with the segment or the other box's edges).
 #include <cstdint>
+#include <limits>
 #include <optional>
 
 #include "pickplace/core/types.hpp"
@@ -39,8 +40,9 @@ struct PairMeasure {
 };
 
 /// The distance between segment a-b and the box [-h, h] (a, b in the box's frame), m; 0 when
-/// they meet.
-double segmentBoxDistance(const Vector3& a, const Vector3& b, const Vector3& h);
+/// they meet. `closest`: where on the segment it is least (0 at a, 1 at b).
+double segmentBoxDistance(const Vector3& a, const Vector3& b, const Vector3& h,
+                          double* closest = nullptr);
 
 /// The least translation that moves segment a-b out of the box [-h, h] it meets, m (along a
 /// face normal or a box edge crossed with the segment).
@@ -52,13 +54,15 @@ double pointCylinderDistance(const Vector3& p, const Vector3& a, const Vector3& 
                              double radius);
 
 /// The distance between segment p0-p1 and the solid cylinder of `radius` about the axis a-b, m
-/// (a search over the segment: within 1e-10 of its length); 0 when they meet.
+/// (where the nearest point is not on its side, the root of its slope along the segment, to
+/// 1e-12 of it); 0 when they meet.
 double segmentCylinderDistance(const Vector3& p0, const Vector3& p1, const Vector3& a,
                                const Vector3& b, double radius);
 
 /// The distance between segments p0-p1 and q0-q1, m (Ericson, "Real-Time Collision Detection",
-/// 5.1.9).
-double segmentDistance(const Vector3& p0, const Vector3& p1, const Vector3& q0, const Vector3& q1);
+/// 5.1.9); `s`, `t`: where on each it is least (0 at the first end, 1 at the second).
+double segmentDistance(const Vector3& p0, const Vector3& p1, const Vector3& q0, const Vector3& q1,
+                       double* s = nullptr, double* t = nullptr);
 
 /// The largest separation of two boxes over the 15 axes of the separating-axis test (their face
 /// normals and their edges crossed), m: > 0 they are apart and it is a lower bound on their
@@ -70,19 +74,21 @@ double boxBoxSeparation(const Pose& X_WA, const Vector3& half_a, const Pose& X_W
 enum class Answer : std::uint8_t {
   /// The distance and the depth, exactly.
   Exact,
-  /// A distance no larger and a depth no smaller than the exact ones, deeper than the tolerance
-  /// exactly when the exact depth is (a line check's margins); such a depth is exact.
+  /// Exact, except for a pair whose bound lies beyond `beyond` (farther than a check asks, or
+  /// than the least distance found so far): that bound, a distance no larger than the exact
+  /// one. The least distances and the hits come out as Exact's.
   Bounds,
-  /// As Bounds, but a depth beyond the tolerance may be one no larger than the exact one (a
-  /// yes/no answer: that they touch is all that counts).
+  /// Whether they touch deeper than the tolerance, and nothing else for sure: a bound that
+  /// decides it (a depth beyond the tolerance may be less than the exact one, a distance less).
   Contact,
 };
 
 /// The pair measured in closed form, or nullopt where FCL must answer: a capsule or sphere whose
-/// core meets a cylinder (but for Contact); a cylinder against a box or a cylinder (Exact), one
-/// whose bounding capsule comes deeper than the tolerance (Bounds) and whose capsule inside it
-/// does not (Contact); two boxes apart (Exact).
+/// core meets a cylinder (but for Contact); a cylinder against a box or a cylinder (Exact; for
+/// Bounds within `beyond`; for Contact where neither the capsule around nor the one inside
+/// decides); two boxes apart (Exact; Bounds within `beyond`).
 std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answer answer,
-                                   double tolerance);
+                                   double tolerance,
+                                   double beyond = std::numeric_limits<double>::infinity());
 
 }  // namespace pickplace::convex

@@ -15,7 +15,8 @@ ArmValidity::ArmValidity(const RobotModel& robot, const Cell& cell, const ToolGe
 }
 
 double ArmValidity::clearance(const JointVector& q, double cutoff) const {
-  const ArmCheckResult result = checker_.check(q, cutoff);
+  // A margin: a bound that is no larger than the distance serves (and spares FCL).
+  const ArmCheckResult result = checker_.checkBounds(q, cutoff);
   if (!result.hits.empty()) {
     double deepest = 0;
     for (const ArmHit& hit : result.hits) deepest = std::max(deepest, hit.penetration);

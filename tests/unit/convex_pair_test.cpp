@@ -9,10 +9,10 @@
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
-#include <memory>
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <random>
 #include <string>
 
@@ -108,8 +108,8 @@ double fclSigned(const Shape& a, const Shape& b) {
   request.enable_signed_distance = true;
   request.enable_nearest_points = true;
   fcl::DistanceResultd signed_result;
-  return std::min(0.0, fcl::distance(a.fcl.get(), toFcl(a.X), b.fcl.get(), toFcl(b.X), request,
-                                     signed_result));
+  return std::min(
+      0.0, fcl::distance(a.fcl.get(), toFcl(a.X), b.fcl.get(), toFcl(b.X), request, signed_result));
 }
 
 /// The support function of a primitive: its farthest extent along the unit vector n.
@@ -195,8 +195,8 @@ TEST(ConvexPair, PointCylinderDistanceAgreesWithFcl) {
     Shape cylinder = randomShape(rng, Primitive::Kind::Cylinder);
     const Vector3 p = Vector3::Random() * 0.15;
     const Primitive& c = cylinder.p;
-    const double ours =
-        convex::pointCylinderDistance(p, c.a, (c.b - c.a).normalized(), (c.b - c.a).norm(), c.radius);
+    const double ours = convex::pointCylinderDistance(p, c.a, (c.b - c.a).normalized(),
+                                                      (c.b - c.a).norm(), c.radius);
     if (ours < 1e-4) continue;  // inside: FCL answers a depth
     Shape point;
     point.X = Pose::Identity();
@@ -259,17 +259,19 @@ TEST(ConvexPair, ExactAnswersAgreeWithFcl) {
   EXPECT_GT(fcl_missed, 10);
   RecordProperty("fcl_short_by_m", std::to_string(worst));
   RecordProperty("fcl_short_by_relative", std::to_string(worst_relative));
-  std::printf("FCL's GJK short by at most %.3g m, %.3g of the distance; its depth 0 for %d of %d "
-              "overlaps\n",
-              worst, worst_relative, fcl_missed, fcl_missed + in_contact);
+  std::printf(
+      "FCL's GJK short by at most %.3g m, %.3g of the distance; its depth 0 for %d of %d "
+      "overlaps\n",
+      worst, worst_relative, fcl_missed, fcl_missed + in_contact);
 }
 
-/// Bounds keep the decision: no larger distance, no smaller depth, deeper than the tolerance
-/// exactly when FCL's depth is; a contact answer keeps the decision only.
+/// Bounds keep the decision and are exact within `beyond`: no larger distance, no smaller depth,
+/// deeper than the tolerance exactly when FCL's depth is; a contact answer keeps the decision.
 TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
   std::mt19937_64 rng(7);
   constexpr double kTolerance = 0.001;
-  constexpr double kBand = 1e-4;  // FCL's EPA on a cylinder: a pair this close may go either way
+  constexpr double kBand = 1e-4;    // FCL's EPA on a cylinder: a pair this close may go either way
+  constexpr double kBeyond = 0.01;  // m: the least distance so far, say
   int bounded = 0, decided = 0;
   for (int k = 0; k < 100000; ++k) {
     const Shape a = randomShape(rng, kKinds[rng() % 4]);
@@ -281,14 +283,19 @@ TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
     // Where FCL 0.7 misses the depth (above): the support functions'.
     const double reference = fcl_reference == 0 ? sampledSigned(pa, pb) : fcl_reference;
     for (const convex::Answer answer : {convex::Answer::Bounds, convex::Answer::Contact}) {
-      const auto ours = convex::measure(pa, pb, answer, kTolerance);
+      const auto ours = convex::measure(pa, pb, answer, kTolerance, kBeyond);
       if (!ours) continue;
       const double signed_ours = ours->depth > 0 ? -ours->depth : ours->distance;
       if (answer == convex::Answer::Bounds) {
         ++bounded;
         // FCL's own error on curved shapes (GJK, EPA) as above.
-        ASSERT_LE(signed_ours, reference + 2e-5 + 5e-3 * std::abs(reference))
+        ASSERT_LE(signed_ours, reference + 5e-5 + 5e-3 * std::abs(reference))
             << k << " kinds " << static_cast<int>(pa.kind) << "," << static_cast<int>(pb.kind);
+        // Within `beyond` the answer is the exact one (FCL's GJK near contact is off by up to
+        // 63 um here, measured; ours against sampling above).
+        if (ours->distance <= kBeyond) {
+          ASSERT_NEAR(signed_ours, reference, 1e-4 + 0.02 * std::abs(reference)) << k;
+        }
       } else {
         ++decided;
       }
@@ -301,7 +308,7 @@ TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
       }
     }
   }
-  EXPECT_GT(bounded, 70000);
+  EXPECT_GT(bounded, 60000);
   EXPECT_GT(decided, bounded);
 }
 

@@ -123,10 +123,11 @@ struct ArmQuery {
   /// one, the distances only what was measured before it; with distances_as_bounds its depth
   /// may be less than the exact one).
   bool first_hit = false;
-  /// The distances may be bounds (a yes/no answer, a line check's margins): a pair without a
-  /// closed form (a cylinder, two boxes apart) is bounded instead of measured by FCL where the
-  /// bound already decides, so a distance may come out smaller and a depth larger, never a
-  /// different hit. Off: every distance within the cutoff is exact (reports, clearances).
+  /// Only the least distances and the hits count (a margin, a yes/no answer): a pair that
+  /// cannot be the least (its bound lies beyond the cutoff or the least so far) is bounded, not
+  /// measured, and with first_hit a bound that decides contact serves (collision/convex_pair.hpp,
+  /// Answer). The least distances and the hits come out the same. Off: every pair within the
+  /// cutoff is measured exactly (reports).
   bool distances_as_bounds = false;
 };
 

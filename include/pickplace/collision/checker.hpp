@@ -74,6 +74,10 @@ class CollisionChecker {
   /// Every hit and the closest pairs at q.
   ArmCheckResult check(const JointVector& q,
                        double cutoff = std::numeric_limits<double>::infinity()) const;
+  /// The same with distances that may be bounds (ArmQuery::distances_as_bounds: no larger than
+  /// the exact ones, the hits the same): for margins, where FCL need not run.
+  ArmCheckResult checkBounds(const JointVector& q,
+                             double cutoff = std::numeric_limits<double>::infinity()) const;
   /// How far any point of the arm, the tool or the held object can move from q0 to q1, m.
   double displacementBound(const JointVector& q0, const JointVector& q1) const;
 
@@ -82,6 +86,7 @@ class CollisionChecker {
 
  private:
   ArmQuery query(double cutoff, const Pose* X_WG_held) const;
+  ArmCheckResult checkWith(const JointVector& q, double cutoff, bool bounds) const;
   RobotModel robot_;
   HeldObject held_;
   ArmCollisionChecker arm_;
