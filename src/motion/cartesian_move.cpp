@@ -10,8 +10,9 @@
 //     go on;
 //  4. dq/dsigma and d2q/dsigma2 at the knots;
 //  5. refinement: knots added where the interpolated TCP leaves the line;
-//  6. the joint velocity/acceleration check under the nominal timing; where it fails, sigma is
-//     re-timed by backward/forward passes over the knots under every joint and TCP constraint;
+//  6. the joint velocity/acceleration check under the nominal timing; where it fails, the line
+//     is sampled again on a grid by the path (not by the nominal time) and sigma re-timed by
+//     time-optimal path parameterisation (TOPP-RA) under every joint and TCP constraint;
 //  7. the final law checked between the knots as well; a uniform slow-down where it is over.
 #include "pickplace/motion/cartesian_move.hpp"
 
@@ -207,7 +208,16 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
     return m;
   }
 
+  // The joints limit the line: re-timed on a grid by the path (its length, rotation and the
+  // bends of the joint path), the same grid whatever the TCP limits, so that a faster nominal
+  // profile never leaves a coarser grid (and a slower line).
+  PICKPLACE_CHECK(detail::sampleGridKnots(line_ik, m.line_, timing, r.start, fail_at, m.knots_));
+  detail::differentiateKnots(model, twist, m.knots_);
+  PICKPLACE_CHECK(
+      detail::refineOnLine(model, m.line_, twist, timing.profile, line_ik, fail_at, m.knots_));
+  m.ik_solves_ = line_ik.solves();
   PICKPLACE_TRY(detail::Retiming retimed, detail::retime(m.knots_, timing, v_lim, a_lim, fail_at));
+  m.bindings_ = std::move(retimed.bindings);
   m.time_knots_ = std::move(retimed.time_knots);
   m.rate_knots_ = std::move(retimed.rate_knots);
   m.follows_nominal_ = std::move(retimed.follows_nominal);

@@ -13,12 +13,12 @@
 namespace pickplace {
 namespace {
 
-constexpr double kCheckedFraction = 0.999;  ///< of each joint limit, after the final check
-constexpr int kCheckPoints = 4;             ///< checked points per sample period
-constexpr double kRefineChange = 2e-3;      ///< of a limit between neighbouring points: bisect
-constexpr int kRefineDepth = 10;            ///< bisections at most (0.25 ms / 1024)
-constexpr double kHotFraction = 0.5;        ///< of a limit at an end: check inside the interval
-constexpr double kHotChange = 0.05;         ///< of a limit between the ends: check inside
+constexpr double kCheckedFraction = 0.9999;  ///< of each joint limit, after the final check
+constexpr int kCheckPoints = 4;              ///< checked points per sample period
+constexpr double kRefineChange = 2e-3;       ///< of a limit between neighbouring points: bisect
+constexpr int kRefineDepth = 10;             ///< bisections at most (0.25 ms / 1024)
+constexpr double kHotFraction = 0.5;         ///< of a limit at an end: check inside the interval
+constexpr double kHotChange = 0.05;          ///< of a limit between the ends: check inside
 
 }  // namespace
 

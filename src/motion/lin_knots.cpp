@@ -134,35 +134,32 @@ tl::unexpected<Error> LineIk::locateFailure(double good, JointVector q_good, dou
   return failure_.at(bad, why.message, why.kind);
 }
 
-Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVector& start,
-                         double sample_period, const LinFailure& failure, LinKnots& knots,
-                         std::vector<double>& wrist_flips) {
+namespace {
+
+/// A knot to append after the last accepted one; a knot whose interval is too coarse gets a
+/// midpoint pushed in front of it.
+struct Pending {
+  double sigma;
+  JointVector q;
+  double t;  ///< nominal time, NaN for inserted midpoints and grid knots (found by bisection)
+  Wrist wrist = Wrist::NoFlip;
+};
+
+/// How finely the knots follow the joints.
+struct KnotSpacing {
+  double h_min;       ///< nominal-time knots closer than this in sigma are skipped
+  double bend_step;   ///< rad: a larger joint change between two knots is bisected...
+  double bend_sigma;  ///< ...while the interval is longer than this
+};
+
+/// The knots at `targets` (the stack: the last one is the next, sigma increasing towards the
+/// front), bisected where the joints jump or bend.
+Result<void> sampleTargets(LineIk& ik, const NominalTiming& timing, std::vector<Pending> stack,
+                           const KnotSpacing& spacing, const LinFailure& failure, LinKnots& knots,
+                           std::vector<double>& wrist_flips) {
   const double T_nominal = timing.duration;
   const Profile& nominal = timing.profile;
-  if (!(T_nominal / sample_period <= kMaxLinKnots)) {
-    return fail(ErrorKind::Limit,
-                fmt::format("lin: the line takes {:.6g} s at its speed limits, more than {:.0f} IK "
-                            "samples of {:g} s (the cap, {:.0f} s): a higher speed",
-                            T_nominal, kMaxLinKnots, sample_period, kMaxLinKnots * sample_period));
-  }
-  const int n = std::max(2, static_cast<int>(std::ceil(T_nominal / sample_period - 1e-9)));
-  const double h_min = std::min(1e-7, 0.25 / n);
-  knots.reserve(static_cast<size_t>(n) + 16);
-  knots.push_back({0, start, JointVector::Zero(), JointVector::Zero()});
-  // Pending knots (sigma, q) to append after the last accepted one, processed in order; a knot
-  // whose interval is too coarse gets a midpoint pushed in front of it.
-  struct Pending {
-    double sigma;
-    JointVector q;
-    double t;  ///< nominal time, NaN for inserted midpoints
-    Wrist wrist = Wrist::NoFlip;
-  };
   Wrist wrist = ik.branch().wrist;  // of the last accepted knot
-  std::vector<Pending> stack;
-  for (int k = n; k >= 1; --k) {
-    const double sigma = k == n ? 1.0 : nominal.at(T_nominal * k / n).position;
-    stack.push_back({sigma, JointVector::Constant(NAN), T_nominal * k / n, wrist});
-  }
   while (!stack.empty()) {
     Pending next = stack.back();
     const LinKnot& prev = knots.back();
@@ -170,8 +167,8 @@ Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVec
     // skipped: the interpolation covers them, and finite differences over tiny steps would only
     // amplify rounding noise. Inserted midpoints and the end are always kept.
     const bool is_grid = !std::isnan(next.t) && next.sigma < 1.0;
-    if (!(next.sigma > prev.sigma) ||
-        (is_grid && (next.sigma - prev.sigma < h_min || 1.0 - next.sigma < h_min))) {
+    if (!(next.sigma > prev.sigma) || (is_grid && (next.sigma - prev.sigma < spacing.h_min ||
+                                                   1.0 - next.sigma < spacing.h_min))) {
       stack.pop_back();
       continue;
     }
@@ -184,8 +181,9 @@ Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVec
       stack.back().wrist = next.wrist;
     }
     const double step = (next.q - prev.q).cwiseAbs().maxCoeff();
-    if (step > kMaxKnotStep) {
-      if (next.sigma - prev.sigma < kMinSigmaStep) {
+    const bool bent = step > spacing.bend_step && next.sigma - prev.sigma > spacing.bend_sigma;
+    if (step > kMaxKnotStep || bent) {
+      if (step > kMaxKnotStep && next.sigma - prev.sigma < kMinSigmaStep) {
         int joint = 0;
         (next.q - prev.q).cwiseAbs().maxCoeff(&joint);
         return failure.at(prev.sigma,
@@ -214,6 +212,57 @@ Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVec
     knots.push_back({next.sigma, next.q, JointVector::Zero(), JointVector::Zero(), t_next});
   }
   return {};
+}
+
+constexpr double kGridSpacing = 1e-4;    ///< m of TCP travel per grid knot
+constexpr double kGridAngle = 1e-3;      ///< rad of TCP rotation per grid knot
+constexpr int kMinGridKnots = 200;       ///< grid knots of the shortest line
+constexpr double kGridJointStep = 5e-3;  ///< rad between grid knots, bisected above
+constexpr double kGridBendSigma = 1e-7;  ///< bisection floor of a bend
+
+}  // namespace
+
+Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVector& start,
+                         double sample_period, const LinFailure& failure, LinKnots& knots,
+                         std::vector<double>& wrist_flips) {
+  const double T_nominal = timing.duration;
+  const Profile& nominal = timing.profile;
+  if (!(T_nominal / sample_period <= kMaxLinKnots)) {
+    return fail(ErrorKind::Limit,
+                fmt::format("lin: the line takes {:.6g} s at its speed limits, more than {:.0f} IK "
+                            "samples of {:g} s (the cap, {:.0f} s): a higher speed",
+                            T_nominal, kMaxLinKnots, sample_period, kMaxLinKnots * sample_period));
+  }
+  const int n = std::max(2, static_cast<int>(std::ceil(T_nominal / sample_period - 1e-9)));
+  const double h_min = std::min(1e-7, 0.25 / n);
+  knots.reserve(static_cast<size_t>(n) + 16);
+  knots.push_back({0, start, JointVector::Zero(), JointVector::Zero()});
+  std::vector<Pending> stack;
+  stack.reserve(static_cast<size_t>(n) + 16);
+  for (int k = n; k >= 1; --k) {
+    const double sigma = k == n ? 1.0 : nominal.at(T_nominal * k / n).position;
+    stack.push_back({sigma, JointVector::Constant(NAN), T_nominal * k / n, ik.branch().wrist});
+  }
+  return sampleTargets(ik, timing, std::move(stack), {h_min, kMaxKnotStep, 0}, failure, knots,
+                       wrist_flips);
+}
+
+Result<void> sampleGridKnots(LineIk& ik, const LinLine& line, const NominalTiming& timing,
+                             const JointVector& start, const LinFailure& failure, LinKnots& knots) {
+  const double wanted = std::max({std::ceil(line.length / kGridSpacing),
+                                  std::ceil(line.angle / kGridAngle), double{kMinGridKnots}});
+  const int n = static_cast<int>(std::min(wanted, kMaxLinKnots));
+  knots.clear();
+  knots.reserve(static_cast<size_t>(n) + 16);
+  knots.push_back({0, start, JointVector::Zero(), JointVector::Zero()});
+  std::vector<Pending> stack;
+  stack.reserve(static_cast<size_t>(n) + 16);
+  for (int k = n; k >= 1; --k)
+    stack.push_back(
+        {k == n ? 1.0 : double(k) / n, JointVector::Constant(NAN), NAN, ik.branch().wrist});
+  std::vector<double> wrist_flips;  // found (and said) by the first sampling already
+  return sampleTargets(ik, timing, std::move(stack), {0, kGridJointStep, kGridBendSigma}, failure,
+                       knots, wrist_flips);
 }
 
 }  // namespace pickplace::detail

@@ -22,6 +22,7 @@
 #include "pickplace/kinematics/analytic_ik.hpp"
 #include "pickplace/kinematics/ik.hpp"
 #include "pickplace/motion/cartesian_move.hpp"
+#include "pickplace/motion/path_parameterization.hpp"
 #include "pickplace/motion/profiles.hpp"
 #include "pickplace/robot/robot_model.hpp"
 
@@ -118,6 +119,13 @@ class LineIk {
 Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVector& start,
                          double sample_period, const LinFailure& failure, LinKnots& knots,
                          std::vector<double>& wrist_flips);
+/// The grid of a line that the joints limit, for its re-timing: by the path, not by the nominal
+/// time (a faster nominal profile would leave fewer knots): one knot per kGridSpacing of TCP
+/// travel or kGridAngle of rotation, at least kMinGridKnots, bisected where the joints move
+/// more than kGridJointStep between two (where the joint path bends); the same for every TCP
+/// limit.
+Result<void> sampleGridKnots(LineIk& ik, const LinLine& line, const NominalTiming& timing,
+                             const JointVector& start, const LinFailure& failure, LinKnots& knots);
 
 // --- differentiation (lin_derivatives.cpp) ---
 
@@ -148,6 +156,7 @@ struct Retiming {
   std::vector<unsigned char> follows_nominal;  ///< per interval: 1 where not slowed
   double duration = 0;                         ///< s
   double slow_from = 0, slow_to = 1;           ///< sigma where it was slowed down
+  std::vector<PathBindingSpan> bindings;       ///< which limit binds where (s = sigma)
 };
 
 /// sigma re-timed under every joint's limits [rad/s, rad/s^2] and the TCP limits; an error

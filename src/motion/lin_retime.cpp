@@ -1,111 +1,27 @@
 // The line planner's re-timing. First the joint velocity and acceleration at the knots under
-// the nominal timing; where some joint is over, sigma is re-timed: forward/backward passes over
-// the knots in x = sigma_dot^2 with piecewise constant path acceleration u, under every joint's
-// limits and the TCP limits (TOPP-RA style controllable sets).
+// the nominal timing; where some joint is over, sigma is re-timed by time-optimal path
+// parameterisation (motion/path_parameterization.hpp, TOPP-RA) over the knots under every
+// joint's limits, the TCP limits and, as a cap, the nominal speed.
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "motion/lin_passes.hpp"
+#include "pickplace/motion/path_parameterization.hpp"
 
 namespace pickplace::detail {
 namespace {
 
-constexpr double kRetimeMargin = 0.995;    ///< of each joint limit used by the re-timing
+constexpr double kRetimeMargin = 0.9998;   ///< of each joint limit used by the re-timing
 constexpr double kSlowestFraction = 1e-4;  ///< of the nominal speed: slower is "singular"
 
-/// One u-interval [alpha + beta x, gamma + delta x] of the path acceleration u at x = sdot^2.
-struct Band {
-  double alpha, beta, gamma, delta;
-};
-/// Per knot: the band of every joint's acceleration limit and the TCP's.
-using KnotBands = std::array<Band, kDof + 1>;
-
-/// The constraints at every knot: the bands of u, the largest x, and x of the nominal timing.
-struct Constraints {
-  std::vector<KnotBands> bands;
-  std::vector<double> x_max, nominal_x;
-};
-
-Constraints constraints(const LinKnots& knots, const NominalTiming& timing, const JointVector& vmax,
-                        const JointVector& amax) {
-  const size_t N = knots.size();
-  const double v_s = timing.path.max_velocity, a_s = timing.path.max_acceleration;
-  Constraints c;
-  c.bands.resize(N);
-  c.x_max.resize(N);
-  c.nominal_x.resize(N);
-  for (size_t k = 0; k < N; ++k) {
-    double xm = v_s * v_s;
-    auto& b = c.bands[k];
-    b[kDof] = {-a_s, 0, a_s, 0};
-    for (int i = 0; i < kDof; ++i) {
-      const double d = knots[k].dq[i], dd = knots[k].ddq[i];
-      if (std::abs(d) > 1e-12) {
-        xm = std::min(xm, (vmax[i] / d) * (vmax[i] / d));
-        // |d u + dd x| <= A  ->  u in [(-A - dd x) / d, (A - dd x) / d] (ordered by sign of d)
-        if (d > 0)
-          b[static_cast<size_t>(i)] = {-amax[i] / d, -dd / d, amax[i] / d, -dd / d};
-        else
-          b[static_cast<size_t>(i)] = {amax[i] / d, -dd / d, -amax[i] / d, -dd / d};
-      } else {
-        if (std::abs(dd) > 0) xm = std::min(xm, amax[i] / std::abs(dd));
-        b[static_cast<size_t>(i)] = {-INFINITY, 0, INFINITY, 0};
-      }
-    }
-    // Largest x at which the u bands still intersect.
-    for (const Band& lo : b)
-      for (const Band& hi : b) {
-        const double slope = lo.beta - hi.delta;
-        if (slope > 0 && std::isfinite(lo.alpha) && std::isfinite(hi.gamma))
-          xm = std::min(xm, std::max(0.0, (hi.gamma - lo.alpha) / slope));
-      }
-    // Never faster than the nominal profile: the line slows down where it must, and follows
-    // the nominal speed elsewhere.
-    c.nominal_x[k] = std::pow(timing.profile.at(knots[k].t_nominal).velocity, 2);
-    if (k > 0 && k + 1 < N) xm = std::min(xm, c.nominal_x[k]);
-    c.x_max[k] = xm;
-  }
-  return c;
-}
-
-/// Backward pass: the largest x at each knot from which the end can still be reached at rest;
-/// the path acceleration may have to be positive (a joint's d2q/dsigma2 term) or negative.
-std::vector<double> backwardPass(const LinKnots& knots, const Constraints& c) {
-  const size_t N = knots.size();
-  std::vector<double> xb(N);
-  xb[N - 1] = 0;
-  for (size_t k = N - 1; k-- > 0;) {
-    const double D = knots[k + 1].sigma - knots[k].sigma;
-    double u = -INFINITY;
-    for (const Band& b : c.bands[k + 1]) u = std::max(u, b.alpha + b.beta * xb[k + 1]);
-    for (const Band& b : c.bands[k]) {
-      const double f = 1 + 2 * D * b.beta;
-      if (f > 0 && std::isfinite(b.alpha)) u = std::max(u, (b.alpha + b.beta * xb[k + 1]) / f);
-    }
-    xb[k] = std::clamp(xb[k + 1] - 2 * D * u, 0.0, c.x_max[k]);
-  }
-  return xb;
-}
-
-/// Forward pass: the fastest acceleration that stays within the controllable bound xb.
-std::vector<double> forwardPass(const LinKnots& knots, const Constraints& c,
-                                const std::vector<double>& xb) {
-  const size_t N = knots.size();
-  std::vector<double> x(N);
-  x[0] = 0;
-  for (size_t k = 0; k + 1 < N; ++k) {
-    const double D = knots[k + 1].sigma - knots[k].sigma;
-    double u = INFINITY;
-    for (const Band& b : c.bands[k]) u = std::min(u, b.gamma + b.delta * x[k]);
-    for (const Band& b : c.bands[k + 1]) {
-      const double f = 1 - 2 * D * b.delta;
-      if (f > 0 && std::isfinite(b.gamma)) u = std::min(u, (b.gamma + b.delta * x[k]) / f);
-    }
-    x[k + 1] = std::clamp(x[k] + 2 * D * u, 0.0, xb[k + 1]);
-  }
-  x[0] = 0;
-  return x;
+/// sigma_dot^2 of the nominal profile at each knot: the re-timed line is never faster than
+/// the nominal one (it slows down where it must and follows the nominal law elsewhere, its
+/// jerk included for an scurve). The ends are the rest-to-rest boundary.
+std::vector<double> nominalCap(const LinKnots& knots, const NominalTiming& timing) {
+  std::vector<double> cap(knots.size(), INFINITY);
+  for (size_t k = 1; k + 1 < knots.size(); ++k)
+    cap[k] = std::pow(timing.profile.at(knots[k].t_nominal).velocity, 2);
+  return cap;
 }
 
 }  // namespace
@@ -126,16 +42,34 @@ bool overLimitsAtNominal(const LinKnots& knots, const Profile& nominal, const Jo
 Result<Retiming> retime(const LinKnots& knots, const NominalTiming& timing,
                         const JointVector& v_max, const JointVector& a_max,
                         const LinFailure& failure) {
-  const JointVector vmax = v_max * kRetimeMargin, amax = a_max * kRetimeMargin;
   const size_t N = knots.size();
-  Constraints c = constraints(knots, timing, vmax, amax);
-  const std::vector<double> x = forwardPass(knots, c, backwardPass(knots, c));
+  GridPath path;
+  path.s.reserve(N);
+  path.q.reserve(N);
+  path.dq.reserve(N);
+  path.ddq.reserve(N);
+  for (const LinKnot& k : knots) {
+    path.s.push_back(k.sigma);
+    path.q.push_back(k.q);
+    path.dq.push_back(k.dq);
+    path.ddq.push_back(k.ddq);
+  }
+  PathLimits limits;
+  limits.max_velocity = v_max * kRetimeMargin;
+  limits.max_acceleration = a_max * kRetimeMargin;
+  limits.max_path_velocity = timing.path.max_velocity;
+  limits.max_path_acceleration = timing.path.max_acceleration;
+  limits.max_x = nominalCap(knots, timing);
+  auto topp = parameterizePath(path, limits);
+  if (!topp) return failure.at(0, topp.error().message, ErrorKind::Singularity);
+  std::vector<double> x(N);
+  for (size_t k = 0; k < N; ++k) x[k] = topp->rates()[k] * topp->rates()[k];
+  std::vector<double> nominal_x = std::move(limits.max_x);
   // Times from the piecewise constant path acceleration.
   Retiming out;
   out.time_knots.assign(N, 0.0);
   out.rate_knots.assign(N, 0.0);
   out.follows_nominal.assign(N, 0);
-  std::vector<double>& nominal_x = c.nominal_x;
   nominal_x[0] = nominal_x[N - 1] = 0;
   const double a_s = timing.path.max_acceleration;
   double slowest = INFINITY, slow_from = 1, slow_to = 0;
@@ -174,6 +108,7 @@ Result<Retiming> retime(const LinKnots& knots, const NominalTiming& timing,
   if (slow_to < slow_from) slow_from = 0, slow_to = 1;
   out.slow_from = slow_from;
   out.slow_to = slow_to;
+  out.bindings = topp->bindingSpans();
   return out;
 }
 

@@ -13,12 +13,14 @@
 // line (planning refines the grid where it would not).
 //
 // Where the line needs more joint velocity or acceleration than the robot allows (near a
-// singularity), the path slows down there: sigma is re-timed along the path (forward/backward
-// passes over the sample grid under every joint's velocity and acceleration limit and the TCP
-// limits) and a warning says where. Where the line leaves the workspace, hits a joint limit,
-// needs a joint to jump (neither wrist solution continues the joints) or unbounded joint speed
-// (it passes too close to a singularity for the limits), planning fails and says where along
-// the line (mm) and why.
+// singularity, or a TCP faster than the joints can follow), the path slows down there: the line
+// is sampled on a grid by its length (0.1 mm) and the bends of its joint path, and sigma is
+// re-timed time-optimally along it (motion/path_parameterization.hpp, TOPP-RA: under every
+// joint's velocity and acceleration limit and the TCP limits, never faster than the nominal
+// profile) and a warning says where; limitedBy() says which limit binds where. Where the line
+// leaves the workspace, hits a joint limit, needs a joint to jump (neither wrist solution continues
+// the joints) or unbounded joint speed (it passes too close to a singularity for the limits),
+// planning fails and says where along the line (mm) and why.
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +29,7 @@
 #include "pickplace/core/types.hpp"
 #include "pickplace/kinematics/ik.hpp"
 #include "pickplace/motion/joint_move.hpp"
+#include "pickplace/motion/path_parameterization.hpp"
 #include "pickplace/motion/profiles.hpp"
 #include "pickplace/robot/robot_model.hpp"
 
@@ -118,6 +121,10 @@ class CartesianMove {
   /// >= 1: how much the whole line was slowed down uniformly after the final check of every
   /// joint's velocity and acceleration between the knots (1 when nothing was over).
   double stretch() const { return stretch_; }
+  /// Which limit binds where along a re-timed line (s_from, s_to: sigma in [0, 1]; the label
+  /// "joint 3 velocity", "joint 2 acceleration", "path velocity", "speed cap" where it follows
+  /// the nominal profile, "none"); empty when the line keeps its nominal timing.
+  const std::vector<PathBindingSpan>& limitedBy() const { return bindings_; }
   /// Number of IK solutions computed while planning.
   int ikSolves() const { return ik_solves_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -147,6 +154,7 @@ class CartesianMove {
   double stretch_ = 1;
   Branch branch_, end_branch_;
   bool time_scaled_ = false;
+  std::vector<PathBindingSpan> bindings_;
   int ik_solves_ = 0;
   std::vector<std::string> warnings_;
 };
