@@ -213,6 +213,7 @@ Result<CartesianMove> planCartesianMove(const RobotModel& model, const IkSolver&
   // profile never leaves a coarser grid (and a slower line).
   PICKPLACE_CHECK(detail::sampleGridKnots(line_ik, m.line_, timing, r.start, fail_at, m.knots_));
   detail::differentiateKnots(model, twist, m.knots_);
+  PICKPLACE_CHECK(detail::refineBends(model, twist, timing.profile, line_ik, m.knots_));
   PICKPLACE_CHECK(
       detail::refineOnLine(model, m.line_, twist, timing.profile, line_ik, fail_at, m.knots_));
   m.ik_solves_ = line_ik.solves();

@@ -13,7 +13,7 @@
 namespace pickplace {
 namespace {
 
-constexpr double kCheckedFraction = 0.9999;  ///< of each joint limit, after the final check
+constexpr double kCheckedFraction = 0.9995;  ///< of each joint limit, after the final check
 constexpr int kCheckPoints = 4;              ///< checked points per sample period
 constexpr double kRefineChange = 2e-3;       ///< of a limit between neighbouring points: bisect
 constexpr int kRefineDepth = 10;             ///< bisections at most (0.25 ms / 1024)

@@ -150,6 +150,7 @@ struct KnotSpacing {
   double h_min;       ///< nominal-time knots closer than this in sigma are skipped
   double bend_step;   ///< rad: a larger joint change between two knots is bisected...
   double bend_sigma;  ///< ...while the interval is longer than this
+  bool find_flips;    ///< locate the wrist flips (the first sampling; the grid has them)
 };
 
 /// The knots at `targets` (the stack: the last one is the next, sigma increasing towards the
@@ -205,7 +206,7 @@ Result<void> sampleTargets(LineIk& ik, const NominalTiming& timing, std::vector<
     stack.pop_back();
     const double t_next =
         std::isnan(next.t) ? nominalTime(nominal, next.sigma, prev.t_nominal, T_nominal) : next.t;
-    if (next.wrist != wrist) {  // the wrist went through its singularity since the last knot
+    if (spacing.find_flips && next.wrist != wrist) {  // the wrist went through its singularity
       wrist_flips.push_back(ik.locateWristFlip(prev.sigma, prev.q, next.sigma, wrist));
       wrist = next.wrist;
     }
@@ -243,7 +244,7 @@ Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVec
     const double sigma = k == n ? 1.0 : nominal.at(T_nominal * k / n).position;
     stack.push_back({sigma, JointVector::Constant(NAN), T_nominal * k / n, ik.branch().wrist});
   }
-  return sampleTargets(ik, timing, std::move(stack), {h_min, kMaxKnotStep, 0}, failure, knots,
+  return sampleTargets(ik, timing, std::move(stack), {h_min, kMaxKnotStep, 0, true}, failure, knots,
                        wrist_flips);
 }
 
@@ -258,11 +259,10 @@ Result<void> sampleGridKnots(LineIk& ik, const LinLine& line, const NominalTimin
   std::vector<Pending> stack;
   stack.reserve(static_cast<size_t>(n) + 16);
   for (int k = n; k >= 1; --k)
-    stack.push_back(
-        {k == n ? 1.0 : double(k) / n, JointVector::Constant(NAN), NAN, ik.branch().wrist});
+    stack.push_back({k == n ? 1.0 : double(k) / n, JointVector::Constant(NAN), NAN});
   std::vector<double> wrist_flips;  // found (and said) by the first sampling already
-  return sampleTargets(ik, timing, std::move(stack), {0, kGridJointStep, kGridBendSigma}, failure,
-                       knots, wrist_flips);
+  return sampleTargets(ik, timing, std::move(stack), {0, kGridJointStep, kGridBendSigma, false},
+                       failure, knots, wrist_flips);
 }
 
 }  // namespace pickplace::detail

@@ -119,11 +119,11 @@ class LineIk {
 Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVector& start,
                          double sample_period, const LinFailure& failure, LinKnots& knots,
                          std::vector<double>& wrist_flips);
-/// The grid of a line that the joints limit, for its re-timing: by the path, not by the nominal
-/// time (a faster nominal profile would leave fewer knots): one knot per kGridSpacing of TCP
-/// travel or kGridAngle of rotation, at least kMinGridKnots, bisected where the joints move
-/// more than kGridJointStep between two (where the joint path bends); the same for every TCP
-/// limit.
+/// The grid of a line that the joints limit, for its re-timing: by the path, not by the
+/// nominal time (a faster nominal profile would leave fewer knots): one knot per kGridSpacing of
+/// TCP travel or kGridAngle of rotation, at least kMinGridKnots, bisected where the joints move
+/// more than kGridJointStep between two (where the joint path bends); the same grid for every
+/// TCP limit.
 Result<void> sampleGridKnots(LineIk& ik, const LinLine& line, const NominalTiming& timing,
                              const JointVector& start, const LinFailure& failure, LinKnots& knots);
 
@@ -141,6 +141,13 @@ void differentiateKnots(const RobotModel& model, const Twist& twist, LinKnots& k
 Result<void> refineOnLine(const RobotModel& model, const LinLine& line, const Twist& twist,
                           const Profile& nominal, LineIk& ik, const LinFailure& failure,
                           LinKnots& knots);
+
+/// Knots added (and the derivatives redone) where dq/dsigma changes by more than kBendChange of
+/// its size between two knots, up to 16 passes: the re-timing holds each interval's path
+/// acceleration to the limits at both its ends, so an interval over which dq/dsigma grows (next
+/// to a singularity) would be held to its worst end.
+Result<void> refineBends(const RobotModel& model, const Twist& twist, const Profile& nominal,
+                         LineIk& ik, LinKnots& knots);
 
 // --- re-timing (lin_retime.cpp) ---
 

@@ -1,6 +1,9 @@
 // The line planner's refinement: the TCP of the interpolated joints is checked at every
 // interval's midpoint, and a knot added there (IK on the branch) where it leaves the line by
-// more than kLineTolerance or kAngleTolerance; the derivatives are redone after each pass.
+// more than kLineTolerance or kAngleTolerance; the derivatives are redone after each pass. For
+// the re-timing grid, also where dq/dsigma changes by more than kBendChange between two knots
+// (next to a singularity, where it grows without bound, the grid gets geometrically finer).
+#include <algorithm>
 #include <utility>
 
 #include "motion/hermite.hpp"
@@ -14,6 +17,9 @@ namespace {
 constexpr double kLineTolerance = 1e-7;   ///< m: TCP off the line between knots
 constexpr double kAngleTolerance = 1e-6;  ///< rad
 constexpr int kRefinePasses = 8;
+constexpr double kBendChange = 0.05;    ///< of dq/dsigma between two grid knots: bisected above
+constexpr double kMinBendSigma = 1e-7;  ///< bisection floor of a bend
+constexpr int kBendPasses = 16;
 
 }  // namespace
 
@@ -44,6 +50,35 @@ Result<void> refineOnLine(const RobotModel& model, const LinLine& line, const Tw
                        nominalTime(nominal, mid, a.t_nominal, b.t_nominal)});
         refined = true;
       }
+    }
+    out.push_back(knots.back());
+    if (!refined) break;
+    knots = std::move(out);
+    differentiateKnots(model, twist, knots);
+  }
+  return {};
+}
+
+Result<void> refineBends(const RobotModel& model, const Twist& twist, const Profile& nominal,
+                         LineIk& ik, LinKnots& knots) {
+  for (int pass = 0; pass < kBendPasses; ++pass) {
+    bool refined = false;
+    LinKnots out;
+    out.reserve(knots.size() + 8);
+    for (size_t k = 0; k + 1 < knots.size(); ++k) {
+      const LinKnot& a = knots[k];
+      const LinKnot& b = knots[k + 1];
+      out.push_back(a);
+      const double scale = std::max(a.dq.cwiseAbs().maxCoeff(), b.dq.cwiseAbs().maxCoeff());
+      if ((b.dq - a.dq).cwiseAbs().maxCoeff() <= kBendChange * scale ||
+          b.sigma - a.sigma < kMinBendSigma)
+        continue;
+      const double mid = 0.5 * (a.sigma + b.sigma);
+      auto s = ik.solveAt(mid, a.q);
+      if (!s) return ik.locateFailure(a.sigma, a.q, mid, s.error());
+      out.push_back({mid, s->q, JointVector::Zero(), JointVector::Zero(),
+                     nominalTime(nominal, mid, a.t_nominal, b.t_nominal)});
+      refined = true;
     }
     out.push_back(knots.back());
     if (!refined) break;

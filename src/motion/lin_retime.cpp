@@ -11,7 +11,7 @@
 namespace pickplace::detail {
 namespace {
 
-constexpr double kRetimeMargin = 0.9998;   ///< of each joint limit used by the re-timing
+constexpr double kRetimeMargin = 0.999;    ///< of each joint limit used by the re-timing
 constexpr double kSlowestFraction = 1e-4;  ///< of the nominal speed: slower is "singular"
 
 /// sigma_dot^2 of the nominal profile at each knot: the re-timed line is never faster than
@@ -71,6 +71,17 @@ Result<Retiming> retime(const LinKnots& knots, const NominalTiming& timing,
   out.rate_knots.assign(N, 0.0);
   out.follows_nominal.assign(N, 0);
   nominal_x[0] = nominal_x[N - 1] = 0;
+  // An interval follows the nominal law where the re-timing reached its speed at both ends and
+  // the nominal law keeps the limits there (its own path acceleration, not the interval's
+  // mean, which is what the re-timing held to them: an scurve's strays over an interval).
+  std::vector<unsigned char> nominal_ok(N);
+  for (size_t k = 0; k < N; ++k) {
+    const ProfileState p = timing.profile.at(knots[k].t_nominal);
+    const JointVector qd = knots[k].dq * p.velocity;
+    const JointVector qdd = knots[k].dq * p.acceleration + knots[k].ddq * p.velocity * p.velocity;
+    nominal_ok[k] = (qd.cwiseAbs().array() <= limits.max_velocity.array()).all() &&
+                    (qdd.cwiseAbs().array() <= limits.max_acceleration.array()).all();
+  }
   const double a_s = timing.path.max_acceleration;
   double slowest = INFINITY, slow_from = 1, slow_to = 0;
   for (size_t k = 0; k < N; ++k) {
@@ -79,8 +90,8 @@ Result<Retiming> retime(const LinKnots& knots, const NominalTiming& timing,
       const double D = knots[k].sigma - knots[k - 1].sigma;
       const double r_sum = out.rate_knots[k] + out.rate_knots[k - 1];
       double dt = r_sum > 0 ? 2 * D / r_sum : 2 * std::sqrt(D / a_s);
-      const bool nominal =
-          x[k - 1] >= nominal_x[k - 1] * (1 - 1e-9) && x[k] >= nominal_x[k] * (1 - 1e-9);
+      const bool nominal = x[k - 1] >= nominal_x[k - 1] * (1 - 1e-9) &&
+                           x[k] >= nominal_x[k] * (1 - 1e-9) && nominal_ok[k - 1] && nominal_ok[k];
       out.follows_nominal[k - 1] = nominal ? 1 : 0;
       if (nominal) dt = knots[k].t_nominal - knots[k - 1].t_nominal;
       out.time_knots[k] = out.time_knots[k - 1] + dt;

@@ -4,7 +4,8 @@
 // Per interval i (grid points i and i + 1, length D), the unknowns are u = sddot over the
 // interval and x = sdot^2 at point i; x at point i + 1 is x + 2 D u. Every limit of both points
 // is a half-plane in (u, x), and so is the next controllable set. The backward pass projects
-// that polygon onto x (xRangeOf); the forward pass, with x known, only needs the range of u.
+// that polygon onto x (xRangeOf: exact, a few passes over the ~30 half-planes); the forward pass,
+// with x known, only needs the range of u.
 #include "pickplace/motion/path_parameterization.hpp"
 
 #include <fmt/format.h>
@@ -18,11 +19,11 @@ namespace pickplace {
 
 // --- the 2-variable linear program ------------------------------------------------------------
 
-Interval xRangeOf(std::span<const HalfPlane> planes) {
+namespace {
+
+/// The bounds of x from the half-planes without u; empty when one of those holds for no x.
+Interval xOnlyRange(std::span<const HalfPlane> planes) {
   Interval x{-INFINITY, INFINITY};
-  // u's lower bounds (a < 0) against its upper bounds (a > 0): l: a_l u + b_l x <= c_l gives
-  // u >= (c_l - b_l x) / a_l, u: u <= (c_u - b_u x) / a_u; both hold for some u iff
-  // (a_l b_u - a_u b_l) x >= a_l c_u - a_u c_l (multiplied out: no division before the last).
   for (const HalfPlane& p : planes) {
     if (p.a != 0) continue;
     if (p.b > 0) {
@@ -33,22 +34,99 @@ Interval xRangeOf(std::span<const HalfPlane> planes) {
       return {INFINITY, -INFINITY};
     }
   }
+  return x;
+}
+
+/// The pair of a lower bound of u (l: a_l < 0, u >= (c_l - b_l x) / a_l) and an upper bound
+/// (h: a_h > 0, u <= (c_h - b_h x) / a_h) holds for some u iff D x >= R, with D = a_l b_h -
+/// a_h b_l and R = a_l c_h - a_h c_l (multiplied out: no division before the last).
+struct PairBound {
+  double D, R;
+};
+PairBound pairBound(const HalfPlane& l, const HalfPlane& h) {
+  return {l.a * h.b - h.a * l.b, l.a * h.c - h.a * l.c};
+}
+
+/// Fourier-Motzkin: every pair of a lower and an upper bound of u bounds x. The reference, and
+/// the fallback of xRangeOf.
+Interval xRangeByPairs(std::span<const HalfPlane> planes) {
+  Interval x = xOnlyRange(planes);
+  if (x.empty()) return x;
   for (const HalfPlane& l : planes) {
     if (!(l.a < 0)) continue;
-    for (const HalfPlane& u : planes) {
-      if (!(u.a > 0)) continue;
-      const double D = l.a * u.b - u.a * l.b;
-      const double R = l.a * u.c - u.a * l.c;
-      if (D > 0) {
-        x.lo = std::max(x.lo, R / D);
-      } else if (D < 0) {
-        x.hi = std::min(x.hi, R / D);
-      } else if (R > 0) {  // parallel and apart: no u for any x
+    for (const HalfPlane& h : planes) {
+      if (!(h.a > 0)) continue;
+      const PairBound p = pairBound(l, h);
+      if (p.D > 0) {
+        x.lo = std::max(x.lo, p.R / p.D);
+      } else if (p.D < 0) {
+        x.hi = std::min(x.hi, p.R / p.D);
+      } else if (p.R > 0) {  // parallel and apart: no u for any x
         return {INFINITY, -INFINITY};
       }
     }
   }
   return x;
+}
+
+/// At x: whether some u satisfies every half-plane, and if not the tightest lower and upper
+/// bound of u (indices into planes).
+bool uExistsAt(std::span<const HalfPlane> planes, double x, size_t& lower, size_t& upper) {
+  double L = -INFINITY, U = INFINITY;
+  for (size_t i = 0; i < planes.size(); ++i) {
+    const HalfPlane& p = planes[i];
+    if (p.a > 0) {
+      const double v = (p.c - p.b * x) / p.a;
+      if (v < U) U = v, upper = i;
+    } else if (p.a < 0) {
+      const double v = (p.c - p.b * x) / p.a;
+      if (v > L) L = v, lower = i;
+    }
+  }
+  return L <= U;
+}
+
+/// One end of the range, from the x-only bound `start` inwards (direction +1 from the lower
+/// end, -1 from the upper): at x, the tightest pair of bounds of u that do not meet is a valid
+/// bound of x (every feasible x keeps every pair), so x moves to it, until u exists: the exact
+/// end (the range is convex). A pair that would move x outwards means no x works. NaN when the
+/// iteration does not settle (left to the pairs).
+double walkToFeasible(std::span<const HalfPlane> planes, double start, double other_end,
+                      int direction, bool& empty) {
+  double x = start;
+  for (size_t it = 0; it < planes.size() + 8; ++it) {
+    size_t l = 0, h = 0;
+    if (uExistsAt(planes, x, l, h)) return x;
+    const PairBound p = pairBound(planes[l], planes[h]);
+    // The pair is D x >= R, violated at x: a bound on x's far side only if D points that way.
+    if (direction > 0 ? !(p.D > 0) : !(p.D < 0)) {
+      empty = true;
+      return x;
+    }
+    const double next = p.R / p.D;
+    if (direction > 0 ? !(next > x) : !(next < x)) return x;  // rounding: x is the bound
+    x = next;
+    if (direction > 0 ? x > other_end : x < other_end) {
+      empty = true;
+      return x;
+    }
+  }
+  return NAN;
+}
+
+}  // namespace
+
+Interval xRangeOf(std::span<const HalfPlane> planes) {
+  const Interval bounds = xOnlyRange(planes);
+  if (bounds.empty()) return bounds;
+  if (!std::isfinite(bounds.lo) || !std::isfinite(bounds.hi)) return xRangeByPairs(planes);
+  bool empty = false;
+  const double hi = walkToFeasible(planes, bounds.hi, bounds.lo, -1, empty);
+  if (empty) return {INFINITY, -INFINITY};
+  const double lo = walkToFeasible(planes, bounds.lo, bounds.hi, +1, empty);
+  if (empty) return {INFINITY, -INFINITY};
+  if (std::isnan(hi) || std::isnan(lo)) return xRangeByPairs(planes);
+  return {lo, hi};
 }
 
 Interval uRangeAt(std::span<const HalfPlane> planes, double x) {
@@ -59,7 +137,9 @@ Interval uRangeAt(std::span<const HalfPlane> planes, double x) {
       u.hi = std::min(u.hi, rhs / p.a);
     } else if (p.a < 0) {
       u.lo = std::max(u.lo, rhs / p.a);
-    } else if (rhs < 0) {
+    } else if (rhs < -1e-12 * (std::abs(p.c) + std::abs(p.b * x))) {
+      // A bound of x alone, violated beyond rounding (x at that bound, as xRangeOf returns
+      // it, is inside).
       return {INFINITY, -INFINITY};
     }
   }
@@ -186,7 +266,11 @@ std::vector<double> velocityCaps(const GridPath& p, const PathLimits& L) {
   return cap;
 }
 
-PathBinding bindingAt(const GridPath& p, const PathLimits& L, size_t i, double x, double u) {
+/// The limit nearest to binding at grid point i, at its x under the path acceleration of the
+/// interval leaving it (u_out) and the one arriving (u_in): accelerating, a limit binds at the
+/// start of an interval; braking into the controllable set, at its end.
+PathBinding bindingAt(const GridPath& p, const PathLimits& L, size_t i, double x, double u_in,
+                      double u_out) {
   PathBinding best;
   double worst = 1 - kBindingTolerance;
   const auto consider = [&](double ratio, PathBinding::Kind kind, int joint) {
@@ -194,12 +278,14 @@ PathBinding bindingAt(const GridPath& p, const PathLimits& L, size_t i, double x
   };
   const double r = std::sqrt(x);
   consider(r / L.max_path_velocity, PathBinding::Kind::PathVelocity, -1);
-  consider(std::abs(u) / L.max_path_acceleration, PathBinding::Kind::PathAcceleration, -1);
-  for (int j = 0; j < kDof; ++j) {
-    consider(std::abs(p.dq[i][j]) * r / L.max_velocity[j], PathBinding::Kind::JointVelocity, j);
-    consider(std::abs(p.dq[i][j] * u + p.ddq[i][j] * x) / L.max_acceleration[j],
-             PathBinding::Kind::JointAcceleration, j);
+  for (double u : {u_out, u_in}) {
+    consider(std::abs(u) / L.max_path_acceleration, PathBinding::Kind::PathAcceleration, -1);
+    for (int j = 0; j < kDof; ++j)
+      consider(std::abs(p.dq[i][j] * u + p.ddq[i][j] * x) / L.max_acceleration[j],
+               PathBinding::Kind::JointAcceleration, j);
   }
+  for (int j = 0; j < kDof; ++j)
+    consider(std::abs(p.dq[i][j]) * r / L.max_velocity[j], PathBinding::Kind::JointVelocity, j);
   if (!L.max_x.empty() && L.max_x[i] > 0 && best.kind == PathBinding::Kind::None)
     consider(x / L.max_x[i], PathBinding::Kind::Cap, -1);
   if (best.kind == PathBinding::Kind::None && (i == 0 || i + 1 == p.s.size()))
@@ -280,7 +366,8 @@ Result<PathTiming> parameterizePath(const GridPath& path, const PathLimits& L) {
   }
   out.binding_.resize(n);
   for (size_t i = 0; i < n; ++i)
-    out.binding_[i] = bindingAt(path, L, i, x[i], out.u_[std::min(i, n - 2)]);
+    out.binding_[i] =
+        bindingAt(path, L, i, x[i], out.u_[i == 0 ? 0 : i - 1], out.u_[std::min(i, n - 2)]);
   return out;
 }
 

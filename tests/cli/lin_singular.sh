@@ -32,10 +32,13 @@ for r in rows:
     assert max(abs(float(r[f"qd{i}"])) for i in range(1, 7)) < 2.62 * 1.001, r["t"]
 PY
 
-# The same line ending 0.001 deg of roll off the tool-down orientation misses the singular pose by a
-# hair: joints 4 and 6 would swing half a turn at once. Exit 1, saying where.
+# The same line ending 0.0005 deg of roll off the tool-down orientation misses the singular pose
+# by a hair: joints 4 and 6 would swing half a turn while the TCP moves 27 um, slower than 1e-4
+# of its speed. Exit 1, saying where. (At 0.001 deg off the swing takes 54 um of the line:
+# since the re-timing on the path grid (issue 13) the joints follow it at their limits, the
+# TCP at 2.2e-4 of its speed, and the line is planned, 1.89 s.)
 set +e
-"$P" traj lin --mm --deg --from-pose 170,0,50,180,0,0 --to-pose 170,0,-50,180.001,0,0 \
+"$P" traj lin --mm --deg --from-pose 170,0,50,180,0,0 --to-pose 170,0,-50,180.0005,0,0 \
   >/dev/null 2>"$tmp/err.txt"
 code=$?
 set -e

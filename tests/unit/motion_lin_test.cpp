@@ -269,15 +269,18 @@ TEST(Lin, SlowsDownWhereTheJointsWouldExceedTheirLimits) {
 }
 
 TEST(Lin, StaysWithinTheAccelerationLimitBetweenTheKnots) {
-  // A re-timed scurve line (case 193 of the random lines above) whose path acceleration jumps
-  // at the knots: before the final check, joint 3 was 0.3 % over its limit just before a knot.
+  // A re-timed scurve line (case 3091 of 4000 lines drawn as in the random lines above, seed 5)
+  // whose path acceleration jumps at the knots: the re-timing holds every joint at the knots,
+  // and between them joint limits are exceeded by a hair, so the final check slows the whole
+  // line uniformly (by 0.04 %: too little for a warning, which starts at 0.1 %). Before the
+  // re-timing on the path grid (issue 13), case 193 needed 0.3 %; it needs none now.
   const RobotModel model = test::robot("seed6r");
   const IkSolver ik(model);
   JointVector qa, qb;
-  qa << 1.9240356238194476, 1.5900601444298497, 0.40324416681231412, -1.6084254599889571,
-      0.66093481097496731, 1.7552090971385321;
-  qb << 1.8173404944787439, 1.8239672618543605, 0.58299548373944721, -1.7487123804922082,
-      0.576204464313538, 1.8171071470065494;
+  qa << 0.78233579861477365, 1.1204963088853841, 0.48010430636808588, -1.439646170001053,
+      1.2389571953143936, -1.2527007261528449;
+  qb << 0.83490148213048543, 1.008592885312162, 0.57465211942326322, -1.3209144996169719,
+      1.1020928012943438, -1.197596019699579;
   CartesianMoveRequest r;
   r.from = forwardKinematics(model, qa);
   r.to = forwardKinematics(model, qb);
@@ -285,9 +288,11 @@ TEST(Lin, StaysWithinTheAccelerationLimitBetweenTheKnots) {
   r.profile = ProfileType::SCurve;
   auto m = planCartesianMove(model, ik, r);
   ASSERT_TRUE(m) << m.error().message;
+  EXPECT_TRUE(m->timeScaled());
   EXPECT_GT(m->stretch(), 1.0);
-  EXPECT_LT(m->stretch(), 1.01);
-  EXPECT_NE(m->warnings().back().find("slowed down uniformly"), std::string::npos);
+  EXPECT_LT(m->stretch(), 1.001);
+  for (const std::string& w : m->warnings())
+    EXPECT_EQ(w.find("slowed down uniformly"), std::string::npos) << w;
   // Every 10 us: nothing over any limit, and the stretched law still ends at the goal.
   double worst = 0;
   for (double t = 0; t <= m->duration(); t += 1e-5) {
@@ -327,6 +332,45 @@ TEST(Lin, BadInput) {
   auto zero = planCartesianMove(model, ik, bad);
   ASSERT_TRUE(zero);
   EXPECT_EQ(zero->duration(), 0);
+}
+
+// Issue 13: the 100 mm vertical line of seed6r (TCP x 170 mm, tool down, z 55 -> -45 mm) as
+// `pickplace traj lin --speed 6250 --mm` plans it (start: the IK solution nearest to home). At
+// 6.25 m/s the TCP limits never bind once its acceleration is high: the joints do. TOPP-RA
+// (C++, 1000 grid points) times the same joint path in 0.5616 s.
+TEST(Lin, AJointLimitedLineIsTimeOptimalAtAnyTcpAcceleration) {
+  const RobotModel model = test::robot("seed6r");
+  const IkSolver ik(model);
+  const Pose from = poseFromXyzRpy(Vector3(0.17, 0, 0.055), Rpy{kPi, 0, 0});
+  const Pose to = poseFromXyzRpy(Vector3(0.17, 0, -0.045), Rpy{kPi, 0, 0});
+  CartesianMoveRequest r = request(model, ik, from, to, model.home());
+  r.limits.speed = 6.25;
+  double previous = INFINITY;
+  for (double acceleration : {1.0, 2.0, 5.0, 20.0, 1e3, 1e6}) {
+    r.limits.acceleration = acceleration;
+    auto m = planCartesianMove(model, ik, r);
+    ASSERT_TRUE(m) << m.error().message;
+    // A higher TCP acceleration never makes the line slower.
+    EXPECT_LE(m->duration(), previous * (1 + 1e-12)) << acceleration << " m/s^2";
+    previous = m->duration();
+    const LineCheck c = checkLine(model, *m);
+    EXPECT_LT(c.max_off_line, 1e-6) << acceleration;
+    EXPECT_LE(c.max_joint_velocity_ratio, 1 + 1e-9) << acceleration;
+    EXPECT_LE(c.max_joint_acceleration_ratio, 1 + 1e-9) << acceleration;
+    if (acceleration < 2) continue;  // at 1 m/s^2 the TCP acceleration binds (0.6324 s nominal)
+    EXPECT_NEAR(m->duration(), 0.5616, 1e-3 * 0.5616) << acceleration << " m/s^2";
+    // Which limit binds where: joint 2's or 3's acceleration along the whole line (bang-bang
+    // in the joints), never the TCP.
+    double joint_acceleration = 0;
+    for (const PathBindingSpan& span : m->limitedBy()) {
+      if (span.binding.kind == PathBinding::Kind::JointAcceleration) {
+        EXPECT_TRUE(span.binding.joint == 1 || span.binding.joint == 2) << span.binding.label();
+        joint_acceleration += span.s_to - span.s_from;
+      }
+      EXPECT_NE(span.binding.kind, PathBinding::Kind::PathAcceleration) << acceleration;
+    }
+    EXPECT_GT(joint_acceleration, 0.95) << acceleration;
+  }
 }
 
 }  // namespace

@@ -84,8 +84,9 @@ class PathTiming {
   const std::vector<double>& rates() const { return rate_; }  ///< sdot at each grid point
   /// sddot over each interval (one fewer than grid points).
   const std::vector<double>& accelerations() const { return u_; }
-  /// The limit that binds at each grid point (from its velocity and the acceleration of the
-  /// interval that starts there; the last point: the interval that ends there).
+  /// The limit that binds at each grid point: its velocity, its acceleration under the
+  /// intervals on either side (velocity first where both bind: the later one listed wins a
+  /// tie).
   const std::vector<PathBinding>& bindings() const { return binding_; }
   /// Consecutive grid points with the same binding merged (None included).
   std::vector<PathBindingSpan> bindingSpans() const;
@@ -119,9 +120,11 @@ struct Interval {
   bool empty() const { return lo > hi; }
 };
 /// The range of x over the polygon of (u, x) the half-planes bound: the exact minimum and
-/// maximum of x, by eliminating u (Fourier-Motzkin: every pair of a lower and an upper bound of
-/// u gives a bound of x). Exact on parallel constraints (a pair with equal slopes is a bound
-/// of x's existence, not of its value). Empty when the polygon is.
+/// maximum of x. Every pair of a lower and an upper bound of u bounds x (Fourier-Motzkin); from
+/// each end of the x-only bounds, x steps to the bound of the tightest pair that does not meet
+/// there, until some u exists (a few passes; all pairs where a bound is infinite or the steps
+/// do not settle). Exact on parallel constraints (a pair with equal slopes is a condition on
+/// x's existence, not a bound of its value). Empty when the polygon is.
 Interval xRangeOf(std::span<const HalfPlane> planes);
 /// The range of u at a given x.
 Interval uRangeAt(std::span<const HalfPlane> planes, double x);
