@@ -14,6 +14,7 @@
 #include <algorithm>
 
 #include "pickplace/core/rotation.hpp"
+#include "pickplace/core/units.hpp"
 #include "pickplace/formats/robot_file.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 #include "pickplace/kinematics/ik.hpp"

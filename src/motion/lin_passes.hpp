@@ -8,8 +8,10 @@
 //                          bisected, the place where the line becomes impossible located
 //   lin_derivatives.cpp    dq/dsigma (Jacobian) and d2q/dsigma2 (differences) at the knots
 //   lin_refine.cpp         refinement: knots added where the interpolated TCP leaves the line
-//   lin_retime.cpp         the joint limits under the nominal timing; where they are over,
-//                          re-timing by backward and forward passes over the knots
+//                          (and, for the re-timing grid, where dq/dsigma bends)
+//   lin_retime.cpp         the joint limits under the nominal timing; where they are over, the
+//                          line sampled again on a grid by its path (sampleGridKnots) and
+//                          re-timed over it by TOPP-RA (motion/path_parameterization.hpp)
 //   lin_between_knots.cpp  the final check between the knots (CartesianMove::checkBetweenKnots)
 // Internal to src/motion.
 #include <algorithm>
