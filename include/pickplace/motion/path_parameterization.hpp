@@ -84,9 +84,10 @@ class PathTiming {
   const std::vector<double>& rates() const { return rate_; }  ///< sdot at each grid point
   /// sddot over each interval (one fewer than grid points).
   const std::vector<double>& accelerations() const { return u_; }
-  /// The limit that binds at each grid point: its velocity, its acceleration under the
-  /// intervals on either side (velocity first where both bind: the later one listed wins a
-  /// tie).
+  /// The limit that binds at each grid point (the one nearest to its limit, within 1e-6):
+  /// velocities at the point's sdot, accelerations under the path acceleration of the intervals
+  /// on either side (accelerating, a limit binds at an interval's start; braking, at its end).
+  /// Where a joint velocity and an acceleration are both at their limits, the velocity is named.
   const std::vector<PathBinding>& bindings() const { return binding_; }
   /// Consecutive grid points with the same binding merged (None included).
   std::vector<PathBindingSpan> bindingSpans() const;
