@@ -8,8 +8,10 @@
 //                          bisected, the place where the line becomes impossible located
 //   lin_derivatives.cpp    dq/dsigma (Jacobian) and d2q/dsigma2 (differences) at the knots
 //   lin_refine.cpp         refinement: knots added where the interpolated TCP leaves the line
-//   lin_retime.cpp         the joint limits under the nominal timing; where they are over,
-//                          re-timing by backward and forward passes over the knots
+//                          (and, for the re-timing grid, where dq/dsigma bends)
+//   lin_retime.cpp         the joint limits under the nominal timing; where they are over, the
+//                          line sampled again on a grid by its path (sampleGridKnots) and
+//                          re-timed over it by TOPP-RA (motion/path_parameterization.hpp)
 //   lin_between_knots.cpp  the final check between the knots (CartesianMove::checkBetweenKnots)
 // Internal to src/motion.
 #include <algorithm>
@@ -22,6 +24,7 @@
 #include "pickplace/kinematics/analytic_ik.hpp"
 #include "pickplace/kinematics/ik.hpp"
 #include "pickplace/motion/cartesian_move.hpp"
+#include "pickplace/motion/path_parameterization.hpp"
 #include "pickplace/motion/profiles.hpp"
 #include "pickplace/robot/robot_model.hpp"
 
@@ -118,6 +121,13 @@ class LineIk {
 Result<void> sampleKnots(LineIk& ik, const NominalTiming& timing, const JointVector& start,
                          double sample_period, const LinFailure& failure, LinKnots& knots,
                          std::vector<double>& wrist_flips);
+/// The grid of a line that the joints limit, for its re-timing: by the path, not by the
+/// nominal time (a faster nominal profile would leave fewer knots): one knot per kGridSpacing of
+/// TCP travel or kGridAngle of rotation, at least kMinGridKnots, bisected where the joints move
+/// more than kGridJointStep between two (where the joint path bends); the same grid for every
+/// TCP limit.
+Result<void> sampleGridKnots(LineIk& ik, const LinLine& line, const NominalTiming& timing,
+                             const JointVector& start, const LinFailure& failure, LinKnots& knots);
 
 // --- differentiation (lin_derivatives.cpp) ---
 
@@ -134,6 +144,13 @@ Result<void> refineOnLine(const RobotModel& model, const LinLine& line, const Tw
                           const Profile& nominal, LineIk& ik, const LinFailure& failure,
                           LinKnots& knots);
 
+/// Knots added (and the derivatives redone) where dq/dsigma changes by more than kBendChange of
+/// its size between two knots, up to 16 passes: the re-timing holds each interval's path
+/// acceleration to the limits at both its ends, so an interval over which dq/dsigma grows (next
+/// to a singularity) would be held to its worst end.
+Result<void> refineBends(const RobotModel& model, const Twist& twist, const Profile& nominal,
+                         LineIk& ik, LinKnots& knots);
+
 // --- re-timing (lin_retime.cpp) ---
 
 /// Some joint over kRetimeMargin of its limit [rad/s, rad/s^2] at a knot under the nominal
@@ -148,6 +165,7 @@ struct Retiming {
   std::vector<unsigned char> follows_nominal;  ///< per interval: 1 where not slowed
   double duration = 0;                         ///< s
   double slow_from = 0, slow_to = 1;           ///< sigma where it was slowed down
+  std::vector<PathBindingSpan> bindings;       ///< which limit binds where (s = sigma)
 };
 
 /// sigma re-timed under every joint's limits [rad/s, rad/s^2] and the TCP limits; an error
