@@ -88,6 +88,13 @@ Shape randomShape(std::mt19937_64& rng, Primitive::Kind kind) {
   return s;
 }
 
+/// The shape's primitive at its pose.
+Primitive placed(const Shape& s) {
+  Primitive p = s.p;
+  p.X_WC = &s.X;
+  return p;
+}
+
 fcl::Transform3d toFcl(const Pose& X) {
   fcl::Transform3d T = fcl::Transform3d::Identity();
   T.linear() = X.linear();
@@ -215,9 +222,7 @@ TEST(ConvexPair, ExactAnswersAgreeWithFcl) {
   for (int k = 0; k < 100000; ++k) {
     const Shape a = randomShape(rng, kKinds[rng() % 4]);
     const Shape b = randomShape(rng, kKinds[rng() % 4]);
-    Primitive pa = a.p, pb = b.p;
-    pa.X_WC = &a.X;
-    pb.X_WC = &b.X;
+    const Primitive pa = placed(a), pb = placed(b);
     const auto ours = convex::measure(pa, pb, convex::Answer::Exact, 0.001);
     const bool boxes = pa.kind == Primitive::Kind::Box && pb.kind == Primitive::Kind::Box;
     const bool cylinder =
@@ -276,9 +281,7 @@ TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
   for (int k = 0; k < 100000; ++k) {
     const Shape a = randomShape(rng, kKinds[rng() % 4]);
     const Shape b = randomShape(rng, kKinds[rng() % 4]);
-    Primitive pa = a.p, pb = b.p;
-    pa.X_WC = &a.X;
-    pb.X_WC = &b.X;
+    const Primitive pa = placed(a), pb = placed(b);
     const double fcl_reference = fclSigned(a, b);
     // Where FCL 0.7 misses the depth (above): the support functions'.
     const double reference = fcl_reference == 0 ? sampledSigned(pa, pb) : fcl_reference;
