@@ -28,12 +28,13 @@
 //   the table, `object_tolerance` for objects (faces in contact do not count).
 //
 // The checks: against the table, the height of each piece's lowest point above the table top
-// (exact; FCL 0.7's fcl::distance takes no fcl::Halfspace) and, in contact, fcl::collide with
-// the fcl::Halfspace for the depth; against a box, fcl::distance between the piece (an
-// fcl::Capsule or fcl::Cylinder) and the fcl::Box and, in contact, FCL's signed distance (GJK
-// + EPA) for the depth. A cheap bound first (the piece's bounding box in the box's frame): a
-// pair it puts farther than the cutoff can neither touch nor come closer, so FCL runs only on
-// the near pairs.
+// (exact, and so is its depth below it); against the obstacles, the objects and the arm itself,
+// the closed forms of collision/convex_pair.hpp (capsules, spheres and boxes exactly, capsules
+// against cylinders by a search along the segment) and FCL where none answers (a cylinder
+// against a box or a cylinder in contact, meshes, two boxes apart): fcl::distance and, in
+// contact, FCL's signed distance (GJK + EPA). Cheap bounds first (bounding spheres, the piece's
+// bounding box in the solid's frame): a pair they put farther than the cutoff can neither touch
+// nor come closer, so only the near pairs are measured (docs/collision.md).
 //
 // Use (src/sim/simulator.cpp does this every step; the planner can do it every sample):
 //   ArmCollisionChecker arm(task.robot, task.table_z, task.objects,
