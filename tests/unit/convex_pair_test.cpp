@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <random>
@@ -24,6 +25,12 @@ namespace pickplace {
 namespace {
 
 using convex::Primitive;
+
+/// make test-deep (PICKPLACE_DEEP=1): more cases.
+bool deep() {
+  const char* value = std::getenv("PICKPLACE_DEEP");
+  return value != nullptr && std::string(value) == "1";
+}
 
 double uniform(std::mt19937_64& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
@@ -157,7 +164,8 @@ constexpr Primitive::Kind kKinds[] = {Primitive::Kind::Capsule, Primitive::Kind:
 
 TEST(ConvexPair, SegmentBoxDistanceIsTheLeastOverTheSegment) {
   std::mt19937_64 rng(11);
-  for (int k = 0; k < 20000; ++k) {
+  const int cases = deep() ? 20000 : 4000;  // dense sampling: slow under ASan
+  for (int k = 0; k < cases; ++k) {
     const Vector3 h(uniform(rng, 0.001, 0.1), uniform(rng, 0.001, 0.1), uniform(rng, 0.001, 0.1));
     const Vector3 a = Vector3::Random() * 0.2, b = Vector3::Random() * 0.2;
     const double ours = convex::segmentBoxDistance(a, b, h);
@@ -176,7 +184,8 @@ TEST(ConvexPair, SegmentBoxDistanceIsTheLeastOverTheSegment) {
 TEST(ConvexPair, SegmentCylinderDistanceIsTheLeastOverTheSegment) {
   std::mt19937_64 rng(12);
   int meeting = 0;
-  for (int k = 0; k < 5000; ++k) {
+  const int cases = deep() ? 5000 : 1000;  // dense sampling: slow under ASan
+  for (int k = 0; k < cases; ++k) {
     const Vector3 a = Vector3::Random() * 0.05, b = Vector3::Random() * 0.1;
     const double radius = uniform(rng, 0.002, 0.05);
     const Vector3 p0 = Vector3::Random() * 0.2, p1 = Vector3::Random() * 0.2;
@@ -192,7 +201,7 @@ TEST(ConvexPair, SegmentCylinderDistanceIsTheLeastOverTheSegment) {
     ASSERT_LE(ours, sampled + 1e-10) << k;
     ASSERT_GE(ours, sampled - (p1 - p0).norm() / kSteps) << k;
   }
-  EXPECT_GT(meeting, 100);
+  EXPECT_GT(meeting, cases / 50);
 }
 
 /// The point-cylinder distance against FCL's sphere-cylinder distance (a sphere of radius 0).
