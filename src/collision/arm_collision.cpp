@@ -737,6 +737,11 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     part.shape = solidPrimitive(part.X_WC, part.half, false, false);
   }
 
+  // Each part's bounding sphere about the middle of its segment: the first cull of every pair.
+  std::array<double, Impl::kMaxParts> reach;
+  for (size_t k = 0; k < count; ++k) {
+    reach[k] = 0.5 * (parts[k].b - parts[k].a).norm() + parts[k].bound;
+  }
   for (size_t k = 0; k < count; ++k) {
     const Impl::Part& part = parts[k];
     const bool is_piece = part.piece >= 0;
@@ -781,7 +786,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     }
     // The objects and the obstacles.
     const Vector3 part_centre = (part.a + part.b) / 2;
-    const double part_reach = 0.5 * (part.b - part.a).norm() + part.bound;
+    const double part_reach = reach[k];
     auto against = [&](const Solid& solid, const CellBody& body) {
       // Bounding spheres, then the part's bounding capsule against the solid's box.
       const double within = cellCutoff();
@@ -826,10 +831,8 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       (void)held;
       // Their bounding spheres first (the segments' midpoints, half lengths plus radii): most
       // pairs are farther apart than a check asks.
-      const double reach_part = 0.5 * (part.b - part.a).norm() + part.bound;
-      const double reach_other = 0.5 * (other.b - other.a).norm() + other.bound;
       const double within = selfCutoff();
-      const double gap = within + reach_part + reach_other;
+      const double gap = within + part_reach + reach[j];
       if ((part.a + part.b - other.a - other.b).squaredNorm() > 4 * gap * gap) continue;
       const double bound =
           convex::segmentDistance(part.a, part.b, other.a, other.b) - part.bound - other.bound;

@@ -103,14 +103,19 @@ double pointCylinderDistance(const Vector3& p, const Vector3& a, const Vector3& 
   return std::sqrt(dz * dz + dr * dr);
 }
 
-double segmentCylinderDistance(const Vector3& p0, const Vector3& p1, const Vector3& a,
-                               const Vector3& b, double radius) {
-  // Where the segment comes closest to the axis at an inner point of it, the cylinder's
-  // nearest point lies on its side, as its bounding capsule's does: that distance is exact.
-  double s_axis = 0;
-  const double to_axis = segmentDistance(a, b, p0, p1, &s_axis, nullptr);
-  if (s_axis > 1e-9 && s_axis < 1 - 1e-9) return std::max(0.0, to_axis - radius);
-  // Otherwise the root of the slope along the segment: the distance to a convex solid is convex
+namespace {
+
+/// Where the segment comes closest to the axis at an inner point of it, the cylinder's nearest
+/// point lies on its side, as its bounding capsule's does, so the capsule's distance is exact.
+bool nearestOnTheSide(double s_axis) {
+  return s_axis > 1e-9 && s_axis < 1 - 1e-9;
+}
+
+/// The distance between segment p0-p1 and the cylinder where its nearest point is not on the
+/// side (an end disc or its rim).
+double distanceOffTheSide(const Vector3& p0, const Vector3& p1, const Vector3& a, const Vector3& b,
+                          double radius) {
+  // The root of the slope along the segment: the distance to a convex solid is convex
   // along it and smooth where positive, so its slope (the unit vector from the nearest point,
   // dotted with the segment) rises monotonically through 0 at the least.
   const double length = (b - a).norm();
@@ -155,6 +160,16 @@ double segmentCylinderDistance(const Vector3& p0, const Vector3& p1, const Vecto
     }
   }
   return least;
+}
+
+}  // namespace
+
+double segmentCylinderDistance(const Vector3& p0, const Vector3& p1, const Vector3& a,
+                               const Vector3& b, double radius) {
+  double s_axis = 0;
+  const double to_axis = segmentDistance(a, b, p0, p1, &s_axis, nullptr);
+  if (nearestOnTheSide(s_axis)) return std::max(0.0, to_axis - radius);
+  return distanceOffTheSide(p0, p1, a, b, radius);
 }
 
 double segmentDistance(const Vector3& p0, const Vector3& p1, const Vector3& q0, const Vector3& q1,
@@ -238,10 +253,15 @@ constexpr double kCoreTouch = 1e-8;
 /// Inside, the depth is at least the radius: a contact answer takes that, the others FCL's.
 std::optional<PairMeasure> sweptAgainstCylinder(const Primitive& swept, const Primitive& cylinder,
                                                 Answer answer, double tolerance, double beyond) {
+  // The capsule around the cylinder: exact where the nearest point is on the side, and with
+  // the capsule inside it a bound that decides most other pairs without the search.
+  double s_axis = 0;
+  const double to_axis =
+      segmentDistance(cylinder.a, cylinder.b, swept.a, swept.b, &s_axis, nullptr);
+  const PairMeasure outer = fromSigned(to_axis - swept.radius - cylinder.radius);
+  const bool on_side = nearestOnTheSide(s_axis);
+  if (on_side && to_axis - cylinder.radius > kCoreTouch) return outer;
   if (answer != Answer::Exact) {
-    // The capsules around and inside the cylinder decide most pairs without the search.
-    const PairMeasure outer = fromSigned(segmentDistance(swept.a, swept.b, cylinder.a, cylinder.b) -
-                                         swept.radius - cylinder.radius);
     if (answer == Answer::Bounds && outer.distance > beyond) return outer;
     if (answer == Answer::Contact) {
       if (outer.depth <= tolerance) return outer;
@@ -252,7 +272,7 @@ std::optional<PairMeasure> sweptAgainstCylinder(const Primitive& swept, const Pr
     }
   }
   const double core =
-      segmentCylinderDistance(swept.a, swept.b, cylinder.a, cylinder.b, cylinder.radius);
+      on_side ? 0.0 : distanceOffTheSide(swept.a, swept.b, cylinder.a, cylinder.b, cylinder.radius);
   if (core > kCoreTouch) return fromSigned(core - swept.radius);
   if (answer == Answer::Contact && swept.radius > tolerance) return PairMeasure{0, swept.radius};
   return std::nullopt;
