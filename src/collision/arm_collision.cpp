@@ -193,6 +193,7 @@ struct Solid {
   bool primitive = true;                    ///< FCL's signed distance works on it
   bool cylinder = false;                    ///< a cylinder along C's z, radius half.x()
   bool sphere = false;                      ///< a sphere, radius half.x()
+  double bound = 0;                         ///< m: |half|, its bounding sphere's radius
 };
 
 /// A box, cylinder (along z, radius half.x) or sphere (radius half.x) centred at X_WC, as the
@@ -299,6 +300,15 @@ struct ArmCollisionChecker::Impl {
     }
     for (const Obstacle& o : cell.obstacles) obstacles.push_back(obstacleSolid(o));
     for (const Obstacle& o : cell.obstacles) obstacle_names.push_back(o.name);
+    for (auto* solids : {&tool_solids, &objects, &obstacles}) {
+      for (Solid& solid : *solids) solid.bound = solid.half.norm();
+    }
+    // FCL's default GJK tolerance (1e-6) stops up to 3 % short on a cylinder near a box
+    // (tests/unit/convex_pair_test.cpp): 1e-9 for the distance. Not for EPA: at 1e-9 FCL 0.7's
+    // EPA fails an assertion (gjk_libccd-inl.h, ComputeVisiblePatch).
+    distance_request.distance_tolerance = 1e-9;
+    depth_request.enable_signed_distance = true;
+    depth_request.enable_nearest_points = true;
     // The self pairs.
     std::array<double, kDof + 1> link_length{};
     for (const ArmPiece& piece : model.pieces()) {
@@ -423,6 +433,9 @@ struct ArmCollisionChecker::Impl {
   std::array<double, kDof> reach{};         ///< m, beyond joint k (links, tool solids)
   std::array<double, kDof> flange_reach{};  ///< m, joint k's axis to the flange along the chain
   double tcp_distance = 0;                  ///< |X_FT.translation|
+  fcl::DistanceRequestd distance_request;   ///< unsigned: negative when they intersect
+  fcl::DistanceRequestd depth_request;      ///< signed: GJK + EPA, the least translation
+  fcl::CollisionRequestd contact_request{16, true};
 };
 
 ArmCollisionChecker::ArmCollisionChecker(const RobotModel& robot, std::optional<double> table_z,
@@ -550,15 +563,9 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     return std::clamp(std::max(out.self_clearance, out.self_signed_clearance), 0.0, self_cutoff);
   };
 
-  // FCL's default GJK tolerance (1e-6) stops up to 3 % short on a cylinder near a box
-  // (tests/unit/convex_pair_test.cpp): 1e-9 for the distance. Not for EPA: at 1e-9 FCL 0.7's
-  // EPA fails an assertion (gjk_libccd-inl.h, ComputeVisiblePatch).
-  fcl::DistanceRequestd distance_request;  // unsigned: negative when they intersect
-  distance_request.distance_tolerance = 1e-9;
-  fcl::DistanceRequestd depth_request;  // signed: GJK + EPA, the least translation
-  depth_request.enable_signed_distance = true;
-  depth_request.enable_nearest_points = true;
-  const fcl::CollisionRequestd contact_request(16, true);
+  const fcl::DistanceRequestd& distance_request = m.distance_request;
+  const fcl::DistanceRequestd& depth_request = m.depth_request;
+  const fcl::CollisionRequestd& contact_request = m.contact_request;
 
   auto record = [&](const ArmPart& part, int link, const CellBody& body, double distance,
                     double depth) {
@@ -709,7 +716,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     part.X_WC = X_WF * m.tool.shapes[s].at(query.gripper_closed);
     part.a = part.b = part.X_WC.translation();
     part.half = solid.half;
-    part.bound = solid.half.norm();
+    part.bound = solid.bound;
     part.cylinder = solid.cylinder;
     part.primitive = true;
     part.geometry = solid.geometry.get();
@@ -730,7 +737,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     part.X_WC = X_WC;
     part.a = part.b = X_WC.translation();
     part.half = m.objects[h].half;
-    part.bound = part.half.norm();
+    part.bound = m.objects[h].bound;
     part.primitive = true;
     part.cylinder = false;
     part.geometry = m.objects[h].geometry.get();
@@ -740,57 +747,65 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   // Each part's bounding sphere about the middle of its segment: the first cull of every pair.
   std::array<double, Impl::kMaxParts> reach;
   for (size_t k = 0; k < count; ++k) {
-    reach[k] = 0.5 * (parts[k].b - parts[k].a).norm() + parts[k].bound;
+    const Impl::Part& part = parts[k];
+    // A piece's length is constant (its links are rigid); a solid's segment is a point.
+    reach[k] = (part.piece >= 0 ? 0.5 * pieces[static_cast<size_t>(part.piece)].length : 0.0) +
+               part.bound;
+  }
+  // The table: the height of each part's lowest point above its top, exact for these shapes,
+  // and so is its depth below it: the least translation out of a half-space (FCL's contact
+  // depth against an fcl::Halfspace, without the call; fcl::distance takes no half-space, FCL
+  // 0.7's GJK has no support function for it).
+  auto againstTable = [&](const Impl::Part& part) {
+    if (!m.table || part.base_mount) return;
+    double height = 0;
+    if (part.piece >= 0) {
+      // A capsule's lowest point is r below its lower end, a cylinder's r sqrt(1 - u_z^2), its
+      // end disc tilted.
+      const ArmPiece& piece = pieces[static_cast<size_t>(part.piece)];
+      const Vector3 u = (part.b - part.a) / piece.length;
+      const double r = piece.radius;
+      const double rim = piece.shape == ArmPiece::Shape::Capsule
+                             ? r
+                             : r * std::sqrt(std::max(0.0, 1 - u.z() * u.z()));
+      height = std::min(part.a.z(), part.b.z()) - rim - *m.table;
+    } else if (part.urdf_shape >= 0) {
+      height = lowestZ(m.link_shapes.shapes[static_cast<size_t>(part.urdf_shape)], part.X_WC) -
+               *m.table;
+    } else {
+      // A solid's lowest point: a box's lowest corner, a cylinder's lowest rim point.
+      const Rotation& R = part.X_WC.linear();
+      const double u_z = R(2, 2);
+      const double down = part.cylinder
+                              ? part.half.z() * std::abs(u_z) +
+                                    part.half.x() * std::sqrt(std::max(0.0, 1 - u_z * u_z))
+                              : part.half.dot(R.row(2).cwiseAbs().transpose());
+      height = part.X_WC.translation().z() - down - *m.table;
+    }
+    const CellBody table_body{CellBody::Kind::Table, -1};
+    if (height > 0) {
+      if (height <= cutoff) record(part.id, part.link, table_body, height, 0);
+    } else {
+      record(part.id, part.link, table_body, 0, -height);
+    }
+  };
+  // A yes/no answer asks the table of every part first: it is the cheapest pair and, over the
+  // workspace, the most often hit (half of random configurations in the post cell).
+  if (query.first_hit) {
+    for (size_t k = 0; k < count; ++k) againstTable(parts[k]);
+    if (!out.hits.empty()) return;
   }
   for (size_t k = 0; k < count; ++k) {
     const Impl::Part& part = parts[k];
     const bool is_piece = part.piece >= 0;
-    const bool held = part.id.kind == ArmPart::Kind::Held;
-    // The table.
-    if (m.table && !part.base_mount) {
-      double height = 0;
-      if (is_piece) {
-        // The height of the piece's lowest point above the table top: exact (a capsule's lowest
-        // point is r below its lower end, a cylinder's r sqrt(1 - u_z^2), its end disc tilted).
-        // fcl::distance takes no half-space (FCL 0.7's GJK has no support function for it).
-        const ArmPiece& piece = pieces[static_cast<size_t>(part.piece)];
-        const Vector3 u = (part.b - part.a) / piece.length;
-        const double r = piece.radius;
-        const double rim = piece.shape == ArmPiece::Shape::Capsule
-                               ? r
-                               : r * std::sqrt(std::max(0.0, 1 - u.z() * u.z()));
-        height = std::min(part.a.z(), part.b.z()) - rim - *m.table;
-      } else if (part.urdf_shape >= 0) {
-        height = lowestZ(m.link_shapes.shapes[static_cast<size_t>(part.urdf_shape)], part.X_WC) -
-                 *m.table;
-      } else {
-        // A solid's lowest point: a box's lowest corner, a cylinder's lowest rim point.
-        const Rotation& R = part.X_WC.linear();
-        const double u_z = R(2, 2);
-        const double down = part.cylinder
-                                ? part.half.z() * std::abs(u_z) +
-                                      part.half.x() * std::sqrt(std::max(0.0, 1 - u_z * u_z))
-                                : part.half.dot(R.row(2).cwiseAbs().transpose());
-        height = part.X_WC.translation().z() - down - *m.table;
-      }
-      // The lowest point's height is exact for these shapes, and so is its depth below the
-      // top: the least translation out of a half-space (FCL's contact depth against an
-      // fcl::Halfspace, without the call).
-      const CellBody table_body{CellBody::Kind::Table, -1};
-      if (height > 0) {
-        if (height <= cutoff) record(part.id, part.link, table_body, height, 0);
-      } else {
-        record(part.id, part.link, table_body, 0, -height);
-      }
-      if (query.first_hit && !out.hits.empty()) return;
-    }
+    if (!query.first_hit) againstTable(part);
     // The objects and the obstacles.
     const Vector3 part_centre = (part.a + part.b) / 2;
     const double part_reach = reach[k];
     auto against = [&](const Solid& solid, const CellBody& body) {
       // Bounding spheres, then the part's bounding capsule against the solid's box.
       const double within = cellCutoff();
-      const double gap = part_reach + solid.half.norm() + within;
+      const double gap = part_reach + solid.bound + within;
       if ((solid.X_WC.translation() - part_centre).squaredNorm() > gap * gap) return;
       if (boundGap(part.a, part.b, part.bound, solid) > within) return;
       double distance = 0, depth = 0;
@@ -828,7 +843,6 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       }
       // The tool sits on the flange end and holds beneath it.
       if (!is_piece && !urdf && other.flange_end) continue;
-      (void)held;
       // Their bounding spheres first (the segments' midpoints, half lengths plus radii): most
       // pairs are farther apart than a check asks.
       const double within = selfCutoff();

@@ -296,16 +296,23 @@ std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answe
     // cylinder; where the capsule inside it is, so is the cylinder. Otherwise FCL.
     Primitive outer_capsule = cylinder;
     outer_capsule.kind = Kind::Capsule;
+    std::optional<PairMeasure> outer;
     if (other.kind == Kind::Box) {
       // Apart, with the capsule's nearest point off the axis at an inner point of it: that
       // point is on the cylinder's side, so the distance is the cylinder's, exactly.
       double along = 0;
       const PairMeasure capsule = sweptAgainstBox(outer_capsule, *other.X_WC, other.half, &along);
       if (capsule.distance > 0 && along > 1e-9 && along < 1 - 1e-9) return capsule;
+      outer = capsule;
+      if (answer == Answer::Bounds && capsule.distance > beyond) return capsule;
+      if (answer == Answer::Contact && capsule.depth <= tolerance) return capsule;
+      if (const auto apart = cylinderBoxDistance(cylinder.a, cylinder.b, cylinder.radius,
+                                                 *other.X_WC, other.half, capsule.distance)) {
+        return PairMeasure{*apart, 0};
+      }
     }
     if (answer == Answer::Exact) return std::nullopt;
-    const std::optional<PairMeasure> outer =
-        measure(outer_capsule, other, Answer::Exact, tolerance, beyond);
+    if (!outer) outer = measure(outer_capsule, other, Answer::Exact, tolerance, beyond);
     if (answer == Answer::Bounds) {
       if (outer && outer->distance > beyond) return outer;
       return std::nullopt;
@@ -323,11 +330,11 @@ std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answe
   if (sweptCore(q.kind)) return sweptAgainstBox(q, *p.X_WC, p.half);
   const double separation = boxBoxSeparation(*p.X_WC, p.half, *q.X_WC, q.half);
   if (separation <= 0) return PairMeasure{0, -separation};
-  // Apart: the exact distance is GJK's (FCL); the separating-axis gap is a lower bound.
+  // Apart: the separating-axis gap is a lower bound on the distance.
   if (answer == Answer::Contact || (answer == Answer::Bounds && separation > beyond)) {
     return PairMeasure{separation, 0};
   }
-  return std::nullopt;
+  return PairMeasure{boxBoxDistance(*p.X_WC, p.half, *q.X_WC, q.half, separation), 0};
 }
 
 }  // namespace pickplace::convex

@@ -1,10 +1,9 @@
 #pragma once
 // Closed-form distances and penetration depths between the convex primitives the arm's
 // collision model is made of: capsules and spheres (a segment or a point swept by a radius) and
-// boxes; a capsule or sphere against a cylinder by a search along its segment. A cylinder has no
-// closed form against a box or another cylinder; it is answered by its bounding capsule where
-// that already decides, and by FCL otherwise. FCL stays the fallback
-// (cylinders in contact, meshes, the distance between two boxes apart) and the reference the
+// boxes; a capsule or sphere against a cylinder by a search along its segment; two boxes apart,
+// and a cylinder apart from a box, by their faces and edges (convex_apart.cpp). FCL stays the
+// fallback (a cylinder in contact with a box, two cylinders, meshes) and the reference the
 // answers are tested against (tests/unit/collision_fcl_reference_test.cpp).
 //
 // Depths are the least translation that separates the pair, as FCL's signed distance (GJK +
@@ -70,6 +69,19 @@ double segmentDistance(const Vector3& p0, const Vector3& p1, const Vector3& q0, 
 double boxBoxSeparation(const Pose& X_WA, const Vector3& half_a, const Pose& X_WB,
                         const Vector3& half_b);
 
+/// The distance between two boxes apart, m, exactly (to 1e-12): the face gap where the other's
+/// support point lies over the face, else the least over the edges of both (segment to box).
+/// `lower`: a lower bound on it, their separating-axis gap (boxBoxSeparation > 0).
+double boxBoxDistance(const Pose& X_WA, const Vector3& half_a, const Pose& X_WB,
+                      const Vector3& half_b, double lower);
+
+/// The distance between the solid cylinder of `radius` about the axis a-b and the box [-half,
+/// half] at X_WB, m, exactly (to 1e-12 as segmentCylinderDistance), where a plane is known to
+/// separate them: a box face's, the cylinder axis', or `lower` > 0, a lower bound such as the
+/// distance of the capsule around the cylinder. nullopt where none is (in contact, or nearly).
+std::optional<double> cylinderBoxDistance(const Vector3& a, const Vector3& b, double radius,
+                                          const Pose& X_WB, const Vector3& half, double lower);
+
 /// What a measure must give.
 enum class Answer : std::uint8_t {
   /// The distance and the depth, exactly.
@@ -84,9 +96,9 @@ enum class Answer : std::uint8_t {
 };
 
 /// The pair measured in closed form, or nullopt where FCL must answer: a capsule or sphere whose
-/// core meets a cylinder (but for Contact); a cylinder against a box or a cylinder (Exact; for
-/// Bounds within `beyond`; for Contact where neither the capsule around nor the one inside
-/// decides); two boxes apart (Exact; Bounds within `beyond`).
+/// core meets a cylinder (but for Contact); a cylinder against a box not known to be apart, or
+/// against a cylinder (Exact; for Bounds within `beyond`; for Contact where neither the capsule
+/// around nor the one inside decides).
 std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answer answer,
                                    double tolerance,
                                    double beyond = std::numeric_limits<double>::infinity());

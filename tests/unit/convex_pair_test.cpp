@@ -16,6 +16,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "collision/convex_pair.hpp"
 #include "pickplace/core/rotation.hpp"
@@ -202,6 +203,105 @@ TEST(ConvexPair, SegmentCylinderDistanceIsTheLeastOverTheSegment) {
     ASSERT_GE(ours, sampled - (p1 - p0).norm() / kSteps) << k;
   }
   EXPECT_GT(meeting, cases / 50);
+}
+
+/// The distance of two boxes apart against the least over every pair of features: each box's
+/// corners against the other box (a point's distance to a box is exact) and every pair of edges
+/// (segment to segment). A closest pair is always one of these.
+TEST(ConvexPair, BoxBoxDistanceIsTheLeastOverTheirFeatures) {
+  std::mt19937_64 rng(14);
+  int apart = 0, over_a_face = 0;
+  const int cases = deep() ? 100000 : 20000;
+  for (int k = 0; k < cases; ++k) {
+    const Shape a = randomShape(rng, Primitive::Kind::Box);
+    const Shape b = randomShape(rng, Primitive::Kind::Box);
+    const double separation = convex::boxBoxSeparation(a.X, a.p.half, b.X, b.p.half);
+    if (separation <= 0) continue;
+    ++apart;
+    const double ours = convex::boxBoxDistance(a.X, a.p.half, b.X, b.p.half, separation);
+    auto corners = [](const Shape& s) {
+      std::vector<Vector3> out;
+      for (int c = 0; c < 8; ++c) {
+        const Vector3 sign((c & 1) ? 1.0 : -1.0, (c & 2) ? 1.0 : -1.0, (c & 4) ? 1.0 : -1.0);
+        out.push_back(s.X * sign.cwiseProduct(s.p.half));
+      }
+      return out;
+    };
+    auto pointToBox = [](const Vector3& p, const Shape& s) {
+      const Vector3 local = s.X.inverse() * p;
+      return (local - local.cwiseMax(-s.p.half).cwiseMin(s.p.half)).norm();
+    };
+    const std::vector<Vector3> ca = corners(a), cb = corners(b);
+    double reference = std::numeric_limits<double>::infinity();
+    for (const Vector3& p : ca) reference = std::min(reference, pointToBox(p, b));
+    for (const Vector3& p : cb) reference = std::min(reference, pointToBox(p, a));
+    // Edges join corners that differ in one coordinate sign.
+    for (int i = 0; i < 8; ++i)
+      for (int bit = 1; bit < 8; bit <<= 1)
+        if (!(i & bit))
+          for (int j = 0; j < 8; ++j)
+            for (int bit2 = 1; bit2 < 8; bit2 <<= 1)
+              if (!(j & bit2)) {
+                const double d = convex::segmentDistance(
+                    ca[static_cast<size_t>(i)], ca[static_cast<size_t>(i | bit)],
+                    cb[static_cast<size_t>(j)], cb[static_cast<size_t>(j | bit2)]);
+                reference = std::min(reference, d);
+              }
+    ASSERT_NEAR(ours, reference, 1e-11) << k;
+    ASSERT_GE(ours, separation - 1e-12) << k;
+    if (std::abs(ours - separation) < 1e-12) ++over_a_face;
+  }
+  EXPECT_GT(apart, cases / 3);
+  EXPECT_GT(over_a_face, apart / 20);  // both paths are exercised
+  EXPECT_LT(over_a_face, apart);
+}
+
+/// The distance of a cylinder apart from a box: never above the least over a dense sampling of
+/// the cylinder's surface (points to the box, exact), and below it by no more than the sampling
+/// reaches (half its step on the side and on the end discs).
+TEST(ConvexPair, CylinderBoxDistanceIsTheLeastOverTheCylinder) {
+  std::mt19937_64 rng(15);
+  int answered = 0, unknown = 0;
+  const int cases = deep() ? 2000 : 300;  // dense sampling: slow under ASan
+  for (int k = 0; k < cases; ++k) {
+    const Shape cylinder = randomShape(rng, Primitive::Kind::Cylinder);
+    const Shape box = randomShape(rng, Primitive::Kind::Box);
+    const Primitive& c = cylinder.p;
+    const auto ours =
+        convex::cylinderBoxDistance(c.a, c.b, c.radius, box.X, box.p.half, 0.0);
+    if (!ours) {
+      ++unknown;
+      continue;
+    }
+    ++answered;
+    constexpr int kAround = 400, kAlong = 100, kRings = 40;
+    const Vector3 axis = c.b - c.a;
+    const Vector3 x = cylinder.X.linear().col(0), y = cylinder.X.linear().col(1);
+    const Pose X_BW = box.X.inverse();
+    double sampled = std::numeric_limits<double>::infinity();
+    auto sample = [&](const Vector3& p) {
+      const Vector3 local = X_BW * p;
+      sampled = std::min(sampled, (local - local.cwiseMax(-box.p.half).cwiseMin(box.p.half)).norm());
+    };
+    for (int i = 0; i < kAround; ++i) {
+      const double phi = 2 * kPi * i / kAround;
+      const Vector3 out = std::cos(phi) * x + std::sin(phi) * y;
+      for (int j = 0; j <= kAlong; ++j) sample(c.a + axis * (double(j) / kAlong) + c.radius * out);
+      for (int r = 0; r < kRings; ++r) {
+        const double rho = c.radius * r / kRings;
+        sample(c.a + rho * out);
+        sample(c.b + rho * out);
+      }
+    }
+    const double step_around = 2 * kPi * c.radius / kAround;
+    const double reach = 0.5 * std::max(std::hypot(step_around, axis.norm() / kAlong),
+                                        std::hypot(step_around, c.radius / kRings));
+    ASSERT_GT(*ours, 0) << k;
+    ASSERT_LE(*ours, sampled + 1e-10) << k;
+    ASSERT_GE(*ours, sampled - reach - 1e-10) << k;
+  }
+  EXPECT_GT(answered, cases / 3);
+  EXPECT_GT(unknown, 0);  // in contact, or nearly: FCL's
 }
 
 /// The point-cylinder distance against FCL's sphere-cylinder distance (a sphere of radius 0).
