@@ -749,8 +749,8 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   for (size_t k = 0; k < count; ++k) {
     const Impl::Part& part = parts[k];
     // A piece's length is constant (its links are rigid); a solid's segment is a point.
-    reach[k] = (part.piece >= 0 ? 0.5 * pieces[static_cast<size_t>(part.piece)].length : 0.0) +
-               part.bound;
+    reach[k] =
+        (part.piece >= 0 ? 0.5 * pieces[static_cast<size_t>(part.piece)].length : 0.0) + part.bound;
   }
   // The table: the height of each part's lowest point above its top, exact for these shapes,
   // and so is its depth below it: the least translation out of a half-space (FCL's contact
@@ -770,8 +770,8 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
                              : r * std::sqrt(std::max(0.0, 1 - u.z() * u.z()));
       height = std::min(part.a.z(), part.b.z()) - rim - *m.table;
     } else if (part.urdf_shape >= 0) {
-      height = lowestZ(m.link_shapes.shapes[static_cast<size_t>(part.urdf_shape)], part.X_WC) -
-               *m.table;
+      height =
+          lowestZ(m.link_shapes.shapes[static_cast<size_t>(part.urdf_shape)], part.X_WC) - *m.table;
     } else {
       // A solid's lowest point: a box's lowest corner, a cylinder's lowest rim point.
       const Rotation& R = part.X_WC.linear();

@@ -267,8 +267,7 @@ TEST(ConvexPair, CylinderBoxDistanceIsTheLeastOverTheCylinder) {
     const Shape cylinder = randomShape(rng, Primitive::Kind::Cylinder);
     const Shape box = randomShape(rng, Primitive::Kind::Box);
     const Primitive& c = cylinder.p;
-    const auto ours =
-        convex::cylinderBoxDistance(c.a, c.b, c.radius, box.X, box.p.half, 0.0);
+    const auto ours = convex::cylinderBoxDistance(c.a, c.b, c.radius, box.X, box.p.half, 0.0);
     if (!ours) {
       ++unknown;
       continue;
@@ -281,7 +280,8 @@ TEST(ConvexPair, CylinderBoxDistanceIsTheLeastOverTheCylinder) {
     double sampled = std::numeric_limits<double>::infinity();
     auto sample = [&](const Vector3& p) {
       const Vector3 local = X_BW * p;
-      sampled = std::min(sampled, (local - local.cwiseMax(-box.p.half).cwiseMin(box.p.half)).norm());
+      sampled =
+          std::min(sampled, (local - local.cwiseMax(-box.p.half).cwiseMin(box.p.half)).norm());
     };
     for (int i = 0; i < kAround; ++i) {
       const double phi = 2 * kPi * i / kAround;
