@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -82,6 +83,25 @@ Plan planOrDie(const PlanArgs& args) {
   die(plan.error());
 }
 
+/// "     limited by j1 velocity 1.200 s, j1 acceleration 0.800 s": each limit that binds in the
+/// stage with the time it binds, in order of first binding ("at its peak" for an instant).
+std::string limitsLine(const Stage& stage) {
+  std::vector<std::pair<std::string, double>> total;
+  for (const StageLimitSpan& span : stage.limited_by) {
+    auto it = std::find_if(total.begin(), total.end(),
+                           [&](const auto& entry) { return entry.first == span.limit; });
+    if (it == total.end()) it = total.insert(total.end(), {span.limit, 0.0});
+    it->second += span.to_s - span.from_s;
+  }
+  std::string out;
+  for (const auto& [limit, seconds] : total) {
+    out += out.empty() ? "     limited by " : ", ";
+    out += seconds > 0 ? fmt::format("{} {:.3f} s", limit, seconds)
+                       : fmt::format("{} at its peak", limit);
+  }
+  return out.empty() ? out : out + "\n";
+}
+
 std::string summary(const Plan& plan) {
   const TaskFile& task = plan.task;
   std::string out =
@@ -104,6 +124,7 @@ std::string summary(const Plan& plan) {
           s.zone_m * 1e3, s.blend->start_s, s.blend->end_s, s.blend->end_s - s.blend->start_s,
           s.blend->reach_m * 1e3);
     }
+    out += limitsLine(s);
     if (!s.routed_around.empty()) {
       out += fmt::format("     routed around {} through {} waypoint{}\n",
                          fmt::join(s.routed_around, ", "), s.routed_waypoints,

@@ -340,6 +340,13 @@ json planToJson(const Plan& plan, bool with_samples) {
                                                {"end_s", s.blend->end_s},
                                                {"reach_m", s.blend->reach_m}}
                                         : json(nullptr)}});
+    if (s.kind == StageKind::Ptp || s.kind == StageKind::Lin) {
+      json limits = json::array();
+      for (const StageLimitSpan& span : s.limited_by) {
+        limits.push_back({{"limit", span.limit}, {"from_s", span.from_s}, {"to_s", span.to_s}});
+      }
+      stages.back()["limited_by"] = std::move(limits);
+    }
     if (!s.routed_around.empty()) {
       stages.back()["routed"] = {{"around", s.routed_around}, {"waypoints", s.routed_waypoints}};
     }

@@ -19,6 +19,7 @@
 #include "program/plan_checks.hpp"
 #include "program/plausibility.hpp"
 #include "program/ptp_routing.hpp"
+#include "program/stage_limits.hpp"
 
 namespace pickplace {
 namespace {
@@ -444,6 +445,7 @@ Result<void> Planner::check() {
   }
   report.tcp_path_length = path.tcp_path_length;
   report.cycle_time_s = plan.trajectory.duration();
+  describeStageLimits(model, plan);
   if (collided) {
     report.collisions = collisions->collisions();
     const PlanCollision& first =

@@ -16,7 +16,28 @@ for word in ["above pick", "approach pick", "grip", "depart pick", "above place"
     assert word in text, (word, text)
 PY
 
+check "plan says which limit binds each move" python3 - <<'PY'
+lines = open("summary.txt").read().splitlines()
+stage = [i for i, l in enumerate(lines) if "above pick " in l and "ptp" in l][0]
+assert lines[stage + 1].strip().startswith("limited by j3 acceleration"), lines[stage + 1]
+line = [i for i, l in enumerate(lines) if "approach pick" in l][0]
+assert lines[line + 1].strip().startswith("limited by TCP speed 0.4"), lines[line + 1]
+PY
+
 "$PICKPLACE" plan --json plan.json --csv plan.csv >/dev/null
+check "plan --json: limited_by spans on every move, within the stage" python3 - <<'PY'
+import json
+d = json.load(open("plan.json"))
+for s in d["stages"]:
+    if s["kind"] not in ("ptp", "lin"):
+        assert "limited_by" not in s, s
+        continue
+    assert s["limited_by"], s["name"]
+    for span in s["limited_by"]:
+        assert s["start_s"] <= span["from_s"] <= span["to_s"] <= s["end_s"], (s["name"], span)
+        assert span["limit"] in ("TCP speed",) or span["limit"].split()[1] in (
+            "velocity", "acceleration", "jerk"), span
+PY
 check "plan --json: cycle_time_s and stages {name, kind, start_s, end_s}" python3 - <<'PY'
 import json
 d = json.load(open("plan.json"))

@@ -28,6 +28,15 @@ struct StageBlend {
   double reach_m = 0;  ///< the farthest the blended TCP path comes from the point [m]
 };
 
+/// A stretch of a move over which one limit binds (program/stage_limits.hpp): the limit within
+/// 0.5 % of its value at every sample of [from_s, to_s].
+struct StageLimitSpan {
+  /// "j2 velocity", "j3 acceleration", "j1 jerk" (the move's own limits: a PTP's at its
+  /// speed fraction), "TCP speed" (a line's programmed speed).
+  std::string limit;
+  double from_s = 0, to_s = 0;  ///< s, plan time
+};
+
 /// One stage of the plan: one move, gripper action or wait. Stages follow each other in time,
 /// except that a stage blended into the next overlaps it by its blend.
 struct Stage {
@@ -47,6 +56,8 @@ struct Stage {
   /// of those obstacles ("table", an object's); empty when the move is the plain PTP.
   std::vector<std::string> routed_around{};
   int routed_waypoints = 0;  ///< inner waypoints of the routed path
+  /// ptp, lin: which limit binds where, in time order (empty where none does).
+  std::vector<StageLimitSpan> limited_by{};
   double duration() const { return end_s - start_s; }
 };
 

@@ -1,0 +1,90 @@
+// Which limit binds where along each move (stage_limits.hpp).
+#include "program/stage_limits.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace pickplace {
+namespace {
+
+/// Within this fraction of its value a limit binds: the samples of a profile at its limit
+/// read 1 to rounding, a bound phase of a time-optimal line within its 0.999 margin.
+constexpr double kBinds = 0.995;
+
+/// A limit: what (none, a joint's velocity, acceleration or jerk, the TCP speed) and whose.
+struct Binding {
+  enum class Kind : unsigned char { None, Velocity, Acceleration, Jerk, TcpSpeed };
+  Kind kind = Kind::None;
+  int joint = -1;
+  bool operator==(const Binding&) const = default;
+};
+
+std::string label(const RobotModel& model, const Binding& b) {
+  if (b.kind == Binding::Kind::TcpSpeed) return "TCP speed";
+  const std::string& name = model.joint(b.joint).name;
+  const std::string joint = name.empty() ? fmt::format("joint {}", b.joint + 1) : name;
+  const char* quantity = b.kind == Binding::Kind::Velocity       ? "velocity"
+                         : b.kind == Binding::Kind::Acceleration ? "acceleration"
+                                                                 : "jerk";
+  return fmt::format("{} {}", joint, quantity);
+}
+
+/// The binding limit at sample k of a stage planned by `step` (Kind::None: none binds).
+Binding bindingAt(const RobotModel& model, const Plan& plan, const Step& step, size_t k) {
+  const TrajectorySample& s = plan.samples[k];
+  const bool line = step.kind == StageKind::Lin;
+  const double scale = line ? 1.0 : step.joint.speed;
+  const bool jerk = !line && step.joint.profile == ProfileType::SCurve;
+  double best = kBinds;
+  Binding binding;
+  auto consider = [&](double value, double limit, int joint, Binding::Kind kind) {
+    if (!(limit > 0) || !std::isfinite(limit)) return;
+    const double fraction = std::abs(value) / limit;
+    if (fraction >= best) best = fraction, binding = {kind, joint};
+  };
+  for (int i = 0; i < kDof; ++i) {
+    const JointLimits& l = model.limits(i);
+    consider(s.qd[i], l.max_velocity * scale, i, Binding::Kind::Velocity);
+    consider(s.qdd[i], l.max_acceleration * scale * scale, i, Binding::Kind::Acceleration);
+    if (jerk) consider(s.qddd[i], l.max_jerk * scale * scale * scale, i, Binding::Kind::Jerk);
+  }
+  if (line && binding.kind == Binding::Kind::None) {
+    // The TCP speed over the step into this sample (a line's cruise is straight and uniform).
+    const TrajectorySample& before = plan.samples[k - 1];
+    const double dt = s.t - before.t;
+    if (dt > 0 && step.linear.speed > 0) {
+      const double speed = (s.X_WT.translation() - before.X_WT.translation()).norm() / dt;
+      if (speed >= kBinds * step.linear.speed) binding.kind = Binding::Kind::TcpSpeed;
+    }
+  }
+  return binding;
+}
+
+}  // namespace
+
+void describeStageLimits(const RobotModel& model, Plan& plan) {
+  for (Stage& stage : plan.stages) stage.limited_by.clear();
+  std::vector<Binding> open(plan.stages.size());  // the span each stage has open
+  for (size_t k = 0; k < plan.samples.size(); ++k) {
+    const auto index = static_cast<size_t>(plan.stage_of_sample[k]);
+    if (index >= plan.stages.size() || index >= plan.steps.size()) continue;
+    Stage& stage = plan.stages[index];
+    const Step& step = plan.steps[index];
+    if (step.kind != StageKind::Ptp && step.kind != StageKind::Lin) continue;
+    // A stage's first sample is the boundary: its acceleration is the move before's end.
+    if (k == 0 || plan.stage_of_sample[k - 1] != plan.stage_of_sample[k]) continue;
+    const Binding binding = bindingAt(model, plan, step, k);
+    const double t = plan.samples[k].t;
+    if (binding.kind != Binding::Kind::None && binding == open[index]) {
+      stage.limited_by.back().to_s = t;
+      continue;
+    }
+    open[index] = binding;
+    if (binding.kind != Binding::Kind::None) stage.limited_by.push_back({label(model, binding), t, t});
+  }
+}
+
+}  // namespace pickplace
