@@ -30,9 +30,9 @@
 // The checks: against the table, the height of each piece's lowest point above the table top
 // (exact, and so is its depth below it); against the obstacles, the objects and the arm itself,
 // the closed forms of collision/convex_pair.hpp (capsules, spheres and boxes exactly, capsules
-// against cylinders by a search along the segment) and FCL where none answers (a cylinder
-// against a box or a cylinder in contact, meshes, two boxes apart): fcl::distance and, in
-// contact, FCL's signed distance (GJK + EPA). Cheap bounds first (bounding spheres, the piece's
+// against cylinders by a search along the segment, a cylinder apart from a box by its faces and
+// edges) and FCL where none answers (a cylinder in contact with a box, two cylinders, meshes):
+// fcl::distance and, in contact, FCL's signed distance (GJK + EPA). Cheap bounds first (bounding spheres, the piece's
 // bounding box in the solid's frame): a pair they put farther than the cutoff can neither touch
 // nor come closer, so only the near pairs are measured (docs/collision.md).
 //
