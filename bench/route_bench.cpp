@@ -138,6 +138,7 @@ struct Tally {
   std::vector<double> ms;
   int ok = 0, touching = 0;
   double length_x = 0;
+  double queries = 0;  ///< clearance queries of the path search and shortening (ours)
   void report(benchmark::State& state, int seeds) const {
     std::vector<double> sorted = ms;
     std::sort(sorted.begin(), sorted.end());
@@ -147,6 +148,7 @@ struct Tally {
     state.counters["length_x"] = ok > 0 ? length_x / ok : 0;
     state.counters["touching"] = touching;
     state.counters["seeds"] = seeds;
+    if (queries > 0) state.counters["queries"] = ok > 0 ? queries / ok : 0;
   }
 };
 
@@ -172,6 +174,7 @@ void routeOurs(benchmark::State& state, const Problem& p) {
       if (!route) continue;
       ++tally.ok;
       tally.length_x += route->path.length() / straight;
+      tally.queries += route->path.clearance_queries;
       // The timed curve as it runs, at 0.5 mrad of joint motion per step or finer.
       std::vector<JointVector> curve;
       for (const JointMove& m : route->moves) {

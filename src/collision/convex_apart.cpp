@@ -27,8 +27,8 @@ double signOrZero(double x) {
   return static_cast<double>((x > 0) - (x < 0));
 }
 
-/// Calls edge(p0, p1) for the 12 edges of the box [-h, h], in its own frame, until it returns
-/// true.
+/// Calls edge(p0, p1, i) for the 12 edges of the box [-h, h] (in its own frame, along axis i)
+/// until it returns true.
 template <class Edge>
 void forEachEdge(const Vector3& h, Edge&& edge) {
   for (int i = 0; i < 3; ++i) {
@@ -41,7 +41,7 @@ void forEachEdge(const Vector3& h, Edge&& edge) {
         Vector3 p1 = p0;
         p0[i] = -h[i];
         p1[i] = h[i];
-        if (edge(p0, p1)) return;
+        if (edge(p0, p1, i)) return;
       }
     }
   }
@@ -86,12 +86,12 @@ double boxBoxDistance(const Pose& X_WA, const Vector3& half_a, const Pose& X_WB,
   lower = std::max(lower, best_gap);
   double best = std::numeric_limits<double>::infinity();
   // A's edges in B's frame against B, then B's in A's against A.
-  forEachEdge(half_a, [&](const Vector3& p0, const Vector3& p1) {
+  forEachEdge(half_a, [&](const Vector3& p0, const Vector3& p1, int) {
     best = std::min(best, segmentBoxDistance(R_BA * p0 + d_B, R_BA * p1 + d_B, half_b));
     return best <= lower + kReached;
   });
   if (best <= lower + kReached) return best;
-  forEachEdge(half_b, [&](const Vector3& p0, const Vector3& p1) {
+  forEachEdge(half_b, [&](const Vector3& p0, const Vector3& p1, int) {
     best = std::min(best, segmentBoxDistance(R_AB * p0 + d_A, R_AB * p1 + d_A, half_a));
     return best <= lower + kReached;
   });
@@ -131,6 +131,15 @@ std::optional<double> cylinderBoxDistance(const Vector3& a, const Vector3& b, do
   const double axis_gap = std::abs(u.dot(c)) - h - half.dot(u.cwiseAbs());
   lower = std::max({lower, best_gap, axis_gap});
   if (!(lower > 0)) return std::nullopt;  // not known to be apart: FCL answers
+  // An edge is nearest only to points in its normal cone, beyond both its faces' planes: the
+  // cylinder must reach past both (its extent along each axis). The others are left out.
+  Vector3 extent;
+  for (int i = 0; i < 3; ++i) {
+    extent[i] = h * std::abs(u[i]) + radius * std::sqrt(std::max(0.0, 1 - u[i] * u[i]));
+  }
+  auto reaches = [&](int axis, double side) {
+    return side * c[axis] + extent[axis] >= half[axis] - kReached;
+  };
   // Branch and bound over the edges: each edge's distance to the capsule around the cylinder is
   // a lower bound on its distance to the cylinder (a search off the side); the edges are
   // measured nearest bound first, until the next bound lies beyond the least found.
@@ -140,17 +149,22 @@ std::optional<double> cylinderBoxDistance(const Vector3& a, const Vector3& b, do
   };
   std::array<Edge, 12> edges;
   size_t n = 0;
-  forEachEdge(half, [&](const Vector3& p0, const Vector3& p1) {
-    edges[n++] = {p0, p1, segmentDistance(p0, p1, a_B, b_B) - radius};
+  forEachEdge(half, [&](const Vector3& p0, const Vector3& p1, int i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    if (reaches(j, p0[j] > 0 ? 1.0 : -1.0) && reaches(k, p0[k] > 0 ? 1.0 : -1.0)) {
+      edges[n++] = {p0, p1, segmentDistance(p0, p1, a_B, b_B) - radius};
+    }
     return false;
   });
-  std::sort(edges.begin(), edges.end(),
+  std::sort(edges.begin(), edges.begin() + static_cast<std::ptrdiff_t>(n),
             [](const Edge& x, const Edge& y) { return x.bound < y.bound; });
   double best = std::numeric_limits<double>::infinity();
-  for (const Edge& edge : edges) {
+  for (size_t e = 0; e < n; ++e) {
+    const Edge& edge = edges[e];
     if (edge.bound >= best || best <= lower + kReached) break;
     best = std::min(best, segmentCylinderDistance(edge.p0, edge.p1, a_B, b_B, radius));
   }
+  if (n == 0) return std::nullopt;  // no edge reached (only by rounding): FCL answers
   return best;
 }
 

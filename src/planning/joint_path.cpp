@@ -126,8 +126,19 @@ double JointPath::length() const {
 void shortenJointPath(const ConfigurationValidity& validity, const JointPathOptions& options,
                       std::vector<JointVector>& path, int& queries) {
   std::mt19937 rng(options.seed);
+  // Every answer kept: the smoothing passes ask again about the corners they could not move.
+  struct Answer {
+    JointVector a, b;
+    bool free;
+  };
+  std::vector<Answer> answers;
   auto free = [&](const JointVector& a, const JointVector& b) {
-    return segmentFree(validity, a, b, options.check, &queries);
+    for (const Answer& known : answers) {
+      if (known.a == a && known.b == b) return known.free;
+    }
+    const bool answer = segmentFree(validity, a, b, options.check, &queries);
+    answers.push_back({a, b, answer});
+    return answer;
   };
   // Greedy: from every kept point, straight to the farthest waypoint it sees.
   std::vector<JointVector> kept{path.front()};

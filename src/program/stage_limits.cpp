@@ -83,7 +83,8 @@ void describeStageLimits(const RobotModel& model, Plan& plan) {
       continue;
     }
     open[index] = binding;
-    if (binding.kind != Binding::Kind::None) stage.limited_by.push_back({label(model, binding), t, t});
+    if (binding.kind != Binding::Kind::None)
+      stage.limited_by.push_back({label(model, binding), t, t});
   }
 }
 

@@ -32,9 +32,9 @@
 // the closed forms of collision/convex_pair.hpp (capsules, spheres and boxes exactly, capsules
 // against cylinders by a search along the segment, a cylinder apart from a box by its faces and
 // edges) and FCL where none answers (a cylinder in contact with a box, two cylinders, meshes):
-// fcl::distance and, in contact, FCL's signed distance (GJK + EPA). Cheap bounds first (bounding spheres, the piece's
-// bounding box in the solid's frame): a pair they put farther than the cutoff can neither touch
-// nor come closer, so only the near pairs are measured (docs/collision.md).
+// fcl::distance and, in contact, FCL's signed distance (GJK + EPA). Cheap bounds first (bounding
+// spheres, the piece's bounding box in the solid's frame): a pair they put farther than the cutoff
+// can neither touch nor come closer, so only the near pairs are measured (docs/collision.md).
 //
 // Use (src/sim/simulator.cpp does this every step; the planner can do it every sample):
 //   ArmCollisionChecker arm(task.robot, task.table_z, task.objects,
