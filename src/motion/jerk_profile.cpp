@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace pickplace {
 namespace {
@@ -326,52 +327,116 @@ void scanGrid(const Problem& P, Grid& g) {
   }
 }
 
-/// Where |f| is smallest on [lo, hi] (golden section, f of one sign there), and that f.
+/// Where |f| is smallest on [lo, hi], f of one sign there, and that f: Brent's minimiser
+/// (parabolic steps, golden-section steps where they fail) from the grid point x inside, whose
+/// |f| is at most that of both ends. Stops at the first f of the other sign, or with the
+/// minimum within a few 1e-9 of the bracket (the resolution 40 golden-section steps reach, in
+/// a third of their evaluations: most dips hold no root and were run to the end).
 template <class F>
-std::pair<double, double> closestToZero(F&& f, double lo, double hi, double sign) {
-  constexpr double r = 0.6180339887498949;
-  double a = lo, b = hi, c = b - r * (b - a), d = a + r * (b - a);
-  double fc = sign * f(c), fd = sign * f(d);
-  for (int it = 0; it < 40 && fc > 0 && fd > 0; ++it) {
-    if (fc < fd) {
-      b = d, d = c, fd = fc, c = b - r * (b - a), fc = sign * f(c);
+std::pair<double, double> closestToZero(F&& f, double lo, double hi, double x, double fx,
+                                        double sign) {
+  constexpr double kGolden = 0.3819660112501051;  // (3 - sqrt 5) / 2
+  const double tol = 1e-9 * (hi - lo);
+  double a = lo, b = hi, g = sign * fx;
+  // First the grid point's neighbours at the resolution: a minimum at the grid point itself is
+  // the common case (a breakpoint where the shape changes form, a corner of f), where the
+  // minimiser would fall back to golden-section steps all the way. f is taken to be unimodal
+  // on the bracket, as the golden section did: the minimum is then on the lower side.
+  for (double side : {-1.0, 1.0}) {
+    const double u = x + side * tol, gu = sign * f(u);
+    if (gu <= 0) return {u, sign * gu};
+    if (gu < g) {
+      (side < 0 ? b : a) = x;
+      x = u, g = gu;
+      break;
+    }
+    if (side > 0) return {x, sign * g};  // lowest at the grid point
+  }
+  double w = x, v = x, gw = g, gv = g, d = 0, e = 0;
+  for (int it = 0; it < 100 && g > 0; ++it) {
+    const double m = 0.5 * (a + b);
+    if (std::abs(x - m) <= 2 * tol - 0.5 * (b - a)) break;
+    bool golden = true;
+    if (std::abs(e) > tol) {  // a parabola through x, w, v
+      const double r = (x - w) * (g - gv);
+      double q = (x - v) * (g - gw);
+      double p = (x - v) * q - (x - w) * r;
+      q = 2 * (q - r);
+      if (q > 0) p = -p;
+      q = std::abs(q);
+      const double last = e;
+      e = d;
+      if (std::abs(p) < std::abs(0.5 * q * last) && p > q * (a - x) && p < q * (b - x)) {
+        d = p / q;
+        const double u = x + d;
+        if (u - a < 2 * tol || b - u < 2 * tol) d = x < m ? tol : -tol;
+        golden = false;
+      }
+    }
+    if (golden) {
+      e = x >= m ? a - x : b - x;
+      d = kGolden * e;
+    }
+    const double u = std::abs(d) >= tol ? x + d : x + (d > 0 ? tol : -tol);
+    const double gu = sign * f(u);
+    if (gu <= g) {
+      (u >= x ? a : b) = x;
+      v = w, gv = gw, w = x, gw = g, x = u, g = gu;
     } else {
-      a = c, c = d, fc = fd, d = a + r * (b - a), fd = sign * f(d);
+      (u < x ? a : b) = u;
+      if (gu <= gw || w == x) {
+        v = w, gv = gw, w = u, gw = gu;
+      } else if (gu <= gv || v == x || v == w) {
+        v = u, gv = gu;
+      }
     }
   }
-  return fc < fd ? std::pair{c, sign * fc} : std::pair{d, sign * fd};
+  return {x, sign * g};
 }
 
-/// Calls found(x) at every root of f on the grid: sign changes between grid points, refined,
-/// and pairs of roots inside a dip towards zero (a sampled local minimum of |f|).
+/// Calls found(x) at every root of f on the grid, in ascending order of the grid: sign changes
+/// between grid points, refined, and pairs of roots inside a dip towards zero (a sampled local
+/// minimum of |f|). f is evaluated on the grid as the scan goes; when found returns true (a
+/// caller that wants only the first root it accepts) the scan stops there.
 template <class F, class Found>
 void scanRoots(const Grid& g, F&& f, double ftol, Found&& found) {
   std::array<double, Grid{}.x.size()> fx{};
-  for (int i = 0; i < g.count; ++i) fx[static_cast<size_t>(i)] = f(g.x[static_cast<size_t>(i)]);
+  int evaluated = 0;
+  auto value = [&](int i) {
+    for (; evaluated <= i; ++evaluated)
+      fx[static_cast<size_t>(evaluated)] = f(g.x[static_cast<size_t>(evaluated)]);
+    return fx[static_cast<size_t>(i)];
+  };
+  auto report = [&](double x) {
+    if constexpr (std::is_same_v<decltype(found(x)), bool>)
+      return found(x);
+    else
+      return found(x), false;
+  };
   for (int i = 0; i < g.count; ++i) {
     const auto k = static_cast<size_t>(i);
-    const double x = g.x[k], y = fx[k];
+    const double x = g.x[k], y = value(i);
     if (y == 0) {
-      found(x);
+      if (report(x)) return;
       continue;
     }
     if (i > 0 && fx[k - 1] != 0 && (y < 0) != (fx[k - 1] < 0)) {
-      found(findRoot(f, g.x[k - 1], fx[k - 1], x, y, ftol));
+      if (report(findRoot(f, g.x[k - 1], fx[k - 1], x, y, ftol))) return;
       continue;
     }
     if (i == 0 || i + 1 == g.count) continue;
-    const double yl = fx[k - 1], yr = fx[k + 1];
+    const double yl = fx[k - 1], yr = value(i + 1);
     if ((yl < 0) != (y < 0) || (yr < 0) != (y < 0)) continue;
     if (!(std::abs(y) <= std::abs(yl) && std::abs(y) <= std::abs(yr))) continue;
     const double sign = y > 0 ? 1.0 : -1.0;
-    const auto [xm, ym] = closestToZero(f, g.x[k - 1], g.x[k + 1], sign);
+    const auto [xm, ym] = closestToZero(f, g.x[k - 1], g.x[k + 1], x, y, sign);
     if ((ym < 0) == (y < 0) && ym != 0) continue;
     if (ym == 0) {
-      found(xm);
+      if (report(xm)) return;
       continue;
     }
-    found(findRoot(f, g.x[k - 1], yl, xm, ym, ftol));
-    found(findRoot(f, xm, ym, g.x[k + 1], yr, ftol));
+    if (report(findRoot(f, g.x[k - 1], yl, xm, ym, ftol))) return;
+    if (report(findRoot(f, xm, ym, g.x[k + 1], yr, ftol))) return;
   }
 }
 
@@ -419,6 +484,11 @@ void tailShape(const Problem& P, double sigma, double branch, double x, Tail& ou
   const double A = P.A, J = P.J, a1 = P.target.acceleration, v1 = P.target.velocity;
   const double v0 = P.start.velocity, a0 = P.start.acceleration;
   const double aq = std::clamp(x, -A, A);
+  // The head in sigma's direction: b = sigma a.
+  const double b0 = sigma * a0, bq = sigma * aq;
+  const double floor = std::max(b0, bq);
+  out.valid = false;
+  if (branch < 0 && floor - 1e-12 * A > 0) return;  // a peak -sqrt(R) <= 0 cannot reach it
   out.hold = std::abs(x - aq) / J;
   out.ramp = std::max(sigma * (a1 - aq) / J, 0.0);
   const double j = sigma * J, t = out.ramp;
@@ -426,11 +496,7 @@ void tailShape(const Problem& P, double sigma, double branch, double x, Tail& ou
   out.ramp_distance = t * (vq + t * (aq / 2 + t * j / 6));
   const double vh = vq - aq * out.hold;  // where the hold starts
   out.hold_distance = out.hold * (vh + out.hold * aq / 2);
-  // The head in sigma's direction: b = sigma a.
-  const double b0 = sigma * a0, bq = sigma * aq;
   const double R = sigma * J * (vh - v0) + (a0 * a0 + aq * aq) / 2;
-  const double floor = std::max(b0, bq);
-  out.valid = false;
   if (R < -1e-15 * (A * A)) return;
   double peak = branch * std::sqrt(std::max(R, 0.0));
   if (peak < floor - 1e-12 * A) return;
@@ -579,6 +645,8 @@ int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidat
   for (double sigma : {1.0, -1.0}) {
     tailGrid(P, sigma, grid);
     for (double branch : {1.0, -1.0}) {
+      // The other side's peak is <= 0: never at or above a start acceleration on sigma's side.
+      if (branch < 0 && sigma * P.start.acceleration - 1e-12 * P.A > 0) continue;
       auto g = [&](double x) {
         tailShape(P, sigma, branch, x, tail);
         return tail.valid ? tail.distance() - dp : std::numeric_limits<double>::quiet_NaN();
@@ -679,9 +747,10 @@ Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
   Grid grid;
   scanGrid(problem, grid);
   double best = std::numeric_limits<double>::quiet_NaN();
-  scanRoots(grid, g, ftol, [&](double vp) {
+  scanRoots(grid, g, ftol, [&](double vp) {  // the first root that fits in T
     problem.shape(vp, shape);
-    if (std::isnan(best) && shape.time() <= T * (1 + 1e-12)) best = vp;
+    if (shape.time() <= T * (1 + 1e-12)) best = vp;
+    return !std::isnan(best);
   });
   if (!std::isnan(best)) {
     problem.shape(best, shape);
