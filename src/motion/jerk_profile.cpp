@@ -254,6 +254,15 @@ bool atRest(const KinematicState& s) {
 
 }  // namespace
 
+bool JerkScan::matches(const KinematicState& s, const KinematicState& g,
+                       const ProfileLimits& l) const {
+  auto same = [](const KinematicState& a, const KinematicState& b) {
+    return a.position == b.position && a.velocity == b.velocity && a.acceleration == b.acceleration;
+  };
+  return count > 0 && same(s, start) && same(g, target) && l.max_velocity == limits.max_velocity &&
+         l.max_acceleration == limits.max_acceleration && l.max_jerk == limits.max_jerk;
+}
+
 void JerkProfile::append(double duration, double jerk) {
   if (!(duration > 0)) return;
   const auto k = static_cast<size_t>(count_);
@@ -294,7 +303,7 @@ namespace {
 /// roots of the distance equations. Between grid points the equations are smooth.
 struct Grid {
   static constexpr int kSplit = 3;
-  std::array<double, 32> x{};  // 9 kSplit + 1 here, at most 29 for the tail grid
+  std::array<double, JerkScan::kMaxPoints> x{};  // 9 kSplit + 1 here, at most 29 for the tail
   int count = 0;
 };
 
@@ -396,12 +405,14 @@ std::pair<double, double> closestToZero(F&& f, double lo, double hi, double x, d
 
 /// Calls found(x) at every root of f on the grid, in ascending order of the grid: sign changes
 /// between grid points, refined, and pairs of roots inside a dip towards zero (a sampled local
-/// minimum of |f|). f is evaluated on the grid as the scan goes; when found returns true (a
-/// caller that wants only the first root it accepts) the scan stops there.
+/// minimum of |f|). f is evaluated on the grid as the scan goes (`grid_f`, when given, holds
+/// it already); when found returns true (a caller that wants only the first root it accepts)
+/// the scan stops there.
 template <class F, class Found>
-void scanRoots(const Grid& g, F&& f, double ftol, Found&& found) {
+void scanRoots(const Grid& g, F&& f, double ftol, Found&& found, const double* grid_f = nullptr) {
   std::array<double, Grid{}.x.size()> fx{};
   int evaluated = 0;
+  if (grid_f != nullptr) std::copy(grid_f, grid_f + g.count, fx.begin()), evaluated = g.count;
   auto value = [&](int i) {
     for (; evaluated <= i; ++evaluated)
       fx[static_cast<size_t>(evaluated)] = f(g.x[static_cast<size_t>(evaluated)]);
@@ -587,8 +598,10 @@ void scanSignChanges(const Grid& g, F&& f, double ftol, Found&& found) {
 /// The profiles that start an interval of feasible durations, ascending by time: every root
 /// of distance(vp) = dp without a cruise, and the cruises at +-V when they go the right way;
 /// then any tail-family profile faster than all of them (an isolated duration, first).
-int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidates>& out) {
-  const double dp = P.target.position - P.start.position, V = P.V;
+/// `scan`, when given, receives the grid and its shapes.
+int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidates>& out,
+               JerkScan* scan = nullptr) {
+  const double dp = P.target.position - P.start.position;
   const double ftol = P.rootTolerance();
   Shape shape;
   int n = 0;
@@ -596,33 +609,48 @@ int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidat
     if (n < JerkProfile::kMaxCandidates)
       out[static_cast<size_t>(n++)] = {0, vp, cruise, time, kink, peak};
   };
-  for (double vp : {V, -V}) {
-    P.shape(vp, shape);
-    const double cruise = (dp - shape.distance()) / vp;
-    if (cruise >= 0) add(vp, cruise, shape.time() + cruise);
-  }
+  // The shapes on the grid, which runs from -V to V: its ends are the cruises' shapes.
   Grid grid;
   scanGrid(P, grid);
+  std::array<double, JerkScan::kMaxPoints> distance{}, time{}, fx{};
+  for (int i = 0; i < grid.count; ++i) {
+    const auto k = static_cast<size_t>(i);
+    P.shape(grid.x[k], shape);
+    distance[k] = shape.distance(), time[k] = shape.time(), fx[k] = distance[k] - dp;
+  }
+  for (int end : {grid.count - 1, 0}) {  // +V, then -V
+    const auto k = static_cast<size_t>(end);
+    const double vp = grid.x[k], cruise = (dp - distance[k]) / vp;
+    if (cruise >= 0) add(vp, cruise, time[k] + cruise);
+  }
+  if (scan != nullptr) {
+    scan->start = P.start, scan->target = P.target, scan->limits = {P.V, P.A, P.J};
+    scan->peak_velocity = grid.x, scan->distance = distance, scan->time = time;
+    scan->count = grid.count;
+  }
   auto f = [&](double vp) {
     P.shape(vp, shape);
     return shape.distance() - dp;
   };
-  scanRoots(grid, f, ftol, [&](double vp) {
-    P.shape(vp, shape);
-    if (std::abs(shape.distance() - dp) <= ftol) {
-      add(vp, 0, shape.time());
-      return;
-    }
-    // The bracket closed on a kink, the root within an ulp of vp on its square-root side.
-    const int kink = kinkAt(P, vp);
-    const double q = kink != 0 ? polishAtKink(P, vp, kink, dp, ftol) : -1;
-    if (q >= 0) {
-      kinkShape(P, vp, kink, q, shape);
-      add(vp, 0, shape.time(), kink, q);
-    } else if (std::abs(shape.distance() - dp) <= kRootCheck * (1 + std::abs(dp))) {
-      add(vp, 0, shape.time());  // as before: the best the bracket has
-    }
-  });
+  scanRoots(
+      grid, f, ftol,
+      [&](double vp) {
+        P.shape(vp, shape);
+        if (std::abs(shape.distance() - dp) <= ftol) {
+          add(vp, 0, shape.time());
+          return;
+        }
+        // The bracket closed on a kink, the root within an ulp of vp on its square-root side.
+        const int kink = kinkAt(P, vp);
+        const double q = kink != 0 ? polishAtKink(P, vp, kink, dp, ftol) : -1;
+        if (q >= 0) {
+          kinkShape(P, vp, kink, q, shape);
+          add(vp, 0, shape.time(), kink, q);
+        } else if (std::abs(shape.distance() - dp) <= kRootCheck * (1 + std::abs(dp))) {
+          add(vp, 0, shape.time());  // as before: the best the bracket has
+        }
+      },
+      fx.data());
   std::sort(out.begin(), out.begin() + n,
             [](const Candidate& a, const Candidate& b) { return a.time < b.time; });
   if (P.start.acceleration == 0 && P.target.acceleration == 0) return n;
@@ -708,7 +736,8 @@ JerkProfile JerkProfile::build(const KinematicState& start, const KinematicState
 Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
                                              const KinematicState& target,
                                              const ProfileLimits& limits,
-                                             FeasibleDurations* durations) {
+                                             FeasibleDurations* durations, JerkScan* scan) {
+  if (scan) scan->count = 0;
   PICKPLACE_TRY(const auto problem, validate(start, target, limits));
   if (atRest(start) && atRest(target)) {  // the closed-form double S
     PICKPLACE_TRY(const auto s,
@@ -717,7 +746,7 @@ Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
     return fromSCurve(s);
   }
   std::array<Candidate, kMaxCandidates> c{};
-  const int n = candidates(problem, c);
+  const int n = candidates(problem, c, scan);
   if (n == 0)  // cannot happen: distance(vp) - dp changes sign on [-V, V] or a cruise works
     return fail(ErrorKind::Limit, "jerk profile: no profile found between these states");
   if (durations) {
@@ -731,7 +760,7 @@ Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
 
 Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
                                               const KinematicState& target, double duration,
-                                              const ProfileLimits& limits) {
+                                              const ProfileLimits& limits, const JerkScan* scan) {
   if (!(std::isfinite(duration) && duration >= 0))
     return fail(fmt::format("jerk profile: duration must be >= 0 s, got {} s", duration));
   PICKPLACE_TRY(const auto problem, validate(start, target, limits));
@@ -745,13 +774,24 @@ Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
     return shape.distance() - dp + vp * std::max(0.0, T - shape.time());
   };
   Grid grid;
-  scanGrid(problem, grid);
+  std::array<double, JerkScan::kMaxPoints> gx{};
+  const bool scanned = scan != nullptr && scan->matches(start, target, limits);
+  if (scanned) {  // G on the grid from minimumTime's shapes
+    grid.x = scan->peak_velocity, grid.count = scan->count;
+    for (size_t k = 0; k < static_cast<size_t>(grid.count); ++k)
+      gx[k] = scan->distance[k] - dp + grid.x[k] * std::max(0.0, T - scan->time[k]);
+  } else {
+    scanGrid(problem, grid);
+  }
   double best = std::numeric_limits<double>::quiet_NaN();
-  scanRoots(grid, g, ftol, [&](double vp) {  // the first root that fits in T
-    problem.shape(vp, shape);
-    if (shape.time() <= T * (1 + 1e-12)) best = vp;
-    return !std::isnan(best);
-  });
+  scanRoots(
+      grid, g, ftol,
+      [&](double vp) {  // the first root that fits in T
+        problem.shape(vp, shape);
+        if (shape.time() <= T * (1 + 1e-12)) best = vp;
+        return !std::isnan(best);
+      },
+      scanned ? gx.data() : nullptr);
   if (!std::isnan(best)) {
     problem.shape(best, shape);
     return build(start, target, limits, best, std::max(0.0, T - shape.time()), T);

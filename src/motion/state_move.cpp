@@ -88,9 +88,10 @@ Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest&
   // Every joint's minimum time and the starts of its feasible duration intervals.
   StateMove move;
   std::array<FeasibleDurations, kDof> feasible{};
+  std::array<JerkScan, kDof> scans{};  // for the longer durations below
   for (int i = 0; i < kDof; ++i) {
     const auto k = static_cast<size_t>(i);
-    auto p = JerkProfile::minimumTime(from[k], to[k], limits[k], &feasible[k]);
+    auto p = JerkProfile::minimumTime(from[k], to[k], limits[k], &feasible[k], &scans[k]);
     if (!p) return tl::unexpected(withJoint(model, i, p.error()));
     move.joints[k] = *p;
     if (move.leading_joint < 0 || p->duration() > move.duration)
@@ -125,7 +126,7 @@ Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest&
           continue;
         }
       }
-      auto p = JerkProfile::withDuration(from[k], to[k], T, limits[k]);
+      auto p = JerkProfile::withDuration(from[k], to[k], T, limits[k], &scans[k]);
       if (p)
         move.joints[k] = *p;
       else

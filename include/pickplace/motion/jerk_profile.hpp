@@ -50,6 +50,21 @@ struct FeasibleDurations {
   int count = 0;
 };
 
+/// minimumTime's scan of the distance equation: the peak velocities of its grid and the
+/// distance and time of the shape through each. withDuration for the same start, target and
+/// limits reads the shapes from here instead of building them again (a synchronised move
+/// times most joints twice); for any other problem it is ignored.
+struct JerkScan {
+  static constexpr int kMaxPoints = 32;
+  KinematicState start{}, target{};
+  ProfileLimits limits{};
+  std::array<double, kMaxPoints> peak_velocity{};  ///< u/s
+  std::array<double, kMaxPoints> distance{};       ///< u
+  std::array<double, kMaxPoints> time{};           ///< s
+  int count = 0;                                   ///< 0: nothing scanned (rest to rest)
+  bool matches(const KinematicState& s, const KinematicState& g, const ProfileLimits& l) const;
+};
+
 class JerkProfile {
  public:
   static constexpr int kMaxPhases = 7;
@@ -60,15 +75,19 @@ class JerkProfile {
   /// The minimum-time profile (in the family above) from `start` to `target`.
   /// Errors: non-finite input or limits, limits <= 0 or infinite, a boundary state outside the
   /// limits or one whose velocity must pass v_max.
-  /// `durations`, when given, receives the starts of the feasible duration intervals.
+  /// `durations`, when given, receives the starts of the feasible duration intervals; `scan`
+  /// the scan, for withDuration.
   static Result<JerkProfile> minimumTime(const KinematicState& start, const KinematicState& target,
                                          const ProfileLimits& limits,
-                                         FeasibleDurations* durations = nullptr);
+                                         FeasibleDurations* durations = nullptr,
+                                         JerkScan* scan = nullptr);
   /// The same boundary states over exactly `duration`. Refused (ErrorKind::Limit) when shorter
   /// than the minimum time or inside a blocked interval (with non-zero boundary states a
   /// longer duration is not always possible).
+  /// `scan`: minimumTime's for the same problem (the same result, faster), or null.
   static Result<JerkProfile> withDuration(const KinematicState& start, const KinematicState& target,
-                                          double duration, const ProfileLimits& limits);
+                                          double duration, const ProfileLimits& limits,
+                                          const JerkScan* scan = nullptr);
   /// A rest-to-rest SCurveProfile as phases (same duration, same motion).
   static JerkProfile fromSCurve(const SCurveProfile& s);
 
