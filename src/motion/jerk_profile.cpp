@@ -351,12 +351,17 @@ std::pair<double, double> closestToZero(F&& f, double lo, double hi, double x, d
   // the common case (a breakpoint where the shape changes form, a corner of f), where the
   // minimiser would fall back to golden-section steps all the way. f is taken to be unimodal
   // on the bracket, as the golden section did: the minimum is then on the lower side.
+  // Lower on one side, the next step there tells whether the minimum is within the resolution
+  // (a corner just off the grid point) or further on.
   for (double side : {-1.0, 1.0}) {
     const double u = x + side * tol, gu = sign * f(u);
     if (gu <= 0) return {u, sign * gu};
     if (gu < g) {
-      (side < 0 ? b : a) = x;
-      x = u, g = gu;
+      const double u2 = u + side * tol, gu2 = sign * f(u2);
+      if (gu2 <= 0) return {u2, sign * gu2};
+      if (gu2 >= gu) return {u, sign * gu};  // lowest within [x, u2]
+      (side < 0 ? b : a) = u;
+      x = u2, g = gu2;
       break;
     }
     if (side > 0) return {x, sign * g};  // lowest at the grid point
