@@ -88,7 +88,7 @@ Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest&
   // Every joint's minimum time and the starts of its feasible duration intervals.
   StateMove move;
   std::array<FeasibleDurations, kDof> feasible{};
-  std::array<JerkScan, kDof> scans{};  // for the longer durations below
+  std::array<JerkScan, kDof> scans;  // for the longer durations below
   for (int i = 0; i < kDof; ++i) {
     const auto k = static_cast<size_t>(i);
     auto p = JerkProfile::minimumTime(from[k], to[k], limits[k], &feasible[k], &scans[k]);
@@ -108,17 +108,17 @@ Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest&
       if (t > move.duration) tries[n++] = t;
     }
   std::sort(tries.begin() + 1, tries.begin() + static_cast<std::ptrdiff_t>(n));
-  const std::array<JerkProfile, kDof> fastest = move.joints;
+  // Only the first try (the slowest minimum) keeps joints at their own minimum time: the later
+  // ones are longer than every joint's, so the minimum-time profiles are never needed again.
+  std::array<double, kDof> own{};
+  for (size_t k = 0; k < kDof; ++k) own[k] = move.joints[k].duration();
   int blocker = -1;
   for (size_t c = 0; c < n; ++c) {
     const double T = tries[c];
     blocker = -1;
     for (int i = 0; i < kDof && blocker < 0; ++i) {
       const auto k = static_cast<size_t>(i);
-      if (fastest[k].duration() == T) {
-        move.joints[k] = fastest[k];
-        continue;
-      }
+      if (c == 0 && own[k] == T) continue;     // its minimum-time profile, still in place
       if (atRest(from[k]) && atRest(to[k])) {  // the closed-form double S, stretched
         auto s = SCurveProfile::withDuration(from[k].position, to[k].position, T, limits[k]);
         if (s) {

@@ -58,10 +58,12 @@ struct JerkScan {
   static constexpr int kMaxPoints = 32;
   KinematicState start{}, target{};
   ProfileLimits limits{};
-  std::array<double, kMaxPoints> peak_velocity{};  ///< u/s
-  std::array<double, kMaxPoints> distance{};       ///< u
-  std::array<double, kMaxPoints> time{};           ///< s
-  int count = 0;                                   ///< 0: nothing scanned (rest to rest)
+  // Not zeroed on construction (a planner keeps one per joint on the stack): only the first
+  // `count` are set, and read.
+  std::array<double, kMaxPoints> peak_velocity;  ///< u/s
+  std::array<double, kMaxPoints> distance;       ///< u
+  std::array<double, kMaxPoints> time;           ///< s
+  int count = 0;                                 ///< 0: nothing scanned (rest to rest)
   bool matches(const KinematicState& s, const KinematicState& g, const ProfileLimits& l) const;
 };
 
