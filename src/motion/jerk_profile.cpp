@@ -82,7 +82,12 @@ inline void velocityChange(double v0, double a0, double v1, double a1, double A,
   out.ramps[2] = {(peak - b1) / J, -s * J};
   out.time = out.ramps[0].duration + hold + out.ramps[2].duration;
   double p = 0, v = v0, a = a0;
-  for (const Ramp& r : out.ramps) integrate(p, v, a, r.jerk, r.duration);
+  integrate(p, v, a, out.ramps[0].jerk, out.ramps[0].duration);
+  if (hold > 0) {  // integrate() with jerk 0, without its terms that vanish
+    p += hold * (v + hold * (a / 2));
+    v += hold * a;
+  }
+  integrate(p, v, a, out.ramps[2].jerk, out.ramps[2].duration);
   out.distance = p;
 }
 
@@ -509,13 +514,13 @@ void tailShape(const Problem& P, double sigma, double branch, double x, Tail& ou
   out.ramp = std::max(sigma * (a1 - aq) / J, 0.0);
   const double j = sigma * J, t = out.ramp;
   const double vq = v1 - t * (aq + t * j / 2);  // the velocity where the last ramp starts
-  out.ramp_distance = t * (vq + t * (aq / 2 + t * j / 6));
-  const double vh = vq - aq * out.hold;  // where the hold starts
-  out.hold_distance = out.hold * (vh + out.hold * aq / 2);
+  const double vh = vq - aq * out.hold;         // where the hold starts
   const double R = sigma * J * (vh - v0) + (a0 * a0 + aq * aq) / 2;
   if (R < -1e-15 * (A * A)) return;
   double peak = branch * std::sqrt(std::max(R, 0.0));
   if (peak < floor - 1e-12 * A) return;
+  out.ramp_distance = t * (vq + t * (aq / 2 + t * j / 6));
+  out.hold_distance = out.hold * (vh + out.hold * aq / 2);
   peak = std::max(peak, floor);
   double hold = 0;
   if (peak > A) hold = (R - A * A) / (J * A), peak = A;

@@ -146,6 +146,56 @@ TEST(JerkProfile, NoShorterDurationAndEveryIntervalStartIsFeasible) {
   }
 }
 
+/// The same profile, bit for bit: every phase's duration and jerk.
+void expectIdentical(const Result<JerkProfile>& a, const Result<JerkProfile>& b,
+                     const std::string& what) {
+  ASSERT_EQ(bool(a), bool(b)) << what;
+  if (!a) {
+    EXPECT_EQ(a.error().message, b.error().message) << what;
+    return;
+  }
+  ASSERT_EQ(a->duration(), b->duration()) << what;
+  ASSERT_EQ(a->phaseCount(), b->phaseCount()) << what;
+  for (int k = 0; k < a->phaseCount(); ++k) {
+    ASSERT_EQ(a->phaseDuration(k), b->phaseDuration(k)) << what << " phase " << k;
+    ASSERT_EQ(a->phaseJerk(k), b->phaseJerk(k)) << what << " phase " << k;
+  }
+  ASSERT_EQ(a->peakVelocity(), b->peakVelocity()) << what;
+}
+
+TEST(JerkProfile, WithDurationFromTheMinimumTimesScanIsTheSameProfile) {
+  // minimumTime's scan (JerkScan) spares withDuration the shapes on its grid: the same
+  // profiles, bit for bit, at the minimum time, inside blocked intervals and beyond; a scan of
+  // another problem is ignored.
+  std::mt19937_64 rng(29);
+  const int n = generalCaseCount() / 10;
+  JerkScan other;
+  int stretched = 0;
+  for (int c = 0; c < n; ++c) {
+    const Case k = randomCase(rng, c);
+    JerkScan scan;
+    FeasibleDurations starts;
+    auto p = JerkProfile::minimumTime(k.start, k.target, k.limits, &starts, &scan);
+    if (!p) continue;
+    const bool rest = k.start.velocity == 0 && k.start.acceleration == 0 &&
+                      k.target.velocity == 0 && k.target.acceleration == 0;
+    ASSERT_EQ(scan.count > 0, !rest) << "case " << c;  // rest to rest: the closed form
+    const double T = p->duration();
+    for (double t : {T, T * 1.0001, T * 1.01, T * 1.3, T * 2.5,
+                     starts.start[static_cast<size_t>(starts.count - 1)]}) {
+      const std::string what = "case " + std::to_string(c) + " at " + std::to_string(t);
+      const auto plain = JerkProfile::withDuration(k.start, k.target, t, k.limits);
+      expectIdentical(plain, JerkProfile::withDuration(k.start, k.target, t, k.limits, &scan),
+                      what);
+      expectIdentical(plain, JerkProfile::withDuration(k.start, k.target, t, k.limits, &other),
+                      what + " (another problem's scan)");
+      stretched += plain ? 1 : 0;
+    }
+    if (scan.count > 0) other = scan;
+  }
+  EXPECT_GT(stretched, n);
+}
+
 TEST(JerkProfile, RestToRestEqualsTheDoubleS) {
   std::mt19937_64 rng(19);
   std::uniform_real_distribution<double> u(-3, 3), m(0, 1);
