@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace pickplace {
 namespace {
@@ -81,7 +82,12 @@ inline void velocityChange(double v0, double a0, double v1, double a1, double A,
   out.ramps[2] = {(peak - b1) / J, -s * J};
   out.time = out.ramps[0].duration + hold + out.ramps[2].duration;
   double p = 0, v = v0, a = a0;
-  for (const Ramp& r : out.ramps) integrate(p, v, a, r.jerk, r.duration);
+  integrate(p, v, a, out.ramps[0].jerk, out.ramps[0].duration);
+  if (hold > 0) {  // integrate() with jerk 0, without its terms that vanish
+    p += hold * (v + hold * (a / 2));
+    v += hold * a;
+  }
+  integrate(p, v, a, out.ramps[2].jerk, out.ramps[2].duration);
   out.distance = p;
 }
 
@@ -253,6 +259,15 @@ bool atRest(const KinematicState& s) {
 
 }  // namespace
 
+bool JerkScan::matches(const KinematicState& s, const KinematicState& g,
+                       const ProfileLimits& l) const {
+  auto same = [](const KinematicState& a, const KinematicState& b) {
+    return a.position == b.position && a.velocity == b.velocity && a.acceleration == b.acceleration;
+  };
+  return count > 0 && same(s, start) && same(g, target) && l.max_velocity == limits.max_velocity &&
+         l.max_acceleration == limits.max_acceleration && l.max_jerk == limits.max_jerk;
+}
+
 void JerkProfile::append(double duration, double jerk) {
   if (!(duration > 0)) return;
   const auto k = static_cast<size_t>(count_);
@@ -293,7 +308,7 @@ namespace {
 /// roots of the distance equations. Between grid points the equations are smooth.
 struct Grid {
   static constexpr int kSplit = 3;
-  std::array<double, 32> x{};  // 9 kSplit + 1 here, at most 29 for the tail grid
+  std::array<double, JerkScan::kMaxPoints> x{};  // 9 kSplit + 1 here, at most 29 for the tail
   int count = 0;
 };
 
@@ -326,52 +341,123 @@ void scanGrid(const Problem& P, Grid& g) {
   }
 }
 
-/// Where |f| is smallest on [lo, hi] (golden section, f of one sign there), and that f.
+/// Where |f| is smallest on [lo, hi], f of one sign there, and that f: Brent's minimiser
+/// (parabolic steps, golden-section steps where they fail) from the grid point x inside, whose
+/// |f| is at most that of both ends. Stops at the first f of the other sign, or with the
+/// minimum within a few 1e-9 of the bracket (the resolution 40 golden-section steps reach, in
+/// a third of their evaluations: most dips hold no root and were run to the end).
 template <class F>
-std::pair<double, double> closestToZero(F&& f, double lo, double hi, double sign) {
-  constexpr double r = 0.6180339887498949;
-  double a = lo, b = hi, c = b - r * (b - a), d = a + r * (b - a);
-  double fc = sign * f(c), fd = sign * f(d);
-  for (int it = 0; it < 40 && fc > 0 && fd > 0; ++it) {
-    if (fc < fd) {
-      b = d, d = c, fd = fc, c = b - r * (b - a), fc = sign * f(c);
+std::pair<double, double> closestToZero(F&& f, double lo, double hi, double x, double fx,
+                                        double sign) {
+  constexpr double kGolden = 0.3819660112501051;  // (3 - sqrt 5) / 2
+  const double tol = 1e-9 * (hi - lo);
+  double a = lo, b = hi, g = sign * fx;
+  // First the grid point's neighbours at the resolution: a minimum at the grid point itself is
+  // the common case (a breakpoint where the shape changes form, a corner of f), where the
+  // minimiser would fall back to golden-section steps all the way. f is taken to be unimodal
+  // on the bracket, as the golden section did: the minimum is then on the lower side.
+  // Lower on one side, the next step there tells whether the minimum is within the resolution
+  // (a corner just off the grid point) or further on.
+  for (double side : {-1.0, 1.0}) {
+    const double u = x + side * tol, gu = sign * f(u);
+    if (gu <= 0) return {u, sign * gu};
+    if (gu < g) {
+      const double u2 = u + side * tol, gu2 = sign * f(u2);
+      if (gu2 <= 0) return {u2, sign * gu2};
+      if (gu2 >= gu) return {u, sign * gu};  // lowest within [x, u2]
+      (side < 0 ? b : a) = u;
+      x = u2, g = gu2;
+      break;
+    }
+    if (side > 0) return {x, sign * g};  // lowest at the grid point
+  }
+  double w = x, v = x, gw = g, gv = g, d = 0, e = 0;
+  for (int it = 0; it < 100 && g > 0; ++it) {
+    const double m = 0.5 * (a + b);
+    if (std::abs(x - m) <= 2 * tol - 0.5 * (b - a)) break;
+    bool golden = true;
+    if (std::abs(e) > tol) {  // a parabola through x, w, v
+      const double r = (x - w) * (g - gv);
+      double q = (x - v) * (g - gw);
+      double p = (x - v) * q - (x - w) * r;
+      q = 2 * (q - r);
+      if (q > 0) p = -p;
+      q = std::abs(q);
+      const double last = e;
+      e = d;
+      if (std::abs(p) < std::abs(0.5 * q * last) && p > q * (a - x) && p < q * (b - x)) {
+        d = p / q;
+        const double u = x + d;
+        if (u - a < 2 * tol || b - u < 2 * tol) d = x < m ? tol : -tol;
+        golden = false;
+      }
+    }
+    if (golden) {
+      e = x >= m ? a - x : b - x;
+      d = kGolden * e;
+    }
+    const double u = std::abs(d) >= tol ? x + d : x + (d > 0 ? tol : -tol);
+    const double gu = sign * f(u);
+    if (gu <= g) {
+      (u >= x ? a : b) = x;
+      v = w, gv = gw, w = x, gw = g, x = u, g = gu;
     } else {
-      a = c, c = d, fc = fd, d = a + r * (b - a), fd = sign * f(d);
+      (u < x ? a : b) = u;
+      if (gu <= gw || w == x) {
+        v = w, gv = gw, w = u, gw = gu;
+      } else if (gu <= gv || v == x || v == w) {
+        v = u, gv = gu;
+      }
     }
   }
-  return fc < fd ? std::pair{c, sign * fc} : std::pair{d, sign * fd};
+  return {x, sign * g};
 }
 
-/// Calls found(x) at every root of f on the grid: sign changes between grid points, refined,
-/// and pairs of roots inside a dip towards zero (a sampled local minimum of |f|).
+/// Calls found(x) at every root of f on the grid, in ascending order of the grid: sign changes
+/// between grid points, refined, and pairs of roots inside a dip towards zero (a sampled local
+/// minimum of |f|). f is evaluated on the grid as the scan goes (`grid_f`, when given, holds
+/// it already); when found returns true (a caller that wants only the first root it accepts)
+/// the scan stops there.
 template <class F, class Found>
-void scanRoots(const Grid& g, F&& f, double ftol, Found&& found) {
+void scanRoots(const Grid& g, F&& f, double ftol, Found&& found, const double* grid_f = nullptr) {
   std::array<double, Grid{}.x.size()> fx{};
-  for (int i = 0; i < g.count; ++i) fx[static_cast<size_t>(i)] = f(g.x[static_cast<size_t>(i)]);
+  int evaluated = 0;
+  if (grid_f != nullptr) std::copy(grid_f, grid_f + g.count, fx.begin()), evaluated = g.count;
+  auto value = [&](int i) {
+    for (; evaluated <= i; ++evaluated)
+      fx[static_cast<size_t>(evaluated)] = f(g.x[static_cast<size_t>(evaluated)]);
+    return fx[static_cast<size_t>(i)];
+  };
+  auto report = [&](double x) {
+    if constexpr (std::is_same_v<decltype(found(x)), bool>)
+      return found(x);
+    else
+      return found(x), false;
+  };
   for (int i = 0; i < g.count; ++i) {
     const auto k = static_cast<size_t>(i);
-    const double x = g.x[k], y = fx[k];
+    const double x = g.x[k], y = value(i);
     if (y == 0) {
-      found(x);
+      if (report(x)) return;
       continue;
     }
     if (i > 0 && fx[k - 1] != 0 && (y < 0) != (fx[k - 1] < 0)) {
-      found(findRoot(f, g.x[k - 1], fx[k - 1], x, y, ftol));
+      if (report(findRoot(f, g.x[k - 1], fx[k - 1], x, y, ftol))) return;
       continue;
     }
     if (i == 0 || i + 1 == g.count) continue;
-    const double yl = fx[k - 1], yr = fx[k + 1];
+    const double yl = fx[k - 1], yr = value(i + 1);
     if ((yl < 0) != (y < 0) || (yr < 0) != (y < 0)) continue;
     if (!(std::abs(y) <= std::abs(yl) && std::abs(y) <= std::abs(yr))) continue;
     const double sign = y > 0 ? 1.0 : -1.0;
-    const auto [xm, ym] = closestToZero(f, g.x[k - 1], g.x[k + 1], sign);
+    const auto [xm, ym] = closestToZero(f, g.x[k - 1], g.x[k + 1], x, y, sign);
     if ((ym < 0) == (y < 0) && ym != 0) continue;
     if (ym == 0) {
-      found(xm);
+      if (report(xm)) return;
       continue;
     }
-    found(findRoot(f, g.x[k - 1], yl, xm, ym, ftol));
-    found(findRoot(f, xm, ym, g.x[k + 1], yr, ftol));
+    if (report(findRoot(f, g.x[k - 1], yl, xm, ym, ftol))) return;
+    if (report(findRoot(f, xm, ym, g.x[k + 1], yr, ftol))) return;
   }
 }
 
@@ -419,21 +505,22 @@ void tailShape(const Problem& P, double sigma, double branch, double x, Tail& ou
   const double A = P.A, J = P.J, a1 = P.target.acceleration, v1 = P.target.velocity;
   const double v0 = P.start.velocity, a0 = P.start.acceleration;
   const double aq = std::clamp(x, -A, A);
+  // The head in sigma's direction: b = sigma a.
+  const double b0 = sigma * a0, bq = sigma * aq;
+  const double floor = std::max(b0, bq);
+  out.valid = false;
+  if (branch < 0 && floor - 1e-12 * A > 0) return;  // a peak -sqrt(R) <= 0 cannot reach it
   out.hold = std::abs(x - aq) / J;
   out.ramp = std::max(sigma * (a1 - aq) / J, 0.0);
   const double j = sigma * J, t = out.ramp;
   const double vq = v1 - t * (aq + t * j / 2);  // the velocity where the last ramp starts
-  out.ramp_distance = t * (vq + t * (aq / 2 + t * j / 6));
-  const double vh = vq - aq * out.hold;  // where the hold starts
-  out.hold_distance = out.hold * (vh + out.hold * aq / 2);
-  // The head in sigma's direction: b = sigma a.
-  const double b0 = sigma * a0, bq = sigma * aq;
+  const double vh = vq - aq * out.hold;         // where the hold starts
   const double R = sigma * J * (vh - v0) + (a0 * a0 + aq * aq) / 2;
-  const double floor = std::max(b0, bq);
-  out.valid = false;
   if (R < -1e-15 * (A * A)) return;
   double peak = branch * std::sqrt(std::max(R, 0.0));
   if (peak < floor - 1e-12 * A) return;
+  out.ramp_distance = t * (vq + t * (aq / 2 + t * j / 6));
+  out.hold_distance = out.hold * (vh + out.hold * aq / 2);
   peak = std::max(peak, floor);
   double hold = 0;
   if (peak > A) hold = (R - A * A) / (J * A), peak = A;
@@ -521,8 +608,10 @@ void scanSignChanges(const Grid& g, F&& f, double ftol, Found&& found) {
 /// The profiles that start an interval of feasible durations, ascending by time: every root
 /// of distance(vp) = dp without a cruise, and the cruises at +-V when they go the right way;
 /// then any tail-family profile faster than all of them (an isolated duration, first).
-int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidates>& out) {
-  const double dp = P.target.position - P.start.position, V = P.V;
+/// `scan`, when given, receives the grid and its shapes.
+int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidates>& out,
+               JerkScan* scan = nullptr) {
+  const double dp = P.target.position - P.start.position;
   const double ftol = P.rootTolerance();
   Shape shape;
   int n = 0;
@@ -530,33 +619,48 @@ int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidat
     if (n < JerkProfile::kMaxCandidates)
       out[static_cast<size_t>(n++)] = {0, vp, cruise, time, kink, peak};
   };
-  for (double vp : {V, -V}) {
-    P.shape(vp, shape);
-    const double cruise = (dp - shape.distance()) / vp;
-    if (cruise >= 0) add(vp, cruise, shape.time() + cruise);
-  }
+  // The shapes on the grid, which runs from -V to V: its ends are the cruises' shapes.
   Grid grid;
   scanGrid(P, grid);
+  std::array<double, JerkScan::kMaxPoints> distance{}, time{}, fx{};
+  for (int i = 0; i < grid.count; ++i) {
+    const auto k = static_cast<size_t>(i);
+    P.shape(grid.x[k], shape);
+    distance[k] = shape.distance(), time[k] = shape.time(), fx[k] = distance[k] - dp;
+  }
+  for (int end : {grid.count - 1, 0}) {  // +V, then -V
+    const auto k = static_cast<size_t>(end);
+    const double vp = grid.x[k], cruise = (dp - distance[k]) / vp;
+    if (cruise >= 0) add(vp, cruise, time[k] + cruise);
+  }
+  if (scan != nullptr) {
+    scan->start = P.start, scan->target = P.target, scan->limits = {P.V, P.A, P.J};
+    scan->peak_velocity = grid.x, scan->distance = distance, scan->time = time;
+    scan->count = grid.count;
+  }
   auto f = [&](double vp) {
     P.shape(vp, shape);
     return shape.distance() - dp;
   };
-  scanRoots(grid, f, ftol, [&](double vp) {
-    P.shape(vp, shape);
-    if (std::abs(shape.distance() - dp) <= ftol) {
-      add(vp, 0, shape.time());
-      return;
-    }
-    // The bracket closed on a kink, the root within an ulp of vp on its square-root side.
-    const int kink = kinkAt(P, vp);
-    const double q = kink != 0 ? polishAtKink(P, vp, kink, dp, ftol) : -1;
-    if (q >= 0) {
-      kinkShape(P, vp, kink, q, shape);
-      add(vp, 0, shape.time(), kink, q);
-    } else if (std::abs(shape.distance() - dp) <= kRootCheck * (1 + std::abs(dp))) {
-      add(vp, 0, shape.time());  // as before: the best the bracket has
-    }
-  });
+  scanRoots(
+      grid, f, ftol,
+      [&](double vp) {
+        P.shape(vp, shape);
+        if (std::abs(shape.distance() - dp) <= ftol) {
+          add(vp, 0, shape.time());
+          return;
+        }
+        // The bracket closed on a kink, the root within an ulp of vp on its square-root side.
+        const int kink = kinkAt(P, vp);
+        const double q = kink != 0 ? polishAtKink(P, vp, kink, dp, ftol) : -1;
+        if (q >= 0) {
+          kinkShape(P, vp, kink, q, shape);
+          add(vp, 0, shape.time(), kink, q);
+        } else if (std::abs(shape.distance() - dp) <= kRootCheck * (1 + std::abs(dp))) {
+          add(vp, 0, shape.time());  // as before: the best the bracket has
+        }
+      },
+      fx.data());
   std::sort(out.begin(), out.begin() + n,
             [](const Candidate& a, const Candidate& b) { return a.time < b.time; });
   if (P.start.acceleration == 0 && P.target.acceleration == 0) return n;
@@ -579,6 +683,8 @@ int candidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidat
   for (double sigma : {1.0, -1.0}) {
     tailGrid(P, sigma, grid);
     for (double branch : {1.0, -1.0}) {
+      // The other side's peak is <= 0: never at or above a start acceleration on sigma's side.
+      if (branch < 0 && sigma * P.start.acceleration - 1e-12 * P.A > 0) continue;
       auto g = [&](double x) {
         tailShape(P, sigma, branch, x, tail);
         return tail.valid ? tail.distance() - dp : std::numeric_limits<double>::quiet_NaN();
@@ -640,7 +746,8 @@ JerkProfile JerkProfile::build(const KinematicState& start, const KinematicState
 Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
                                              const KinematicState& target,
                                              const ProfileLimits& limits,
-                                             FeasibleDurations* durations) {
+                                             FeasibleDurations* durations, JerkScan* scan) {
+  if (scan) scan->count = 0;
   PICKPLACE_TRY(const auto problem, validate(start, target, limits));
   if (atRest(start) && atRest(target)) {  // the closed-form double S
     PICKPLACE_TRY(const auto s,
@@ -649,7 +756,7 @@ Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
     return fromSCurve(s);
   }
   std::array<Candidate, kMaxCandidates> c{};
-  const int n = candidates(problem, c);
+  const int n = candidates(problem, c, scan);
   if (n == 0)  // cannot happen: distance(vp) - dp changes sign on [-V, V] or a cruise works
     return fail(ErrorKind::Limit, "jerk profile: no profile found between these states");
   if (durations) {
@@ -663,7 +770,7 @@ Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
 
 Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
                                               const KinematicState& target, double duration,
-                                              const ProfileLimits& limits) {
+                                              const ProfileLimits& limits, const JerkScan* scan) {
   if (!(std::isfinite(duration) && duration >= 0))
     return fail(fmt::format("jerk profile: duration must be >= 0 s, got {} s", duration));
   PICKPLACE_TRY(const auto problem, validate(start, target, limits));
@@ -677,12 +784,24 @@ Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
     return shape.distance() - dp + vp * std::max(0.0, T - shape.time());
   };
   Grid grid;
-  scanGrid(problem, grid);
+  std::array<double, JerkScan::kMaxPoints> gx{};
+  const bool scanned = scan != nullptr && scan->matches(start, target, limits);
+  if (scanned) {  // G on the grid from minimumTime's shapes
+    grid.x = scan->peak_velocity, grid.count = scan->count;
+    for (size_t k = 0; k < static_cast<size_t>(grid.count); ++k)
+      gx[k] = scan->distance[k] - dp + grid.x[k] * std::max(0.0, T - scan->time[k]);
+  } else {
+    scanGrid(problem, grid);
+  }
   double best = std::numeric_limits<double>::quiet_NaN();
-  scanRoots(grid, g, ftol, [&](double vp) {
-    problem.shape(vp, shape);
-    if (std::isnan(best) && shape.time() <= T * (1 + 1e-12)) best = vp;
-  });
+  scanRoots(
+      grid, g, ftol,
+      [&](double vp) {  // the first root that fits in T
+        problem.shape(vp, shape);
+        if (shape.time() <= T * (1 + 1e-12)) best = vp;
+        return !std::isnan(best);
+      },
+      scanned ? gx.data() : nullptr);
   if (!std::isnan(best)) {
     problem.shape(best, shape);
     return build(start, target, limits, best, std::max(0.0, T - shape.time()), T);
