@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "pickplace/formats/plan_json.hpp"
@@ -15,30 +16,18 @@
 namespace pickplace {
 namespace {
 
-using test::parse;
 using test::planOk;
 
-constexpr const char* kCycle = R"(robot: seed6r
-units: {length: mm, angle: deg}
-home: [0, 0, 0, 0, 0, 0]
-objects:
-  - name: cube
-    size: [20, 20, 20]
-    at: {xyz: [170, 0, 0], rpy: [180, 0, 0]}
-tasks:
-  - pick: cube
-    place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}
-    approach: 50
-motion:
-  joint:   {profile: lspb, speed: 0.5}
-  linear:  {profile: lspb, speed: LIN_SPEED, acceleration: LIN_ACCELERATION}
-)";
-
-std::string cycle(const std::string& speed, const std::string& acceleration) {
-  std::string text = kCycle;
-  text.replace(text.find("LIN_SPEED"), 9, speed);
-  text.replace(text.find("LIN_ACCELERATION"), 16, acceleration);
-  return text;
+/// The default program (the report's cycle: lspb PTPs at speed 0.5, 50 mm lines at 100 mm/s and
+/// 1 m/s^2) with its lines at `speed` [m/s] and `acceleration` [m/s^2].
+TaskFile cycle(double speed, double acceleration) {
+  auto task = defaultTask();
+  if (!task) throw std::runtime_error(task.error().message);
+  for (PickPlaceTask& t : task->tasks) {
+    t.linear.speed = speed;
+    t.linear.acceleration = acceleration;
+  }
+  return std::move(task).value();
 }
 
 double spanTime(const Stage& stage, const std::string& limit) {
@@ -87,7 +76,7 @@ void expectSpansHold(const Plan& plan) {
 }
 
 TEST(StageLimits, TheReportCycleIsBoundByItsProfiles) {
-  const Plan plan = planOk(parse(cycle("100", "1000")));
+  const Plan plan = planOk(cycle(0.1, 1.0));
   expectSpansHold(plan);
   const RobotModel& model = plan.task.robot;
   for (const Stage& stage : plan.stages) {
@@ -131,7 +120,7 @@ TEST(StageLimits, TheReportCycleIsBoundByItsProfiles) {
 TEST(StageLimits, AFastLineIsBoundByTheJoints) {
   // 2 m/s and 20 m/s^2 on 50 mm: the joints set the line's time (re-timed by TOPP-RA), their
   // accelerations binding nearly all the way.
-  const Plan plan = planOk(parse(cycle("2000", "20000")));
+  const Plan plan = planOk(cycle(2.0, 20.0));
   expectSpansHold(plan);
   for (const Stage& stage : plan.stages) {
     if (stage.kind != StageKind::Lin) continue;
