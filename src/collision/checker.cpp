@@ -14,26 +14,31 @@ constexpr int kMaxDepth = 40;
 
 }  // namespace
 
-double motionMargin(const ArmCheckResult& result, const ArmCheckOptions& options, double cutoff) {
+double motionMargin(const ArmCheckResult& result, const ArmCheckOptions& options,
+                    const ArmQuery& checked_with) {
   // Against the cell: a pair at signed distance s touches deeper than its tolerance only after
   // a point moved s + tolerance (the smaller tolerance: the pair may be the table's).
   const double smallest_tolerance = std::min(options.table_tolerance, options.object_tolerance);
-  double margin = std::min(cutoff, result.signed_clearance + smallest_tolerance);
+  double margin =
+      std::min(checked_with.distance_cutoff, result.signed_clearance + smallest_tolerance);
   // The arm against itself: both sides move, each by at most the bound.
-  margin = std::min(margin, (result.self_signed_clearance + options.object_tolerance) / 2);
-  return margin;
+  const double self = std::min(checked_with.self_distance_cutoff, result.self_signed_clearance);
+  return std::min(margin, (self + options.object_tolerance) / 2);
 }
 
 SegmentCheck checkSegment(const ArmCollisionChecker& arm, const RobotModel& robot,
                           const ArmQuery& query, const Pose& X_TO, const JointVector& q0,
-                          const JointVector& q1, const ArmCheckResult* at_q0) {
+                          const JointVector& q1, const ArmCheckResult* at_q0, SegmentEnd end) {
   SegmentCheck answer;
   const double held_reach = arm.heldReach(query.held, X_TO);
   LinkFrames frames;
+  ArmQuery at = query;
   auto checkAt = [&](const JointVector& q, double cutoff, ArmCheckResult& result) {
     computeLinkFrames(robot, q, frames);
-    ArmQuery at = query;
+    at = query;
     at.distance_cutoff = cutoff;
+    // The arm against itself only as far as the piece's motion needs.
+    at.self_distance_cutoff = std::min(query.self_distance_cutoff, cutoff);
     at.distances_as_bounds = true;  // margins only
     Pose X_WG = Pose::Identity();
     if (query.held >= 0) {
@@ -57,7 +62,7 @@ SegmentCheck checkSegment(const ArmCollisionChecker& arm, const RobotModel& robo
   const double bound = arm.displacementBound(q0, q1, held_reach);
   double margin0 = 0;
   if (at_q0 != nullptr) {
-    margin0 = motionMargin(*at_q0, arm.options(), bound);
+    margin0 = motionMargin(*at_q0, arm.options(), query);
     if (!at_q0->hits.empty()) {
       answer.free = false;
       answer.q = q0;
@@ -72,7 +77,7 @@ SegmentCheck checkSegment(const ArmCollisionChecker& arm, const RobotModel& robo
       answer.at = std::move(result);
       return answer;
     }
-    margin0 = motionMargin(result, arm.options(), bound);
+    margin0 = motionMargin(result, arm.options(), at);
   }
   stack[top++] = {q0, q1, 0, 1, margin0, 0};
   while (top > 0) {
@@ -90,12 +95,13 @@ SegmentCheck checkSegment(const ArmCollisionChecker& arm, const RobotModel& robo
       answer.at = std::move(result);
       return answer;
     }
-    const double margin_mid = motionMargin(result, arm.options(), d);
+    const double margin_mid = motionMargin(result, arm.options(), at);
     if (piece.depth >= kMaxDepth) continue;
     // The later half first on the stack, so the earlier half is looked at first.
     stack[top++] = {mid, piece.b, s_mid, piece.s1, margin_mid, piece.depth + 1};
     stack[top++] = {piece.a, mid, piece.s0, s_mid, piece.margin_a, piece.depth + 1};
   }
+  if (end == SegmentEnd::LeftToCaller) return answer;
   // The far end itself.
   checkAt(q1, 0, result);
   if (!result.hits.empty()) {

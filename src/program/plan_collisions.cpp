@@ -117,10 +117,12 @@ void CollisionPass::run(const Plan& plan, SampleRange range) {
     }
     if (!has_next || !s.result.hits.empty()) continue;
     // The line to the next sample: free when the margin here exceeds how far the arm can move.
-    if (motionMargin(s.result, s.arm.options(), bound) > bound) continue;
+    if (motionMargin(s.result, s.arm.options(), query) > bound) continue;
     query.X_WG_held = nullptr;
-    const SegmentCheck line = checkSegment(s.arm, plan.task.robot, query, X_TO, sample.q,
-                                           plan.samples[k + 1].q, &s.result);
+    // The next sample is checked in its own turn.
+    const SegmentCheck line =
+        checkSegment(s.arm, plan.task.robot, query, X_TO, sample.q, plan.samples[k + 1].q,
+                     &s.result, SegmentEnd::LeftToCaller);
     if (line.free) continue;
     const double t = sample.t + line.s * (plan.samples[k + 1].t - sample.t);
     for (const ArmHit& hit : line.at.hits) s.record(hit, stage, t);

@@ -45,16 +45,23 @@ struct SegmentCheck {
 
 /// The margin a check leaves before anything can touch, m: the least over the measured pairs
 /// of (signed distance + the pair's tolerance), halved for the arm against itself (both sides
-/// move); at most `cutoff` (pairs beyond a check's cutoff are farther than it).
-double motionMargin(const ArmCheckResult& result, const ArmCheckOptions& options, double cutoff);
+/// move). Pairs the check did not measure lie beyond its cutoffs (the query's distance_cutoff
+/// against the cell, self_distance_cutoff against the arm itself), so the margin is at most
+/// the cell's cutoff and half the arm's own.
+double motionMargin(const ArmCheckResult& result, const ArmCheckOptions& options,
+                    const ArmQuery& checked_with);
+
+/// Whether checkSegment checks the line's far end itself (its caller may check it anyway).
+enum class SegmentEnd { Checked, LeftToCaller };
 
 /// The straight joint line q0 -> q1 checked with the continuous bound, the query (held object,
 /// gripped object, gripper) the same all along; a held object (query.held) sits at
-/// X_WT(q) * X_TO. `at_q0`: the check at q0 with a cutoff of at least
+/// X_WT(q) * X_TO. `at_q0`: the check at q0 with `query`, whose cell cutoff is at least
 /// 2 * displacementBound(q0, q1), or null to compute it.
 SegmentCheck checkSegment(const ArmCollisionChecker& arm, const RobotModel& robot,
                           const ArmQuery& query, const Pose& X_TO, const JointVector& q0,
-                          const JointVector& q1, const ArmCheckResult* at_q0 = nullptr);
+                          const JointVector& q1, const ArmCheckResult* at_q0 = nullptr,
+                          SegmentEnd end = SegmentEnd::Checked);
 
 class CollisionChecker {
  public:
