@@ -547,6 +547,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   out.self_body = {CellBody::Kind::Link, -2};
   out.signed_clearance = std::numeric_limits<double>::infinity();
   out.self_signed_clearance = std::numeric_limits<double>::infinity();
+  out.contact_margin = std::numeric_limits<double>::infinity();
   ArmCollisionModel::Points p;
   m.model.points(frames, p);
   const double cutoff = std::max(query.distance_cutoff, 0.0);
@@ -556,7 +557,9 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   // out (their bound is 0).
   auto cellCutoff = [&] {
     if (!query.distances_as_bounds) return cutoff;
-    return std::clamp(std::max(out.clearance, out.signed_clearance), 0.0, cutoff);
+    // A pair beyond all three changes none of them (its tolerance only adds to its margin).
+    return std::clamp(std::max({out.clearance, out.signed_clearance, out.contact_margin}), 0.0,
+                      cutoff);
   };
   auto selfCutoff = [&] {
     if (!query.distances_as_bounds) return self_cutoff;
@@ -590,6 +593,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       return;
     }
     out.signed_clearance = std::min(out.signed_clearance, signed_distance);
+    out.contact_margin = std::min(out.contact_margin, signed_distance + m.tolerance(body));
     // The held object sits on its support when gripped and let go: no approach to report.
     const bool on_support =
         part.kind == ArmPart::Kind::Held && body.kind != CellBody::Kind::Obstacle;
@@ -631,6 +635,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     if (other_shape != nullptr) {
       const convex::Answer answer = !query.distances_as_bounds ? convex::Answer::Exact
                                     : query.first_hit          ? convex::Answer::Contact
+                                    : query.margin_only        ? convex::Answer::Margin
                                                                : convex::Answer::Bounds;
       const std::optional<convex::PairMeasure> closed =
           convex::measure(part.shape, *other_shape, answer, tolerance, within);

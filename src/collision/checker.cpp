@@ -17,10 +17,8 @@ constexpr int kMaxDepth = 40;
 double motionMargin(const ArmCheckResult& result, const ArmCheckOptions& options,
                     const ArmQuery& checked_with) {
   // Against the cell: a pair at signed distance s touches deeper than its tolerance only after
-  // a point moved s + tolerance (the smaller tolerance: the pair may be the table's).
-  const double smallest_tolerance = std::min(options.table_tolerance, options.object_tolerance);
-  double margin =
-      std::min(checked_with.distance_cutoff, result.signed_clearance + smallest_tolerance);
+  // a point moved s + tolerance.
+  const double margin = std::min(checked_with.distance_cutoff, result.contact_margin);
   // The arm against itself: both sides move, each by at most the bound.
   const double self = std::min(checked_with.self_distance_cutoff, result.self_signed_clearance);
   return std::min(margin, (self + options.object_tolerance) / 2);
@@ -40,6 +38,7 @@ SegmentCheck checkSegment(const ArmCollisionChecker& arm, const RobotModel& robo
     // The arm against itself only as far as the piece's motion needs.
     at.self_distance_cutoff = std::min(query.self_distance_cutoff, cutoff);
     at.distances_as_bounds = true;  // margins only
+    at.margin_only = true;
     Pose X_WG = Pose::Identity();
     if (query.held >= 0) {
       X_WG = frames.tcp() * X_TO;

@@ -228,6 +228,32 @@ double boxBoxSeparation(const Pose& X_WA, const Vector3& half_a, const Pose& X_W
   return largest;
 }
 
+double cylinderBoxSeparation(const Vector3& a, const Vector3& b, double radius, const Pose& X_WB,
+                             const Vector3& half) {
+  const Vector3 axis = b - a;
+  const double length = axis.norm();
+  const Vector3 u = length > 0 ? Vector3(axis / length) : Vector3::UnitZ();
+  const Rotation& R = X_WB.linear();
+  const Vector3 between = X_WB.translation() - (a + b) / 2;
+  double largest = -std::numeric_limits<double>::infinity();
+  auto along = [&](const Vector3& n) {  // n: a unit vector in the world
+    const double un = std::abs(u.dot(n));
+    const double cylinder = length / 2 * un + radius * std::sqrt(std::max(0.0, 1 - un * un));
+    const double box = half.dot((R.transpose() * n).cwiseAbs());
+    largest = std::max(largest, std::abs(between.dot(n)) - cylinder - box);
+  };
+  along(u);
+  for (int i = 0; i < 3; ++i) {
+    along(R.col(i));
+    const Vector3 c = u.cross(R.col(i));
+    const double norm = c.norm();
+    if (norm > 1e-9) along(c / norm);
+  }
+  const double apart = between.norm();
+  if (apart > 1e-12) along(between / apart);
+  return largest;
+}
+
 namespace {
 
 /// The capsule inside a cylinder: its axis shortened by the capsule's radius at both ends, the
@@ -283,6 +309,8 @@ std::optional<PairMeasure> sweptAgainstCylinder(const Primitive& swept, const Pr
 std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answer answer,
                                    double tolerance, double beyond) {
   using Kind = Primitive::Kind;
+  const bool margin = answer == Answer::Margin;
+  if (margin) answer = Answer::Bounds;
   if (p.kind == Kind::Cylinder || q.kind == Kind::Cylinder) {
     const bool p_cylinder = p.kind == Kind::Cylinder;
     const Primitive& cylinder = p_cylinder ? p : q;
@@ -315,6 +343,14 @@ std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answe
     if (!outer) outer = measure(outer_capsule, other, Answer::Exact, tolerance, beyond);
     if (answer == Answer::Bounds) {
       if (outer && outer->distance > beyond) return outer;
+      if (margin && other.kind == Kind::Box && outer) {
+        // For a margin a lower bound serves, unless it is deeper than the tolerance (a hit
+        // must be exact): the capsule's signed distance or the gap of the supports.
+        const double lower = std::max(outer->distance - outer->depth,
+                                      cylinderBoxSeparation(cylinder.a, cylinder.b, cylinder.radius,
+                                                            *other.X_WC, other.half));
+        if (-lower <= tolerance) return fromSigned(lower);
+      }
       return std::nullopt;
     }
     if (outer && outer->depth <= tolerance) return outer;

@@ -82,6 +82,14 @@ double boxBoxDistance(const Pose& X_WA, const Vector3& half_a, const Pose& X_WB,
 std::optional<double> cylinderBoxDistance(const Vector3& a, const Vector3& b, double radius,
                                           const Pose& X_WB, const Vector3& half, double lower);
 
+/// A lower bound on the signed distance of the solid cylinder of `radius` about the axis a-b
+/// and the box [-half, half] at X_WB, m (negative: minus an upper bound on the penetration
+/// depth): the largest gap between their supports over a few directions (the box's face
+/// normals, the cylinder's axis, the axis crossed with the box's edges, the line between their
+/// centres). The signed distance is the largest such gap over every direction.
+double cylinderBoxSeparation(const Vector3& a, const Vector3& b, double radius, const Pose& X_WB,
+                             const Vector3& half);
+
 /// What a measure must give.
 enum class Answer : std::uint8_t {
   /// The distance and the depth, exactly.
@@ -93,6 +101,10 @@ enum class Answer : std::uint8_t {
   /// Whether they touch deeper than the tolerance, and nothing else for sure: a bound that
   /// decides it (a depth beyond the tolerance may be less than the exact one, a distance less).
   Contact,
+  /// As Bounds, and a pair in contact or nearly, that FCL would measure, may be given a lower
+  /// bound on its signed distance (a distance no larger, a depth no smaller) where that bound
+  /// is not deeper than the tolerance: only the hits are exact. For the margins of line checks.
+  Margin,
 };
 
 /// The pair measured in closed form, or nullopt where FCL must answer: a capsule or sphere whose

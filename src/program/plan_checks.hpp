@@ -89,10 +89,17 @@ std::optional<SampleFailure> checkTable(const Plan& plan, SampleRange range, dou
 /// gripped (plan_collisions.cpp). Passes go through the plan in order.
 class CollisionPass {
  public:
-  explicit CollisionPass(const Plan& plan);
+  /// Every sample checked, or only where the margins of the last check do not cover them (the
+  /// same hits and closest approach; EverySample is the reference in tests).
+  enum class Sampling { ByMargin, EverySample };
+  explicit CollisionPass(const Plan& plan, Sampling sampling = Sampling::ByMargin);
   ~CollisionPass();
-  /// Checks the samples `range` and the lines from each to the next.
+  /// Checks the samples `range` and the lines from each to the next: a sample the margin of an
+  /// earlier check covers (nothing can touch there) is not checked again.
   void run(const Plan& plan, SampleRange range);
+  /// After the last range: checks the covered samples that could hold a closer approach than
+  /// the one found, so clearance() is the least over every sample.
+  void finish(const Plan& plan);
   /// The collisions found so far, in the order first found; the first sample in contact.
   const std::vector<PlanCollision>& collisions() const;
   std::optional<size_t> firstSample() const;

@@ -15,10 +15,11 @@
 namespace pickplace {
 
 struct CollisionPass::State {
-  explicit State(const Plan& plan)
+  State(const Plan& plan, bool each_sample)
       : arm(plan.task.robot, cellOf(plan.task), plan.task.tool_geometry,
             {.table_tolerance = plan.task.checks.table_clearance,
-             .object_tolerance = plan.task.checks.support_distance}) {
+             .object_tolerance = plan.task.checks.support_distance}),
+        every_sample(each_sample) {
     for (const ObjectSpec& object : plan.task.objects) X_WG.push_back(object.X_WG);
   }
 
@@ -38,7 +39,86 @@ struct CollisionPass::State {
     }
   }
 
+  /// The gripper actions done by t: a release leaves the object where the tool let it go.
+  void doActionsUntil(const Plan& plan, double t) {
+    const auto& actions = plan.gripper_timeline.actions;
+    const int now = plan.gripper_timeline.lastDoneAt(t, done);
+    for (int a = done + 1; a <= now; ++a) {
+      const GripperAction& action = actions[static_cast<size_t>(a)];
+      if (action.releases()) {
+        X_WG[static_cast<size_t>(action.object)] = action.X_WG;
+        arm.setObjectPose(action.object, action.X_WG);
+      }
+    }
+    done = now;
+  }
+
+  /// Back to the objects' poses at the start, for a second pass through the plan.
+  void undoActions(const Plan& plan) {
+    for (size_t i = 0; i < plan.task.objects.size(); ++i) {
+      X_WG[i] = plan.task.objects[i].X_WG;
+      arm.setObjectPose(static_cast<int>(i), X_WG[i]);
+    }
+    done = -1;
+  }
+
+  /// What is held, gripped and where the fingers are at sample k (after doActionsUntil).
+  struct Held {
+    int held = -1;
+    Pose X_TO = Pose::Identity();
+    int gripped = -1;
+    double gripper_closed = 1;
+    bool operator==(const Held& o) const {
+      return held == o.held && gripped == o.gripped && gripper_closed == o.gripper_closed;
+    }
+  };
+  Held heldAt(const Plan& plan, size_t k) const {
+    const auto& actions = plan.gripper_timeline.actions;
+    Held h;
+    if (done >= 0) {
+      h.held = actions[static_cast<size_t>(done)].held;
+      h.X_TO = actions[static_cast<size_t>(done)].X_TO;
+    }
+    const CheckSettings& checks = plan.task.checks;
+    h.gripped = h.held >= 0 ? -1
+                            : linedUpObject(X_WG, plan.samples[k].X_WT, checks.attach_distance,
+                                            checks.attach_angle);
+    h.gripper_closed = plan.gripper.empty() ? 1.0 : plan.gripper[k];
+    return h;
+  }
+
+  /// Checks sample k with the cell cutoff and the arm-against-itself cutoff given; the report's
+  /// closest approach and the hits recorded.
+  void checkSample(const Plan& plan, size_t k, const Held& h, double cutoff, double self_cutoff) {
+    computeLinkFrames(plan.task.robot, plan.samples[k].q, frames);
+    const Pose X_WG_held = frames.tcp() * h.X_TO;
+    query = ArmQuery{};
+    query.held = h.held;
+    query.gripped = h.gripped;
+    query.gripper_closed = h.gripper_closed;
+    query.X_WG_held = h.held >= 0 ? &X_WG_held : nullptr;
+    query.distance_cutoff = cutoff;
+    query.self_distance_cutoff = self_cutoff;
+    arm.check(frames, query, result);
+    query.X_WG_held = nullptr;
+    const int stage = plan.stage_of_sample[k];
+    const double t = plan.samples[k].t;
+    for (const ArmHit& hit : result.hits) record(hit, stage, t);
+    if (!result.hits.empty() && !first_sample) first_sample = k;
+    // The closest approach to the cell (the arm against itself is measured for contact only);
+    // the earliest of equal ones, as the samples come in time order.
+    if (result.clearance < clearance.distance_m ||
+        (result.clearance == clearance.distance_m && t < clearance.t_s)) {
+      clearance.distance_m = result.clearance;
+      clearance.part = arm.partLabel(result.clearance_part);
+      clearance.obstacle = arm.bodyName(result.clearance_body);
+      clearance.t_s = t;
+      clearance.stage = stage;
+    }
+  }
+
   ArmCollisionChecker arm;
+  bool every_sample;
   std::vector<Pose> X_WG;  ///< where the objects are now
   int done = -1;           ///< the last gripper action done
   std::vector<PlanCollision> collisions;
@@ -46,10 +126,23 @@ struct CollisionPass::State {
   std::optional<size_t> first_sample;
   PlanClearance clearance;
   LinkFrames frames;
+  ArmQuery query;
   ArmCheckResult result;
+  size_t next = 0;  ///< the next sample to check: those before it are checked or covered
+  /// How many samples past a check its cutoff is chosen to cover (grows while the margins do).
+  size_t horizon = 8;
+  /// Samples [begin, end) a check's margin covered: nothing there touches, and the closest
+  /// approach there is at least `lower` [m]. Kept where that may be below the final one.
+  struct Covered {
+    size_t begin, end;
+    double lower;
+  };
+  std::vector<Covered> covered;
+  std::vector<double> reach;  ///< scratch: the bound from a checked sample to each after it
 };
 
-CollisionPass::CollisionPass(const Plan& plan) : state_(std::make_unique<State>(plan)) {}
+CollisionPass::CollisionPass(const Plan& plan, Sampling sampling)
+    : state_(std::make_unique<State>(plan, sampling == Sampling::EverySample)) {}
 CollisionPass::~CollisionPass() = default;
 
 const std::vector<PlanCollision>& CollisionPass::collisions() const {
@@ -70,64 +163,71 @@ std::string CollisionPass::sentence(const Plan& plan, size_t i) const {
 
 void CollisionPass::run(const Plan& plan, SampleRange range) {
   State& s = *state_;
-  const auto& actions = plan.gripper_timeline.actions;
-  const CheckSettings& checks = plan.task.checks;
-  for (size_t k = range.begin; k < range.end; ++k) {
-    const TrajectorySample& sample = plan.samples[k];
-    // The gripper actions done by now: a release leaves the object where the tool let it go.
-    const int done = plan.gripper_timeline.lastDoneAt(sample.t, s.done);
-    for (int a = s.done + 1; a <= done; ++a) {
-      const GripperAction& action = actions[static_cast<size_t>(a)];
-      if (action.releases()) {
-        s.X_WG[static_cast<size_t>(action.object)] = action.X_WG;
-        s.arm.setObjectPose(action.object, action.X_WG);
-      }
+  const size_t n = plan.samples.size();
+  constexpr size_t kMaxHorizon = 256;
+  for (size_t k = std::max(range.begin, s.next); k < range.end; k = s.next) {
+    s.next = k + 1;
+    s.doActionsUntil(plan, plan.samples[k].t);
+    const State::Held h = s.heldAt(plan, k);
+    const double held_reach = s.arm.heldReach(h.held, h.X_TO);
+    // How far the arm may move from here to each later sample of this range with the same
+    // gripper state (the sum of the per-step bounds: the path need not be straight), as far as
+    // the horizon; the cutoffs are chosen to cover that far.
+    s.reach.clear();
+    double ahead = 0;
+    for (size_t j = k + 1; j < n && j <= k + s.horizon; ++j) {
+      ahead += s.arm.displacementBound(plan.samples[j - 1].q, plan.samples[j].q, held_reach);
+      s.reach.push_back(ahead);
+      if (j + 1 >= range.end || s.every_sample) break;
+      if (plan.gripper_timeline.lastDoneAt(plan.samples[j].t, s.done) != s.done) break;
+      if (!(s.heldAt(plan, j) == h)) break;
     }
-    s.done = done;
-    const int held = done >= 0 ? actions[static_cast<size_t>(done)].held : -1;
-    const Pose X_TO = done >= 0 ? actions[static_cast<size_t>(done)].X_TO : Pose::Identity();
-    computeLinkFrames(plan.task.robot, sample.q, s.frames);
-    const Pose& X_WT = s.frames.tcp();
-    const Pose X_WG_held = X_WT * X_TO;
-    ArmQuery query;
-    query.held = held;
-    query.gripped =
-        held >= 0 ? -1 : linedUpObject(s.X_WG, X_WT, checks.attach_distance, checks.attach_angle);
-    query.gripper_closed = plan.gripper.empty() ? 1.0 : plan.gripper[k];
-    query.X_WG_held = held >= 0 ? &X_WG_held : nullptr;
-    const bool has_next = k + 1 < plan.samples.size();
-    const double bound = has_next ? s.arm.displacementBound(sample.q, plan.samples[k + 1].q,
-                                                            s.arm.heldReach(held, X_TO))
-                                  : 0.0;
-    // The cell as far as the closest approach so far (the report's clearance) or the motion to
-    // the next sample needs; the arm against itself only as far as the motion needs.
-    query.distance_cutoff = std::max(s.clearance.distance_m, 2 * bound);
-    query.self_distance_cutoff = 2 * bound;
-    s.arm.check(s.frames, query, s.result);
-    const int stage = plan.stage_of_sample[k];
-    for (const ArmHit& hit : s.result.hits) s.record(hit, stage, sample.t);
-    if (!s.result.hits.empty() && !s.first_sample) s.first_sample = k;
-    // The closest approach to the cell (the arm against itself is measured for contact only).
-    if (s.result.clearance < s.clearance.distance_m) {
-      s.clearance.distance_m = s.result.clearance;
-      s.clearance.part = s.arm.partLabel(s.result.clearance_part);
-      s.clearance.obstacle = s.arm.bodyName(s.result.clearance_body);
-      s.clearance.t_s = sample.t;
-      s.clearance.stage = stage;
+    // The cell as far as the closest approach so far (the report's clearance) plus the motion
+    // needs; the arm against itself only as far as the motion needs.
+    const double cover = 2 * ahead;
+    s.checkSample(plan, k, h, s.clearance.distance_m + cover, cover);
+    if (s.reach.empty() || !s.result.hits.empty()) continue;
+    const double margin = motionMargin(s.result, s.arm.options(), s.query);
+    // The samples the margin covers, and the motion through them: the last one covered is
+    // checked next, from where the margin is measured again.
+    size_t last = k;
+    while (last - k < s.reach.size() && s.reach[last - k] < margin) ++last;
+    s.horizon = std::clamp<size_t>(2 * std::max<size_t>(last - k, 1), 2, kMaxHorizon);
+    if (last > k + 1) {
+      s.next = last;
+      const double lower =
+          std::min(s.result.clearance, s.query.distance_cutoff) - s.reach[last - k - 2];
+      if (lower <= s.clearance.distance_m) s.covered.push_back({k + 1, last, lower});
+      continue;
     }
-    if (!has_next || !s.result.hits.empty()) continue;
-    // The line to the next sample: free when the margin here exceeds how far the arm can move.
-    if (motionMargin(s.result, s.arm.options(), query) > bound) continue;
-    query.X_WG_held = nullptr;
-    // The next sample is checked in its own turn.
+    if (last == k + 1) continue;  // the line to the next sample is covered
+    // The line to the next sample, halved as its margins need; the next sample is checked in
+    // its own turn.
     const SegmentCheck line =
-        checkSegment(s.arm, plan.task.robot, query, X_TO, sample.q, plan.samples[k + 1].q,
-                     &s.result, SegmentEnd::LeftToCaller);
+        checkSegment(s.arm, plan.task.robot, s.query, h.X_TO, plan.samples[k].q,
+                     plan.samples[k + 1].q, &s.result, SegmentEnd::LeftToCaller);
     if (line.free) continue;
-    const double t = sample.t + line.s * (plan.samples[k + 1].t - sample.t);
+    const double t = plan.samples[k].t + line.s * (plan.samples[k + 1].t - plan.samples[k].t);
+    const int stage = plan.stage_of_sample[k];
     for (const ArmHit& hit : line.at.hits) s.record(hit, stage, t);
     if (!s.first_sample) s.first_sample = k;
   }
+}
+
+void CollisionPass::finish(const Plan& plan) {
+  State& s = *state_;
+  // The covered samples whose lower bound lies below the closest approach found: checked now,
+  // so the report's closest approach is the least over every sample.
+  const double found = s.clearance.distance_m;
+  s.undoActions(plan);
+  for (const State::Covered& c : s.covered) {
+    if (c.lower > found) continue;
+    for (size_t k = c.begin; k < c.end; ++k) {
+      s.doActionsUntil(plan, plan.samples[k].t);
+      s.checkSample(plan, k, s.heldAt(plan, k), s.clearance.distance_m, 0);
+    }
+  }
+  s.covered.clear();
 }
 
 }  // namespace pickplace

@@ -396,7 +396,11 @@ Result<void> Planner::check() {
   PathKinematics path;
   LimitPeaks peaks;
   std::optional<CollisionPass> collisions;
-  if (options.check_collisions) collisions.emplace(plan);
+  if (options.check_collisions) {
+    collisions.emplace(plan, options.collision_check_every_sample
+                                 ? CollisionPass::Sampling::EverySample
+                                 : CollisionPass::Sampling::ByMargin);
+  }
   // A contact with colliding_plan_out set: the other checks go on, the plan is handed out.
   bool collided = false;
   // 256 samples, ~90 KB: a block stays in the L2 cache from one pass to the next.
@@ -432,6 +436,7 @@ Result<void> Planner::check() {
     }
   }
   if (collisions && !collided) {
+    collisions->finish(plan);
     report.clearance = collisions->clearance();
     if (options.collisions_out) options.collisions_out->clear();
   }

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <random>
 #include <string>
 
 #include "pickplace/collision/checker.hpp"
@@ -415,6 +416,86 @@ TEST(CollisionPlan, ExampleCellsPlanCleanAndSimulateWithoutViolation) {
     EXPECT_TRUE(run.ok()) << name << ": "
                           << (run.violations.empty() ? "" : run.violations[0].message);
   }
+}
+
+// The pass checks a sample only where the margin of the check before does not cover it; the
+// report must be the one of checking every sample: the same failure or success, the same
+// collisions (part, obstacle, stage, times, depth) and the same closest approach. Over the
+// examples and seeded random cells of boxes and balls, colliding or not.
+TEST(CollisionPlan, CheckingByMarginReportsWhatCheckingEverySampleDoes) {
+  struct Case {
+    std::string name;
+    TaskFile task;
+  };
+  std::vector<Case> cases;
+  auto task = defaultTask();
+  ASSERT_TRUE(task);
+  cases.push_back({"default program", *task});
+  for (const char* name : {"post_cell.yaml", "shelf_cell.yaml", "pallet.yaml", "multi_object.yaml",
+                           "pick_place_zones.yaml"}) {
+    auto file = loadTaskFile(std::string(PICKPLACE_SOURCE_DIR) + "/examples/" + name);
+    ASSERT_TRUE(file) << file.error().message;
+    cases.push_back({name, *file});
+  }
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> x(-0.25, 0.25), z(-0.02, 0.25), size(0.01, 0.08);
+  for (int n = 0; n < 40; ++n) {
+    TaskFile cell = *task;
+    cell.planning.avoid_collisions = false;  // the straight moves, colliding or not
+    const int count = 1 + n % 3;
+    for (int i = 0; i < count; ++i) {
+      Obstacle o;
+      o.name = fmt::format("o{}", i);
+      if (rng() % 2 == 0) {
+        o.shape = Obstacle::Shape::Sphere;
+        o.radius = size(rng) / 2;
+      } else {
+        o.size = Vector3(size(rng), size(rng), size(rng));
+        o.X_WO.linear() = rotationFromRpy({0, 0, x(rng) * 4});
+      }
+      o.X_WO.translation() = Vector3(x(rng), x(rng), z(rng));
+      cell.obstacles.push_back(o);
+    }
+    cases.push_back({fmt::format("random cell {}", n), cell});
+  }
+  int colliding = 0, clean = 0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    std::vector<PlanCollision> every_hit, margin_hit;
+    PlanOptions every, margin;
+    every.collision_check_every_sample = true;
+    every.collisions_out = &every_hit;
+    margin.collisions_out = &margin_hit;
+    auto reference = planProgram(c.task, every);
+    auto plan = planProgram(c.task, margin);
+    ASSERT_EQ(reference.has_value(), plan.has_value());
+    ASSERT_EQ(every_hit.size(), margin_hit.size());
+    for (size_t i = 0; i < every_hit.size(); ++i) {
+      EXPECT_EQ(every_hit[i].stage, margin_hit[i].stage);
+      EXPECT_EQ(every_hit[i].part, margin_hit[i].part);
+      EXPECT_EQ(every_hit[i].obstacle, margin_hit[i].obstacle);
+      EXPECT_EQ(every_hit[i].t_s, margin_hit[i].t_s);
+      EXPECT_EQ(every_hit[i].first_t_s, margin_hit[i].first_t_s);
+      EXPECT_EQ(every_hit[i].last_t_s, margin_hit[i].last_t_s);
+      EXPECT_EQ(every_hit[i].depth_m, margin_hit[i].depth_m);
+    }
+    if (!plan) {
+      EXPECT_EQ(reference.error().message, plan.error().message);
+      colliding += plan.error().kind == ErrorKind::Collision;
+      continue;
+    }
+    ++clean;
+    const PlanClearance& a = reference->report.clearance;
+    const PlanClearance& b = plan->report.clearance;
+    EXPECT_EQ(a.distance_m, b.distance_m);
+    EXPECT_EQ(a.part, b.part);
+    EXPECT_EQ(a.obstacle, b.obstacle);
+    EXPECT_EQ(a.t_s, b.t_s);
+    EXPECT_EQ(a.stage, b.stage);
+  }
+  // Both kinds are covered.
+  EXPECT_GE(colliding, 5);
+  EXPECT_GE(clean, 10);
 }
 
 }  // namespace

@@ -386,7 +386,7 @@ TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
   constexpr double kTolerance = 0.001;
   constexpr double kBand = 1e-4;    // FCL's EPA on a cylinder: a pair this close may go either way
   constexpr double kBeyond = 0.01;  // m: the least distance so far, say
-  int bounded = 0, decided = 0;
+  int bounded = 0, decided = 0, margins = 0;
   for (int k = 0; k < 100000; ++k) {
     const Shape a = randomShape(rng, kKinds[rng() % 4]);
     const Shape b = randomShape(rng, kKinds[rng() % 4]);
@@ -394,11 +394,16 @@ TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
     const double fcl_reference = fclSigned(a, b);
     // Where FCL 0.7 misses the depth (above): the support functions'.
     const double reference = fcl_reference == 0 ? sampledSigned(pa, pb) : fcl_reference;
-    for (const convex::Answer answer : {convex::Answer::Bounds, convex::Answer::Contact}) {
+    for (const convex::Answer answer :
+         {convex::Answer::Bounds, convex::Answer::Contact, convex::Answer::Margin}) {
       const auto ours = convex::measure(pa, pb, answer, kTolerance, kBeyond);
       if (!ours) continue;
       const double signed_ours = ours->depth > 0 ? -ours->depth : ours->distance;
-      if (answer == convex::Answer::Bounds) {
+      if (answer == convex::Answer::Margin) {
+        ++margins;
+        // A lower bound everywhere (FCL's error as below).
+        ASSERT_LE(signed_ours, reference + 5e-5 + 5e-3 * std::abs(reference)) << k;
+      } else if (answer == convex::Answer::Bounds) {
         ++bounded;
         // FCL's own error on curved shapes (GJK, EPA) as above.
         ASSERT_LE(signed_ours, reference + 5e-5 + 5e-3 * std::abs(reference))
@@ -422,6 +427,44 @@ TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
   }
   EXPECT_GT(bounded, 60000);
   EXPECT_GT(decided, bounded);
+  EXPECT_GT(margins, bounded);  // it answers where Bounds leaves the pair to FCL
+}
+
+/// The separating gaps of a cylinder and a box: never above their signed distance, and equal to
+/// it where a face normal or the axis is the least translation (a cylinder upright on a face,
+/// lying on it, an edge into its side).
+TEST(ConvexPair, CylinderBoxSeparationIsALowerBoundExactAlongFacesAndTheAxis) {
+  std::mt19937_64 rng(24);
+  int contact = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Shape cylinder = randomShape(rng, Primitive::Kind::Cylinder);
+    const Shape box = randomShape(rng, Primitive::Kind::Box);
+    const Primitive& c = cylinder.p;
+    const double ours = convex::cylinderBoxSeparation(c.a, c.b, c.radius, box.X, box.p.half);
+    const double reference = fclSigned(cylinder, box);
+    contact += reference < 0;
+    ASSERT_LE(ours, reference + 5e-5 + 5e-3 * std::abs(reference)) << k;
+  }
+  EXPECT_GT(contact, 2000);
+  // A box 100 x 60 x 40 mm at the origin, a cylinder of radius 10 mm, 50 mm long.
+  Pose X_WB = Pose::Identity();
+  X_WB.linear() = rotationFromRpy({0.3, -0.2, 0.7});
+  X_WB.translation() = Vector3(0.01, -0.02, 0.03);
+  const Vector3 half(0.05, 0.03, 0.02);
+  const Vector3 up = X_WB.linear().col(2), side = X_WB.linear().col(0);
+  const Vector3 top = X_WB * Vector3(0.01, 0.005, 0.02);  // a point of the top face
+  // Upright on the top face, 0.5 mm into it: the axis and the face normal agree.
+  EXPECT_NEAR(
+      convex::cylinderBoxSeparation(top - 0.0005 * up, top + 0.0495 * up, 0.010, X_WB, half),
+      -0.0005, 1e-12);
+  // Lying on it, 0.3 mm into it, and 2 mm above it.
+  const Vector3 centre = top + (0.010 - 0.0003) * up;
+  EXPECT_NEAR(
+      convex::cylinderBoxSeparation(centre - 0.02 * side, centre + 0.02 * side, 0.010, X_WB, half),
+      -0.0003, 1e-12);
+  EXPECT_NEAR(convex::cylinderBoxSeparation(centre + 0.0023 * up - 0.02 * side,
+                                            centre + 0.0023 * up + 0.02 * side, 0.010, X_WB, half),
+              0.002, 1e-12);
 }
 
 }  // namespace

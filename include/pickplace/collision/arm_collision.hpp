@@ -130,6 +130,11 @@ struct ArmQuery {
   /// Answer). The least distances and the hits come out the same. Off: every pair within the
   /// cutoff is measured exactly (reports).
   bool distances_as_bounds = false;
+  /// With distances_as_bounds, for a margin alone (a line check): a pair in contact or nearly
+  /// may be given a lower bound on its signed distance even where it is the least (a distance
+  /// no larger, a depth no smaller than the exact ones), where that bound decides that it is
+  /// not deeper than its tolerance. The hits are exact; the least distances may be less.
+  bool margin_only = false;
 };
 
 /// The arm side of a pair: a link's pieces, one of the tool's solids, the held object.
@@ -180,6 +185,10 @@ struct ArmCheckResult {
   double signed_clearance = std::numeric_limits<double>::infinity();
   /// The same for the arm against itself.
   double self_signed_clearance = std::numeric_limits<double>::infinity();
+  /// m: the least over the checked pairs against the cell of (signed distance + the pair's
+  /// tolerance): how far a point may move before a pair touches deeper than its tolerance (a
+  /// table pair and an obstacle pair have different ones).
+  double contact_margin = std::numeric_limits<double>::infinity();
 };
 
 /// The model plus the cell (table top, objects, obstacles) and the tool's solids, FCL shapes

@@ -117,6 +117,10 @@ struct PlanOptions {
   /// Check the arm, the tool and the held object against the cell and itself at every sample
   /// and between samples (docs/collision.md); a contact fails the plan (ErrorKind::Collision).
   bool check_collisions = true;
+  /// The reference for tests: the collision pass checks every sample, instead of only those
+  /// the margin of an earlier check does not cover. The hits and the closest approach are the
+  /// same either way.
+  bool collision_check_every_sample = false;
   /// When set, receives every collision found, also when the plan fails with one.
   std::vector<PlanCollision>* collisions_out = nullptr;
   /// When set and the plan fails on a collision alone (every other check passed), receives the
