@@ -72,7 +72,7 @@ struct CollisionPass::State {
       return held == o.held && gripped == o.gripped && gripper_closed == o.gripper_closed;
     }
   };
-  Held heldAt(const Plan& plan, size_t k) const {
+  Held heldAt(const Plan& plan, size_t k, bool lined_up = true) const {
     const auto& actions = plan.gripper_timeline.actions;
     Held h;
     if (done >= 0) {
@@ -80,9 +80,10 @@ struct CollisionPass::State {
       h.X_TO = actions[static_cast<size_t>(done)].X_TO;
     }
     const CheckSettings& checks = plan.task.checks;
-    h.gripped = h.held >= 0 ? -1
-                            : linedUpObject(X_WG, plan.samples[k].X_WT, checks.attach_distance,
-                                            checks.attach_angle);
+    h.gripped = h.held >= 0 || !lined_up
+                    ? -1
+                    : linedUpObject(X_WG, plan.samples[k].X_WT, checks.attach_distance,
+                                    checks.attach_angle);
     h.gripper_closed = plan.gripper.empty() ? 1.0 : plan.gripper[k];
     return h;
   }
@@ -136,6 +137,7 @@ struct CollisionPass::State {
   struct Covered {
     size_t begin, end;
     double lower;
+    bool still;  ///< the arm did not move: the check before them has the same clearance
   };
   std::vector<Covered> covered;
   std::vector<double> reach;  ///< scratch: the bound from a checked sample to each after it
@@ -180,7 +182,12 @@ void CollisionPass::run(const Plan& plan, SampleRange range) {
       s.reach.push_back(ahead);
       if (j + 1 >= range.end || s.every_sample) break;
       if (plan.gripper_timeline.lastDoneAt(plan.samples[j].t, s.done) != s.done) break;
-      if (!(s.heldAt(plan, j) == h)) break;
+      // A change of what is held or of the fingers ends the stretch; so does the end of the
+      // object the tool was lined up on (it counted for nothing here). One it comes to line up
+      // on does not: it counted here, so the margin only errs on the safe side.
+      const State::Held at_j = s.heldAt(plan, j, h.gripped >= 0);
+      if (at_j.held != h.held || at_j.gripper_closed != h.gripper_closed) break;
+      if (h.gripped >= 0 && at_j.gripped != h.gripped) break;
     }
     // The cell as far as the closest approach so far (the report's clearance) plus the motion
     // needs; the arm against itself only as far as the motion needs.
@@ -197,7 +204,9 @@ void CollisionPass::run(const Plan& plan, SampleRange range) {
       s.next = last;
       const double lower =
           std::min(s.result.clearance, s.query.distance_cutoff) - s.reach[last - k - 2];
-      if (lower <= s.clearance.distance_m) s.covered.push_back({k + 1, last, lower});
+      if (lower <= s.clearance.distance_m) {
+        s.covered.push_back({k + 1, last, lower, s.reach[last - k - 2] == 0});
+      }
       continue;
     }
     if (last == k + 1) continue;  // the line to the next sample is covered
@@ -221,7 +230,9 @@ void CollisionPass::finish(const Plan& plan) {
   const double found = s.clearance.distance_m;
   s.undoActions(plan);
   for (const State::Covered& c : s.covered) {
-    if (c.lower > found) continue;
+    // Where the arm stood still, sample c.begin - 1 was checked before them with the same
+    // clearance: none of them can be an earlier closest approach.
+    if (c.lower > found || (c.still && c.lower == found)) continue;
     for (size_t k = c.begin; k < c.end; ++k) {
       s.doActionsUntil(plan, plan.samples[k].t);
       s.checkSample(plan, k, s.heldAt(plan, k), s.clearance.distance_m, 0);
