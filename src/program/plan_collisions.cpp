@@ -223,6 +223,11 @@ void CollisionPass::run(const Plan& plan, SampleRange range) {
   }
 }
 
+namespace {
+/// m: how far beyond the closest approach so far a second look measures (what it may pass over).
+constexpr double kRecheckReach = 0.005;
+}  // namespace
+
 void CollisionPass::finish(const Plan& plan) {
   State& s = *state_;
   // The covered samples whose lower bound lies below the closest approach found: checked now,
@@ -233,9 +238,23 @@ void CollisionPass::finish(const Plan& plan) {
     // Where the arm stood still, sample c.begin - 1 was checked before them with the same
     // clearance: none of them can be an earlier closest approach.
     if (c.lower > found || (c.still && c.lower == found)) continue;
-    for (size_t k = c.begin; k < c.end; ++k) {
+    // Within the stretch, by the same bound: the samples after a check that stay farther than
+    // the closest approach so far are passed over (the gripper state is the stretch's own).
+    for (size_t k = c.begin; k < c.end;) {
       s.doActionsUntil(plan, plan.samples[k].t);
-      s.checkSample(plan, k, s.heldAt(plan, k), s.clearance.distance_m, 0);
+      const State::Held h = s.heldAt(plan, k);
+      const double cutoff = s.clearance.distance_m + kRecheckReach;
+      s.checkSample(plan, k, h, cutoff, 0);
+      const double here = std::min(s.result.clearance, cutoff);
+      const double held_reach = s.arm.heldReach(h.held, h.X_TO);
+      double moved = 0;
+      size_t next = k + 1;
+      for (; next < c.end; ++next) {
+        moved +=
+            s.arm.displacementBound(plan.samples[next - 1].q, plan.samples[next].q, held_reach);
+        if (here - moved <= s.clearance.distance_m) break;
+      }
+      k = next;
     }
   }
   s.covered.clear();

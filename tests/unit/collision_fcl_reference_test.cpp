@@ -15,6 +15,9 @@
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -180,9 +183,46 @@ Shape objectShape(const ObjectSpec& o, const Pose& X_WG) {
 }
 
 struct Pair {
-  double distance = 0;  ///< 0 in contact
-  double depth = 0;     ///< > 0 in contact
+  double distance = 0;   ///< 0 in contact
+  double depth = 0;      ///< > 0 in contact
+  bool unknown = false;  ///< FCL gave no answer (its EPA aborted): not compared
 };
+
+/// FCL's signed distance of a pair in contact (GJK + EPA). In the deep run each call is made in
+/// a child process: FCL 0.7's EPA aborts the process on an assertion in rare near-degenerate
+/// contacts (`gjk_libccd-inl.h:1327`, near case 115 000 of 10^6), and such a pair is then not
+/// compared (`fcl_aborts`, at most 1 in 10^4 configurations). nullopt: it aborted.
+std::optional<double> fclSignedDistance(const Shape& a, const Shape& b) {
+  auto signedDistance = [&] {
+    fcl::DistanceRequestd signed_request;
+    signed_request.enable_signed_distance = true;
+    signed_request.enable_nearest_points = true;
+    fcl::DistanceResultd signed_result;
+    return fcl::distance(a.geometry.get(), a.X, b.geometry.get(), b.X, signed_request,
+                         signed_result);
+  };
+  if (referenceCases() <= 20'000) return signedDistance();
+  int channel[2];
+  if (pipe(channel) != 0) return signedDistance();
+  const pid_t child = fork();
+  if (child == 0) {
+    close(channel[0]);
+    const double d = signedDistance();
+    const ssize_t written = write(channel[1], &d, sizeof d);
+    _exit(written == static_cast<ssize_t>(sizeof d) ? 0 : 1);
+  }
+  close(channel[1]);
+  double d = 0;
+  const ssize_t got = child > 0 ? read(channel[0], &d, sizeof d) : -1;
+  close(channel[0]);
+  int status = 0;
+  if (child > 0) waitpid(child, &status, 0);
+  if (child < 0) return signedDistance();
+  if (got != static_cast<ssize_t>(sizeof d) || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    return std::nullopt;
+  }
+  return d;
+}
 
 Pair measure(const Shape& a, const Shape& b) {
   // FCL's default GJK tolerance (1e-6) stops up to 3 % short on curved shapes near a box
@@ -195,12 +235,9 @@ Pair measure(const Shape& a, const Shape& b) {
   if (pair.distance >= 0) return pair;
   pair.distance = 0;
   if (a.primitive && b.primitive) {
-    fcl::DistanceRequestd signed_request;
-    signed_request.enable_signed_distance = true;
-    signed_request.enable_nearest_points = true;
-    fcl::DistanceResultd signed_result;
-    pair.depth = std::max(0.0, -fcl::distance(a.geometry.get(), a.X, b.geometry.get(), b.X,
-                                              signed_request, signed_result));
+    const std::optional<double> signed_distance = fclSignedDistance(a, b);
+    pair.unknown = !signed_distance;
+    pair.depth = std::max(0.0, -signed_distance.value_or(0.0));
   } else {
     fcl::CollisionRequestd request_contacts(16, true);
     fcl::CollisionResultd contacts;
@@ -221,6 +258,7 @@ struct Reference {
   double clearance = std::numeric_limits<double>::infinity();
   double self_clearance = std::numeric_limits<double>::infinity();
   bool table_measured = false;
+  int fcl_aborts = 0;  ///< pairs whose depth FCL's EPA did not answer (it aborted)
 };
 
 struct Part {
@@ -300,6 +338,11 @@ Reference reference(const RobotModel& robot, const ArmCollisionChecker& arm, con
   auto add = [&](const Part& part, const CellBody& body, const Pair& pair, double tolerance) {
     const auto key = std::make_tuple(static_cast<int>(part.id.kind), part.id.index,
                                      static_cast<int>(body.kind), body.index);
+    if (pair.unknown) {  // in contact, FCL's depth lost: neither side of the tolerance is sure
+      ref.ambiguous.insert(key);
+      ++ref.fcl_aborts;
+      return;
+    }
     if (pair.depth > tolerance + kDepthBand) {
       ref.hits.insert(key);
       ref.depth[key] = std::max(ref.depth[key], pair.depth);
@@ -356,7 +399,7 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
   const int cases = referenceCases();
   constexpr int kConfigurationsPerCell = 50;
   const ArmCheckOptions options{.table_tolerance = 1e-6, .object_tolerance = 0.001};
-  int with_hits = 0, clean = 0, compared_depths = 0;
+  int with_hits = 0, clean = 0, compared_depths = 0, fcl_aborts = 0;
   for (int done = 0; done < cases;) {
     const RobotModel& robot = robots[static_cast<size_t>(done / kConfigurationsPerCell) % 3];
     double reach = 0;
@@ -380,6 +423,7 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
       const ArmCheckResult ours = arm.check(frames, query);
       const Reference ref = reference(robot, arm, random.cell, random.tool, frames, query.held,
                                       X_WG_held, query.gripper_closed, options);
+      fcl_aborts += ref.fcl_aborts;
       std::set<std::tuple<int, int, int, int>> found;
       for (const ArmHit& hit : ours.hits) {
         const auto key = std::make_tuple(static_cast<int>(hit.part.kind), hit.part.index,
@@ -429,6 +473,8 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
   EXPECT_GT(clean, cases / 10);
   EXPECT_GT(compared_depths, cases / 10);
   RecordProperty("configurations", cases);
+  RecordProperty("fcl_aborts", fcl_aborts);
+  EXPECT_LE(fcl_aborts, cases / 10'000 + 1);  // rare, or the reference is not FCL's
 }
 
 /// With a cutoff the checker measures less, never answers differently on contact: the hits are

@@ -5,6 +5,7 @@
 import { matrixFromRows, DEG } from './kinematics.js';
 import { JOINT_COLORS } from './colors.js';
 import { $, $$, el, fmt } from './ui.js';
+import { limitsText } from './stage_limits.js';
 
 /// The objects of the answer's scene with their poses as matrices.
 export function sceneObjects(scene) {
@@ -48,6 +49,7 @@ export function normalizePlan(answer, robot) {
     task: s.task ?? -1,
     context: s.context ?? '',
     object: s.object || null,
+    limitedBy: s.limited_by ?? [],
   }));
   const scene = answer.scene ?? { objects: [], table_z: null };
   const path = (samples.tcp ?? []).filter(
@@ -177,12 +179,14 @@ export class PlanSummary {
     this.list.textContent = '';
     for (const s of plan.stages) {
       const prefix = s.task >= 0 && multiTask ? `T${s.task + 1} ` : '';
+      const limits = limitsText(s.limitedBy);
       this.list.append(
         el(
           'li',
           { dataset: { stage: String(s.index) }, title: s.context, onclick: () => this.seek(s.t0) },
           `${prefix}${s.name} `,
           el('span', { class: 't', text: `${fmt(s.t0, 2)}–${fmt(s.t1, 2)} s` }),
+          ...(limits ? [el('span', { class: 'limits', text: limits })] : []),
         ),
       );
     }

@@ -492,6 +492,18 @@ try {
     `gap ${(gap * 1000).toFixed(2)} mm`,
   );
   check('current stage highlighted', (await page.$$('#stages li.current')).length === 1);
+  // Which limit binds each move, as `pickplace plan` says it: the PTP above the pick by joint
+  // 3, the lines by the TCP speed; the grip by none.
+  const limits = await page.$$eval('#stages li', (ls) =>
+    ls.map((l) => l.querySelector('.limits')?.textContent ?? ''),
+  );
+  check(
+    'the stage list says which limit binds each move',
+    /^limited by j3 acceleration [0-9.]+ s, j3 velocity [0-9.]+ s$/.test(limits[0]) &&
+      /^limited by TCP speed [0-9.]+ s$/.test(limits[1]) &&
+      limits[2] === '',
+    JSON.stringify(limits.slice(0, 3)),
+  );
   await page.evaluate(() => window.studio.playback.seek(0));
   await page.selectOption('#speed', '4');
   await page.click('#play');
