@@ -12,7 +12,10 @@
 // reports: median_ms (time per move, median over the seeds), success (fraction), length_x
 // (mean path length in joint space over the straight joint line), touching (paths of which
 // some configuration between their states is in contact, found by a scan at 0.5 mrad along the
-// path with FCL; ours: along the timed curve).
+// path with FCL; ours: along the timed curve), and for ours duration_s (the median route
+// duration, timed as one path by TOPP-RA) beside segment_duration_s (the median of the
+// per-segment timing, timeRouteBySegments, on the same paths; not in median_ms) and
+// duration_ratio (the median of ours / per-segment, route by route).
 #include <benchmark/benchmark.h>
 
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -139,6 +142,7 @@ struct Tally {
   int ok = 0, touching = 0;
   double length_x = 0;
   double queries = 0;  ///< clearance queries of the path search and shortening (ours)
+  std::vector<double> duration, segment_duration, ratio;  ///< s, s, 1 (ours)
   void report(benchmark::State& state, int seeds) const {
     std::vector<double> sorted = ms;
     std::sort(sorted.begin(), sorted.end());
@@ -149,6 +153,15 @@ struct Tally {
     state.counters["touching"] = touching;
     state.counters["seeds"] = seeds;
     if (queries > 0) state.counters["queries"] = ok > 0 ? queries / ok : 0;
+    if (!duration.empty()) {
+      state.counters["duration_s"] = median(duration);
+      state.counters["segment_duration_s"] = median(segment_duration);
+      state.counters["duration_ratio"] = median(ratio);
+    }
+  }
+  static double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
   }
 };
 
@@ -175,15 +188,23 @@ void routeOurs(benchmark::State& state, const Problem& p) {
       ++tally.ok;
       tally.length_x += route->path.length() / straight;
       tally.queries += route->path.clearance_queries;
-      // The timed curve as it runs, at 0.5 mrad of joint motion per step or finer.
+      // The timed curve as it runs, at 0.5 mrad of joint motion per step or finer (the joint
+      // speeds stay within the scaled limits).
       std::vector<JointVector> curve;
-      for (const JointMove& m : route->moves) {
-        double peak = 0;
-        for (const Profile& j : m.joints) peak = std::max(peak, j.peaks().velocity);
-        const int n = static_cast<int>(m.duration * peak * std::sqrt(6.0) / 5e-4) + 1;
-        for (int i = 0; i <= n; ++i) curve.push_back(m.at(m.duration * i / n).q);
-      }
+      const double peak = p.task.robot.maxVelocities().maxCoeff() * request.speed;
+      const int n = static_cast<int>(route->duration() * peak * std::sqrt(6.0) / 5e-4) + 1;
+      for (int i = 0; i <= n; ++i) curve.push_back(route->at(route->duration() * i / n).q);
       if (touches(*p.validity, curve)) ++tally.touching;
+      // The per-segment timing of the same path, outside the timed part.
+      auto segments =
+          timeRouteBySegments(p.task.robot, *p.validity, route->path.waypoints, request, nullptr);
+      if (segments) {
+        double old = 0;
+        for (const JointMove& m : *segments) old += m.duration;
+        tally.duration.push_back(route->duration());
+        tally.segment_duration.push_back(old);
+        tally.ratio.push_back(route->duration() / old);
+      }
     }
     tally.report(state, seeds);
   }

@@ -30,6 +30,7 @@ program:
   - release
   - movel: above_place
   - movej: home
+planning: {clearance: 3}  # mm: the path routed round the table into the shelf keeps 3 mm
 motion:
   joint:   {profile: lspb, speed: 0.5}
   linear:  {profile: lspb, speed: 100}

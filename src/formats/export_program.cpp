@@ -87,6 +87,21 @@ void setLeadingJoint(const JointMove& move, Instruction& out) {
   out.leading_acceleration = peaks.acceleration;
 }
 
+/// The same from the plan's samples of the stage: a routed path, timed as one path, has no
+/// profile per joint.
+void setLeadingJointFromSamples(const Plan& plan, const Stage& stage, Instruction& out) {
+  const auto first = static_cast<std::size_t>(stage.first_sample);
+  const auto last = static_cast<std::size_t>(stage.last_sample);
+  Eigen::Index farthest = 0;
+  (plan.samples[last].q - plan.samples[first].q).cwiseAbs().maxCoeff(&farthest);
+  out.leading_velocity = out.leading_acceleration = 0;
+  for (std::size_t k = first; k <= last; ++k) {
+    out.leading_velocity = std::max(out.leading_velocity, std::abs(plan.samples[k].qd[farthest]));
+    out.leading_acceleration =
+        std::max(out.leading_acceleration, std::abs(plan.samples[k].qdd[farthest]));
+  }
+}
+
 /// The move to the plan's start, from wherever the arm is: not planned, so at the task's joint
 /// speed with the slowest joint's limits for the leading axis.
 Instruction startMove(const Plan& plan, const ControllerConvention& convention, const Pose& X_CW) {
@@ -188,7 +203,11 @@ ControllerProgram buildControllerProgram(const Plan& plan, ExportFormat format) 
       case StageKind::Ptp: {
         ins.kind = InstructionKind::Ptp;
         ins.joint_speed_fraction = step.joint.speed;
-        if (const auto* move = moveOf<JointMove>(plan, stage)) setLeadingJoint(*move, ins);
+        if (const auto* move = moveOf<JointMove>(plan, stage)) {
+          setLeadingJoint(*move, ins);
+        } else {
+          setLeadingJointFromSamples(plan, stage, ins);
+        }
         break;
       }
       case StageKind::Lin: {

@@ -88,6 +88,16 @@ Result<void> Trajectory::append(CartesianMove move, std::string label) {
   return push(std::move(s), q0, JointVector::Zero(), q1, JointVector::Zero());
 }
 
+Result<void> Trajectory::append(PathMove move, std::string label) {
+  Segment s;
+  s.kind = SegmentKind::Joint;
+  s.label = std::move(label);
+  s.duration = move.duration();
+  const JointVector q0 = move.start(), q1 = move.end();
+  s.motion = std::make_shared<const PathMove>(std::move(move));
+  return push(std::move(s), q0, JointVector::Zero(), q1, JointVector::Zero());
+}
+
 Result<void> Trajectory::appendHold(const JointVector& q, double duration, std::string label) {
   if (!std::isfinite(duration) || duration < 0)
     return fail(fmt::format("hold: duration must be >= 0 s, got {} s", duration));

@@ -12,6 +12,18 @@ ArmValidity::ArmValidity(const RobotModel& robot, const Cell& cell, const ToolGe
   for (int i = 0; i < kDof; ++i) {
     bound_[i] = checker_.displacementBound(JointVector::Zero(), JointVector::Unit(i));
   }
+  // The checker's clearance leaves the held object against the table and the resting objects
+  // out (it rests on them when gripped and let go) and counts it only once it is in, deeper
+  // than the tolerance: a held box would close on a resting one unseen, and the continuous
+  // checks would step over the contact. Its distance to the objects comes from a second
+  // checker of the objects alone (whose signed clearance has every pair); the table is left
+  // out, so a box held on the table it slides along still moves.
+  if (held.object >= 0 && cell.objects.size() > 1) {
+    Cell objects = cell;
+    objects.table_z = std::nullopt;
+    objects.obstacles.clear();
+    held_checker_.emplace(robot, objects, tool, held);
+  }
 }
 
 double ArmValidity::clearance(const JointVector& q, double cutoff) const {
@@ -22,7 +34,14 @@ double ArmValidity::clearance(const JointVector& q, double cutoff) const {
     for (const ArmHit& hit : result.hits) deepest = std::max(deepest, hit.penetration);
     return -deepest;
   }
-  return std::min(result.clearance, result.self_clearance / 2);
+  double least = std::min(result.clearance, result.self_clearance / 2);
+  if (held_checker_) {
+    // The held object against the resting objects: the object tolerance deeper is a hit.
+    const ArmCheckResult objects = held_checker_->checkBounds(q, cutoff);
+    least =
+        std::min(least, objects.signed_clearance + held_checker_->arm().options().object_tolerance);
+  }
+  return least;
 }
 
 std::string ArmValidity::closestObstacle(const JointVector& q) const {

@@ -156,20 +156,25 @@ Result<void> Planner::planPtp(const Step& step, JointVector& q, Stage& stage) {
   auto routed = routing.route(step, *move);
   if (!routed) return failAt(routed.error().kind, step, currentStage(), routed.error().message);
   std::vector<JointMove> moves;
+  std::vector<PathMove> paths;
   if (*routed) {
     stage.routed_around = (*routed)->around;
     stage.routed_waypoints = (*routed)->waypoints;
     moves = std::move((*routed)->moves);
+    paths = std::move((*routed)->paths);
   } else {
     moves.push_back(std::move(*move));
   }
-  q = moves.back().end();
-  for (JointMove& m : moves) {
+  q = moves.empty() ? paths.back().end() : moves.back().end();
+  auto append = [&](auto&& m) -> Result<void> {
     segment_stage.push_back(static_cast<int>(plan.stages.size()));
     if (auto ok = plan.trajectory.append(std::move(m), step.name); !ok) {
       return failAt(ok.error().kind, step, currentStage(), ok.error().message);
     }
-  }
+    return {};
+  };
+  for (PathMove& p : paths) PICKPLACE_CHECK(append(std::move(p)));
+  for (JointMove& m : moves) PICKPLACE_CHECK(append(std::move(m)));
   return {};
 }
 

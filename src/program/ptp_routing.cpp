@@ -90,6 +90,7 @@ Result<std::optional<RoutedPtp>> PtpRouting::route(const Step& step, const Joint
                 fmt::format("the joint move to {} runs into {} and no way around was found: {}",
                             step.target.description, labels(routed.around), route.error().message));
   }
+  routed.paths = std::move(route->paths);
   routed.moves = std::move(route->moves);
   routed.waypoints = static_cast<int>(route->path.waypoints.size()) - 2;
   return routed;

@@ -9,6 +9,7 @@
 
 #include "pickplace/core/error.hpp"
 #include "pickplace/motion/joint_move.hpp"
+#include "pickplace/motion/path_move.hpp"
 #include "pickplace/program/task.hpp"
 #include "pickplace/program/world.hpp"
 
@@ -16,7 +17,10 @@ namespace pickplace {
 
 /// A PTP replaced by a collision-free path.
 struct RoutedPtp {
-  std::vector<JointMove> moves;     ///< back to back, from the PTP's start to its goal
+  /// Back to back, from the PTP's start to its goal: the paths timed as one (every profile
+  /// but the scurve), then the per-segment moves (the scurve).
+  std::vector<PathMove> paths;
+  std::vector<JointMove> moves;
   std::vector<std::string> around;  ///< what the plain move hits: "table", object names
   int waypoints = 0;                ///< inner waypoints of the path
 };

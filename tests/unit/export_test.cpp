@@ -108,12 +108,29 @@ void expectPose(const Pose& actual, const Pose& expected, const std::string& wha
 }
 
 /// The planned joint move of a stage and the peak speed and acceleration of its joint that
-/// moves farthest (UR's leading axis).
-std::pair<double, double> leadingPeaks(const Plan& plan, const Stage& stage) {
+/// moves farthest (UR's leading axis), and how closely the export must give them: exactly for a
+/// profile; for a routed path (timed as one path, no profile per joint) its peaks sampled every
+/// 0.1 ms against the export's from the plan's 1 ms samples.
+struct LeadingPeaks {
+  double velocity = 0, acceleration = 0, tolerance = kTol;
+};
+LeadingPeaks leadingPeaks(const Plan& plan, const Stage& stage) {
   // A quarter in: a blend (a zone) takes at most half of a move.
   const int index = plan.trajectory.segmentAt(stage.start_s + 0.25 * stage.duration());
-  const auto& move =
-      *std::get<std::shared_ptr<const JointMove>>(at(plan.trajectory.segments(), index).motion);
+  const auto& motion = at(plan.trajectory.segments(), index).motion;
+  if (const auto* path = std::get_if<std::shared_ptr<const PathMove>>(&motion)) {
+    const PathMove& m = **path;
+    Eigen::Index farthest = 0;
+    (m.end() - m.start()).cwiseAbs().maxCoeff(&farthest);
+    LeadingPeaks peaks{0, 0, 2e-3};
+    for (double t = 0; t <= m.duration(); t += 1e-4) {
+      const JointState st = m.at(t);
+      peaks.velocity = std::max(peaks.velocity, std::abs(st.qd[farthest]));
+      peaks.acceleration = std::max(peaks.acceleration, std::abs(st.qdd[farthest]));
+    }
+    return peaks;
+  }
+  const auto& move = *std::get<std::shared_ptr<const JointMove>>(motion);
   int farthest = 0;
   for (int i = 1; i < kDof; ++i) {
     const auto d = [&](int j) {
@@ -123,7 +140,7 @@ std::pair<double, double> leadingPeaks(const Plan& plan, const Stage& stage) {
     if (d(i) > d(farthest)) farthest = i;
   }
   const ProfilePeaks peaks = move.joints[static_cast<size_t>(farthest)].peaks();
-  return {peaks.velocity, peaks.acceleration};
+  return {peaks.velocity, peaks.acceleration, kTol};
 }
 
 /// The speeds in force at a move, as the plan has them.
@@ -144,9 +161,12 @@ void expectSpeeds(const Plan& plan, ExportFormat format, const ProgramOp& op, in
         expectNear(p.at("v"), s * plan.task.robot.maxVelocities().minCoeff(), where + ": v");
         expectNear(p.at("a"), s * s * plan.task.robot.maxAccelerations().minCoeff(), where);
       } else if (joint) {
-        const auto [v, a] = leadingPeaks(plan, at(plan.stages, stage_index));
-        expectNear(p.at("v"), v, where + ": v");
-        expectNear(p.at("a"), a, where + ": a");
+        const LeadingPeaks peaks = leadingPeaks(plan, at(plan.stages, stage_index));
+        EXPECT_NEAR(p.at("v"), peaks.velocity, peaks.tolerance * std::max(1.0, peaks.velocity))
+            << where << ": v";
+        EXPECT_NEAR(p.at("a"), peaks.acceleration,
+                    peaks.tolerance * std::max(1.0, peaks.acceleration))
+            << where << ": a";
       } else {
         expectNear(p.at("v"), at(plan.steps, stage_index).linear.speed, where + ": v");
         expectNear(p.at("a"), at(plan.steps, stage_index).linear.acceleration, where + ": a");

@@ -222,10 +222,9 @@ TEST(Route, TheTimedCurveKeepsTheClearanceEverywhere) {
     request.path.seed = static_cast<std::uint32_t>(seed);
     auto route = routeJointMove(robot, cell, request);
     ASSERT_TRUE(route) << route.error().message;
-    for (const JointMove& m : route->moves) {
-      for (int i = 0; i <= 2000; ++i) {
-        EXPECT_GE(cell.clearance(m.at(m.duration * i / 2000).q, 0), 0.01 - 1e-9) << seed;
-      }
+    ASSERT_GT(route->duration(), 0);
+    for (int i = 0; i <= 4000; ++i) {
+      EXPECT_GE(cell.clearance(route->at(route->duration() * i / 4000).q, 0), 0.01 - 1e-9) << seed;
     }
   }
 }

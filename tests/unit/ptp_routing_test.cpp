@@ -112,16 +112,14 @@ TEST(PtpRouting, AColidingMoveIsRoutedAroundThePostFreeAtEverySampleAndBetween) 
     }
   }
   // It still ends where the straight move ends and keeps the joint limits (the planner's own
-  // checks passed); the routed stage passes its waypoints without stopping.
-  const auto& seg = plan.trajectory.segments();
-  int moving_boundaries = 0;
-  for (size_t k = 1; k < seg.size(); ++k) {
-    if (seg[k].label == "above place" && seg[k - 1].label == "above place" &&
-        plan.trajectory.at(seg[k].start_time).joints.qd.norm() > 1e-3) {
-      ++moving_boundaries;
-    }
+  // checks passed); the routed stage is timed as one path, so it passes its waypoints without
+  // stopping: no sample inside the stage at rest.
+  int segments = 0;
+  for (const Segment& seg : plan.trajectory.segments()) segments += seg.label == "above place";
+  EXPECT_EQ(segments, 1);
+  for (int k = above_place->first_sample + 1; k < above_place->last_sample; ++k) {
+    EXPECT_GT(plan.samples[static_cast<size_t>(k)].qd.norm(), 1e-6) << k;
   }
-  EXPECT_GE(moving_boundaries, 1);
 }
 
 TEST(PtpRouting, SeededPlansAreIdenticalRunToRun) {

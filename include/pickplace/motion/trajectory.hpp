@@ -10,6 +10,7 @@
 #include "pickplace/core/types.hpp"
 #include "pickplace/motion/cartesian_move.hpp"
 #include "pickplace/motion/joint_move.hpp"
+#include "pickplace/motion/path_move.hpp"
 #include "pickplace/robot/robot_model.hpp"
 
 namespace pickplace {
@@ -36,7 +37,9 @@ struct Segment {
   /// over that time the two moves run at once, their velocities added.
   double overlap = 0;
   /// Shared, so copying a trajectory is cheap; the moves are immutable once appended.
-  std::variant<std::shared_ptr<const JointMove>, std::shared_ptr<const CartesianMove>, HoldSegment>
+  /// A PathMove (a routed joint path timed as one path) is a joint segment too.
+  std::variant<std::shared_ptr<const JointMove>, std::shared_ptr<const CartesianMove>, HoldSegment,
+               std::shared_ptr<const PathMove>>
       motion;
   double endTime() const { return start_time + duration; }
   JointState at(double t_local) const;
@@ -67,6 +70,7 @@ class Trajectory {
   /// naming the joint.
   Result<void> append(JointMove move, std::string label = {});
   Result<void> append(CartesianMove move, std::string label = {});
+  Result<void> append(PathMove move, std::string label = {});  ///< kind Joint, rest to rest
   Result<void> appendHold(const JointVector& q, double duration, std::string label = {});
   /// Holds the current end configuration (error on an empty trajectory).
   Result<void> appendHold(double duration, std::string label = {});

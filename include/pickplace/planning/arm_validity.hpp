@@ -3,6 +3,7 @@
 // arm's links, the tool's solids and the held object against the table, the resting objects,
 // the obstacles and the arm itself, with the same exclusions as the planner's collision pass and
 // the simulator (the object held or lined up on left out for the flange end).
+#include <optional>
 #include <string>
 
 #include "pickplace/collision/checker.hpp"
@@ -28,6 +29,7 @@ class ArmValidity final : public ConfigurationValidity {
 
  private:
   CollisionChecker checker_;
+  std::optional<CollisionChecker> held_checker_;  ///< the objects alone, when one is held
   JointVector bound_ = JointVector::Zero();
 };
 
