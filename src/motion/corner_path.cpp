@@ -22,7 +22,7 @@ double binomial(int n, int k) {
 
 /// Power coefficients of the quintic Bezier curve with these control points.
 std::array<JointVector, 6> powerCoefficients(const std::array<JointVector, 6>& b) {
-  std::array<JointVector, 6> c{};
+  std::array<JointVector, 6> c;
   for (int m = 0; m <= 5; ++m) {
     JointVector sum = JointVector::Zero();
     for (int i = 0; i <= m; ++i)
@@ -70,8 +70,8 @@ Result<CornerPath> CornerPath::create(const std::vector<JointVector>& w,
   for (size_t k = 0; k < n; ++k) {
     if (!w[k].allFinite()) return fail(fmt::format("waypoint {} is not finite", k + 1));
     if (!(blend[k] >= 0) || !std::isfinite(blend[k]))
-      return fail(fmt::format("the blend length at waypoint {} must be >= 0, got {}", k + 1,
-                              blend[k]));
+      return fail(
+          fmt::format("the blend length at waypoint {} must be >= 0, got {}", k + 1, blend[k]));
   }
   const auto inner = [&](size_t k) { return k > 0 && k + 1 < n ? blend[k] : 0.0; };
   std::vector<JointVector> dir(n - 1);
@@ -81,8 +81,8 @@ Result<CornerPath> CornerPath::create(const std::vector<JointVector>& w,
     if (!(len[k] > 0)) return fail(fmt::format("segment {} of the path has zero length", k + 1));
     dir[k] = (w[k + 1] - w[k]) / len[k];
     if (inner(k) + inner(k + 1) > len[k] * (1 + 1e-12))
-      return fail(fmt::format("the blends at waypoints {} and {} overlap on their segment", k + 1,
-                              k + 2));
+      return fail(
+          fmt::format("the blends at waypoints {} and {} overlap on their segment", k + 1, k + 2));
   }
   CornerPath path;
   path.start_ = w.front();
@@ -119,8 +119,8 @@ Result<CornerPath> CornerPath::create(const std::vector<JointVector>& w,
         {c - l * d_in, c - 0.5 * l * d_in, c, c, c + 0.5 * l * d_out, c + l * d_out});
     p.speed_bound = d_in.cwiseAbs().cwiseMax(d_out.cwiseAbs());
     for (int i = 0; i <= kCurvatureSamples; ++i)
-      p.curvature = std::max(
-          p.curvature, curvatureOf(blendAt(p, p.s0 + (p.s1 - p.s0) * i / kCurvatureSamples)));
+      p.curvature = std::max(p.curvature,
+                             curvatureOf(blendAt(p, p.s0 + (p.s1 - p.s0) * i / kCurvatureSamples)));
     if (!std::isfinite(p.curvature))
       return fail(fmt::format("the path turns back on itself at waypoint {}", k + 2));
     path.pieces_.push_back(p);

@@ -7,12 +7,12 @@
 namespace pickplace {
 namespace {
 
-constexpr double kMargin = 0.998;       ///< of each limit the parameterisation keeps
-constexpr int kLineSteps = 200;         ///< a straight piece: at most length / this apart
-constexpr double kTurnPerStep = 0.05;   ///< rad the tangent turns at most between grid points
-constexpr int kBlendSteps = 12;         ///< at least this many intervals a blend
-constexpr int kCheckPerInterval = 8;    ///< points checked inside each interval
-constexpr int kRefinements = 4;         ///< rounds of halving the intervals found over a limit
+constexpr double kMargin = 0.998;      ///< of each limit the parameterisation keeps
+constexpr int kLineSteps = 200;        ///< a straight piece: at most length / this apart
+constexpr double kTurnPerStep = 0.05;  ///< rad the tangent turns at most between grid points
+constexpr int kBlendSteps = 12;        ///< at least this many intervals a blend
+constexpr int kCheckPerInterval = 8;   ///< points checked inside each interval
+constexpr int kRefinements = 4;        ///< rounds of halving the intervals found over a limit
 
 /// The largest fraction of a velocity and of an acceleration limit inside interval k.
 std::pair<double, double> intervalPeak(const PathMove& move, size_t k, const JointVector& v,

@@ -129,8 +129,7 @@ std::vector<double> randomBlends(const std::vector<JointVector>& w, std::mt19937
   std::uniform_real_distribution<double> fraction(0.05, 1.0);
   std::vector<double> blend(w.size(), 0.0);
   for (size_t k = 1; k + 1 < w.size(); ++k)
-    blend[k] =
-        0.5 * fraction(rng) * std::min((w[k] - w[k - 1]).norm(), (w[k + 1] - w[k]).norm());
+    blend[k] = 0.5 * fraction(rng) * std::min((w[k] - w[k - 1]).norm(), (w[k + 1] - w[k]).norm());
   return blend;
 }
 
@@ -264,8 +263,8 @@ TEST(PathMove, AStraightLineTakesTheBangCoastBangTime) {
     auto path = CornerPath::create({JointVector::Zero(), delta}, {0, 0});
     ASSERT_TRUE(path);
     const double v = robot.limits(0).max_velocity, a = robot.limits(0).max_acceleration;
-    auto move = PathMove::create(std::make_shared<const CornerPath>(*path),
-                                 robot.maxVelocities(), robot.maxAccelerations());
+    auto move = PathMove::create(std::make_shared<const CornerPath>(*path), robot.maxVelocities(),
+                                 robot.maxAccelerations());
     ASSERT_TRUE(move);
     const double optimum = d * a > v * v ? d / v + v / a : 2 * std::sqrt(d / a);
     EXPECT_GE(move->duration(), optimum * (1 - 1e-9)) << d;

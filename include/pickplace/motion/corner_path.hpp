@@ -41,7 +41,8 @@ struct CornerPiece {
   double curvature = 0;  ///< 1/rad: the largest curvature over the piece (sampled on a blend)
   // Line: q = a + (s - s0) d. Blend: power coefficients of q(u), u = (s - s0) / (s1 - s0).
   JointVector a = JointVector::Zero(), d = JointVector::Zero();
-  std::array<JointVector, 6> c{};
+  std::array<JointVector, 6> c{JointVector::Zero(), JointVector::Zero(), JointVector::Zero(),
+                               JointVector::Zero(), JointVector::Zero(), JointVector::Zero()};
 };
 
 class CornerPath {
