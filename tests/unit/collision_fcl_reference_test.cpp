@@ -224,6 +224,24 @@ std::optional<double> fclSignedDistance(const Shape& a, const Shape& b) {
   return d;
 }
 
+/// The core of a capsule (its segment) or a sphere (its centre) as a box 1 nm thick, at its
+/// pose, and its radius; nullopt for other shapes. Against a box both are polytopes, on which
+/// FCL's GJK converges to the distance (on a capsule of 1 nm it stops up to 0.1 mm short at a
+/// few mm, measured).
+std::optional<std::pair<Shape, double>> coreOf(const Shape& s) {
+  constexpr double kThin = 1e-9;
+  if (const auto* c = dynamic_cast<const fcl::Capsuled*>(s.geometry.get())) {
+    return std::pair{Shape{std::make_shared<fcl::Boxd>(kThin, kThin, c->lz), s.X, true}, c->radius};
+  }
+  if (const auto* c = dynamic_cast<const fcl::Sphered*>(s.geometry.get())) {
+    return std::pair{Shape{std::make_shared<fcl::Boxd>(kThin, kThin, kThin), s.X, true}, c->radius};
+  }
+  return std::nullopt;
+}
+
+/// m: a core this far from a box is apart from it for sure.
+constexpr double kCoreApart = 1e-6;
+
 Pair measure(const Shape& a, const Shape& b) {
   // FCL's default GJK tolerance (1e-6) stops up to 3 % short on curved shapes near a box
   // (measured: 65 um at 2 mm); the reference asks for 1e-9.
@@ -234,6 +252,20 @@ Pair measure(const Shape& a, const Shape& b) {
   pair.distance = fcl::distance(a.geometry.get(), a.X, b.geometry.get(), b.X, request, result);
   if (pair.distance >= 0) return pair;
   pair.distance = 0;
+  // A capsule or a sphere against a box whose core is apart from the box: the depth is the
+  // radius less the core's distance (the Minkowski sum), exactly, without FCL's EPA.
+  for (const auto& [round, other] : {std::pair{&a, &b}, std::pair{&b, &a}}) {
+    if (dynamic_cast<const fcl::Boxd*>(other->geometry.get()) == nullptr) continue;
+    const auto core = coreOf(*round);
+    if (!core) continue;
+    fcl::DistanceResultd core_result;
+    const double apart = fcl::distance(core->first.geometry.get(), core->first.X,
+                                       other->geometry.get(), other->X, request, core_result);
+    if (apart > kCoreApart) {
+      pair.depth = std::max(0.0, core->second - apart);
+      return pair;
+    }
+  }
   if (a.primitive && b.primitive) {
     const std::optional<double> signed_distance = fclSignedDistance(a, b);
     pair.unknown = !signed_distance;
@@ -246,6 +278,35 @@ Pair measure(const Shape& a, const Shape& b) {
       pair.depth = std::max(pair.depth, contacts.getContact(c).penetration_depth);
     }
   }
+  return pair;
+}
+
+/// A part against the table's block: FCL's distance apart; in contact, the depth is how far
+/// the block must sink to clear the part (a half-space's least translation is along its
+/// normal, and the block is 4 m wide under the part), found by halving with FCL's yes/no test:
+/// no EPA for the most common contact of random configurations.
+Pair measureAgainstTable(const Shape& part, const Shape& block) {
+  fcl::DistanceRequestd request;
+  request.distance_tolerance = 1e-9;
+  fcl::DistanceResultd result;
+  Pair pair;
+  pair.distance =
+      fcl::distance(part.geometry.get(), part.X, block.geometry.get(), block.X, request, result);
+  if (pair.distance >= 0) return pair;
+  pair.distance = 0;
+  auto touches = [&](double sunk) {
+    fcl::Transform3d X = block.X;
+    X.translation().z() -= sunk;
+    fcl::CollisionRequestd yes_no;
+    fcl::CollisionResultd answer;
+    return fcl::collide(part.geometry.get(), part.X, block.geometry.get(), X, yes_no, answer) > 0;
+  };
+  double lo = 0, hi = 2;  // m: the part is smaller than the block's half height
+  for (int i = 0; i < 50 && hi - lo > 1e-10; ++i) {
+    const double mid = (lo + hi) / 2;
+    (touches(mid) ? lo : hi) = mid;
+  }
+  pair.depth = hi;
   return pair;
 }
 
@@ -366,8 +427,8 @@ Reference reference(const RobotModel& robot, const ArmCollisionChecker& arm, con
   for (size_t k = 0; k < parts.size(); ++k) {
     const Part& part = parts[k];
     if (cell.table_z && !part.base_mount) {
-      add(part, {CellBody::Kind::Table, -1}, measure(part.shape, tableUnder(part.shape)),
-          options.table_tolerance);
+      add(part, {CellBody::Kind::Table, -1},
+          measureAgainstTable(part.shape, tableUnder(part.shape)), options.table_tolerance);
     }
     for (size_t j = 0; j < cell.objects.size(); ++j) {
       if (static_cast<int>(j) == held) continue;
