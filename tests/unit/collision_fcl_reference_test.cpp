@@ -53,6 +53,12 @@ int referenceCases() {
   return deep != nullptr && std::string(deep) == "1" ? 1'000'000 : 20'000;
 }
 
+/// PICKPLACE_REFERENCE_FROM=N compares from case N on (to look at one case of the deep run).
+int firstComparedCase() {
+  const char* from = std::getenv("PICKPLACE_REFERENCE_FROM");
+  return from != nullptr ? std::atoi(from) : 0;
+}
+
 fcl::Transform3d toFcl(const Pose& X) {
   fcl::Transform3d T = fcl::Transform3d::Identity();
   T.linear() = X.linear();
@@ -310,6 +316,71 @@ Pair measureAgainstTable(const Shape& part, const Shape& block) {
   return pair;
 }
 
+/// The farthest extent of an FCL primitive along the unit vector n; nullopt for a mesh.
+std::optional<double> support(const Shape& s, const Vector3& n) {
+  const Vector3 c = s.X.translation();
+  const Vector3 local = s.X.linear().transpose() * n;
+  if (const auto* b = dynamic_cast<const fcl::Boxd*>(s.geometry.get())) {
+    return n.dot(c) + (b->side / 2).dot(local.cwiseAbs());
+  }
+  if (const auto* b = dynamic_cast<const fcl::Sphered*>(s.geometry.get())) {
+    return n.dot(c) + b->radius;
+  }
+  if (const auto* b = dynamic_cast<const fcl::Capsuled*>(s.geometry.get())) {
+    return n.dot(c) + b->lz / 2 * std::abs(local.z()) + b->radius;
+  }
+  if (const auto* b = dynamic_cast<const fcl::Cylinderd*>(s.geometry.get())) {
+    return n.dot(c) + b->lz / 2 * std::abs(local.z()) +
+           b->radius * std::sqrt(std::max(0.0, 1 - local.z() * local.z()));
+  }
+  return std::nullopt;
+}
+
+/// A second opinion on the depth of two overlapping primitives, for where FCL's EPA and the
+/// checker differ: the least over 2 * 10^5 directions (a Fibonacci sphere), then refined about
+/// the best, of how far one must move along it to clear the other. Never below the exact depth,
+/// above it by the remaining angle squared times the sizes (well under 1 um after the
+/// refinement). nullopt for a mesh.
+std::optional<double> sampledDepth(const Shape& a, const Shape& b) {
+  auto overlap = [&](const Vector3& n) -> std::optional<double> {
+    const auto sa = support(a, n), sb = support(b, -n);
+    if (!sa || !sb) return std::nullopt;
+    return *sa + *sb;
+  };
+  double least = std::numeric_limits<double>::infinity();
+  Vector3 best = Vector3::UnitZ();
+  constexpr int kDirections = 200000;
+  for (int i = 0; i < kDirections; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / kDirections, rho = std::sqrt(1 - z * z);
+    const double phi = i * 2.399963229728653;
+    const Vector3 n(rho * std::cos(phi), rho * std::sin(phi), z);
+    const auto o = overlap(n);
+    if (!o) return std::nullopt;
+    if (*o < least) {
+      least = *o;
+      best = n;
+    }
+  }
+  // Pattern search about the best direction, the step halved where no neighbour is better.
+  const Vector3 u = best.unitOrthogonal();
+  const Vector3 v = best.cross(u);
+  Vector3 n = best;
+  for (double step = 0.01; step > 1e-9;) {
+    bool better = false;
+    for (const Vector3& d : {Vector3(u), Vector3(-u), Vector3(v), Vector3(-v)}) {
+      const Vector3 m = (n + step * d).normalized();
+      const double o = *overlap(m);
+      if (o < least) {
+        least = o;
+        n = m;
+        better = true;
+      }
+    }
+    if (!better) step /= 2;
+  }
+  return std::max(0.0, least);
+}
+
 /// The reference: every pair the rules of collision/arm_collision.hpp name, each measured by
 /// FCL on its own.
 struct Reference {
@@ -320,6 +391,8 @@ struct Reference {
   double self_clearance = std::numeric_limits<double>::infinity();
   bool table_measured = false;
   int fcl_aborts = 0;  ///< pairs whose depth FCL's EPA did not answer (it aborted)
+  /// The two shapes of each pair in contact, for a second opinion where FCL and ours differ.
+  std::map<std::tuple<int, int, int, int>, std::pair<Shape, Shape>> contact_shapes;
 };
 
 struct Part {
@@ -396,9 +469,14 @@ Reference reference(const RobotModel& robot, const ArmCollisionChecker& arm, con
   for (const Obstacle& o : cell.obstacles) obstacles.push_back(obstacleShape(o));
 
   Reference ref;
-  auto add = [&](const Part& part, const CellBody& body, const Pair& pair, double tolerance) {
+  auto add = [&](const Part& part, const CellBody& body, const Shape& other_shape,
+                 double tolerance) {
+    const Pair pair = body.kind == CellBody::Kind::Table
+                          ? measureAgainstTable(part.shape, other_shape)
+                          : measure(part.shape, other_shape);
     const auto key = std::make_tuple(static_cast<int>(part.id.kind), part.id.index,
                                      static_cast<int>(body.kind), body.index);
+    if (pair.depth > 0) ref.contact_shapes.insert({key, {part.shape, other_shape}});
     if (pair.unknown) {  // in contact, FCL's depth lost: neither side of the tolerance is sure
       ref.ambiguous.insert(key);
       ++ref.fcl_aborts;
@@ -427,17 +505,15 @@ Reference reference(const RobotModel& robot, const ArmCollisionChecker& arm, con
   for (size_t k = 0; k < parts.size(); ++k) {
     const Part& part = parts[k];
     if (cell.table_z && !part.base_mount) {
-      add(part, {CellBody::Kind::Table, -1},
-          measureAgainstTable(part.shape, tableUnder(part.shape)), options.table_tolerance);
+      add(part, {CellBody::Kind::Table, -1}, tableUnder(part.shape), options.table_tolerance);
     }
     for (size_t j = 0; j < cell.objects.size(); ++j) {
       if (static_cast<int>(j) == held) continue;
       add(part, {CellBody::Kind::Object, static_cast<int>(j)},
-          measure(part.shape, objectShape(cell.objects[j], cell.objects[j].X_WG)),
-          options.object_tolerance);
+          objectShape(cell.objects[j], cell.objects[j].X_WG), options.object_tolerance);
     }
     for (size_t j = 0; j < obstacles.size(); ++j) {
-      add(part, {CellBody::Kind::Obstacle, static_cast<int>(j)}, measure(part.shape, obstacles[j]),
+      add(part, {CellBody::Kind::Obstacle, static_cast<int>(j)}, obstacles[j],
           options.object_tolerance);
     }
     for (size_t j = 0; j < parts.size(); ++j) {
@@ -445,8 +521,7 @@ Reference reference(const RobotModel& robot, const ArmCollisionChecker& arm, con
       if (!other.piece || (part.piece && j >= k)) continue;
       if (!part.piece && other.flange_end) continue;
       if (!arm.selfPairChecked(part.link, other.link)) continue;
-      add(part, {CellBody::Kind::Link, other.link}, measure(part.shape, other.shape),
-          options.object_tolerance);
+      add(part, {CellBody::Kind::Link, other.link}, other.shape, options.object_tolerance);
     }
   }
   (void)robot;
@@ -460,7 +535,8 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
   const int cases = referenceCases();
   constexpr int kConfigurationsPerCell = 50;
   const ArmCheckOptions options{.table_tolerance = 1e-6, .object_tolerance = 0.001};
-  int with_hits = 0, clean = 0, compared_depths = 0, fcl_aborts = 0;
+  int with_hits = 0, clean = 0, compared_depths = 0, fcl_aborts = 0, epa_overruled = 0;
+  int mesh_depth_differences = 0;
   for (int done = 0; done < cases;) {
     const RobotModel& robot = robots[static_cast<size_t>(done / kConfigurationsPerCell) % 3];
     double reach = 0;
@@ -481,6 +557,7 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
         X_WG_held = frames.tcp() * X_TO;
         query.X_WG_held = &X_WG_held;
       }
+      if (done < firstComparedCase()) continue;  // the same random draws, not compared
       const ArmCheckResult ours = arm.check(frames, query);
       const Reference ref = reference(robot, arm, random.cell, random.tool, frames, query.held,
                                       X_WG_held, query.gripper_closed, options);
@@ -497,13 +574,39 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
         // The table's depth is the checker's own (the lowest point, exact); FCL's EPA against a
         // block answers it only roughly: contact is compared there, depth elsewhere.
         if (hit.body.kind == CellBody::Kind::Table) continue;
-        EXPECT_NEAR(hit.penetration, ref.depth.at(key),
-                    2e-5 + 0.02 * ref.depth.at(key))  // EPA: 2 %
-            << "case " << done << ": " << arm.partLabel(hit.part) << " in "
-            << arm.bodyLabel(hit.body);
         ++compared_depths;
+        const double fcl_depth = ref.depth.at(key);
+        if (std::abs(hit.penetration - fcl_depth) <= 2e-5 + 0.02 * fcl_depth) continue;  // EPA
+        // Beyond EPA's usual 2 % (curved shapes, 1 in 10^5): the support functions decide.
+        const auto& [shape_a, shape_b] = ref.contact_shapes.at(key);
+        const std::optional<double> sampled = sampledDepth(shape_a, shape_b);
+        if (!sampled) {
+          // A mesh: both depths are FCL's deepest triangle contact (in two frames), not a least
+          // translation, and there is no second opinion; counted, and rare.
+          ++mesh_depth_differences;
+          continue;
+        }
+        EXPECT_NEAR(hit.penetration, *sampled, 1e-6 + 1e-3 * *sampled)
+            << "case " << done << ": " << arm.partLabel(hit.part) << " in "
+            << arm.bodyLabel(hit.body) << ": ours " << hit.penetration << " m, FCL's " << fcl_depth
+            << " m, the support functions' " << *sampled << " m";
+        ++epa_overruled;
       }
       for (const auto& key : ref.hits) {
+        if (!found.contains(key) && std::get<2>(key) != static_cast<int>(CellBody::Kind::Table)) {
+          // FCL's EPA puts the pair past the tolerance, ours not: the support functions decide.
+          const auto& [shape_a, shape_b] = ref.contact_shapes.at(key);
+          const std::optional<double> sampled = sampledDepth(shape_a, shape_b);
+          if (sampled && *sampled <= options.object_tolerance + kDepthBand) {
+            ++epa_overruled;
+            continue;
+          }
+          // A mesh, within FCL's depth accuracy (2 %, as above) of the tolerance: counted.
+          if (!sampled && ref.depth.at(key) <= 2e-5 + 1.02 * options.object_tolerance) {
+            ++mesh_depth_differences;
+            continue;
+          }
+        }
         ASSERT_TRUE(found.contains(key))
             << "case " << done << ": FCL finds part " << std::get<0>(key) << "/" << std::get<1>(key)
             << " in body " << std::get<2>(key) << "/" << std::get<3>(key) << " ("
@@ -530,11 +633,16 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
     }
   }
   // The cells are neither all clear nor all in contact: both answers were compared.
-  EXPECT_GT(with_hits, cases / 10);
-  EXPECT_GT(clean, cases / 10);
-  EXPECT_GT(compared_depths, cases / 10);
+  const int compared = cases - std::min(cases, firstComparedCase());
+  EXPECT_GT(with_hits, compared / 10);
+  EXPECT_GT(clean, compared / 10);
+  EXPECT_GT(compared_depths, compared / 10);
   RecordProperty("configurations", cases);
   RecordProperty("fcl_aborts", fcl_aborts);
+  RecordProperty("epa_overruled", epa_overruled);
+  EXPECT_LE(epa_overruled, cases / 10'000 + 1);  // rare, or the reference is not FCL's
+  RecordProperty("mesh_depth_differences", mesh_depth_differences);
+  EXPECT_LE(mesh_depth_differences, cases / 100'000 + 1);
   EXPECT_LE(fcl_aborts, cases / 10'000 + 1);  // rare, or the reference is not FCL's
 }
 
