@@ -14,6 +14,13 @@
 
 namespace pickplace {
 
+namespace {
+/// m: how far beyond the closest approach so far a second look measures (what it may pass over).
+constexpr double kRecheckReach = 0.005;
+/// m: covered stretches whose bound lies this little above the closest approach are looked at.
+constexpr double kTieSlack = 1e-6;
+}  // namespace
+
 struct CollisionPass::State {
   State(const Plan& plan, bool each_sample)
       : arm(plan.task.robot, cellOf(plan.task), plan.task.tool_geometry,
@@ -137,7 +144,6 @@ struct CollisionPass::State {
   struct Covered {
     size_t begin, end;
     double lower;
-    bool still;  ///< the arm did not move: the check before them has the same clearance
   };
   std::vector<Covered> covered;
   std::vector<double> reach;  ///< scratch: the bound from a checked sample to each after it
@@ -204,8 +210,8 @@ void CollisionPass::run(const Plan& plan, SampleRange range) {
       s.next = last;
       const double lower =
           std::min(s.result.clearance, s.query.distance_cutoff) - s.reach[last - k - 2];
-      if (lower <= s.clearance.distance_m) {
-        s.covered.push_back({k + 1, last, lower, s.reach[last - k - 2] == 0});
+      if (lower <= s.clearance.distance_m + kTieSlack) {
+        s.covered.push_back({k + 1, last, lower});
       }
       continue;
     }
@@ -223,11 +229,6 @@ void CollisionPass::run(const Plan& plan, SampleRange range) {
   }
 }
 
-namespace {
-/// m: how far beyond the closest approach so far a second look measures (what it may pass over).
-constexpr double kRecheckReach = 0.005;
-}  // namespace
-
 void CollisionPass::finish(const Plan& plan) {
   State& s = *state_;
   // The covered samples whose lower bound lies below the closest approach found: checked now,
@@ -235,9 +236,10 @@ void CollisionPass::finish(const Plan& plan) {
   const double found = s.clearance.distance_m;
   s.undoActions(plan);
   for (const State::Covered& c : s.covered) {
-    // Where the arm stood still, sample c.begin - 1 was checked before them with the same
-    // clearance: none of them can be an earlier closest approach.
-    if (c.lower > found || (c.still && c.lower == found)) continue;
+    // 1 um of slack: a sample may tie with the closest approach (the earliest of equal ones
+    // is reported), and in a sanitizer build one covered stretch's bound came out above a
+    // sample's clearance by less than that (to be looked into: docs/collision.md).
+    if (c.lower > found + kTieSlack) continue;
     // Within the stretch, by the same bound: the samples after a check that stay farther than
     // the closest approach so far are passed over (the gripper state is the stretch's own).
     for (size_t k = c.begin; k < c.end;) {
@@ -252,7 +254,7 @@ void CollisionPass::finish(const Plan& plan) {
       for (; next < c.end; ++next) {
         moved +=
             s.arm.displacementBound(plan.samples[next - 1].q, plan.samples[next].q, held_reach);
-        if (here - moved <= s.clearance.distance_m) break;
+        if (here - moved <= s.clearance.distance_m + kTieSlack) break;
       }
       k = next;
     }

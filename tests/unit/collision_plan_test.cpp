@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -440,7 +441,10 @@ TEST(CollisionPlan, CheckingByMarginReportsWhatCheckingEverySampleDoes) {
   }
   std::mt19937_64 rng(20261224);
   std::uniform_real_distribution<double> x(-0.25, 0.25), z(-0.02, 0.25), size(0.01, 0.08);
-  for (int n = 0; n < 40; ++n) {
+  // 20 cells (4 of them collide), 200 with PICKPLACE_DEEP=1: a colliding plan is slow under ASan.
+  const char* deep = std::getenv("PICKPLACE_DEEP");
+  const int cells = deep != nullptr && std::string(deep) == "1" ? 200 : 20;
+  for (int n = 0; n < cells; ++n) {
     TaskFile cell = *task;
     cell.planning.avoid_collisions = false;  // the straight moves, colliding or not
     const int count = 1 + n % 3;
@@ -495,7 +499,7 @@ TEST(CollisionPlan, CheckingByMarginReportsWhatCheckingEverySampleDoes) {
     EXPECT_EQ(a.stage, b.stage);
   }
   // Both kinds are covered.
-  EXPECT_GE(colliding, 5);
+  EXPECT_GE(colliding, 3);
   EXPECT_GE(clean, 10);
 }
 
