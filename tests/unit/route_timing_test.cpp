@@ -280,6 +280,9 @@ double routeContact(const Route& route, const ConfigurationValidity& validity,
       validity, [&](double t) { return route.at(t).q; }, route.duration(), v_max, check);
 }
 
+/// s: the route searches' time limit in these tests (see expectRoutesTimedAsOnePath).
+constexpr double kSearchTimeLimit = 60;
+
 void expectRoutesTimedAsOnePath(const Problem& p) {
   const RobotModel& robot = p.task.robot;
   const JointVector v = robot.maxVelocities() * p.speed;
@@ -293,6 +296,9 @@ void expectRoutesTimedAsOnePath(const Problem& p) {
     request.profile = p.profile;
     request.speed = p.speed;
     request.path.seed = static_cast<std::uint32_t>(seed);
+    // The seeded search gives the same path however long it takes: the limit only guards
+    // against a hang (a sanitizer build on a busy machine takes well over the default 1 s).
+    request.path.time_limit = kSearchTimeLimit;
     auto route = routeJointMove(robot, *p.validity, request);
     ASSERT_TRUE(route) << seed << ": " << route.error().message;
     ASSERT_FALSE(route->path.direct) << "the straight move must collide for this test";
@@ -346,6 +352,7 @@ TEST(RouteTiming, AnScurveKeepsThePerSegmentTimingWithinItsJerkLimits) {
   request.to = p.to;
   request.profile = ProfileType::SCurve;
   request.speed = p.speed;
+  request.path.time_limit = kSearchTimeLimit;
   auto route = routeJointMove(p.task.robot, *p.validity, request);
   ASSERT_TRUE(route) << route.error().message;
   EXPECT_TRUE(route->paths.empty());
