@@ -75,9 +75,6 @@ struct CollisionPass::State {
     Pose X_TO = Pose::Identity();
     int gripped = -1;
     double gripper_closed = 1;
-    bool operator==(const Held& o) const {
-      return held == o.held && gripped == o.gripped && gripper_closed == o.gripper_closed;
-    }
   };
   Held heldAt(const Plan& plan, size_t k, bool lined_up = true) const {
     const auto& actions = plan.gripper_timeline.actions;
