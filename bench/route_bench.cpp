@@ -56,27 +56,6 @@ tasks:
 planning: {avoid_collisions: false}
 )";
 
-/// The shelf of examples/shelf_cell.yaml (a top and two sides, open towards the robot): the tool
-/// level inside it where the cube stood, to above the place beside the robot. The straight move
-/// turns joint 1 with the wrist still in the shelf, through its left side: the way out is back
-/// along the opening first.
-const char* kShelfCell = R"(robot: seed6r
-units: {length: mm, angle: deg}
-table: {z: -20}
-home: [0, 0, 0, 0, 0, 0]
-poses:
-  in_shelf:    {xyz: [260, 0, 0], rpy: [0, 90, 0]}
-  above_place: {xyz: [0, 170, 80], rpy: [180, 0, 90]}
-obstacles:
-  - {name: shelf_left,  box: [100, 10, 60],  at: {xyz: [280, 45, -20]}}
-  - {name: shelf_right, box: [100, 10, 60],  at: {xyz: [280, -45, -20]}}
-  - {name: shelf_top,   box: [100, 100, 10], at: {xyz: [280, 0, 40]}}
-program:
-  - movej: in_shelf
-  - movej: above_place
-planning: {avoid_collisions: false}
-)";
-
 /// One move of a cell: the straight PTP `stage` of the plan without routing, and the cell as
 /// that move sees it.
 struct Problem {
@@ -87,8 +66,8 @@ struct Problem {
 
 /// The move of `stage` as the planner has it without routing, with the object the plan holds
 /// then (its grasp from the plan's gripper timeline) moving with the tool.
-Problem problem(const char* text, const std::string& stage) {
-  Problem p{*parseTaskYaml(text, "bench.yaml")};
+Problem problem(TaskFile task, const std::string& stage) {
+  Problem p{std::move(task)};
   PlanOptions straight;  // the straight move collides: the collision pass would fail it
   straight.check_collisions = false;
   const Plan plan = *planProgram(p.task, straight);
@@ -107,11 +86,14 @@ Problem problem(const char* text, const std::string& stage) {
 }
 
 const Problem& postProblem() {
-  static const Problem p = problem(kPostCell, "above place");
+  static const Problem p = problem(*parseTaskYaml(kPostCell, "bench.yaml"), "above place");
   return p;
 }
 const Problem& shelfProblem() {
-  static const Problem p = problem(kShelfCell, "movej 'above_place'");
+  // The shelf of examples/shelf_cell.yaml as the route timing tests have it.
+  static const Problem p = problem(
+      *loadTaskFile(std::string(PICKPLACE_SOURCE_DIR) + "/tests/data/cells/shelf_move.yaml"),
+      "movej 'above_place'");
   return p;
 }
 

@@ -56,7 +56,7 @@ double lowestZ(const LinkCollisionShape& s, const Pose& X_WS) {
       return X_WS.translation().z() - 0.5 * s.size.dot(zc.cwiseAbs());
     case LinkCollisionShape::Kind::Cylinder:
       return X_WS.translation().z() - 0.5 * s.length * std::abs(zc.z()) -
-             s.radius * std::sqrt(std::max(0.0, 1 - zc.z() * zc.z()));
+             s.radius * convex::sineToAxis(zc, 2);
     case LinkCollisionShape::Kind::Sphere:
       break;
   }
@@ -766,13 +766,11 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     double height = 0;
     if (part.piece >= 0) {
       // A capsule's lowest point is r below its lower end, a cylinder's r sqrt(1 - u_z^2), its
-      // end disc tilted.
+      // end disc tilted (from u_x and u_y: convex::sineToAxis).
       const ArmPiece& piece = pieces[static_cast<size_t>(part.piece)];
       const Vector3 u = (part.b - part.a) / piece.length;
       const double r = piece.radius;
-      const double rim = piece.shape == ArmPiece::Shape::Capsule
-                             ? r
-                             : r * std::sqrt(std::max(0.0, 1 - u.z() * u.z()));
+      const double rim = piece.shape == ArmPiece::Shape::Capsule ? r : r * convex::sineToAxis(u, 2);
       height = std::min(part.a.z(), part.b.z()) - rim - *m.table;
     } else if (part.urdf_shape >= 0) {
       height =
@@ -781,10 +779,9 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       // A solid's lowest point: a box's lowest corner, a cylinder's lowest rim point.
       const Rotation& R = part.X_WC.linear();
       const double u_z = R(2, 2);
-      const double down = part.cylinder
-                              ? part.half.z() * std::abs(u_z) +
-                                    part.half.x() * std::sqrt(std::max(0.0, 1 - u_z * u_z))
-                              : part.half.dot(R.row(2).cwiseAbs().transpose());
+      const double down = part.cylinder ? part.half.z() * std::abs(u_z) +
+                                              part.half.x() * convex::sineToAxis(R.col(2), 2)
+                                        : part.half.dot(R.row(2).cwiseAbs().transpose());
       height = part.X_WC.translation().z() - down - *m.table;
     }
     const CellBody table_body{CellBody::Kind::Table, -1};

@@ -114,8 +114,7 @@ std::optional<double> cylinderBoxDistance(const Vector3& a, const Vector3& b, do
   for (int i = 0; i < 3; ++i) {
     const double toward = c[i] >= 0 ? 1.0 : -1.0;
     const double along = u[i];
-    const double gap = toward * c[i] - h * std::abs(along) -
-                       radius * std::sqrt(std::max(0.0, 1 - along * along)) - half[i];
+    const double gap = toward * c[i] - h * std::abs(along) - radius * sineToAxis(u, i) - half[i];
     if (gap <= best_gap) continue;
     Vector3 down = Vector3::Zero();  // from the cylinder towards the face
     down[i] = -toward;
@@ -135,7 +134,7 @@ std::optional<double> cylinderBoxDistance(const Vector3& a, const Vector3& b, do
   // cylinder must reach past both (its extent along each axis). The others are left out.
   Vector3 extent;
   for (int i = 0; i < 3; ++i) {
-    extent[i] = h * std::abs(u[i]) + radius * std::sqrt(std::max(0.0, 1 - u[i] * u[i]));
+    extent[i] = h * std::abs(u[i]) + radius * sineToAxis(u, i);
   }
   auto reaches = [&](int axis, double side) {
     return side * c[axis] + extent[axis] >= half[axis] - kReached;

@@ -237,8 +237,8 @@ double cylinderBoxSeparation(const Vector3& a, const Vector3& b, double radius, 
   const Vector3 between = X_WB.translation() - (a + b) / 2;
   double largest = -std::numeric_limits<double>::infinity();
   auto along = [&](const Vector3& n) {  // n: a unit vector in the world
-    const double un = std::abs(u.dot(n));
-    const double cylinder = length / 2 * un + radius * std::sqrt(std::max(0.0, 1 - un * un));
+    // |u x n|, not sqrt(1 - (u.n)^2): no cancellation where the axis is nearly along n.
+    const double cylinder = length / 2 * std::abs(u.dot(n)) + radius * u.cross(n).norm();
     const double box = half.dot((R.transpose() * n).cwiseAbs());
     largest = std::max(largest, std::abs(between.dot(n)) - cylinder - box);
   };

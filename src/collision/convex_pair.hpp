@@ -10,6 +10,7 @@
 // EPA) gives it, but exact: for polytope cores the least translation lies along a facet normal
 // of their Minkowski difference, and those are few (a box's face normals, and its edges crossed
 // with the segment or the other box's edges).
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -31,6 +32,15 @@ struct Primitive {
   const Pose* X_WC;
   Vector3 half;  ///< box: half the edges, m
 };
+
+/// sqrt(1 - u[i]^2) for a unit vector u (the sine of its angle to axis i), from the other two
+/// components: 1 - u[i]^2 cancels near |u[i]| = 1 and errs by up to about 1.5e-8 there (0.2 nm
+/// on the rim of a 15 mm link standing upright, more than a sample's motion: found as a tie the
+/// planner's collision pass passed over, docs/collision.md).
+inline double sineToAxis(const Vector3& u, int i) {
+  const int j = (i + 1) % 3, k = (i + 2) % 3;
+  return std::sqrt(u[j] * u[j] + u[k] * u[k]);
+}
 
 /// A pair's answer, m: the distance (0 when they meet) and the penetration depth (0 apart).
 struct PairMeasure {

@@ -17,7 +17,8 @@ namespace pickplace {
 namespace {
 /// m: how far beyond the closest approach so far a second look measures (what it may pass over).
 constexpr double kRecheckReach = 0.005;
-/// m: covered stretches whose bound lies this little above the closest approach are looked at.
+/// m: covered stretches whose bound lies this little above the closest approach are looked at
+/// again (the rounding of the distances, far below it).
 constexpr double kTieSlack = 1e-6;
 }  // namespace
 
@@ -234,8 +235,8 @@ void CollisionPass::finish(const Plan& plan) {
   s.undoActions(plan);
   for (const State::Covered& c : s.covered) {
     // 1 um of slack: a sample may tie with the closest approach (the earliest of equal ones
-    // is reported), and in a sanitizer build one covered stretch's bound came out above a
-    // sample's clearance by less than that (to be looked into: docs/collision.md).
+    // is reported), and a pair without a closed form is measured by FCL's GJK only to its
+    // tolerance (1e-9 m; docs/collision.md, "A tie, explained").
     if (c.lower > found + kTieSlack) continue;
     // Within the stretch, by the same bound: the samples after a check that stay farther than
     // the closest approach so far are passed over (the gripper state is the stretch's own).

@@ -10,12 +10,14 @@
 
 #include <filesystem>
 #include <iostream>
+#include <random>
 #include <string>
 
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
 #include "pickplace/formats/robot_file.hpp"
 #include "pickplace/formats/task_file.hpp"
+#include "pickplace/kinematics/ik.hpp"
 #include "pickplace/program/planner.hpp"
 #include "pickplace/sim/simulator.hpp"
 
@@ -333,6 +335,44 @@ joints:
   ASSERT_FALSE(unknown);
   EXPECT_NE(unknown.error().message.find("link_raduis"), std::string::npos)
       << unknown.error().message;
+}
+
+// The planner passes over samples by the displacement bound (docs/collision.md): a clearance
+// must never change by more than the bound allows. With the tool straight down (every grip and
+// release) the flange cylinder stands upright, where r sqrt(1 - u_z^2) cancels and erred by up
+// to 1.5e-8 r: 2.25e-10 m between two samples 5e-12 m apart. Tool-down poses at random places,
+// nudged by up to 1e-9 rad per joint (and 1e-6 for the coarser end).
+TEST(ArmCollision, ClearanceNeverChangesByMoreThanTheDisplacementBoundWithTheToolUpright) {
+  const RobotModel seed = robot("seed6r");
+  const IkSolver ik(seed);
+  const ArmCollisionChecker checker(seed, -0.020, {});
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> x(0.12, 0.26), y(-0.12, 0.12), z(-0.01, 0.1);
+  int poses = 0;
+  double worst_excess = -1;
+  for (int n = 0; n < 400; ++n) {
+    const Pose X_WT =
+        Pose(Eigen::Translation3d(x(rng), y(rng), z(rng))) * Pose(rotationFromRpy({kPi, 0, 0}));
+    auto solution = ik.solveNearest(X_WT, deg(0, 30, 30, 0, 60, 0));
+    if (!solution) continue;
+    ++poses;
+    const JointVector q = solution->q;
+    const ArmCheckResult at_q = checker.check(linkFrames(seed, q));
+    for (const double scale : {1e-12, 1e-11, 1e-9, 1e-6}) {
+      JointVector dq;
+      for (int i = 0; i < kDof; ++i) dq[i] = std::uniform_real_distribution<double>(-1, 1)(rng);
+      const JointVector nudged = q + scale * dq;
+      const ArmCheckResult there = checker.check(linkFrames(seed, nudged));
+      const double change = std::abs(there.clearance - at_q.clearance);
+      const double bound = checker.displacementBound(q, nudged, 0);
+      // 1e-16 m: the rounding of the FK and of the heights themselves.
+      EXPECT_LE(change, bound + 1e-16) << "pose " << n << ", nudge " << scale << " rad";
+      worst_excess = std::max(worst_excess, change - bound);
+    }
+  }
+  EXPECT_GT(poses, 300);
+  std::cout << "tool-down poses " << poses << ", worst change beyond the bound " << worst_excess
+            << " m\n";
 }
 
 }  // namespace

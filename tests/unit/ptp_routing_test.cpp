@@ -5,33 +5,31 @@
 // impossible cells failing with the obstacle named.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <string>
 
 #include "pickplace/collision/arm_collision.hpp"
+#include "pickplace/formats/atomic_file.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 #include "plan_helpers.hpp"
 
 namespace pickplace {
 namespace {
 
-/// The report's example with a post (an object never picked) on the arc from pick to place:
-/// the straight joint move above the place runs the held cube's gripper through it.
-std::string postCell(const std::string& extra = "", const std::string& post_at = "[120, 120, 80]") {
-  return R"(robot: seed6r
-units: {length: mm, angle: deg}
-tool: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
-home: [0, 0, 0, 0, 0, 0]
-objects:
-  - {name: cube, size: [20, 20, 20], at: {xyz: [170, 0, 0], rpy: [180, 0, 0]}}
-  - {name: post, size: [30, 30, 80], at: {xyz: )" +
-         post_at + R"(, rpy: [180, 0, 0]}}
-tasks:
-  - pick: cube
-    place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}
-    approach: 50
-motion:
-  joint: {profile: lspb, speed: 0.5}
-)" + extra;
+/// The report's example with a post (an object never picked) on the arc from pick to place
+/// (tests/data/cells/post_object_move.yaml): the straight joint move above the place runs the
+/// held cube's gripper through it. `post_at`: the post's xyz instead, mm; `extra`: lines added.
+std::string postCell(const std::string& extra = "", const std::string& post_at = "") {
+  auto text =
+      readTextFile(std::string(PICKPLACE_SOURCE_DIR) + "/tests/data/cells/post_object_move.yaml");
+  if (!text) throw std::runtime_error(text.error().message);
+  if (!post_at.empty()) {
+    const std::string at = "size: [30, 30, 80], at: {xyz: [120, 120, 80]";
+    const size_t where = text->find(at);
+    if (where == std::string::npos) throw std::runtime_error("no post in the fixture");
+    text->replace(where, at.size(), "size: [30, 30, 80], at: {xyz: " + post_at);
+  }
+  return *text + extra;
 }
 
 int postIndex(const TaskFile& task) {

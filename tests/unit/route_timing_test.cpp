@@ -60,51 +60,23 @@ Problem exampleProblem(const std::string& file, const std::string& stage) {
   return problemOf(std::move(*task), file, stage);
 }
 
+/// A committed routing cell (tests/data/cells) and its move `stage`.
+Problem cellProblem(const std::string& file, const std::string& stage) {
+  auto task = loadTaskFile(std::string(PICKPLACE_SOURCE_DIR) + "/tests/data/cells/" + file);
+  if (!task) throw std::runtime_error(task.error().message);
+  return problemOf(std::move(*task), file, stage);
+}
+
 /// The report's example with a post (an object never picked) on the arc from pick to place, as
 /// tests/unit/ptp_routing_test.cpp has it: the move above the place runs the held cube into it.
 Problem postProblem() {
-  auto task = parseTaskYaml(R"(robot: seed6r
-units: {length: mm, angle: deg}
-tool: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
-home: [0, 0, 0, 0, 0, 0]
-objects:
-  - {name: cube, size: [20, 20, 20], at: {xyz: [170, 0, 0], rpy: [180, 0, 0]}}
-  - {name: post, size: [30, 30, 80], at: {xyz: [120, 120, 80], rpy: [180, 0, 0]}}
-tasks:
-  - pick: cube
-    place: {xyz: [0, 170, 0], rpy: [180, 0, 0]}
-    approach: 50
-motion:
-  joint: {profile: lspb, speed: 0.5}
-)",
-                            "post.yaml");
-  if (!task) throw std::runtime_error(task.error().message);
-  return problemOf(std::move(*task), "post.yaml", "above place");
+  return cellProblem("post_object_move.yaml", "above place");
 }
 
 /// The shelf of bench/route_bench.cpp: from inside the shelf (the tool level where the cube
 /// stood) out to above the place; the straight move turns joint 1 with the wrist in the shelf.
 Problem shelfProblem() {
-  auto task = parseTaskYaml(R"(robot: seed6r
-units: {length: mm, angle: deg}
-table: {z: -20}
-home: [0, 0, 0, 0, 0, 0]
-poses:
-  in_shelf:    {xyz: [260, 0, 0], rpy: [0, 90, 0]}
-  above_place: {xyz: [0, 170, 80], rpy: [180, 0, 90]}
-obstacles:
-  - {name: shelf_left,  box: [100, 10, 60],  at: {xyz: [280, 45, -20]}}
-  - {name: shelf_right, box: [100, 10, 60],  at: {xyz: [280, -45, -20]}}
-  - {name: shelf_top,   box: [100, 100, 10], at: {xyz: [280, 0, 40]}}
-program:
-  - movej: in_shelf
-  - movej: above_place
-motion:
-  joint: {profile: lspb, speed: 0.5}
-)",
-                            "shelf.yaml");
-  if (!task) throw std::runtime_error(task.error().message);
-  return problemOf(std::move(*task), "shelf.yaml", "movej 'above_place'");
+  return cellProblem("shelf_move.yaml", "movej 'above_place'");
 }
 
 JointVector randomDirection(std::mt19937_64& rng) {
