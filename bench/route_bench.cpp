@@ -192,7 +192,9 @@ void routeOurs(benchmark::State& state, const Problem& p) {
   }
 }
 
-void routeOmplFcl(benchmark::State& state, const Problem& p) {
+/// `range`: RRT-Connect's longest step, rad; 0: OMPL's default (MoveIt's, the peer as the issue
+/// measured it).
+void routeOmplFcl(benchmark::State& state, const Problem& p, double range = 0) {
   ompl::msg::noOutputHandler();
   const int seeds = seedCount();
   const double straight = (p.to - p.from).norm();
@@ -219,6 +221,7 @@ void routeOmplFcl(benchmark::State& state, const Problem& p) {
           [&](const ob::State* s) { return p.validity->clearance(toJoints(s), 1e-3) > 0; });
       setup.getSpaceInformation()->setStateValidityCheckingResolution(0.005);
       auto planner = std::make_shared<og::RRTConnect>(setup.getSpaceInformation());
+      if (range > 0) planner->setRange(range);
       setup.setPlanner(planner);
       ob::ScopedState<> a(space), b(space);
       for (int i = 0; i < kDof; ++i) {
@@ -249,16 +252,25 @@ void BM_RoutePost_Ours(benchmark::State& state) {
 void BM_RoutePost_OmplFcl(benchmark::State& state) {
   routeOmplFcl(state, postProblem());
 }
+/// The peer with our router's range (JointPathOptions::range), for a like-for-like search.
+void BM_RoutePost_OmplFclOurRange(benchmark::State& state) {
+  routeOmplFcl(state, postProblem(), JointPathOptions{}.range);
+}
 void BM_RouteShelf_Ours(benchmark::State& state) {
   routeOurs(state, shelfProblem());
 }
 void BM_RouteShelf_OmplFcl(benchmark::State& state) {
   routeOmplFcl(state, shelfProblem());
 }
+void BM_RouteShelf_OmplFclOurRange(benchmark::State& state) {
+  routeOmplFcl(state, shelfProblem(), JointPathOptions{}.range);
+}
 BENCHMARK(BM_RoutePost_Ours)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RoutePost_OmplFcl)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RoutePost_OmplFclOurRange)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RouteShelf_Ours)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RouteShelf_OmplFcl)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RouteShelf_OmplFclOurRange)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pickplace::bench

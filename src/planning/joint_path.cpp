@@ -231,6 +231,7 @@ Result<JointPath> planJointPath(const RobotModel& robot, const ConfigurationVali
   problem->setStartAndGoalStates(start, goal);
   auto planner = std::make_shared<SeededRrtConnect>(si, seed);
   planner->setProblemDefinition(problem);
+  if (options.range > 0) planner->setRange(options.range);
   // A linear scan beats a tree on the few hundred states these searches grow, and draws no
   // random pivots: the plan depends on the seed alone.
   planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
