@@ -15,9 +15,9 @@
 namespace pickplace {
 
 struct JointPathOptions {
-  ContinuousCheck check;     ///< the clearance every configuration of the path keeps
-  std::uint32_t seed = 1;    ///< the sampler's and the shortcutter's seed
-  double time_limit = 1;     ///< s: RRT-Connect gives up after this long
+  ContinuousCheck check;   ///< the clearance every configuration of the path keeps
+  std::uint32_t seed = 1;  ///< the sampler's and the shortcutter's seed
+  double time_limit = 1;   ///< s: RRT-Connect gives up after this long
   /// rad: RRT-Connect's longest step (joint-space length); 0: OMPL's default, a fifth of the
   /// joint space's extent (3.8 rad for seed6r), whose long steps out of a shelf mostly fail.
   /// 1.2 measured best of 0.3-2.4 on the post and shelf cells (docs/routing.md).
