@@ -90,6 +90,18 @@ class JerkProfile {
   static Result<JerkProfile> withDuration(const KinematicState& start, const KinematicState& target,
                                           double duration, const ProfileLimits& limits,
                                           const JerkScan* scan = nullptr);
+  /// The same two, by the sampled scan of the distance equations that minimumTime and
+  /// withDuration used before their closed form (src/motion/jerk_profile_scan.cpp): the
+  /// reference the tests compare them with, about ten times slower.
+  static Result<JerkProfile> minimumTimeByScan(const KinematicState& start,
+                                               const KinematicState& target,
+                                               const ProfileLimits& limits,
+                                               FeasibleDurations* durations = nullptr,
+                                               JerkScan* scan = nullptr);
+  static Result<JerkProfile> withDurationByScan(const KinematicState& start,
+                                                const KinematicState& target, double duration,
+                                                const ProfileLimits& limits,
+                                                const JerkScan* scan = nullptr);
   /// A rest-to-rest SCurveProfile as phases (same duration, same motion).
   static JerkProfile fromSCurve(const SCurveProfile& s);
 
