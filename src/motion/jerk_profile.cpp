@@ -116,17 +116,74 @@ JerkProfile JerkProfile::build(const KinematicState& start, const KinematicState
   return out;
 }
 
+JerkProfile JerkProfile::fromCandidate(const KinematicState& start, const KinematicState& target,
+                                       const ProfileLimits& limits, const Candidate& c,
+                                       double duration) {
+  if (!c.exact)
+    return build(start, target, limits, c.x, cruiseArgument(c), duration, c.kink, c.peak);
+  JerkProfile out;
+  out.start_ = start, out.target_ = target;
+  out.peak_velocity_ = c.x;
+  for (const Ramp& r : c.ramps) out.append(r.duration, r.jerk);
+  out.finish(duration);
+  return out;
+}
+
 Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
                                              const KinematicState& target,
                                              const ProfileLimits& limits,
                                              FeasibleDurations* durations, JerkScan* scan) {
-  return minimumTimeByScan(start, target, limits, durations, scan);
+  if (scan) scan->count = 0;
+  PICKPLACE_TRY(const auto problem, validate(start, target, limits));
+  if (atRest(start) && atRest(target)) {  // the closed-form double S
+    PICKPLACE_TRY(const auto s,
+                  SCurveProfile::minimumTime(start.position, target.position, limits));
+    if (durations) *durations = {{s.duration()}, 1};
+    return fromSCurve(s);
+  }
+  std::array<Candidate, kMaxCandidates> c{};
+  const int n = closedCandidates(problem, c);
+  if (n == 0)  // cannot happen: distance(vp) - dp changes sign on [-V, V] or a cruise works
+    return fail(ErrorKind::Limit, "jerk profile: no profile found between these states");
+  if (durations) {
+    durations->count = n;
+    for (int i = 0; i < n; ++i)
+      durations->start[static_cast<size_t>(i)] = c[static_cast<size_t>(i)].time;
+  }
+  if (scan) {  // the closed form needs no scan: only which problem was solved
+    scan->start = start, scan->target = target, scan->limits = limits;
+    scan->count = 1;
+  }
+  return fromCandidate(start, target, limits, c[0], c[0].time);
 }
 
 Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
                                               const KinematicState& target, double duration,
-                                              const ProfileLimits& limits, const JerkScan* scan) {
-  return withDurationByScan(start, target, duration, limits, scan);
+                                              const ProfileLimits& limits, const JerkScan*) {
+  if (!(std::isfinite(duration) && duration >= 0))
+    return fail(fmt::format("jerk profile: duration must be >= 0 s, got {} s", duration));
+  PICKPLACE_TRY(const auto problem, validate(start, target, limits));
+  const double T = duration;
+  Candidate stretched;
+  if (closedStretch(problem, T, stretched))
+    return fromCandidate(start, target, limits, stretched, T);
+  // Not a stretch: a duration where a feasible interval starts, or none.
+  std::array<Candidate, kMaxCandidates> c{};
+  const int n = closedCandidates(problem, c);
+  for (int i = 0; i < n; ++i) {
+    const Candidate& k = c[static_cast<size_t>(i)];
+    if (std::abs(k.time - T) <= 1e-12 * T) return fromCandidate(start, target, limits, k, T);
+  }
+  if (n > 0 && T < c[0].time)
+    return fail(ErrorKind::Limit,
+                fmt::format("jerk profile: duration {} s is shorter than the minimum time {} s "
+                            "under the limits",
+                            duration, c[0].time));
+  return fail(ErrorKind::Limit,
+              fmt::format("jerk profile: no profile between these states takes exactly {} s "
+                          "(a blocked duration: the boundary velocities and accelerations do "
+                          "not allow it)",
+                          duration));
 }
 
 ProfileState JerkProfile::at(double t) const {

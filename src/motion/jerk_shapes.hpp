@@ -195,6 +195,10 @@ struct Candidate {
   double x = 0, cruise = 0, time = 0;
   int kink = 0;     ///< family 0: the velocity change carried past its kink (kinkShape), or 0
   double peak = 0;  ///< its overshoot q [u/s^2]
+  /// Found in closed form (jerk_profile_closed.cpp): the phases themselves (up to 7, a zero
+  /// duration where a phase is absent), built as they are.
+  bool exact = false;
+  std::array<Ramp, 7> ramps{};
 };
 
 /// JerkProfile::build(start, target, limits, vp, cruise, duration) takes the peak-velocity
@@ -287,6 +291,14 @@ inline int prependTail(std::array<Candidate, JerkProfile::kMaxCandidates>& out, 
   out[0] = best;
   return n + 1;
 }
+
+/// Every profile that starts an interval of feasible durations, ascending by time, as the
+/// scan's candidates() finds them, in closed form (jerk_profile_closed.cpp); returns the count.
+int closedCandidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidates>& out);
+
+/// The peak-velocity shape with a cruise that takes exactly T (the lowest peak velocity of
+/// those that do, as the scan picks it), in closed form, into out; false when there is none.
+bool closedStretch(const Problem& P, double T, Candidate& out);
 
 /// The fastest bang-bang or single-ramp profile (the tail family, Candidate families +-1 ..
 /// +-3) if faster than `best`, into best: the scan of jerk_profile_scan.cpp.

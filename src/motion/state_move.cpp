@@ -61,7 +61,10 @@ JointState StateMove::at(double t) const {
   return s;
 }
 
-Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest& r) {
+namespace {
+
+/// The plan, with the joints timed by JerkProfile's closed form or (`by_scan`) by its scan.
+Result<StateMove> plan(const RobotModel& model, const StateMoveRequest& r, bool by_scan) {
   if (!(r.speed > 0 && r.speed <= 1))
     return fail(fmt::format("state move: speed must be a fraction in (0, 1], got {}", r.speed));
   std::array<KinematicState, kDof> from{}, to{};
@@ -91,7 +94,9 @@ Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest&
   std::array<JerkScan, kDof> scans;  // for the longer durations below
   for (int i = 0; i < kDof; ++i) {
     const auto k = static_cast<size_t>(i);
-    auto p = JerkProfile::minimumTime(from[k], to[k], limits[k], &feasible[k], &scans[k]);
+    auto p =
+        by_scan ? JerkProfile::minimumTimeByScan(from[k], to[k], limits[k], &feasible[k], &scans[k])
+                : JerkProfile::minimumTime(from[k], to[k], limits[k], &feasible[k], &scans[k]);
     if (!p) return tl::unexpected(withJoint(model, i, p.error()));
     move.joints[k] = *p;
     if (move.leading_joint < 0 || p->duration() > move.duration)
@@ -126,7 +131,8 @@ Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest&
           continue;
         }
       }
-      auto p = JerkProfile::withDuration(from[k], to[k], T, limits[k], &scans[k]);
+      auto p = by_scan ? JerkProfile::withDurationByScan(from[k], to[k], T, limits[k], &scans[k])
+                       : JerkProfile::withDuration(from[k], to[k], T, limits[k], &scans[k]);
       if (p)
         move.joints[k] = *p;
       else
@@ -151,6 +157,16 @@ Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest&
   for (int i = 0; i < kDof; ++i)
     PICKPLACE_CHECK(checkPositionRange(model, i, move.joints[static_cast<size_t>(i)]));
   return move;
+}
+
+}  // namespace
+
+Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest& request) {
+  return plan(model, request, false);
+}
+
+Result<StateMove> planStateMoveByScan(const RobotModel& model, const StateMoveRequest& request) {
+  return plan(model, request, true);
 }
 
 }  // namespace pickplace

@@ -34,6 +34,9 @@
 namespace pickplace {
 
 class SCurveProfile;
+namespace jerk {
+struct Candidate;
+}
 
 /// Position, velocity and acceleration of one axis at one instant (the jerk is free).
 struct KinematicState {
@@ -132,6 +135,10 @@ class JerkProfile {
   static JerkProfile build(const KinematicState& start, const KinematicState& target,
                            const ProfileLimits& limits, double vp, double cruise, double duration,
                            int kink = 0, double kink_peak = 0);
+  /// The profile of a candidate of the solvers (src/motion/jerk_shapes.hpp) over `duration`.
+  static JerkProfile fromCandidate(const KinematicState& start, const KinematicState& target,
+                                   const ProfileLimits& limits, const jerk::Candidate& c,
+                                   double duration);
   void append(double duration, double jerk);
   void finish(double duration);
 

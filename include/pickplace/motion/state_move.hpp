@@ -45,4 +45,8 @@ struct StateMove {
 /// 3.1837 rad (182.41 deg), over its upper limit 180.00 deg"), no common duration.
 Result<StateMove> planStateMove(const RobotModel& model, const StateMoveRequest& request);
 
+/// The same plan with every joint timed by JerkProfile's sampled scan (minimumTimeByScan,
+/// withDurationByScan) instead of its closed form: the reference for the tests.
+Result<StateMove> planStateMoveByScan(const RobotModel& model, const StateMoveRequest& request);
+
 }  // namespace pickplace
