@@ -48,12 +48,14 @@ std::vector<StateMoveRequest> problems(Kind kind) {
   return out;
 }
 
-void planStateMoves(benchmark::State& state, Kind kind) {
+/// by_scan: the same plans by the sampled scan that the closed form replaced (the reference,
+/// planStateMoveByScan): the before and after side by side in one run.
+void planStateMoves(benchmark::State& state, Kind kind, bool by_scan = false) {
   const RobotModel& model = robot();
   const std::vector<StateMoveRequest> all = problems(kind);
   size_t k = 0;
   for (auto _ : state) {
-    auto move = planStateMove(model, all[k]);
+    auto move = by_scan ? planStateMoveByScan(model, all[k]) : planStateMove(model, all[k]);
     benchmark::DoNotOptimize(move);
     k = (k + 1) % all.size();
   }
@@ -70,6 +72,18 @@ void BM_StateMovePlan_RestToRest(benchmark::State& s) {
 BENCHMARK(BM_StateMovePlan_MovingToMoving);
 BENCHMARK(BM_StateMovePlan_MovingToRest);
 BENCHMARK(BM_StateMovePlan_RestToRest);
+void BM_StateMovePlanByScan_MovingToMoving(benchmark::State& s) {
+  planStateMoves(s, Kind::MovingToMoving, true);
+}
+void BM_StateMovePlanByScan_MovingToRest(benchmark::State& s) {
+  planStateMoves(s, Kind::MovingToRest, true);
+}
+void BM_StateMovePlanByScan_RestToRest(benchmark::State& s) {
+  planStateMoves(s, Kind::RestToRest, true);
+}
+BENCHMARK(BM_StateMovePlanByScan_MovingToMoving);
+BENCHMARK(BM_StateMovePlanByScan_MovingToRest);
+BENCHMARK(BM_StateMovePlanByScan_RestToRest);
 
 /// The peer: our rest-to-rest S-curve PTP (closed form per joint, time or phase synchronised).
 void planRestToRestPtp(benchmark::State& state, PtpSynchronization sync) {

@@ -61,6 +61,25 @@ inline double solveBracket(const double* c, int n, double lo, double hi) {
   return std::abs(flo) < std::abs(fhi) ? lo : hi;
 }
 
+using RatioTable =
+    std::array<std::array<std::array<double, kMaxBernsteinDegree + 1>, kMaxBernsteinDegree + 1>,
+               kMaxBernsteinDegree + 1>;
+/// C(i, k) / C(n, k) for k <= i <= n <= kMaxBernsteinDegree: [n][i][k].
+constexpr RatioTable ratios() {
+  RatioTable t{};
+  auto binomial = [](int n, int k) {
+    double r = 1;
+    for (int m = 1; m <= k; ++m) r = r * (n - k + m) / m;
+    return r;
+  };
+  for (int n = 0; n <= kMaxBernsteinDegree; ++n)
+    for (int i = 0; i <= n; ++i)
+      for (int k = 0; k <= i; ++k)
+        t[static_cast<size_t>(n)][static_cast<size_t>(i)][static_cast<size_t>(k)] =
+            binomial(i, k) / binomial(n, k);
+  return t;
+}
+
 struct Search {
   const double* c;  // power basis in x
   int n;
@@ -116,19 +135,17 @@ inline int bernsteinRoots(const double* c, int n, double lo, double hi, double* 
   double wk = 1;
   for (int k = 0; k <= n; ++k) g[static_cast<size_t>(k)] *= wk, wk *= w;
   // Bernstein coefficients: b_i = sum_{k <= i} C(i, k) / C(n, k) g_k.
+  static constexpr auto kRatio = bernstein_detail::ratios();
   std::array<double, kMaxBernsteinDegree + 1> b{};
+  const auto& ratio = kRatio[static_cast<size_t>(n)];
   for (int i = 0; i <= n; ++i) {
-    double sum = 0, cik = 1, cnk = 1;  // C(i, k), C(n, k)
-    for (int k = 0; k <= i; ++k) {
-      sum += cik / cnk * g[static_cast<size_t>(k)];
-      cik = cik * (i - k) / (k + 1);
-      cnk = cnk * (n - k) / (k + 1);
-    }
+    double sum = 0;
+    for (int k = 0; k <= i; ++k)
+      sum += ratio[static_cast<size_t>(i)][static_cast<size_t>(k)] * g[static_cast<size_t>(k)];
     b[static_cast<size_t>(i)] = sum;
   }
   bernstein_detail::Search s{c, n, lo, w, out, 0, capacity};
-  s.isolate(b.data(), 0, 1, 0);
-  std::sort(out, out + s.count);
+  s.isolate(b.data(), 0, 1, 0);  // left halves first: ascending
   return s.count;
 }
 

@@ -161,11 +161,13 @@ int roots(const Equation& e, const Piece& pc, double end_tol, std::array<double,
   // of zero distance between states at rest: the ends themselves when they solve it.
   for (double x : pc.ends)
     if (std::abs(e.value(x)) <= end_tol) out[static_cast<size_t>(count++)] = x;
+  // Newton steps on the unsquared equation, kept only while they improve (a multiple root
+  // comes from the subdivision only to its resolution).
   for (int i = 0; i < count; ++i) {
-    // Newton on the unsquared equation, kept only while it improves.
     double x = out[static_cast<size_t>(i)], d = 0, v = e.value(x, &d);
-    for (int it = 0; it < 6 && v != 0 && d != 0; ++it) {
+    for (int it = 0; it < 20 && v != 0 && d != 0; ++it) {
       const double xn = std::clamp(x - v / d, pc.xlo, pc.xhi);
+      if (xn == x) break;
       double dn = 0;
       const double vn = e.value(xn, &dn);
       if (!(std::abs(vn) < std::abs(v))) break;
