@@ -37,6 +37,24 @@ inline int signChanges(const double* b, int n) {
 /// in x to a bracket of a few ulps.
 inline double solveBracket(const double* c, int n, double lo, double hi) {
   double flo = hornerEval(c, n, lo), fhi = hornerEval(c, n, hi);
+  // An end that is a root itself (of a root there, the one sign change is inside): halve
+  // towards the other end until the sign is the other one's opposite.
+  for (int it = 0; it < 60 && flo == 0 && fhi != 0; ++it) {
+    const double m = 0.5 * (lo + hi), fm = hornerEval(c, n, m);
+    if (fm == 0 || (fm < 0) != (fhi < 0)) {
+      lo = m, flo = fm;
+    } else {
+      hi = m, fhi = fm;
+    }
+  }
+  for (int it = 0; it < 60 && fhi == 0 && flo != 0; ++it) {
+    const double m = 0.5 * (lo + hi), fm = hornerEval(c, n, m);
+    if (fm == 0 || (fm < 0) != (flo < 0)) {
+      hi = m, fhi = fm;
+    } else {
+      lo = m, flo = fm;
+    }
+  }
   if (flo == 0) return lo;
   if (fhi == 0) return hi;
   if ((flo < 0) == (fhi < 0)) return std::abs(flo) < std::abs(fhi) ? lo : hi;  // rounding

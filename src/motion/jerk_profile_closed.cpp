@@ -136,53 +136,142 @@ Equation equation(const Problem& P, const Piece& pc, bool stretch, double T) {
   return e;
 }
 
-/// The roots of the form's equation in its piece, polished (at most 8); an end of the piece
-/// counts when the equation is within end_tol of zero there.
-int roots(const Equation& e, const Piece& pc, double end_tol, std::array<double, 8>& out) {
-  std::array<double, 7> f{};  // the polynomial whose roots include the equation's
-  int n = e.np;
-  std::copy(e.p.begin(), e.p.begin() + e.np + 1, f.begin());
-  if (e.nq >= 0) {  // P^2 - Q^2 S
-    f.fill(0);
-    for (int i = 0; i <= e.np; ++i)
-      for (int j = 0; j <= e.np; ++j)
-        f[static_cast<size_t>(i + j)] += e.p[static_cast<size_t>(i)] * e.p[static_cast<size_t>(j)];
-    std::array<double, 5> q2{};
-    for (int i = 0; i <= e.nq; ++i)
-      for (int j = 0; j <= e.nq; ++j)
-        q2[static_cast<size_t>(i + j)] += e.q[static_cast<size_t>(i)] * e.q[static_cast<size_t>(j)];
-    for (int i = 0; i <= 2 * e.nq; ++i)
-      for (int j = 0; j <= e.ns; ++j)
-        f[static_cast<size_t>(i + j)] -= q2[static_cast<size_t>(i)] * e.s[static_cast<size_t>(j)];
-    n = std::max(2 * e.np, 2 * e.nq + e.ns);
+/// A root: the form's unknown x and, for UU, the second change's peak r = sqrt(S(x)).
+struct Root {
+  double x = 0, r = 0;
+};
+
+using Poly7 = std::array<double, 7>;  // degree <= 6
+
+Poly7 times(const Poly7& a, int na, const Poly7& b, int nb) {
+  Poly7 out{};
+  for (int i = 0; i <= na; ++i)
+    for (int j = 0; j <= nb && i + j <= 6; ++j)
+      out[static_cast<size_t>(i + j)] += a[static_cast<size_t>(i)] * b[static_cast<size_t>(j)];
+  return out;
+}
+
+/// Polishes a root of the polynomial c (degree n) by Newton steps kept while they improve (a
+/// multiple root comes from the subdivision only to its resolution), within [lo, hi].
+double polish(const double* c, int n, double x, double lo, double hi) {
+  auto value = [&](double t, double& d) {
+    double v = c[n];
+    d = 0;
+    for (int k = n - 1; k >= 0; --k) d = d * t + v, v = v * t + c[k];
+    return v;
+  };
+  double d = 0, v = value(x, d);
+  for (int it = 0; it < 20 && v != 0 && d != 0; ++it) {
+    const double xn = std::clamp(x - v / d, lo, hi);
+    if (xn == x) break;
+    double dn = 0;
+    const double vn = value(xn, dn);
+    if (!(std::abs(vn) < std::abs(v))) break;
+    x = xn, v = vn, d = dn;
   }
-  int count = detail::bernsteinRoots(f.data(), n, pc.xlo, pc.xhi, out.data(), 6);
+  return x;
+}
+
+/// UU's roots: P(x) + Q(x) r = 0 on the conic r^2 = s0 + s2 x^2 (s2 = +-1), rationally
+/// parametrised so that no square root and no squaring is needed (squaring would merge the
+/// root with that of P - Q r, a double root where r vanishes at a single-ramp kink): for
+/// s2 = 1 u = x + r, x = (u^2 - s0) / 2u, r = (u^2 + s0) / 2u; for s2 = -1 (s0 = c^2)
+/// u = r / (c + x), x = c (1 - u^2) / (1 + u^2), r = 2 c u / (1 + u^2). With x = X(u) / D(u)
+/// and r = R(u) / D(u), D^3 (P + Q r) = sum p_k X^k D^(3-k) + R sum q_k X^k D^(2-k), degree 6.
+int conicRoots(const Equation& e, const Piece& pc, std::array<Root, 8>& out) {
+  const double s0 = e.s[0], s2 = e.s[2];
+  if (s2 > 0 && std::abs(s0) <= 1e-300) {
+    // r = |x| (equal velocities at both ends, no accelerations): P + Q x, a polynomial; the
+    // parametrisation would degenerate (x = r = u / 2, a spurious triple root at u = 0).
+    Poly7 h{};
+    for (size_t k = 0; k < 4; ++k) h[k] += e.p[k];
+    for (size_t k = 0; k < 3; ++k) h[k + 1] += e.q[k];
+    std::array<double, 8> xs{};
+    const double lo = std::max(pc.xlo, 0.0);
+    const int count = detail::bernsteinRoots(h.data(), 3, lo, pc.xhi, xs.data(), 6);
+    for (int i = 0; i < count; ++i) {
+      const double x = polish(h.data(), 3, xs[static_cast<size_t>(i)], lo, pc.xhi);
+      out[static_cast<size_t>(i)] = {x, x};
+    }
+    return count;
+  }
+  Poly7 X{}, D{}, R{};
+  double c = 0;
+  if (s2 > 0) {
+    X[0] = -s0, X[2] = 1, D[1] = 2, R[0] = s0, R[2] = 1;
+  } else {
+    if (!(s0 > 0)) return 0;  // no real point of the circle
+    c = std::sqrt(s0);
+    X[0] = c, X[2] = -c, D[0] = 1, D[2] = 1, R[1] = 2 * c;
+  }
+  const int nd = s2 > 0 ? 1 : 2;
+  auto toU = [&](double x) {
+    const double r = std::sqrt(std::max(s0 + s2 * x * x, 0.0));
+    return s2 > 0 ? x + r : r / std::max(c + x, std::numeric_limits<double>::min());
+  };
+  const double u1 = toU(pc.xlo), u2 = toU(pc.xhi);
+  double ulo = std::min(u1, u2), uhi = std::max(u1, u2);
+  const double margin = 1e-12 * (ulo + uhi);
+  ulo -= margin, uhi += margin;
+  if (s2 > 0) ulo = std::max(ulo, 0.5 * std::min(u1, u2));  // u > 0: D = 2u
+  // Powers of X and D.
+  std::array<Poly7, 4> Xk{}, Dk{};
+  Xk[0][0] = 1, Dk[0][0] = 1;
+  for (int k = 1; k <= 3; ++k) {
+    Xk[static_cast<size_t>(k)] = times(Xk[static_cast<size_t>(k - 1)], 2 * (k - 1), X, 2);
+    Dk[static_cast<size_t>(k)] = times(Dk[static_cast<size_t>(k - 1)], nd * (k - 1), D, nd);
+  }
+  Poly7 H{}, G{};
+  for (int k = 0; k <= 3; ++k) {
+    const Poly7 t =
+        times(Xk[static_cast<size_t>(k)], 2 * k, Dk[static_cast<size_t>(3 - k)], nd * (3 - k));
+    for (size_t i = 0; i < 7; ++i) H[i] += e.p[static_cast<size_t>(k)] * t[i];
+  }
+  for (int k = 0; k <= 2; ++k) {
+    const Poly7 t =
+        times(Xk[static_cast<size_t>(k)], 2 * k, Dk[static_cast<size_t>(2 - k)], nd * (2 - k));
+    for (size_t i = 0; i < 7; ++i) G[i] += e.q[static_cast<size_t>(k)] * t[i];
+  }
+  const Poly7 RG = times(R, 2, G, 5);
+  for (size_t i = 0; i < 7; ++i) H[i] += RG[i];
+  std::array<double, 8> us{};
+  const int count = detail::bernsteinRoots(H.data(), 6, ulo, uhi, us.data(), 6);
+  for (int i = 0; i < count; ++i) {
+    const double u = polish(H.data(), 6, us[static_cast<size_t>(i)], ulo, uhi);
+    const double d = detail::hornerEval(D.data(), nd, u);
+    out[static_cast<size_t>(i)] = {detail::hornerEval(X.data(), 2, u) / d,
+                                   detail::hornerEval(R.data(), 2, u) / d};
+  }
+  return count;
+}
+
+/// The roots of the form's equation in its piece (at most 8); an end of the piece counts
+/// when the equation is within end_tol of zero there.
+int roots(const Equation& e, const Piece& pc, double end_tol, std::array<Root, 8>& out) {
+  int count = 0;
+  if (e.nq >= 0) {
+    count = conicRoots(e, pc, out);
+  } else {
+    std::array<double, 8> xs{};
+    count = detail::bernsteinRoots(e.p.data(), e.np, pc.xlo, pc.xhi, xs.data(), 6);
+    for (int i = 0; i < count; ++i)
+      out[static_cast<size_t>(i)] = {
+          polish(e.p.data(), e.np, xs[static_cast<size_t>(i)], pc.xlo, pc.xhi), 0};
+  }
   // A root at a breakpoint of even multiplicity (no sign change), such as vp = 0 of a move
   // of zero distance between states at rest: the ends themselves when they solve it.
   for (double x : pc.ends)
-    if (std::abs(e.value(x)) <= end_tol) out[static_cast<size_t>(count++)] = x;
-  // Newton steps on the unsquared equation, kept only while they improve (a multiple root
-  // comes from the subdivision only to its resolution).
-  for (int i = 0; i < count; ++i) {
-    double x = out[static_cast<size_t>(i)], d = 0, v = e.value(x, &d);
-    for (int it = 0; it < 20 && v != 0 && d != 0; ++it) {
-      const double xn = std::clamp(x - v / d, pc.xlo, pc.xhi);
-      if (xn == x) break;
-      double dn = 0;
-      const double vn = e.value(xn, &dn);
-      if (!(std::abs(vn) < std::abs(v))) break;
-      x = xn, v = vn, d = dn;
-    }
-    out[static_cast<size_t>(i)] = x;
-  }
+    if (std::abs(e.value(x)) <= end_tol)
+      out[static_cast<size_t>(count++)] = {
+          x, e.nq >= 0 ? std::sqrt(std::max(detail::hornerEval(e.s.data(), e.ns, x), 0.0)) : 0};
   return count;
 }
 
 /// The phases of the shape of the piece's form at its unknown X, with a cruise `cruise`
 /// between the two changes, and its peak velocity; false when a duration is negative past the
 /// rounding of the margins.
-bool phases(const Problem& P, const Piece& pc, const Equation& e, double x, double cruise,
-            Candidate& c) {
+bool phases(const Problem& P, const Piece& pc, const Root& root, double cruise, Candidate& c) {
+  const double x = root.x;
   const double A = P.A, J = P.J, a0 = P.start.acceleration, a1 = P.target.acceleration;
   const double v0 = P.start.velocity, v1 = P.target.velocity;
   const double su = pc.su, sd = pc.sd;
@@ -191,8 +280,7 @@ bool phases(const Problem& P, const Piece& pc, const Equation& e, double x, doub
     case Form::UU:
     case Form::UH:
       up = x, vp = v0 + su * (x * x - a0 * a0 / 2) / J;
-      if (pc.form == Form::UU)
-        down = std::sqrt(std::max(detail::hornerEval(e.s.data(), e.ns, x), 0.0));
+      if (pc.form == Form::UU) down = root.r;
       break;
     case Form::HU:
       down = x, vp = v1 - sd * (x * x - a1 * a1 / 2) / J;
@@ -285,13 +373,13 @@ int closedCandidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCa
   std::array<Piece, 8> pcs{};
   const int np = pieces(P, pcs);
   const double tol = acceptTolerance(P);
-  std::array<double, 8> xs{};
+  std::array<Root, 8> xs{};
   for (int i = 0; i < np; ++i) {
     const Piece& pc = pcs[static_cast<size_t>(i)];
     const Equation e = equation(P, pc, false, 0);
-    const int nr = roots(e, pc, 1e-5 * tol, xs);
+    const int nr = roots(e, pc, 1e-3 * tol, xs);
     for (int k = 0; k < nr; ++k)
-      if (phases(P, pc, e, xs[static_cast<size_t>(k)], 0, c) && reaches(P, c, tol)) add(c);
+      if (phases(P, pc, xs[static_cast<size_t>(k)], 0, c) && reaches(P, c, tol)) add(c);
   }
   std::sort(out.begin(), out.begin() + n,
             [](const Candidate& a, const Candidate& b) { return a.time < b.time; });
@@ -314,18 +402,18 @@ bool closedStretch(const Problem& P, double T, Candidate& out) {
   std::array<Piece, 8> pcs{};
   const int np = pieces(P, pcs);
   const double tol = acceptTolerance(P);
-  std::array<double, 8> xs{};
+  std::array<Root, 8> xs{};
   Candidate c;
   bool found = false;
   for (int i = 0; i < np && !found; ++i) {  // ascending in vp: the first piece with one wins
     const Piece& pc = pcs[static_cast<size_t>(i)];
     const Equation e = equation(P, pc, true, T);
-    const int nr = roots(e, pc, 1e-5 * tol, xs);
+    const int nr = roots(e, pc, 1e-3 * tol, xs);
     for (int k = 0; k < nr; ++k) {
-      if (!phases(P, pc, e, xs[static_cast<size_t>(k)], 0, c)) continue;
+      if (!phases(P, pc, xs[static_cast<size_t>(k)], 0, c)) continue;
       const double cruise = T - c.time;  // the time without a cruise
       if (cruise < -1e-12 * T) continue;
-      if (!phases(P, pc, e, xs[static_cast<size_t>(k)], std::max(cruise, 0.0), c) ||
+      if (!phases(P, pc, xs[static_cast<size_t>(k)], std::max(cruise, 0.0), c) ||
           !reaches(P, c, tol))
         continue;
       if (!found || c.x < out.x) out = c;
