@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 namespace pickplace::detail {
 
@@ -137,12 +138,9 @@ struct Search {
 
 }  // namespace bernstein_detail
 
-/// The real roots of c[0] + ... + c[n] x^n (n <= kMaxBernsteinDegree) in [lo, hi], ascending,
-/// at most `capacity` into out; returns their count. A multiple root is reported once or twice
-/// (at the place where the subdivision stopped); the caller polishes and checks each.
-inline int bernsteinRoots(const double* c, int n, double lo, double hi, double* out, int capacity) {
-  while (n > 0 && c[n] == 0) --n;
-  if (n <= 0 || !(hi > lo)) return 0;
+/// The Bernstein coefficients b[0..n] of c[0] + ... + c[n] x^n on [lo, hi]
+/// (n <= kMaxBernsteinDegree): between their smallest and largest is every value there.
+inline void bernsteinCoefficients(const double* c, int n, double lo, double hi, double* b) {
   // g(t) = f(lo + w t) in the power basis of t: a Taylor shift by lo, then the scaling by w.
   const double w = hi - lo;
   std::array<double, kMaxBernsteinDegree + 1> g{};
@@ -152,16 +150,34 @@ inline int bernsteinRoots(const double* c, int n, double lo, double hi, double* 
       g[static_cast<size_t>(k)] += lo * g[static_cast<size_t>(k + 1)];
   double wk = 1;
   for (int k = 0; k <= n; ++k) g[static_cast<size_t>(k)] *= wk, wk *= w;
-  // Bernstein coefficients: b_i = sum_{k <= i} C(i, k) / C(n, k) g_k.
+  // b_i = sum_{k <= i} C(i, k) / C(n, k) g_k.
   static constexpr auto kRatio = bernstein_detail::ratios();
-  std::array<double, kMaxBernsteinDegree + 1> b{};
   const auto& ratio = kRatio[static_cast<size_t>(n)];
   for (int i = 0; i <= n; ++i) {
     double sum = 0;
     for (int k = 0; k <= i; ++k)
       sum += ratio[static_cast<size_t>(i)][static_cast<size_t>(k)] * g[static_cast<size_t>(k)];
-    b[static_cast<size_t>(i)] = sum;
+    b[i] = sum;
   }
+}
+
+/// Bounds of c[0] + ... + c[n] x^n over [lo, hi]: {smallest, largest} Bernstein coefficient.
+inline std::pair<double, double> polynomialBounds(const double* c, int n, double lo, double hi) {
+  std::array<double, kMaxBernsteinDegree + 1> b{};
+  bernsteinCoefficients(c, n, lo, hi, b.data());
+  const auto [mn, mx] = std::minmax_element(b.begin(), b.begin() + n + 1);
+  return {*mn, *mx};
+}
+
+/// The real roots of c[0] + ... + c[n] x^n (n <= kMaxBernsteinDegree) in [lo, hi], ascending,
+/// at most `capacity` into out; returns their count. A multiple root is reported once or twice
+/// (at the place where the subdivision stopped); the caller polishes and checks each.
+inline int bernsteinRoots(const double* c, int n, double lo, double hi, double* out, int capacity) {
+  while (n > 0 && c[n] == 0) --n;
+  if (n <= 0 || !(hi > lo)) return 0;
+  const double w = hi - lo;
+  std::array<double, kMaxBernsteinDegree + 1> b{};
+  bernsteinCoefficients(c, n, lo, hi, b.data());
   bernstein_detail::Search s{c, n, lo, w, out, 0, capacity};
   s.isolate(b.data(), 0, 1, 0);  // left halves first: ascending
   return s.count;

@@ -245,11 +245,26 @@ int conicRoots(const Equation& e, const Piece& pc, std::array<Root, 8>& out) {
   return count;
 }
 
+/// Whether UU's P + Q r can come within `slack` of zero on the piece: bounds of P and Q
+/// (Bernstein) and of r (monotone in x^2), before the polynomial of its roots is built.
+bool mayVanish(const Equation& e, const Piece& pc, double slack) {
+  const auto [pmin, pmax] = detail::polynomialBounds(e.p.data(), e.np, pc.xlo, pc.xhi);
+  const auto [qmin, qmax] = detail::polynomialBounds(e.q.data(), e.nq, pc.xlo, pc.xhi);
+  auto r = [&](double x) { return std::sqrt(std::max(e.s[0] + e.s[2] * x * x, 0.0)); };
+  double rmin = std::min(r(pc.xlo), r(pc.xhi)), rmax = std::max(r(pc.xlo), r(pc.xhi));
+  if (pc.xlo < 0 && pc.xhi > 0) rmin = std::min(rmin, r(0)), rmax = std::max(rmax, r(0));
+  const double qr[4] = {qmin * rmin, qmin * rmax, qmax * rmin, qmax * rmax};
+  const double lo = pmin + *std::min_element(qr, qr + 4);
+  const double hi = pmax + *std::max_element(qr, qr + 4);
+  return lo <= slack && hi >= -slack;
+}
+
 /// The roots of the form's equation in its piece (at most 8); an end of the piece counts
 /// when the equation is within end_tol of zero there.
 int roots(const Equation& e, const Piece& pc, double end_tol, std::array<Root, 8>& out) {
   int count = 0;
   if (e.nq >= 0) {
+    if (!mayVanish(e, pc, end_tol)) return 0;
     count = conicRoots(e, pc, out);
   } else {
     std::array<double, 8> xs{};
