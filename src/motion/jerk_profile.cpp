@@ -6,16 +6,16 @@
 //   (vp, 0) to (v1, a1); each change is at most three phases (jerk +-j, a hold at +-a_max,
 //   jerk -+j). Per Pontryagin's principle a minimum-time profile cruises only at +-v_max, so
 //   the candidates are the cruises at +-v_max and every root of distance(vp) = target - start
-//   without a cruise (found on a grid through the peak velocities where the shape changes form,
-//   refined by regula falsi).
+//   without a cruise, solved in closed form per form of the shape (jerk_profile_closed.cpp).
 // * bang-bang: jerk sigma j, -sigma j, sigma j with holds at the acceleration limit, wherever
 //   the acceleration passes zero, if at all (both boundary accelerations of one sign, a zero in
 //   the first or last arc: shapes the first family cannot take). One parameter, the
-//   acceleration at the last switch, scanned through the values where the shape changes form.
+//   acceleration at the last switch, scanned through the values where the shape changes form
+//   (the scan of jerk_profile_scan.cpp, not yet in closed form).
 // The fastest candidate wins. A longer duration T needs a root of
 // distance(vp) + vp (T - time(vp)) = target - start with time(vp) <= T (the first family
-// stretched by its cruise); with non-zero boundary states there may be none ("blocked"
-// durations, as in Ruckig): FeasibleDurations says where the feasible intervals start.
+// stretched by its cruise, in closed form too); with non-zero boundary states there may be none
+// ("blocked" durations, as in Ruckig): FeasibleDurations says where the feasible intervals start.
 //
 // Time-optimality: rest to rest the minimum time equals SCurveProfile::minimumTime (closed
 // form); from rest to any state and from any state to rest the tests check it against the

@@ -4,12 +4,13 @@
 // Between the peak velocities where the shape changes form (a velocity change flips side or
 // reaches the acceleration limit: the breakpoints of the scan's grid) the distance equation is
 // one of four forms (jerk_forms.hpp, generated): a polynomial of degree 2 or 4 in the form's
-// unknown, or P(X) + Q(X) sqrt(S(X)) = 0 where neither change reaches the limit (degree 6 after
-// squaring, P^2 - Q^2 S = 0). Each form's roots in its interval come from Bernstein
-// subdivision (bernstein_roots.hpp), are polished by Newton steps on the unsquared equation,
-// and are kept only when the phases they give are valid (durations >= 0) and reach the target
-// when integrated. The unknowns are the peak accelerations, not the peak velocity, so a root
-// next to a single-ramp change (where the time varies as the square root of vp) is exact.
+// unknown, or P(X) + Q(X) r = 0 on the conic r^2 = S(X) where neither change reaches the limit
+// (r the second change's peak; rationally parametrised, a polynomial of degree 6: see
+// conicRoots). Each form's roots in its interval come from Bernstein subdivision
+// (bernstein_roots.hpp), are polished by Newton steps, and are kept only when the phases they
+// give are valid (durations >= 0, |vp| <= V) and reach the target when integrated. The unknowns are
+// the peak accelerations, not the peak velocity, so a root next to a single-ramp change (where the
+// time varies as the square root of vp) is exact.
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -9,9 +9,10 @@
 // holds at +-a_max, wherever its acceleration passes zero, if at all (both boundary
 // accelerations of one sign; a zero in the first or last arc), which the first cannot take.
 // Candidates: the cruises at +-v_max and every root of the distance equation of either
-// family without a cruise; the fastest wins. A longer duration T stretches the first family
-// by its cruise (a root of distance(vp) + vp (T - time(vp)) = target - start); with non-zero
-// boundary states there may be none ("blocked" durations, as in Ruckig): FeasibleDurations
+// family without a cruise (the first family's in closed form: polynomial roots per form of the
+// shape, src/motion/jerk_profile_closed.cpp); the fastest wins. A longer duration T stretches the
+// first family by its cruise (a root of distance(vp) + vp (T - time(vp)) = target - start); with
+// non-zero boundary states there may be none ("blocked" durations, as in Ruckig): FeasibleDurations
 // says where the feasible intervals start.
 //
 // Limits: |v| <= v_max, |a| <= a_max, |jerk| <= j_max on the whole profile. The start and the
@@ -53,10 +54,11 @@ struct FeasibleDurations {
   int count = 0;
 };
 
-/// minimumTime's scan of the distance equation: the peak velocities of its grid and the
-/// distance and time of the shape through each. withDuration for the same start, target and
-/// limits reads the shapes from here instead of building them again (a synchronised move
-/// times most joints twice); for any other problem it is ignored.
+/// minimumTimeByScan's scan of the distance equation: the peak velocities of its grid and the
+/// distance and time of the shape through each. withDurationByScan for the same start, target
+/// and limits reads the shapes from here instead of building them again (a synchronised move
+/// times most joints twice); for any other problem it is ignored. The closed form
+/// (minimumTime, withDuration) needs none: it only records the problem, with count 1.
 struct JerkScan {
   static constexpr int kMaxPoints = 32;
   KinematicState start{}, target{};
