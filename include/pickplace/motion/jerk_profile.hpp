@@ -9,9 +9,10 @@
 // holds at +-a_max, wherever its acceleration passes zero, if at all (both boundary
 // accelerations of one sign; a zero in the first or last arc), which the first cannot take.
 // Candidates: the cruises at +-v_max and every root of the distance equation of either
-// family without a cruise; the fastest wins. A longer duration T stretches the first family
-// by its cruise (a root of distance(vp) + vp (T - time(vp)) = target - start); with non-zero
-// boundary states there may be none ("blocked" durations, as in Ruckig): FeasibleDurations
+// family without a cruise (the first family's in closed form: polynomial roots per form of the
+// shape, src/motion/jerk_profile_closed.cpp); the fastest wins. A longer duration T stretches the
+// first family by its cruise (a root of distance(vp) + vp (T - time(vp)) = target - start); with
+// non-zero boundary states there may be none ("blocked" durations, as in Ruckig): FeasibleDurations
 // says where the feasible intervals start.
 //
 // Limits: |v| <= v_max, |a| <= a_max, |jerk| <= j_max on the whole profile. The start and the
@@ -34,6 +35,9 @@
 namespace pickplace {
 
 class SCurveProfile;
+namespace jerk {
+struct Candidate;
+}
 
 /// Position, velocity and acceleration of one axis at one instant (the jerk is free).
 struct KinematicState {
@@ -50,10 +54,11 @@ struct FeasibleDurations {
   int count = 0;
 };
 
-/// minimumTime's scan of the distance equation: the peak velocities of its grid and the
-/// distance and time of the shape through each. withDuration for the same start, target and
-/// limits reads the shapes from here instead of building them again (a synchronised move
-/// times most joints twice); for any other problem it is ignored.
+/// minimumTimeByScan's scan of the distance equation: the peak velocities of its grid and the
+/// distance and time of the shape through each. withDurationByScan for the same start, target
+/// and limits reads the shapes from here instead of building them again (a synchronised move
+/// times most joints twice); for any other problem it is ignored. The closed form
+/// (minimumTime, withDuration) needs none: it only records the problem, with count 1.
 struct JerkScan {
   static constexpr int kMaxPoints = 32;
   KinematicState start{}, target{};
@@ -90,6 +95,18 @@ class JerkProfile {
   static Result<JerkProfile> withDuration(const KinematicState& start, const KinematicState& target,
                                           double duration, const ProfileLimits& limits,
                                           const JerkScan* scan = nullptr);
+  /// The same two, by the sampled scan of the distance equations that minimumTime and
+  /// withDuration used before their closed form (src/motion/jerk_profile_scan.cpp): the
+  /// reference the tests compare them with, about ten times slower.
+  static Result<JerkProfile> minimumTimeByScan(const KinematicState& start,
+                                               const KinematicState& target,
+                                               const ProfileLimits& limits,
+                                               FeasibleDurations* durations = nullptr,
+                                               JerkScan* scan = nullptr);
+  static Result<JerkProfile> withDurationByScan(const KinematicState& start,
+                                                const KinematicState& target, double duration,
+                                                const ProfileLimits& limits,
+                                                const JerkScan* scan = nullptr);
   /// A rest-to-rest SCurveProfile as phases (same duration, same motion).
   static JerkProfile fromSCurve(const SCurveProfile& s);
 
@@ -120,6 +137,10 @@ class JerkProfile {
   static JerkProfile build(const KinematicState& start, const KinematicState& target,
                            const ProfileLimits& limits, double vp, double cruise, double duration,
                            int kink = 0, double kink_peak = 0);
+  /// The profile of a candidate of the solvers (src/motion/jerk_shapes.hpp) over `duration`.
+  static JerkProfile fromCandidate(const KinematicState& start, const KinematicState& target,
+                                   const ProfileLimits& limits, const jerk::Candidate& c,
+                                   double duration);
   void append(double duration, double jerk);
   void finish(double duration);
 
