@@ -393,6 +393,8 @@ struct Reference {
   int fcl_aborts = 0;  ///< pairs whose depth FCL's EPA did not answer (it aborted)
   /// The two shapes of each pair in contact, for a second opinion where FCL and ours differ.
   std::map<std::tuple<int, int, int, int>, std::pair<Shape, Shape>> contact_shapes;
+  /// The shapes of every pair of the arm against itself (a link's pieces each), likewise.
+  std::vector<std::pair<std::tuple<int, int, int, int>, std::pair<Shape, Shape>>> self_shapes;
 };
 
 struct Part {
@@ -499,6 +501,8 @@ Reference reference(const RobotModel& robot, const ArmCollisionChecker& arm, con
         body.kind != CellBody::Kind::Link) {
       return;
     }
+    if (body.kind == CellBody::Kind::Link)
+      ref.self_shapes.push_back({key, {part.shape, other_shape}});
     double& clearance = body.kind == CellBody::Kind::Link ? ref.self_clearance : ref.clearance;
     clearance = std::min(clearance, pair.distance);
   };
@@ -536,7 +540,7 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
   constexpr int kConfigurationsPerCell = 50;
   const ArmCheckOptions options{.table_tolerance = 1e-6, .object_tolerance = 0.001};
   int with_hits = 0, clean = 0, compared_depths = 0, fcl_aborts = 0, epa_overruled = 0;
-  int mesh_depth_differences = 0;
+  int mesh_depth_differences = 0, fcl_distance_overruled = 0;
   for (int done = 0; done < cases;) {
     const RobotModel& robot = robots[static_cast<size_t>(done / kConfigurationsPerCell) % 3];
     double reach = 0;
@@ -626,6 +630,26 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
       }
       if (std::isinf(ref.self_clearance)) {
         EXPECT_TRUE(std::isinf(ours.self_clearance)) << "case " << done;
+      } else if (ours.self_clearance < ref.self_clearance - agreement(ref.self_clearance)) {
+        // Ours in contact where FCL's distance puts every pair apart (FCL 0.7's distance of a
+        // capsule against a cylinder, 1 case in 10^6: case 967544 of the deep run, 0.30 mm deep by
+        // dense sampling of the capsule's axis against the exact point-to-cylinder distance, FCL
+        // 0.06 mm apart): the support functions decide, and ours' depth must be theirs.
+        const auto key =
+            std::make_tuple(static_cast<int>(ours.self_part.kind), ours.self_part.index,
+                            static_cast<int>(ours.self_body.kind), ours.self_body.index);
+        double sampled = 0;
+        for (const auto& [pair_key, shapes] : ref.self_shapes) {
+          if (pair_key != key) continue;
+          sampled = std::max(sampled, sampledDepth(shapes.first, shapes.second).value_or(0.0));
+        }
+        ASSERT_EQ(ours.self_clearance, 0) << "case " << done;
+        ASSERT_GT(sampled, 1e-5) << "case " << done << ": " << arm.partLabel(ours.self_part)
+                                 << " against " << arm.bodyLabel(ours.self_body) << ": ours "
+                                 << -ours.self_signed_clearance << " m deep, FCL "
+                                 << ref.self_clearance << " m apart";
+        EXPECT_NEAR(-ours.self_signed_clearance, sampled, 1e-6 + 1e-3 * sampled) << "case " << done;
+        ++fcl_distance_overruled;
       } else {
         ASSERT_NEAR(ours.self_clearance, ref.self_clearance, agreement(ref.self_clearance))
             << "case " << done;
@@ -644,6 +668,8 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
   RecordProperty("mesh_depth_differences", mesh_depth_differences);
   EXPECT_LE(mesh_depth_differences, cases / 100'000 + 1);
   EXPECT_LE(fcl_aborts, cases / 10'000 + 1);  // rare, or the reference is not FCL's
+  RecordProperty("fcl_distance_overruled", fcl_distance_overruled);
+  EXPECT_LE(fcl_distance_overruled, cases / 10'000 + 1);
 }
 
 /// With a cutoff the checker measures less, never answers differently on contact: the hits are
