@@ -174,16 +174,7 @@ Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,
     const Candidate& k = c[static_cast<size_t>(i)];
     if (std::abs(k.time - T) <= 1e-12 * T) return fromCandidate(start, target, limits, k, T);
   }
-  if (n > 0 && T < c[0].time)
-    return fail(ErrorKind::Limit,
-                fmt::format("jerk profile: duration {} s is shorter than the minimum time {} s "
-                            "under the limits",
-                            duration, c[0].time));
-  return fail(ErrorKind::Limit,
-              fmt::format("jerk profile: no profile between these states takes exactly {} s "
-                          "(a blocked duration: the boundary velocities and accelerations do "
-                          "not allow it)",
-                          duration));
+  return jerk::noProfileOfDuration(duration, c.data(), n);
 }
 
 ProfileState JerkProfile::at(double t) const {

@@ -466,16 +466,7 @@ Result<JerkProfile> JerkProfile::withDurationByScan(const KinematicState& start,
     if (std::abs(k.time - T) <= 1e-12 * T)
       return build(start, target, limits, k.x, cruiseArgument(k), T, k.kink, k.peak);
   }
-  if (n > 0 && T < c[0].time)
-    return fail(ErrorKind::Limit,
-                fmt::format("jerk profile: duration {} s is shorter than the minimum time {} s "
-                            "under the limits",
-                            duration, c[0].time));
-  return fail(ErrorKind::Limit,
-              fmt::format("jerk profile: no profile between these states takes exactly {} s "
-                          "(a blocked duration: the boundary velocities and accelerations do "
-                          "not allow it)",
-                          duration));
+  return jerk::noProfileOfDuration(duration, c.data(), n);
 }
 
 }  // namespace pickplace

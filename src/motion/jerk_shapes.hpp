@@ -201,6 +201,21 @@ struct Candidate {
   std::array<Ramp, 7> ramps{};
 };
 
+/// Why no candidate takes exactly `duration` s: shorter than the least of the n candidates
+/// (sorted by time), or a blocked duration between them.
+inline tl::unexpected<Error> noProfileOfDuration(double duration, const Candidate* c, int n) {
+  if (n > 0 && duration < c[0].time)
+    return fail(ErrorKind::Limit,
+                fmt::format("jerk profile: duration {} s is shorter than the minimum time {} s "
+                            "under the limits",
+                            duration, c[0].time));
+  return fail(ErrorKind::Limit,
+              fmt::format("jerk profile: no profile between these states takes exactly {} s "
+                          "(a blocked duration: the boundary velocities and accelerations do "
+                          "not allow it)",
+                          duration));
+}
+
 /// JerkProfile::build(start, target, limits, vp, cruise, duration) takes the peak-velocity
 /// shape through vp with a cruise >= 0; a negative cruise -(family + 4) names a bang-bang
 /// family instead (-1 .. -7 without -4), vp then being its parameter x.
