@@ -1,8 +1,15 @@
-// Planning the default cycle (the report's example) at 1 ms: every straight line with IK at
-// every 1 ms sample, every sample with FK, the Jacobian and all checks. Target: under 5 ms.
+// Planning the default cycle (the report's example) at 1 ms: every straight line with IK at its
+// knots, every sample with FK, the Jacobian and all checks. Target: under 5 ms.
 // Counters: cycle time of the plan [s], samples, IK solutions, and how many times faster than
-// real time planning is.
+// real time planning is. And a long plan: the 64-box palletising program, with the heap the plan
+// holds (issue 13: a plan as its segments, under 10 MB).
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
+#include <malloc.h>
+
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "pickplace/formats/task_file.hpp"
 #include "pickplace/program/planner.hpp"
@@ -18,7 +25,7 @@ const TaskFile& defaultProgram() {
 
 void reportPlan(benchmark::State& state, const Plan& plan) {
   state.counters["cycle_s"] = plan.report.cycle_time_s;
-  state.counters["samples"] = static_cast<double>(plan.samples.size());
+  state.counters["samples"] = static_cast<double>(plan.sample_times.size());
   state.counters["ik_solves"] = plan.report.ik_solves;
   state.counters["x_realtime"] =
       benchmark::Counter(plan.report.cycle_time_s, benchmark::Counter::kIsIterationInvariantRate);
@@ -40,6 +47,47 @@ void BM_PlanDefaultCycle(benchmark::State& state) {
   reportPlan(state, *plan);
 }
 BENCHMARK(BM_PlanDefaultCycle)->Unit(benchmark::kMillisecond);
+
+/// tests/data/pallet_64.yaml with 1, 2 or 4 layers (the argument: 16, 32 or 64 boxes and tasks;
+/// 64: 382 s of cycle). `held_MB`: the heap the plan holds (glibc's mallinfo2 before and after
+/// planning it, the plan alive); `time_per_task`: whether planning stays linear in the tasks.
+void BM_PlanPallet(benchmark::State& state) {
+  const std::string path = std::string(PICKPLACE_SOURCE_DIR) + "/tests/data/pallet_64.yaml";
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string layers = fmt::format("layers: {},", state.range(0) / 16);
+  const std::string four = "layers: 4,";
+  for (size_t at = text.find(four); at != std::string::npos;
+       at = text.find(four, at + layers.size()))
+    text.replace(at, four.size(), layers);
+  auto task = parseTaskYaml(text, path);
+  if (!task) {
+    state.SkipWithError(task.error().message.c_str());
+    return;
+  }
+  const auto heap = [] {
+    const struct mallinfo2 info = mallinfo2();
+    return static_cast<double>(info.uordblks + info.hblkhd);
+  };
+  double held = 0;
+  for (auto _ : state) {
+    const double before = heap();
+    Result<Plan> plan = planProgram(*task);
+    held = heap() - before;
+    if (!plan) {
+      state.SkipWithError(plan.error().message.c_str());
+      return;
+    }
+    reportPlan(state, *plan);
+    benchmark::DoNotOptimize(plan);
+  }
+  state.counters["held_MB"] = held / (1 << 20);
+  // The planning time per task (printed in s with an SI prefix: "7.8ms").
+  state.counters["time_per_task"] = benchmark::Counter(
+      static_cast<double>(task->tasks.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PlanPallet)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
 
 /// The same from the YAML text (what POST /api/plan does).
 void BM_ParseAndPlanDefaultCycle(benchmark::State& state) {

@@ -71,11 +71,12 @@ Problem problem(TaskFile task, const std::string& stage) {
   PlanOptions straight;  // the straight move collides: the collision pass would fail it
   straight.check_collisions = false;
   const Plan plan = *planProgram(p.task, straight);
+  const PlanSamples samples(plan);
   HeldObject held;
   for (const Stage& s : plan.stages) {
     if (s.name != stage) continue;
-    p.from = plan.samples[static_cast<size_t>(s.first_sample)].q;
-    p.to = plan.samples[static_cast<size_t>(s.last_sample)].q;
+    p.from = samples[static_cast<size_t>(s.first_sample)].q;
+    p.to = samples[static_cast<size_t>(s.last_sample)].q;
     const double mid = (s.start_s + s.end_s) / 2;
     held.object = plan.gripper_timeline.heldAt(mid);
     held.X_TO = plan.gripper_timeline.graspAt(mid);

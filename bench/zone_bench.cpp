@@ -69,6 +69,7 @@ double blendedCycleBound(const Plan& stopped, double zone) {
   const JointVector vmax = robot.maxVelocities() * s, amax = robot.maxAccelerations() * s * s;
   const LinearMotion& line = task.motion.linear;
   const auto& stages = stopped.stages;
+  const PlanSamples stopped_samples(stopped);
   auto fine = [&](size_t boundary) {  // the point between stage boundary - 1 and boundary
     if (boundary == 0 || boundary == stages.size()) return true;
     const StageKind a = stages[boundary - 1].kind, b = stages[boundary].kind;
@@ -82,16 +83,16 @@ double blendedCycleBound(const Plan& stopped, double zone) {
   // A line's exact part ends `zone` from its zoned end: that configuration (to the 1 ms sample)
   // and its joint velocity at the line's speed along it with the orientation held.
   auto exactEnd = [&](const Stage& lin, bool at_start) {
-    const Vector3 from = stopped.samples[static_cast<size_t>(lin.first_sample)].X_WT.translation();
-    const Vector3 to = stopped.samples[static_cast<size_t>(lin.last_sample)].X_WT.translation();
+    const Vector3 from = stopped_samples[static_cast<size_t>(lin.first_sample)].X_WT.translation();
+    const Vector3 to = stopped_samples[static_cast<size_t>(lin.last_sample)].X_WT.translation();
     const Vector3& zoned = at_start ? from : to;
     size_t k = static_cast<size_t>(at_start ? lin.first_sample : lin.last_sample);
-    while ((stopped.samples[k].X_WT.translation() - zoned).norm() < zone) {
+    while ((stopped_samples[k].X_WT.translation() - zoned).norm() < zone) {
       k = at_start ? k + 1 : k - 1;
     }
     Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();
     twist.head<3>() = line.speed * (to - from).normalized();
-    const JointVector q = stopped.samples[k].q;
+    const JointVector q = stopped_samples[k].q;
     return End{q, jacobian(robot, q).colPivHouseholderQr().solve(twist)};
   };
   double bound = 0;
@@ -106,9 +107,9 @@ double blendedCycleBound(const Plan& stopped, double zone) {
       case StageKind::Lin: {
         const bool zoned_start = !fine(i), zoned_end = !fine(i + 1);
         const Vector3 a =
-            stopped.samples[static_cast<size_t>(stage.first_sample)].X_WT.translation();
+            stopped_samples[static_cast<size_t>(stage.first_sample)].X_WT.translation();
         const Vector3 b =
-            stopped.samples[static_cast<size_t>(stage.last_sample)].X_WT.translation();
+            stopped_samples[static_cast<size_t>(stage.last_sample)].X_WT.translation();
         const double exact = (b - a).norm() - zone * (zoned_start + zoned_end);
         if (exact > 0) {
           bound += lineTime(exact, line.speed, line.acceleration, !zoned_start + !zoned_end);
@@ -121,7 +122,7 @@ double blendedCycleBound(const Plan& stopped, double zone) {
         auto endAt = [&](size_t boundary, bool before) -> std::optional<End> {
           const int sample = before ? stage.first_sample : stage.last_sample;
           if (fine(boundary)) {
-            return End{stopped.samples[static_cast<size_t>(sample)].q, JointVector::Zero()};
+            return End{stopped_samples[static_cast<size_t>(sample)].q, JointVector::Zero()};
           }
           const Stage& next = stages[before ? boundary - 1 : boundary];
           if (next.kind != StageKind::Lin) return std::nullopt;
@@ -159,7 +160,7 @@ void planLoop(benchmark::State& state, const TaskFile& task) {
     benchmark::DoNotOptimize(plan);
   }
   state.counters["cycle_s"] = plan->report.cycle_time_s;
-  state.counters["samples"] = static_cast<double>(plan->samples.size());
+  state.counters["samples"] = static_cast<double>(plan->sample_times.size());
 }
 
 void BM_PlanDefaultCycleStopped(benchmark::State& state) {

@@ -133,7 +133,7 @@ std::string summary(const Plan& plan) {
   }
   const PlanReport& r = plan.report;
   out += fmt::format("cycle time: {:.3f} s ({} samples at {:g} ms)\n", r.cycle_time_s,
-                     plan.samples.size(), plan.dt * 1e3);
+                     plan.sample_times.size(), plan.dt * 1e3);
   out += "peak joint speed [% of limit]:";
   for (int i = 0; i < kDof; ++i) {
     out += fmt::format("  {} {:.1f}", task.robot.joint(i).name,

@@ -64,10 +64,10 @@ void checkOutputsAndDtOrDie(const Output& out) {
 bool writeSamples(const RobotModel& model, const Trajectory& trajectory, const Output& out) {
   if (out.csv.empty() && out.json.empty()) return false;
   const double dt = parseScalarOrDie(out.dt, "--dt");
-  if (trajectory.duration() / dt > kMaxPlanSamples) {
+  if (trajectory.duration() / dt > kMaxTrajectorySamples) {
     die(fmt::format("--dt: {:.6g} s sampled every {:g} s would take {:.0f} samples, more than "
                     "the cap of {:.0f}",
-                    trajectory.duration(), dt, trajectory.duration() / dt, kMaxPlanSamples),
+                    trajectory.duration(), dt, trajectory.duration() / dt, kMaxTrajectorySamples),
         kExitFailure);
   }
   const auto samples = orDie(sampleTrajectory(model, trajectory, dt));

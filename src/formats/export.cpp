@@ -18,7 +18,7 @@ std::optional<ExportFormat> parseExportFormat(std::string_view name) {
 
 Result<ExportedProgram> exportProgram(const Plan& plan, ExportFormat format,
                                       const ExportOptions& options) {
-  if (plan.samples.empty()) return fail("the plan has no samples to export");
+  if (plan.sample_times.empty()) return fail("the plan has no samples to export");
   const exporting::ControllerProgram program = exporting::buildControllerProgram(plan, format);
   switch (format) {
     case ExportFormat::Urscript:

@@ -38,8 +38,9 @@ Result<ExportedProgram> writeJointTrajectory(const ControllerProgram& program,
                      nlohmann::json(program.joint_names)
                          .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   out += "  \"points\": [\n";
-  for (std::size_t k = 0; k < plan.samples.size(); ++k) {
-    const TrajectorySample& s = plan.samples[k];
+  const PlanSamples samples(plan);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const TrajectorySample& s = samples[k];
     const auto [sec, nanosec] = duration(s.t);
     out += "    {\"positions\": ";
     appendList(out, c.toController(s.q));
@@ -49,7 +50,7 @@ Result<ExportedProgram> writeJointTrajectory(const ControllerProgram& program,
     appendList(out, c.rateToController(s.qdd));
     out += fmt::format(", \"effort\": [], \"time_from_start\": {{\"sec\": {}, \"nanosec\": {}}}}}",
                        sec, nanosec);
-    out += k + 1 < plan.samples.size() ? ",\n" : "\n";
+    out += k + 1 < samples.size() ? ",\n" : "\n";
   }
   out += "  ]\n}\n";
   return exported(program, {{".json", std::move(out)}});

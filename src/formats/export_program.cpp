@@ -63,10 +63,9 @@ const Move* moveOf(const Plan& plan, const Stage& stage) {
 /// The joints a stage ends at as its own move planned them: at a fine point the stage's last
 /// sample; where the plan blends the stage into the next one that sample is on the rounded path,
 /// so the target is the end of the stage's own segment (the corner the controller rounds).
-JointVector stageTarget(const Plan& plan, const Stage& stage) {
-  const JointVector sampled = plan.samples[static_cast<std::size_t>(stage.last_sample)].q;
+JointVector stageTarget(const Plan& plan, const Stage& stage, const TrajectorySample& last) {
   const Segment* own = stage.blend ? ownSegment(plan, stage) : nullptr;
-  return own != nullptr ? own->at(own->duration).q : sampled;
+  return own != nullptr ? own->at(own->duration).q : last.q;
 }
 
 /// UR's movej runs one trapezoid on the joint that moves farthest (its leading axis) and scales
@@ -89,24 +88,26 @@ void setLeadingJoint(const JointMove& move, Instruction& out) {
 
 /// The same from the plan's samples of the stage: a routed path, timed as one path, has no
 /// profile per joint.
-void setLeadingJointFromSamples(const Plan& plan, const Stage& stage, Instruction& out) {
+void setLeadingJointFromSamples(const PlanSamples& samples, const Stage& stage, Instruction& out) {
   const auto first = static_cast<std::size_t>(stage.first_sample);
   const auto last = static_cast<std::size_t>(stage.last_sample);
   Eigen::Index farthest = 0;
-  (plan.samples[last].q - plan.samples[first].q).cwiseAbs().maxCoeff(&farthest);
+  (samples.evaluate(last).q - samples.evaluate(first).q).cwiseAbs().maxCoeff(&farthest);
   out.leading_velocity = out.leading_acceleration = 0;
   for (std::size_t k = first; k <= last; ++k) {
-    out.leading_velocity = std::max(out.leading_velocity, std::abs(plan.samples[k].qd[farthest]));
-    out.leading_acceleration =
-        std::max(out.leading_acceleration, std::abs(plan.samples[k].qdd[farthest]));
+    const TrajectorySample& s = samples[k];
+    out.leading_velocity = std::max(out.leading_velocity, std::abs(s.qd[farthest]));
+    out.leading_acceleration = std::max(out.leading_acceleration, std::abs(s.qdd[farthest]));
   }
 }
 
 /// The move to the plan's start, from wherever the arm is: not planned, so at the task's joint
 /// speed with the slowest joint's limits for the leading axis.
-Instruction startMove(const Plan& plan, const ControllerConvention& convention, const Pose& X_CW) {
+Instruction startMove(const PlanSamples& samples, const ControllerConvention& convention,
+                      const Pose& X_CW) {
+  const Plan& plan = samples.plan();
   const RobotModel& robot = plan.task.robot;
-  const TrajectorySample& first = plan.samples.front();
+  const TrajectorySample first = samples.front();
   const double s = plan.task.motion.joint.speed;
   Instruction move;
   move.kind = InstructionKind::Ptp;
@@ -180,7 +181,8 @@ ControllerProgram buildControllerProgram(const Plan& plan, ExportFormat format) 
   // The TCP in the world -> in the controller's base: X_CT = X_BC^-1 X_WB^-1 X_WT.
   const Pose X_CW = convention.X_BC.inverse() * robot.baseFrame().inverse();
 
-  program.instructions.push_back(startMove(plan, convention, X_CW));
+  const PlanSamples samples(plan);
+  program.instructions.push_back(startMove(samples, convention, X_CW));
   bool all_fine = true;
   for (std::size_t i = 0; i < plan.stages.size(); ++i) {
     const Stage& stage = plan.stages[i];
@@ -195,8 +197,9 @@ ControllerProgram buildControllerProgram(const Plan& plan, ExportFormat format) 
     ins.comment = fmt::format("stage {}: {}{} ({}, {:.3f} s), {}", i + 1, stage.name,
                               named ? "" : " " + stage.object, stageKindName(stage.kind),
                               stage.duration(), stage.context);
-    const TrajectorySample& end = plan.samples[static_cast<std::size_t>(stage.last_sample)];
-    const JointVector target = stageTarget(plan, stage);
+    // One sample per stage, evaluated on its own: no cache chunk is filled for it.
+    const TrajectorySample end = samples.evaluate(static_cast<std::size_t>(stage.last_sample));
+    const JointVector target = stageTarget(plan, stage, end);
     ins.q = convention.toController(target);
     ins.X_CT = X_CW * (stage.blend ? forwardKinematics(robot, target) : end.X_WT);
     switch (stage.kind) {
@@ -206,7 +209,7 @@ ControllerProgram buildControllerProgram(const Plan& plan, ExportFormat format) 
         if (const auto* move = moveOf<JointMove>(plan, stage)) {
           setLeadingJoint(*move, ins);
         } else {
-          setLeadingJointFromSamples(plan, stage, ins);
+          setLeadingJointFromSamples(samples, stage, ins);
         }
         break;
       }

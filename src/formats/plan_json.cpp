@@ -114,40 +114,39 @@ void writeColumn(std::string& out, const char* name, const std::vector<std::size
   out += ']';
 }
 
-/// The samples object {"t", "q", "qd", "qdd", "tcp", "gripper", "stage"} of the kept samples.
-void writeSamples(std::string& out, const Plan& plan, const std::vector<std::size_t>& kept,
-                  int decimals) {
+/// The samples object {"t", "q", "qd", "qdd", "tcp", "gripper", "stage"} of `samples`.
+void writeSamples(std::string& out, const std::vector<TrajectorySample>& samples,
+                  const std::vector<double>& gripper, const std::vector<int>& stage, int decimals) {
   NumberWriter number(out, decimals);
-  const auto& samples = plan.samples;
+  std::vector<std::size_t> rows(samples.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) rows[r] = r;
   out += '{';
-  writeColumn(out, "t", kept, [&](std::size_t k) { number(samples[k].t); });
+  writeColumn(out, "t", rows, [&](std::size_t r) { number(samples[r].t); });
   out += ',';
-  writeColumn(out, "q", kept, [&](std::size_t k) { number.array(samples[k].q, kDof); });
+  writeColumn(out, "q", rows, [&](std::size_t r) { number.array(samples[r].q, kDof); });
   out += ',';
-  writeColumn(out, "qd", kept, [&](std::size_t k) { number.array(samples[k].qd, kDof); });
+  writeColumn(out, "qd", rows, [&](std::size_t r) { number.array(samples[r].qd, kDof); });
   out += ',';
-  writeColumn(out, "qdd", kept, [&](std::size_t k) { number.array(samples[k].qdd, kDof); });
+  writeColumn(out, "qdd", rows, [&](std::size_t r) { number.array(samples[r].qdd, kDof); });
   out += ',';
-  writeColumn(out, "tcp", kept, [&](std::size_t k) {
-    const Vector3 p = samples[k].X_WT.translation();
+  writeColumn(out, "tcp", rows, [&](std::size_t r) {
+    const Vector3 p = samples[r].X_WT.translation();
     number.array(p, 3);
   });
   out += ",\"gripper\":[";
   bool first = true;
-  for (std::size_t k : kept) {
-    if (k >= plan.gripper.size()) break;
+  for (const double g : gripper) {
     if (!first) out += ',';
     first = false;
-    number(plan.gripper[k]);
+    number(g);
   }
   out += "],\"stage\":[";
   first = true;
   char buffer[16];
-  for (std::size_t k : kept) {
-    if (k >= plan.stage_of_sample.size()) break;
+  for (const int s : stage) {
     if (!first) out += ',';
     first = false;
-    out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, plan.stage_of_sample[k]).ptr);
+    out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, s).ptr);
   }
   out += "]}";
 }
@@ -187,7 +186,7 @@ json gripperTimelineJson(const Plan& plan) {
 }
 
 std::vector<std::size_t> thinnedSampleIndices(const Plan& plan, std::size_t max_samples) {
-  const std::size_t n = plan.samples.size();
+  const std::size_t n = plan.sample_times.size();
   std::vector<std::size_t> kept;
   if (max_samples == 0 || n <= max_samples) {
     kept.resize(n);
@@ -217,7 +216,7 @@ std::string planToJsonText(const Plan& plan, const PlanJsonOptions& options,
   std::vector<std::size_t> kept;
   if (options.with_samples) {
     kept = thinnedSampleIndices(plan, options.max_samples);
-    const std::size_t n = plan.samples.size();
+    const std::size_t n = plan.sample_times.size();
     // The stages index the kept samples (every stage boundary is one of them).
     auto keptIndex = [&](const json& index) -> json {
       if (!index.is_number_integer() || index.get<long long>() < 0) return index;
@@ -248,8 +247,26 @@ std::string planToJsonText(const Plan& plan, const PlanJsonOptions& options,
   out.reserve(out.size() + kept.size() * (24 * per_number + 40) + 64);
   out.pop_back();  // the report's closing brace
   out += ",\"samples\":";
-  writeSamples(out, plan, kept, options.sample_decimals);
+  // The kept samples evaluated once (the columns are written one after another).
+  const PlanSamples samples(plan);
+  std::vector<double> gripper;
+  std::vector<int> stage;
+  gripper.reserve(kept.size());
+  stage.reserve(kept.size());
+  for (const std::size_t k : kept) {
+    gripper.push_back(samples.gripperAt(k));
+    stage.push_back(plan.sample_times.stage(k));
+  }
+  writeSamples(out, samples.gather(kept), gripper, stage, options.sample_decimals);
   out += '}';
+  return out;
+}
+
+std::string sampleColumnsJsonText(const std::vector<TrajectorySample>& rows,
+                                  const std::vector<double>& gripper, const std::vector<int>& stage,
+                                  int decimals) {
+  std::string out;
+  writeSamples(out, rows, gripper, stage, decimals);
   return out;
 }
 
@@ -322,7 +339,7 @@ json planToJson(const Plan& plan, bool with_samples) {
   out["robot"] = plan.task.robot.name();
   out["cycle_time_s"] = report.cycle_time_s;
   out["dt"] = plan.dt;
-  out["sample_count"] = plan.samples.size();
+  out["sample_count"] = plan.sample_times.size();
   json stages = json::array();
   for (const Stage& s : plan.stages) {
     stages.push_back({{"name", s.name},
@@ -392,18 +409,20 @@ json planToJson(const Plan& plan, bool with_samples) {
                                                                  {"stage", clearance.stage}});
   if (with_samples) {
     json t = json::array(), q = json::array(), qd = json::array(), qdd = json::array(),
-         tcp = json::array(), stage = json::array();
-    for (size_t k = 0; k < plan.samples.size(); ++k) {
-      const TrajectorySample& s = plan.samples[k];
+         tcp = json::array(), gripper = json::array(), stage = json::array();
+    const PlanSamples samples(plan);
+    for (size_t k = 0; k < samples.size(); ++k) {
+      const TrajectorySample& s = samples[k];
       t.push_back(s.t);
       q.push_back(vec(s.q));
       qd.push_back(vec(s.qd));
       qdd.push_back(vec(s.qdd));
       tcp.push_back(vec(Vector3(s.X_WT.translation())));
-      stage.push_back(plan.stage_of_sample[k]);
+      gripper.push_back(samples.gripper(k));
+      stage.push_back(samples.stage(k));
     }
     out["samples"] = {{"t", t},        {"q", q},     {"qd", qd},
-                      {"qdd", qdd},    {"tcp", tcp}, {"gripper", plan.gripper},
+                      {"qdd", qdd},    {"tcp", tcp}, {"gripper", gripper},
                       {"stage", stage}};
   }
   return out;
@@ -465,24 +484,43 @@ json runToJson(const Run& run, bool with_samples) {
   return out;
 }
 
+namespace {
+CsvOptions planCsvOptions() {
+  CsvOptions options;
+  options.tcp = true;
+  options.extra = {{"gripper", {}}, {"stage", {}}};
+  return options;
+}
+}  // namespace
+
 Result<std::string> trajectoryCsv(const std::vector<TrajectorySample>& samples,
                                   const std::vector<double>& gripper,
                                   const std::vector<int>& stage) {
-  CsvOptions options;
-  options.tcp = true;
-  ExtraColumn gripper_column{"gripper", {}};
-  gripper_column.values.reserve(gripper.size());
-  for (double g : gripper) gripper_column.values.push_back(fmt::format("{}", g));
-  ExtraColumn stage_column{"stage", {}};
-  stage_column.values.reserve(stage.size());
-  for (int s : stage) stage_column.values.push_back(fmt::format("{}", s));
-  options.extra.push_back(std::move(gripper_column));
-  options.extra.push_back(std::move(stage_column));
-  return samplesToCsv(samples, options);
+  if (gripper.size() != samples.size() || stage.size() != samples.size())
+    return fail(fmt::format("csv: {} gripper and {} stage values for {} samples", gripper.size(),
+                            stage.size(), samples.size()));
+  SampleCsvWriter writer(planCsvOptions());
+  for (size_t k = 0; k < samples.size(); ++k) {
+    writer.beginRow(samples[k]);
+    writer.cell(gripper[k]);
+    writer.cell(stage[k]);
+    writer.endRow();
+  }
+  return writer.text();
 }
 
 Result<std::string> planToCsv(const Plan& plan) {
-  return trajectoryCsv(plan.samples, plan.gripper, plan.stage_of_sample);
+  // Row by row in time order, each sample evaluated once (through the cache): no copy of the
+  // samples is held beside the text.
+  const PlanSamples samples(plan);
+  SampleCsvWriter writer(planCsvOptions());
+  for (size_t k = 0; k < samples.size(); ++k) {
+    writer.beginRow(samples[k]);
+    writer.cell(samples.gripper(k));
+    writer.cell(samples.stage(k));
+    writer.endRow();
+  }
+  return writer.text();
 }
 
 }  // namespace pickplace

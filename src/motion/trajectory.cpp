@@ -226,47 +226,66 @@ Result<std::vector<TrajectorySample>> sampleTrajectory(const RobotModel& model,
   return out;
 }
 
+SampleCsvWriter::SampleCsvWriter(const CsvOptions& options)
+    : tcp_(options.tcp), jerk_(options.jerk), segment_(options.segment) {
+  auto header = std::back_inserter(out_);
+  fmt::format_to(header, "t");
+  for (const char* prefix : {"q", "qd", "qdd"})
+    for (int i = 1; i <= kDof; ++i) fmt::format_to(header, ",{}{}", prefix, i);
+  if (tcp_) fmt::format_to(header, ",tcp_x,tcp_y,tcp_z,tcp_qw,tcp_qx,tcp_qy,tcp_qz");
+  if (jerk_)
+    for (int i = 1; i <= kDof; ++i) fmt::format_to(header, ",qddd{}", i);
+  if (segment_) fmt::format_to(header, ",segment");
+  for (const ExtraColumn& c : options.extra) fmt::format_to(header, ",{}", c.name);
+  fmt::format_to(header, "\n");
+}
+
+void SampleCsvWriter::beginRow(const TrajectorySample& s) {
+  auto it = std::back_inserter(out_);
+  fmt::format_to(it, "{}", s.t);
+  for (const JointVector* v : {&s.q, &s.qd, &s.qdd})
+    for (int i = 0; i < kDof; ++i) fmt::format_to(it, ",{}", (*v)[i]);
+  if (tcp_) {
+    const Vector3 p = s.X_WT.translation();
+    Quaternion quat(s.X_WT.linear());
+    // q and -q are the same rotation: keep the sign of the sample before (the first with
+    // w >= 0), so that the columns are continuous and can be interpolated.
+    if (quat.coeffs().dot(previous_.coeffs()) < 0) quat.coeffs() *= -1;
+    previous_ = quat;
+    fmt::format_to(it, ",{},{},{},{},{},{},{}", p.x(), p.y(), p.z(), quat.w(), quat.x(), quat.y(),
+                   quat.z());
+  }
+  if (jerk_)
+    for (int i = 0; i < kDof; ++i) fmt::format_to(it, ",{}", s.qddd[i]);
+  if (segment_) fmt::format_to(it, ",{}", s.segment);
+}
+
+void SampleCsvWriter::cell(double value) {
+  fmt::format_to(std::back_inserter(out_), ",{}", value);
+}
+
+void SampleCsvWriter::cell(int value) {
+  fmt::format_to(std::back_inserter(out_), ",{}", value);
+}
+
+void SampleCsvWriter::cell(const std::string& value) {
+  out_.push_back(',');
+  out_ += value;
+}
+
 Result<std::string> samplesToCsv(const std::vector<TrajectorySample>& samples,
                                  const CsvOptions& options) {
   for (const ExtraColumn& c : options.extra)
     if (c.values.size() != samples.size())
       return fail(fmt::format("csv column {} has {} values for {} samples", c.name, c.values.size(),
                               samples.size()));
-  fmt::memory_buffer out;
-  auto header = std::back_inserter(out);
-  fmt::format_to(header, "t");
-  for (const char* prefix : {"q", "qd", "qdd"})
-    for (int i = 1; i <= kDof; ++i) fmt::format_to(header, ",{}{}", prefix, i);
-  if (options.tcp) fmt::format_to(header, ",tcp_x,tcp_y,tcp_z,tcp_qw,tcp_qx,tcp_qy,tcp_qz");
-  if (options.jerk)
-    for (int i = 1; i <= kDof; ++i) fmt::format_to(header, ",qddd{}", i);
-  if (options.segment) fmt::format_to(header, ",segment");
-  for (const ExtraColumn& c : options.extra) fmt::format_to(header, ",{}", c.name);
-  fmt::format_to(header, "\n");
-  Quaternion previous(1, 0, 0, 0);
+  SampleCsvWriter writer(options);
   for (size_t k = 0; k < samples.size(); ++k) {
-    const TrajectorySample& s = samples[k];
-    auto it = std::back_inserter(out);
-    fmt::format_to(it, "{}", s.t);
-    for (const JointVector* v : {&s.q, &s.qd, &s.qdd})
-      for (int i = 0; i < kDof; ++i) fmt::format_to(it, ",{}", (*v)[i]);
-    if (options.tcp) {
-      const Vector3 p = s.X_WT.translation();
-      Quaternion quat(s.X_WT.linear());
-      // q and -q are the same rotation: keep the sign of the sample before (the first with
-      // w >= 0), so that the columns are continuous and can be interpolated.
-      if (quat.coeffs().dot(previous.coeffs()) < 0) quat.coeffs() *= -1;
-      previous = quat;
-      fmt::format_to(it, ",{},{},{},{},{},{},{}", p.x(), p.y(), p.z(), quat.w(), quat.x(), quat.y(),
-                     quat.z());
-    }
-    if (options.jerk)
-      for (int i = 0; i < kDof; ++i) fmt::format_to(it, ",{}", s.qddd[i]);
-    if (options.segment) fmt::format_to(it, ",{}", s.segment);
-    for (const ExtraColumn& c : options.extra) fmt::format_to(it, ",{}", c.values[k]);
-    fmt::format_to(it, "\n");
+    writer.beginRow(samples[k]);
+    for (const ExtraColumn& c : options.extra) writer.cell(c.values[k]);
+    writer.endRow();
   }
-  return fmt::to_string(out);
+  return writer.text();
 }
 
 std::string samplesToJson(const Trajectory& trajectory,

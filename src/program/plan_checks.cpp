@@ -31,26 +31,19 @@ double lowestCorner(const ObjectSpec& object, const Pose& X_WT, const Pose& X_TO
 std::vector<Pose> tcpAtEventEnds(const Plan& plan) {
   std::vector<Pose> X_WT;
   X_WT.reserve(plan.events.size());
-  LinkFrames frames;
+  const PlanSamples samples(plan);
   for (const GripperEvent& event : plan.events) {
     const Stage& stage = plan.stages[static_cast<size_t>(event.stage)];
-    computeLinkFrames(plan.task.robot, plan.samples[static_cast<size_t>(stage.last_sample)].q,
-                      frames);
-    X_WT.push_back(frames.tcp());
+    X_WT.push_back(samples.evaluate(static_cast<size_t>(stage.last_sample)).X_WT);
   }
   return X_WT;
 }
 
-void computePathKinematics(const RobotModel& model, std::vector<TrajectorySample>& samples,
-                           const std::vector<int>& stage_of_sample, SampleRange range,
-                           PathKinematics& path) {
-  LinkFrames frames;
+void computePathKinematics(const PlanSamples& samples, SampleRange range, PathKinematics& path) {
   for (size_t k = range.begin; k < range.end; ++k) {
-    TrajectorySample& s = samples[k];
-    computeLinkFrames(model, s.q, frames);
-    s.X_WT = frames.tcp();
-    const double w = std::abs(jacobianDeterminant(frames));
-    const auto stage = static_cast<size_t>(stage_of_sample[k]);
+    const TrajectorySample& s = samples[k];
+    const double w = samples.manipulability(k);
+    const auto stage = static_cast<size_t>(samples.stage(k));
     if (stage >= path.stage_min_manipulability.size()) {
       path.stage_min_manipulability.resize(stage + 1, std::numeric_limits<double>::infinity());
       path.stage_min_sample.resize(stage + 1, -1);
@@ -62,7 +55,7 @@ void computePathKinematics(const RobotModel& model, std::vector<TrajectorySample
     if (w < path.min_manipulability) {
       path.min_manipulability = w;
       path.min_manipulability_t = s.t;
-      path.min_manipulability_stage = stage_of_sample[k];
+      path.min_manipulability_stage = samples.stage(k);
     }
     if (k > 0) {
       path.tcp_path_length += (s.X_WT.translation() - samples[k - 1].X_WT.translation()).norm();
@@ -100,7 +93,7 @@ std::vector<std::string> nearSingularWarnings(const Plan& plan, const PathKinema
     if (!(w < kNearSingularFraction * typical)) continue;
     // The joint that raises the manipulability most when it moves 1 degree either way: the
     // one to change (q5 at a wrist singularity, q3 stretched at the elbow).
-    const TrajectorySample& s = plan.samples[static_cast<size_t>(k)];
+    const TrajectorySample s = PlanSamples(plan).evaluate(static_cast<size_t>(k));
     int joint = 0;
     double best_gain = -1;
     for (int i = 0; i < kDof; ++i) {
@@ -125,24 +118,13 @@ std::vector<std::string> nearSingularWarnings(const Plan& plan, const PathKinema
   return warnings;
 }
 
-void gripperPerSample(const GripperTimeline& timeline, const std::vector<TrajectorySample>& samples,
-                      SampleRange range, std::vector<double>& closed) {
-  if (range.begin >= range.end) return;
-  // The samples are in time order: the last event done moves forward only.
-  int done = timeline.lastDoneAt(samples[range.begin].t);
-  for (size_t k = range.begin; k < range.end; ++k) {
-    done = timeline.lastDoneAt(samples[k].t, done);
-    closed[k] = timeline.closedAt(samples[k].t, done);
-  }
-}
-
-std::optional<SampleFailure> checkJointLimits(const Plan& plan, SampleRange range,
+std::optional<SampleFailure> checkJointLimits(const PlanSamples& samples, SampleRange range,
                                               LimitPeaks& peaks) {
-  const RobotModel& model = plan.task.robot;
+  const RobotModel& model = samples.plan().task.robot;
   const JointVector vmax = model.maxVelocities();
   const JointVector amax = model.maxAccelerations();
   for (size_t k = range.begin; k < range.end; ++k) {
-    const TrajectorySample& s = plan.samples[k];
+    const TrajectorySample& s = samples[k];
     for (int i = 0; i < kDof; ++i) {
       const JointLimits& limits = model.limits(i);
       if (s.q[i] < limits.min - 1e-9 || s.q[i] > limits.max + 1e-9) {
@@ -175,8 +157,9 @@ std::optional<SampleFailure> checkJointLimits(const Plan& plan, SampleRange rang
   return std::nullopt;
 }
 
-std::optional<SampleFailure> checkTable(const Plan& plan, SampleRange range,
+std::optional<SampleFailure> checkTable(const PlanSamples& samples, SampleRange range,
                                         double& min_clearance) {
+  const Plan& plan = samples.plan();
   if (!plan.task.table_z || range.begin >= range.end) return std::nullopt;
   const double table = *plan.task.table_z;
   const double below = table - plan.task.checks.table_clearance;
@@ -184,22 +167,24 @@ std::optional<SampleFailure> checkTable(const Plan& plan, SampleRange range,
   const GripperTimeline& timeline = plan.gripper_timeline;
   // How deep `height` goes from sample k to the end of its stage [m] (past the range: FK).
   const auto deepest = [&](size_t k, auto&& height) {
-    const Stage& stage = plan.stages[static_cast<size_t>(plan.stage_of_sample[k])];
+    const Stage& stage = plan.stages[static_cast<size_t>(samples.stage(k))];
     double low = std::numeric_limits<double>::infinity();
     for (size_t j = k; j <= static_cast<size_t>(stage.last_sample); ++j) {
-      low = std::min(low, height(forwardKinematics(plan.task.robot, plan.samples[j].q)));
+      low = std::min(low, height(samples[j].X_WT));
     }
     return table - low;
   };
-  int done = timeline.lastDoneAt(plan.samples[range.begin].t);
+  int done = timeline.lastDoneAt(samples[range.begin].t);
   for (size_t k = range.begin; k < range.end; ++k) {
-    const TrajectorySample& s = plan.samples[k];
+    // A reference into the samples' cache: `deepest` reads on past it, so t is kept apart.
+    const TrajectorySample& s = samples[k];
+    const double t = s.t;
     const double tcp_z = s.X_WT.translation().z();
     if (tcp_z < below) {
       const auto tcpHeight = [](const Pose& X_WT) { return X_WT.translation().z(); };
       return SampleFailure{k, ErrorKind::Collision,
                            fmt::format("the TCP goes {} below the table top (from t = {:.3f} s)",
-                                       mm(deepest(k, tcpHeight)), s.t)};
+                                       mm(deepest(k, tcpHeight)), t)};
     }
     double lowest = tcp_z;
     done = timeline.lastDoneAt(s.t, done);
@@ -214,7 +199,7 @@ std::optional<SampleFailure> checkTable(const Plan& plan, SampleRange range,
         return SampleFailure{
             k, ErrorKind::Collision,
             fmt::format("the held object '{}' goes {} below the table top (from t = {:.3f} s)",
-                        object.name, mm(deepest(k, heldHeight)), s.t)};
+                        object.name, mm(deepest(k, heldHeight)), t)};
       }
       lowest = std::min(lowest, low);
     }

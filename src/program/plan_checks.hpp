@@ -13,17 +13,18 @@
 #include <vector>
 
 #include "pickplace/core/error.hpp"
+#include "pickplace/program/plan_samples.hpp"
 #include "pickplace/program/planner.hpp"
 
 namespace pickplace {
 
-/// The samples [begin, end) of a plan.
+/// The samples [begin, end) of a plan (indices into its PlanSamples).
 struct SampleRange {
   size_t begin = 0;
   size_t end = 0;
 };
 
-/// A check's first failing sample: the index into Plan::samples, the kind and the reason.
+/// A check's first failing sample: its index, the kind and the reason.
 struct SampleFailure {
   size_t sample = 0;
   ErrorKind kind = ErrorKind::Limit;
@@ -46,11 +47,9 @@ struct PathKinematics {
   std::vector<double> stage_min_manipulability;
   std::vector<long> stage_min_sample;
 };
-/// FK of the samples into samples[k].X_WT, their manipulability and path length into `path`
-/// (the link frames of a sample give both). @pre the samples before `range` done.
-void computePathKinematics(const RobotModel& model, std::vector<TrajectorySample>& samples,
-                           const std::vector<int>& stage_of_sample, SampleRange range,
-                           PathKinematics& path);
+/// The manipulability and path length of the samples into `path`. @pre the samples before
+/// `range` done; `samples` keep the manipulability (PlanSamples::Manipulability::Kept).
+void computePathKinematics(const PlanSamples& samples, SampleRange range, PathKinematics& path);
 
 /// The arm's typical manipulability [m^3]: the median of |det J| over 256 configurations drawn
 /// (seeded) uniformly within the joint limits. Near-singular warnings are relative to it.
@@ -64,24 +63,21 @@ inline constexpr double kNearSingularFraction = 0.01;
 /// typical: the stage, the time, the value and the joint whose motion raises it the most.
 std::vector<std::string> nearSingularWarnings(const Plan& plan, const PathKinematics& path);
 
-/// The gripper at the samples, 0 open .. 1 closed, from the timeline into closed[k].
-void gripperPerSample(const GripperTimeline& timeline, const std::vector<TrajectorySample>& samples,
-                      SampleRange range, std::vector<double>& closed);
-
 /// Every joint's position within its limits, |qd| and |qdd| within max_velocity and
 /// max_acceleration; the peaks as fractions of the limits.
 struct LimitPeaks {
   std::array<double, kDof> speed_fraction{};
   std::array<double, kDof> acceleration_fraction{};
 };
-std::optional<SampleFailure> checkJointLimits(const Plan& plan, SampleRange range,
+std::optional<SampleFailure> checkJointLimits(const PlanSamples& samples, SampleRange range,
                                               LimitPeaks& peaks);
 
 /// The TCP and every corner of the object the gripper timeline holds stay above the table top
 /// (within checks.table_clearance); a failure says how deep its stage goes, from when.
 /// `min_clearance`: the lowest TCP or held-object point above the table so far [m] (stays
-/// infinite without a table). @pre the samples' X_WT computed.
-std::optional<SampleFailure> checkTable(const Plan& plan, SampleRange range, double& min_clearance);
+/// infinite without a table).
+std::optional<SampleFailure> checkTable(const PlanSamples& samples, SampleRange range,
+                                        double& min_clearance);
 
 /// The arm, the tool and the held object against the cell and the arm itself, at every sample
 /// and on the straight joint line to the next (the continuous bound of collision/checker.hpp),
@@ -96,10 +92,10 @@ class CollisionPass {
   ~CollisionPass();
   /// Checks the samples `range` and the lines from each to the next: a sample the margin of an
   /// earlier check covers (nothing can touch there) is not checked again.
-  void run(const Plan& plan, SampleRange range);
+  void run(const PlanSamples& samples, SampleRange range);
   /// After the last range: checks the covered samples that could hold a closer approach than
   /// the one found, so clearance() is the least over every sample.
-  void finish(const Plan& plan);
+  void finish(const PlanSamples& samples);
   /// The collisions found so far, in the order first found; the first sample in contact.
   const std::vector<PlanCollision>& collisions() const;
   std::optional<size_t> firstSample() const;

@@ -77,7 +77,8 @@ struct CollisionPass::State {
     int gripped = -1;
     double gripper_closed = 1;
   };
-  Held heldAt(const Plan& plan, size_t k, bool lined_up = true) const {
+  Held heldAt(const PlanSamples& samples, size_t k, bool lined_up = true) const {
+    const Plan& plan = samples.plan();
     const auto& actions = plan.gripper_timeline.actions;
     Held h;
     if (done >= 0) {
@@ -85,18 +86,19 @@ struct CollisionPass::State {
       h.X_TO = actions[static_cast<size_t>(done)].X_TO;
     }
     const CheckSettings& checks = plan.task.checks;
-    h.gripped = h.held >= 0 || !lined_up
-                    ? -1
-                    : linedUpObject(X_WG, plan.samples[k].X_WT, checks.attach_distance,
-                                    checks.attach_angle);
-    h.gripper_closed = plan.gripper.empty() ? 1.0 : plan.gripper[k];
+    h.gripped =
+        h.held >= 0 || !lined_up
+            ? -1
+            : linedUpObject(X_WG, samples[k].X_WT, checks.attach_distance, checks.attach_angle);
+    h.gripper_closed = samples.gripper(k);
     return h;
   }
 
   /// Checks sample k with the cell cutoff and the arm-against-itself cutoff given; the report's
   /// closest approach and the hits recorded.
-  void checkSample(const Plan& plan, size_t k, const Held& h, double cutoff, double self_cutoff) {
-    computeLinkFrames(plan.task.robot, plan.samples[k].q, frames);
+  void checkSample(const PlanSamples& samples, size_t k, const Held& h, double cutoff,
+                   double self_cutoff) {
+    computeLinkFrames(samples.plan().task.robot, samples[k].q, frames);
     const Pose X_WG_held = frames.tcp() * h.X_TO;
     query = ArmQuery{};
     query.held = h.held;
@@ -107,8 +109,8 @@ struct CollisionPass::State {
     query.self_distance_cutoff = self_cutoff;
     arm.check(frames, query, result);
     query.X_WG_held = nullptr;
-    const int stage = plan.stage_of_sample[k];
-    const double t = plan.samples[k].t;
+    const int stage = samples.stage(k);
+    const double t = samples[k].t;
     for (const ArmHit& hit : result.hits) record(hit, stage, t);
     if (!result.hits.empty() && !first_sample) first_sample = k;
     // The closest approach to the cell (the arm against itself is measured for contact only);
@@ -167,14 +169,15 @@ std::string CollisionPass::sentence(const Plan& plan, size_t i) const {
   return hitSentence(stage.context, c.part, c.body, c.depth_m, c.t_s, stage.name, c.first_t_s);
 }
 
-void CollisionPass::run(const Plan& plan, SampleRange range) {
+void CollisionPass::run(const PlanSamples& samples, SampleRange range) {
+  const Plan& plan = samples.plan();
   State& s = *state_;
-  const size_t n = plan.samples.size();
+  const size_t n = samples.size();
   constexpr size_t kMaxHorizon = 256;
   for (size_t k = std::max(range.begin, s.next); k < range.end; k = s.next) {
     s.next = k + 1;
-    s.doActionsUntil(plan, plan.samples[k].t);
-    const State::Held h = s.heldAt(plan, k);
+    s.doActionsUntil(plan, samples[k].t);
+    const State::Held h = s.heldAt(samples, k);
     const double held_reach = s.arm.heldReach(h.held, h.X_TO);
     // How far the arm may move from here to each later sample of this range with the same
     // gripper state (the sum of the per-step bounds: the path need not be straight), as far as
@@ -182,21 +185,21 @@ void CollisionPass::run(const Plan& plan, SampleRange range) {
     s.reach.clear();
     double ahead = 0;
     for (size_t j = k + 1; j < n && j <= k + s.horizon; ++j) {
-      ahead += s.arm.displacementBound(plan.samples[j - 1].q, plan.samples[j].q, held_reach);
+      ahead += s.arm.displacementBound(samples[j - 1].q, samples[j].q, held_reach);
       s.reach.push_back(ahead);
       if (j + 1 >= range.end || s.every_sample) break;
-      if (plan.gripper_timeline.lastDoneAt(plan.samples[j].t, s.done) != s.done) break;
+      if (plan.gripper_timeline.lastDoneAt(samples[j].t, s.done) != s.done) break;
       // A change of what is held or of the fingers ends the stretch; so does the end of the
       // object the tool was lined up on (it counted for nothing here). One it comes to line up
       // on does not: it counted here, so the margin only errs on the safe side.
-      const State::Held at_j = s.heldAt(plan, j, h.gripped >= 0);
+      const State::Held at_j = s.heldAt(samples, j, h.gripped >= 0);
       if (at_j.held != h.held || at_j.gripper_closed != h.gripper_closed) break;
       if (h.gripped >= 0 && at_j.gripped != h.gripped) break;
     }
     // The cell as far as the closest approach so far (the report's clearance) plus the motion
     // needs; the arm against itself only as far as the motion needs.
     const double cover = 2 * ahead;
-    s.checkSample(plan, k, h, s.clearance.distance_m + cover, cover);
+    s.checkSample(samples, k, h, s.clearance.distance_m + cover, cover);
     if (s.reach.empty() || !s.result.hits.empty()) continue;
     const double margin = motionMargin(s.result, s.arm.options(), s.query);
     // The samples the margin covers, and the motion through them: the last one covered is
@@ -216,18 +219,18 @@ void CollisionPass::run(const Plan& plan, SampleRange range) {
     if (last == k + 1) continue;  // the line to the next sample is covered
     // The line to the next sample, halved as its margins need; the next sample is checked in
     // its own turn.
-    const SegmentCheck line =
-        checkSegment(s.arm, plan.task.robot, s.query, h.X_TO, plan.samples[k].q,
-                     plan.samples[k + 1].q, &s.result, SegmentEnd::LeftToCaller);
+    const SegmentCheck line = checkSegment(s.arm, plan.task.robot, s.query, h.X_TO, samples[k].q,
+                                           samples[k + 1].q, &s.result, SegmentEnd::LeftToCaller);
     if (line.free) continue;
-    const double t = plan.samples[k].t + line.s * (plan.samples[k + 1].t - plan.samples[k].t);
-    const int stage = plan.stage_of_sample[k];
+    const double t = samples[k].t + line.s * (samples[k + 1].t - samples[k].t);
+    const int stage = samples.stage(k);
     for (const ArmHit& hit : line.at.hits) s.record(hit, stage, t);
     if (!s.first_sample) s.first_sample = k;
   }
 }
 
-void CollisionPass::finish(const Plan& plan) {
+void CollisionPass::finish(const PlanSamples& samples) {
+  const Plan& plan = samples.plan();
   State& s = *state_;
   // The covered samples whose lower bound lies below the closest approach found: checked now,
   // so the report's closest approach is the least over every sample.
@@ -241,17 +244,16 @@ void CollisionPass::finish(const Plan& plan) {
     // Within the stretch, by the same bound: the samples after a check that stay farther than
     // the closest approach so far are passed over (the gripper state is the stretch's own).
     for (size_t k = c.begin; k < c.end;) {
-      s.doActionsUntil(plan, plan.samples[k].t);
-      const State::Held h = s.heldAt(plan, k);
+      s.doActionsUntil(plan, samples[k].t);
+      const State::Held h = s.heldAt(samples, k);
       const double cutoff = s.clearance.distance_m + kRecheckReach;
-      s.checkSample(plan, k, h, cutoff, 0);
+      s.checkSample(samples, k, h, cutoff, 0);
       const double here = std::min(s.result.clearance, cutoff);
       const double held_reach = s.arm.heldReach(h.held, h.X_TO);
       double moved = 0;
       size_t next = k + 1;
       for (; next < c.end; ++next) {
-        moved +=
-            s.arm.displacementBound(plan.samples[next - 1].q, plan.samples[next].q, held_reach);
+        moved += s.arm.displacementBound(samples[next - 1].q, samples[next].q, held_reach);
         if (here - moved <= s.clearance.distance_m + kTieSlack) break;
       }
       k = next;

@@ -198,7 +198,7 @@ Result<void> Planner::planLin(const Step& step, JointVector& q) {
   request.limits.speed = step.linear.speed;
   request.limits.acceleration = step.linear.acceleration;
   request.limits.rotation_speed = step.linear.rotation_speed;
-  request.sample_period = dt;
+  request.sample_period = std::max(dt, kLineIkPeriod);
   auto move = planCartesianMove(model, ik, request);
   if (!move) {
     return failAt(move.error().kind, step, currentStage(),
@@ -301,21 +301,11 @@ Result<void> Planner::run(std::vector<Step> steps) {
 
 void Planner::sample() {
   const auto& segments = plan.trajectory.segments();
-  auto emit = [&](size_t index, double t) {
-    const JointState state = plan.trajectory.stateIn(index, t);
-    TrajectorySample s;
-    s.t = t;
-    s.segment = static_cast<int>(index);
-    s.q = state.q;
-    s.qd = state.qd;
-    s.qdd = state.qdd;
-    s.qddd = state.qddd;
-    plan.samples.push_back(s);
-    plan.stage_of_sample.push_back(segment_stage[index]);
+  SampleTimes& times = plan.sample_times;
+  times = SampleTimes{};
+  const auto point = [&](size_t index, double t) {
+    times.addPoint(t, static_cast<int>(index), segment_stage[index]);
   };
-  const size_t n = static_cast<size_t>(plan.trajectory.duration() / dt) + 3 * segments.size() + 2;
-  plan.samples.reserve(n);
-  plan.stage_of_sample.reserve(n);
   for (size_t i = 0; i < segments.size(); ++i) {
     // A segment owns the time from its start to the next one's start (a blended segment starts
     // while the one before it still runs: the overlap is sampled once, in the later segment).
@@ -324,42 +314,38 @@ void Planner::sample() {
     // The end of a blend (the previous move's end) is a sample too: its stage ends there.
     double blend_end = -1;
     if (i > 0 && segments[i].overlap > 0) blend_end = segments[i - 1].endTime();
-    if (i == 0) emit(i, t0);
+    if (i == 0) point(i, t0);
     // Grid points strictly inside the segment, then its end: every boundary is a sample.
     for (auto k = static_cast<long>(std::floor(t0 / dt)) + 1;; ++k) {
       const double t = static_cast<double>(k) * dt;
       if (blend_end > t0 + 1e-9 && blend_end < t1 - 1e-9 && blend_end <= t + 1e-9) {
-        emit(i, blend_end);
+        point(i, blend_end);
         blend_end = -1;
-        if (std::abs(t - plan.samples.back().t) <= 1e-9) continue;
+        if (std::abs(t - times.lastTime()) <= 1e-9) continue;
       }
       if (t >= t1 - 1e-9) break;
       if (t <= t0 + 1e-9) continue;
-      emit(i, t);
+      times.addGridPoint(k, dt, static_cast<int>(i), segment_stage[i]);
     }
     if (t1 > t0 || i == 0) {
       if (i + 1 < segments.size()) {
-        // A blend's start: the later segment, whose state adds the earlier one's.
-        emit(segments[i + 1].overlap > 0 ? i + 1 : i, t1);
-        // The boundary belongs to the stage that starts there.
-        plan.stage_of_sample.back() = segment_stage[i + 1];
+        // A blend's start: the later segment, whose state adds the earlier one's. The boundary
+        // belongs to the stage that starts there.
+        times.addPoint(t1, static_cast<int>(segments[i + 1].overlap > 0 ? i + 1 : i),
+                       segment_stage[i + 1]);
       } else if (t1 > t0) {
-        emit(i, t1);
+        point(i, t1);
       }
     }
   }
   // Stages without a segment of their own (zero duration) and sample ranges of every stage.
+  const size_t n = times.size();
   size_t cursor = 0;
   for (Stage& stage : plan.stages) {
-    while (cursor + 1 < plan.samples.size() && plan.samples[cursor].t < stage.start_s - 1e-9) {
-      ++cursor;
-    }
+    cursor = std::max(cursor, std::min(times.countBefore(stage.start_s - 1e-9), n - 1));
     stage.first_sample = static_cast<int>(cursor);
-    size_t last = cursor;
-    while (last + 1 < plan.samples.size() && plan.samples[last + 1].t <= stage.end_s + 1e-9) {
-      ++last;
-    }
-    stage.last_sample = static_cast<int>(last);
+    const size_t through_end = times.countAtOrBefore(stage.end_s + 1e-9);
+    stage.last_sample = static_cast<int>(std::max(cursor, through_end > 0 ? through_end - 1 : 0));
   }
 }
 
@@ -394,12 +380,14 @@ Result<void> Planner::failOnCollision(const CollisionPass& pass) {
 Result<void> Planner::check() {
   plan.gripper_timeline =
       gripperTimeline(plan.events, tcpAtEventEnds(plan), task.objects, task.checks);
-  const size_t n = plan.samples.size();
-  plan.gripper.resize(n);
+  // After the timeline: the samples' gripper comes from it.
+  const PlanSamples samples(plan, PlanSamples::Manipulability::Kept);
+  const size_t n = samples.size();
   PlanReport& report = plan.report;
   report.min_table_clearance = std::numeric_limits<double>::infinity();
   PathKinematics path;
   LimitPeaks peaks;
+  StageLimitPass stage_limits(plan.stages);
   std::optional<CollisionPass> collisions;
   if (options.check_collisions) {
     collisions.emplace(plan, options.collision_check_every_sample
@@ -408,17 +396,17 @@ Result<void> Planner::check() {
   }
   // A contact with colliding_plan_out set: the other checks go on, the plan is handed out.
   bool collided = false;
-  // 256 samples, ~90 KB: a block stays in the L2 cache from one pass to the next.
-  constexpr size_t kBlock = 256;
+  // One chunk of the samples' cache: a block is evaluated once for all the passes.
+  constexpr size_t kBlock = PlanSamples::kChunk;
   for (SampleRange block{0, 0}; block.begin < n; block.begin = block.end) {
     block.end = std::min(n, block.begin + kBlock);
-    computePathKinematics(model, plan.samples, plan.stage_of_sample, block, path);
-    gripperPerSample(plan.gripper_timeline, plan.samples, block, plan.gripper);
-    const std::optional<SampleFailure> limits = checkJointLimits(plan, block, peaks);
-    const std::optional<SampleFailure> table = checkTable(plan, block, report.min_table_clearance);
+    computePathKinematics(samples, block, path);
+    const std::optional<SampleFailure> limits = checkJointLimits(samples, block, peaks);
+    const std::optional<SampleFailure> table =
+        checkTable(samples, block, report.min_table_clearance);
     const std::optional<SampleFailure>& first =
         table && (!limits || table->sample < limits->sample) ? table : limits;
-    if (collisions) collisions->run(plan, block);
+    if (collisions) collisions->run(samples, block);
     const std::optional<size_t> contact = collisions ? collisions->firstSample() : std::nullopt;
     // A limit or the table found at the same moment keeps its own sentence ("goes 10.0 mm below
     // the table top"): the contact found on the line into that sample is the same event.
@@ -428,20 +416,21 @@ Result<void> Planner::check() {
         // The first failure is a collision: the rest of the plan for the whole list, then fail.
         for (SampleRange rest{block.end, 0}; rest.begin < n; rest.begin = rest.end) {
           rest.end = std::min(n, rest.begin + kBlock);
-          collisions->run(plan, rest);
+          collisions->run(samples, rest);
         }
         return failOnCollision(*collisions);
       }
     }
     if (first) {
       if (collisions && options.collisions_out) *options.collisions_out = collisions->collisions();
-      const int stage = plan.stage_of_sample[first->sample];
+      const int stage = samples.stage(first->sample);
       return failAt(first->kind, plan.steps[static_cast<size_t>(stage)], stage, first->why,
-                    plan.samples[first->sample].t);
+                    samples.time(first->sample));
     }
+    stage_limits.run(samples, block);
   }
   if (collisions && !collided) {
-    collisions->finish(plan);
+    collisions->finish(samples);
     report.clearance = collisions->clearance();
     if (options.collisions_out) options.collisions_out->clear();
   }
@@ -455,7 +444,6 @@ Result<void> Planner::check() {
   }
   report.tcp_path_length = path.tcp_path_length;
   report.cycle_time_s = plan.trajectory.duration();
-  describeStageLimits(model, plan);
   if (collided) {
     report.collisions = collisions->collisions();
     const PlanCollision& first =

@@ -33,8 +33,8 @@ std::string label(const RobotModel& model, const Binding& b) {
 }
 
 /// The binding limit at sample k of a stage planned by `step` (Kind::None: none binds).
-Binding bindingAt(const RobotModel& model, const Plan& plan, const Step& step, size_t k) {
-  const TrajectorySample& s = plan.samples[k];
+Binding bindingAt(const RobotModel& model, const PlanSamples& samples, const Step& step, size_t k) {
+  const TrajectorySample& s = samples[k];
   const bool line = step.kind == StageKind::Lin;
   const double scale = line ? 1.0 : step.joint.speed;
   const bool jerk = !line && step.joint.profile == ProfileType::SCurve;
@@ -53,7 +53,7 @@ Binding bindingAt(const RobotModel& model, const Plan& plan, const Step& step, s
   }
   if (line && binding.kind == Binding::Kind::None) {
     // The TCP speed over the step into this sample (a line's cruise is straight and uniform).
-    const TrajectorySample& before = plan.samples[k - 1];
+    const TrajectorySample& before = samples[k - 1];
     const double dt = s.t - before.t;
     if (dt > 0 && step.linear.speed > 0) {
       const double speed = (s.X_WT.translation() - before.X_WT.translation()).norm() / dt;
@@ -65,24 +65,37 @@ Binding bindingAt(const RobotModel& model, const Plan& plan, const Step& step, s
 
 }  // namespace
 
-void describeStageLimits(const RobotModel& model, Plan& plan) {
-  for (Stage& stage : plan.stages) stage.limited_by.clear();
-  std::vector<Binding> open(plan.stages.size());  // the span each stage has open
-  for (size_t k = 0; k < plan.samples.size(); ++k) {
-    const auto index = static_cast<size_t>(plan.stage_of_sample[k]);
-    if (index >= plan.stages.size() || index >= plan.steps.size()) continue;
-    Stage& stage = plan.stages[index];
+struct StageLimitPass::State {
+  std::vector<Stage>& stages;
+  std::vector<Binding> open;  ///< the span each stage has open
+};
+
+StageLimitPass::StageLimitPass(std::vector<Stage>& stages)
+    : state_(std::make_unique<State>(State{stages, std::vector<Binding>(stages.size())})) {
+  for (Stage& stage : stages) stage.limited_by.clear();
+}
+StageLimitPass::~StageLimitPass() = default;
+
+void StageLimitPass::run(const PlanSamples& samples, SampleRange range) {
+  const Plan& plan = samples.plan();
+  const RobotModel& model = plan.task.robot;
+  std::vector<Stage>& stages = state_->stages;
+  for (size_t k = range.begin; k < range.end; ++k) {
+    const auto index = static_cast<size_t>(samples.stage(k));
+    if (index >= stages.size() || index >= plan.steps.size()) continue;
+    Stage& stage = stages[index];
     const Step& step = plan.steps[index];
     if (step.kind != StageKind::Ptp && step.kind != StageKind::Lin) continue;
     // A stage's first sample is the boundary: its acceleration is the move before's end.
-    if (k == 0 || plan.stage_of_sample[k - 1] != plan.stage_of_sample[k]) continue;
-    const Binding binding = bindingAt(model, plan, step, k);
-    const double t = plan.samples[k].t;
-    if (binding.kind != Binding::Kind::None && binding == open[index]) {
+    if (k == 0 || samples.stage(k - 1) != samples.stage(k)) continue;
+    const Binding binding = bindingAt(model, samples, step, k);
+    const double t = samples.time(k);
+    Binding& open = state_->open[index];
+    if (binding.kind != Binding::Kind::None && binding == open) {
       stage.limited_by.back().to_s = t;
       continue;
     }
-    open[index] = binding;
+    open = binding;
     if (binding.kind != Binding::Kind::None)
       stage.limited_by.push_back({label(model, binding), t, t});
   }

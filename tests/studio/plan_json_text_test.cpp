@@ -44,9 +44,10 @@ void expectSamplesAgree(const json& samples, const Plan& plan, const std::vector
       ASSERT_LE(error, tolerance) << what << " of sample " << row;
     }
   };
+  const PlanSamples on_demand(plan);
   for (std::size_t row = 0; row < kept.size(); ++row) {
     const std::size_t k = kept[row];
-    const TrajectorySample& s = plan.samples[k];
+    const TrajectorySample& s = on_demand[k];
     agree(samples["t"][row], s.t, "t", row);
     for (std::size_t j = 0; j < std::size_t{kDof}; ++j) {
       const auto i = static_cast<Eigen::Index>(j);
@@ -57,8 +58,8 @@ void expectSamplesAgree(const json& samples, const Plan& plan, const std::vector
     for (std::size_t c = 0; c < 3; ++c) {
       agree(samples["tcp"][row][c], s.X_WT.translation()[static_cast<Eigen::Index>(c)], "tcp", row);
     }
-    agree(samples["gripper"][row], plan.gripper[k], "gripper", row);
-    EXPECT_EQ(samples["stage"][row], plan.stage_of_sample[k]) << "stage of sample " << row;
+    agree(samples["gripper"][row], on_demand.gripper(k), "gripper", row);
+    EXPECT_EQ(samples["stage"][row], on_demand.stage(k)) << "stage of sample " << row;
   }
   if (tolerance > 0) {
     EXPECT_GT(worst, 0.0) << "rounded samples that are all exact?";
@@ -68,11 +69,11 @@ void expectSamplesAgree(const json& samples, const Plan& plan, const std::vector
 TEST(PlanJsonText, FullPrecisionSamplesAreThePlannersExactly) {
   const Plan& plan = defaultPlan();
   const json j = json::parse(planToJsonText(plan));
-  std::vector<std::size_t> all(plan.samples.size());
+  std::vector<std::size_t> all(plan.sample_times.size());
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
   expectSamplesAgree(j["samples"], plan, all, 0.0);
-  EXPECT_EQ(j["sample_count"], plan.samples.size());
-  EXPECT_EQ(j["samples_total"], plan.samples.size());
+  EXPECT_EQ(j["sample_count"], plan.sample_times.size());
+  EXPECT_EQ(j["samples_total"], plan.sample_times.size());
   EXPECT_EQ(j["sample_stride"], 1);
   EXPECT_TRUE(j["sample_decimals"].is_null());
   // The rest is planToJson's report, unchanged.
@@ -90,7 +91,7 @@ TEST(PlanJsonText, RoundedSamplesAgreeToTheirPrecision) {
     PlanJsonOptions options;
     options.sample_decimals = decimals;
     const json j = json::parse(planToJsonText(plan, options));
-    std::vector<std::size_t> all(plan.samples.size());
+    std::vector<std::size_t> all(plan.sample_times.size());
     for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
     // Half a unit of the last decimal, and the product's rounding (|x| < 100 here).
     const double tolerance = 0.5 * std::pow(10.0, -decimals) + 1e-13;
@@ -108,16 +109,16 @@ TEST(PlanJsonText, ThinningKeepsEveryStageBoundary) {
   options.sample_decimals = 6;
   const json j = json::parse(planToJsonText(plan, options));
   const std::vector<std::size_t> kept = thinnedSampleIndices(plan, 1000);
-  ASSERT_GT(plan.samples.size(), 5000u);
+  ASSERT_GT(plan.sample_times.size(), 5000u);
   EXPECT_LE(kept.size(), 1000u + 2 * plan.stages.size());
   EXPECT_GE(kept.size(), 900u);
   EXPECT_EQ(kept.front(), 0u);
-  EXPECT_EQ(kept.back(), plan.samples.size() - 1);
+  EXPECT_EQ(kept.back(), plan.sample_times.size() - 1);
   EXPECT_TRUE(std::is_sorted(kept.begin(), kept.end()));
   expectSamplesAgree(j["samples"], plan, kept, 0.5e-6 + 1e-13);
   EXPECT_EQ(j["sample_count"], kept.size());
-  EXPECT_EQ(j["samples_total"], plan.samples.size());
-  EXPECT_EQ(j["sample_stride"], (plan.samples.size() + 999) / 1000);
+  EXPECT_EQ(j["samples_total"], plan.sample_times.size());
+  EXPECT_EQ(j["sample_stride"], (plan.sample_times.size() + 999) / 1000);
   ASSERT_EQ(j["stages"].size(), plan.stages.size());
   for (std::size_t i = 0; i < plan.stages.size(); ++i) {
     const Stage& stage = plan.stages[i];
@@ -129,35 +130,45 @@ TEST(PlanJsonText, ThinningKeepsEveryStageBoundary) {
               static_cast<std::size_t>(stage.last_sample));
   }
   // No thinning when the plan is short enough.
-  EXPECT_EQ(thinnedSampleIndices(plan, plan.samples.size()).size(), plan.samples.size());
-  EXPECT_EQ(thinnedSampleIndices(plan, 0).size(), plan.samples.size());
+  EXPECT_EQ(thinnedSampleIndices(plan, plan.sample_times.size()).size(), plan.sample_times.size());
+  EXPECT_EQ(thinnedSampleIndices(plan, 0).size(), plan.sample_times.size());
 }
 
 TEST(PlanJsonText, NumbersAreValidJsonInEveryCorner) {
-  Plan plan = defaultPlan();
-  plan.samples.resize(3);
-  plan.gripper.resize(3);
-  plan.stage_of_sample.resize(3);
-  plan.stages.clear();
-  TrajectorySample& s = plan.samples[0];
+  const Plan& plan = defaultPlan();
+  std::vector<TrajectorySample> rows(3);
+  TrajectorySample& s = rows[0];
   s.q << -1e-9, 0.5, 2.0, -0.1234566, 1e20, std::numeric_limits<double>::quiet_NaN();
   s.qd << std::numeric_limits<double>::infinity(), -2.5, 1e-7, 9.9999996, -0.0, 123456.000001;
-  PlanJsonOptions options;
-  options.sample_decimals = 6;
-  const std::string text = planToJsonText(plan, options);
+  const std::vector<double> gripper = {0.0, -0.0, 1.0};
+  const std::vector<int> stage = {0, 0, 1};
+  const std::string text = sampleColumnsJsonText(rows, gripper, stage, 6);
   ASSERT_TRUE(json::accept(text)) << text.substr(0, 400);
-  const json q = json::parse(text)["samples"]["q"][0];
-  const json qd = json::parse(text)["samples"]["qd"][0];
+  const json q = json::parse(text)["q"][0];
+  const json qd = json::parse(text)["qd"][0];
   EXPECT_EQ(q.dump(), "[0,0.5,2,-0.123457,1e+20,null]");  // nlohmann prints 1e20 as 1e+20
   EXPECT_EQ(qd.dump(), "[null,-2.5,0,10,0,123456.000001]");
   // The text itself: no "-0", no trailing zeros.
   EXPECT_NE(text.find("[0,0.5,2,-0.123457,1e+20,null]"), std::string::npos);
   EXPECT_EQ(text.find("-0,"), std::string::npos);
+  EXPECT_EQ(text.find("-0]"), std::string::npos);
   // Full precision: the shortest text that reads back as the same double.
-  const json full = json::parse(planToJsonText(plan))["samples"]["q"][0];
+  const json full = json::parse(sampleColumnsJsonText(rows, gripper, stage, -1))["q"][0];
   EXPECT_EQ(full[0].get<double>(), -1e-9);
   EXPECT_EQ(full[3].get<double>(), -0.1234566);
   EXPECT_TRUE(full[5].is_null());
+  // planToJsonText writes its samples with the same writer.
+  const json j = json::parse(planToJsonText(plan, {.max_samples = 3, .sample_decimals = 6}));
+  const std::vector<std::size_t> kept = thinnedSampleIndices(plan, 3);
+  const PlanSamples samples(plan);
+  std::vector<double> kept_gripper;
+  std::vector<int> kept_stage;
+  for (const std::size_t k : kept) {
+    kept_gripper.push_back(samples.gripper(k));
+    kept_stage.push_back(samples.stage(k));
+  }
+  EXPECT_EQ(j["samples"],
+            json::parse(sampleColumnsJsonText(samples.gather(kept), kept_gripper, kept_stage, 6)));
   // Without samples: the report only.
   PlanJsonOptions no_samples;
   no_samples.with_samples = false;

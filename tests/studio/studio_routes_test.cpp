@@ -326,10 +326,10 @@ TEST(StudioApi, PlanOfTheDefaultProgram) {
   EXPECT_DOUBLE_EQ(j["cycle_time_s"].get<double>(), plan.report.cycle_time_s);
   EXPECT_GT(j["cycle_time_s"].get<double>(), 0.0);
   ASSERT_TRUE(j.contains("samples"));
-  EXPECT_EQ(j["samples"]["t"].size(), plan.samples.size());
-  EXPECT_EQ(j["samples"]["q"].size(), plan.samples.size());
-  EXPECT_EQ(j["samples"]["qd"].size(), plan.samples.size());
-  EXPECT_EQ(j["samples"]["qdd"].size(), plan.samples.size());
+  EXPECT_EQ(j["samples"]["t"].size(), plan.sample_times.size());
+  EXPECT_EQ(j["samples"]["q"].size(), plan.sample_times.size());
+  EXPECT_EQ(j["samples"]["qd"].size(), plan.sample_times.size());
+  EXPECT_EQ(j["samples"]["qdd"].size(), plan.sample_times.size());
   EXPECT_EQ(j["stages"].size(), plan.stages.size());
   EXPECT_GE(j["stages"].size(), 8u);
   EXPECT_EQ(j["scene"]["objects"][0]["name"], "cube");
@@ -351,11 +351,11 @@ TEST(StudioApi, PlanAsThePageAsksForIt) {
   const std::vector<std::size_t> kept = thinnedSampleIndices(plan, 1000);
   EXPECT_DOUBLE_EQ(j["cycle_time_s"].get<double>(), plan.report.cycle_time_s);
   EXPECT_EQ(j["sample_decimals"], 6);
-  EXPECT_EQ(j["samples_total"], plan.samples.size());
+  EXPECT_EQ(j["samples_total"], plan.sample_times.size());
   EXPECT_EQ(j["sample_count"], kept.size());
   ASSERT_EQ(j["samples"]["q"].size(), kept.size());
   for (std::size_t row = 0; row < kept.size(); ++row) {
-    const TrajectorySample& s = plan.samples[kept[row]];
+    const TrajectorySample s = PlanSamples(plan).evaluate(kept[row]);
     ASSERT_NEAR(j["samples"]["t"][row].get<double>(), s.t, 0.5e-6 + 1e-13);
     for (std::size_t i = 0; i < std::size_t{kDof}; ++i) {
       ASSERT_NEAR(j["samples"]["q"][row][i].get<double>(), s.q[static_cast<Eigen::Index>(i)],

@@ -32,8 +32,10 @@ Vector3 tcpOf(const Plan& plan, const JointVector& q) {
 void expectBlendedPlan(const Plan& blended, const Plan& stopped) {
   ASSERT_EQ(blended.stages.size(), stopped.stages.size());
   const RobotModel& robot = blended.task.robot;
+  const std::vector<TrajectorySample> blended_samples = PlanSamples(blended).all();
+  const std::vector<TrajectorySample> stopped_samples = PlanSamples(stopped).all();
   // Every sample within the limits.
-  for (const TrajectorySample& s : blended.samples) {
+  for (const TrajectorySample& s : blended_samples) {
     for (int i = 0; i < kDof; ++i) {
       ASSERT_LE(std::abs(s.qd[i]), robot.limits(i).max_velocity * (1 + 1e-9)) << s.t;
       ASSERT_LE(std::abs(s.qdd[i]), robot.limits(i).max_acceleration * (1 + 1e-9)) << s.t;
@@ -48,12 +50,12 @@ void expectBlendedPlan(const Plan& blended, const Plan& stopped) {
     EXPECT_NEAR(stage.duration(), fine.duration(), 1e-9) << stage.name << ": its own move";
     if (!stage.blend) continue;
     // The path within R of the rounded point over the blend, leaving it only there.
-    const Vector3 corner = tcpOf(blended, stopped.samples[static_cast<size_t>(fine.last_sample)].q);
+    const Vector3 corner = tcpOf(blended, stopped_samples[static_cast<size_t>(fine.last_sample)].q);
     EXPECT_NEAR(stage.blend->end_s, stage.end_s, 1e-12);
     EXPECT_NEAR(stage.blend->start_s, blended.stages[k + 1].start_s, 1e-12);
     EXPECT_GT(stage.blend->end_s, stage.blend->start_s) << stage.name;
     double reach = 0;
-    for (const TrajectorySample& s : blended.samples) {
+    for (const TrajectorySample& s : blended_samples) {
       if (s.t < stage.blend->start_s - 1e-12 || s.t > stage.blend->end_s + 1e-12) continue;
       reach = std::max(reach, (tcpOf(blended, s.q) - corner).norm());
     }
@@ -62,8 +64,8 @@ void expectBlendedPlan(const Plan& blended, const Plan& stopped) {
     (void)shift;
   }
   // Outside the blends every sample is the stopped plan's, shifted by the time saved before it.
-  for (size_t j = 0; j < blended.samples.size(); ++j) {
-    const TrajectorySample& s = blended.samples[j];
+  for (size_t j = 0; j < blended_samples.size(); ++j) {
+    const TrajectorySample& s = blended_samples[j];
     bool in_blend = false;
     for (const Stage& stage : blended.stages) {
       if (stage.blend && s.t > stage.blend->start_s - 1e-12 && s.t < stage.blend->end_s + 1e-12) {
@@ -71,7 +73,7 @@ void expectBlendedPlan(const Plan& blended, const Plan& stopped) {
       }
     }
     if (in_blend) continue;
-    const auto k = static_cast<size_t>(blended.stage_of_sample[j]);
+    const auto k = static_cast<size_t>(blended.sample_times.stage(j));
     const double t_stopped = s.t + (stopped.stages[k].start_s - blended.stages[k].start_s);
     const JointState want = stopped.trajectory.at(t_stopped).joints;
     ASSERT_LE((s.q - want.q).cwiseAbs().maxCoeff(), 1e-9) << "t = " << s.t;
@@ -81,14 +83,14 @@ void expectBlendedPlan(const Plan& blended, const Plan& stopped) {
   for (size_t k = 0; k < blended.stages.size(); ++k) {
     const Stage& stage = blended.stages[k];
     if (stage.kind != StageKind::Grip && stage.kind != StageKind::Release) continue;
-    const TrajectorySample& at_grip = blended.samples[static_cast<size_t>(stage.first_sample)];
+    const TrajectorySample& at_grip = blended_samples[static_cast<size_t>(stage.first_sample)];
     const TrajectorySample& want =
-        stopped.samples[static_cast<size_t>(stopped.stages[k].first_sample)];
+        stopped_samples[static_cast<size_t>(stopped.stages[k].first_sample)];
     EXPECT_LE((at_grip.q - want.q).cwiseAbs().maxCoeff(), 1e-12) << stage.name;
     EXPECT_LE(at_grip.qd.cwiseAbs().maxCoeff(), 1e-12) << stage.name;
   }
-  EXPECT_LE((blended.samples.back().q - stopped.samples.back().q).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LE(blended.samples.back().qd.cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LE((blended_samples.back().q - stopped_samples.back().q).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LE(blended_samples.back().qd.cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT(blended.report.cycle_time_s, stopped.report.cycle_time_s);
 }
 

@@ -310,15 +310,16 @@ planning: {avoid_collisions: false}  # the straight joint move, as it is, throug
   ASSERT_FALSE(failed);
   EXPECT_EQ(failed.error().message, message);
   ASSERT_TRUE(kept.has_value());
-  ASSERT_EQ(kept->samples.size(), unchecked->samples.size());
-  for (size_t k = 0; k < kept->samples.size(); ++k) {
-    ASSERT_EQ(kept->samples[k].t, unchecked->samples[k].t);
-    ASSERT_EQ(kept->samples[k].q, unchecked->samples[k].q) << "sample " << k;
+  const PlanSamples kept_samples(*kept), unchecked_samples(*unchecked);
+  ASSERT_EQ(kept_samples.size(), unchecked_samples.size());
+  for (size_t k = 0; k < kept_samples.size(); ++k) {
+    ASSERT_EQ(kept_samples[k].t, unchecked_samples[k].t);
+    ASSERT_EQ(kept_samples[k].q, unchecked_samples[k].q) << "sample " << k;
   }
   EXPECT_EQ(kept->report.cycle_time_s, unchecked->report.cycle_time_s);
   EXPECT_EQ(kept->report.peak_speed_fraction, unchecked->report.peak_speed_fraction);
   EXPECT_EQ(kept->report.min_manipulability, unchecked->report.min_manipulability);
-  EXPECT_EQ(kept->gripper, unchecked->gripper);
+  EXPECT_EQ(kept_samples.allGripper(), unchecked_samples.allGripper());
   ASSERT_EQ(kept->report.collisions.size(), collisions.size());
   EXPECT_EQ(kept_collisions.size(), collisions.size());
   EXPECT_EQ(kept->report.clearance.distance_m, 0.0);
@@ -378,7 +379,7 @@ program:
     task.obstacles = {plate};
     const CollisionChecker checker(task.robot, cellOf(task), task.tool_geometry);
     bool sample_hit = false;
-    for (const TrajectorySample& sample : unchecked->samples) {
+    for (const TrajectorySample& sample : PlanSamples(*unchecked).all()) {
       sample_hit = sample_hit || checker.collides(sample.q);
     }
     if (sample_hit) continue;

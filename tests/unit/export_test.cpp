@@ -223,7 +223,7 @@ std::vector<int> movingStages(const Plan& plan) {
 /// it into the next stage (a zone), the end of its segment (the corner; the samples there are on
 /// the rounded path, which the controller rounds on its own).
 JointVector targetOf(const Plan& plan, const Stage& stage) {
-  if (!stage.blend) return plan.samples[static_cast<size_t>(stage.last_sample)].q;
+  if (!stage.blend) return PlanSamples(plan)[static_cast<size_t>(stage.last_sample)].q;
   for (const Segment& segment : plan.trajectory.segments()) {
     if (segment.label == stage.name && std::abs(segment.start_time - stage.start_s) < 1e-9) {
       return segment.at(segment.duration).q;
@@ -240,7 +240,7 @@ void expectFaithful(const Plan& plan, ExportFormat format, const ReadProgram& pr
   const auto moves = program.moves();
   ASSERT_EQ(moves.size(), stages.size() + 1) << "the start move and one move per moving stage";
   ASSERT_EQ(moves[0]->kind, ProgramOp::Kind::JointMove);
-  expectJoints(moves[0]->q, expected.joints(plan.samples.front().q), "the start move");
+  expectJoints(moves[0]->q, expected.joints(PlanSamples(plan).front().q), "the start move");
   expectSpeeds(plan, format, *moves[0], -1);
   std::map<const ProgramOp*, int> stage_of;
   for (size_t k = 0; k < stages.size(); ++k) {
@@ -673,11 +673,12 @@ void expectTrajectoryOfPlan(const Plan& plan) {
   EXPECT_EQ(j["joint_names"].get<std::vector<std::string>>(), names);
   EXPECT_EQ(j["header"]["frame_id"], "");
   const auto& points = j["points"];
-  ASSERT_EQ(points.size(), plan.samples.size());
+  const PlanSamples samples(plan);
+  ASSERT_EQ(points.size(), samples.size());
   long long previous_ns = -1;
   for (size_t k = 0; k < points.size(); ++k) {
     const auto& p = points[k];
-    const TrajectorySample& s = plan.samples[k];
+    const TrajectorySample& s = samples[k];
     const auto vec = [&](const char* key) {
       const auto v = p[key].get<std::vector<double>>();
       EXPECT_EQ(v.size(), 6u);
@@ -715,7 +716,7 @@ TEST(Export, JointTrajectoryAtAnotherSampleTime) {
   options.dt = 0.01;
   auto plan = planProgram(*task, options);
   ASSERT_TRUE(plan);
-  EXPECT_LT(plan->samples.size(), 1200u);
+  EXPECT_LT(plan->sample_times.size(), 1200u);
   expectTrajectoryOfPlan(*plan);
 }
 

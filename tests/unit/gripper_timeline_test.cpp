@@ -236,8 +236,9 @@ void expectAgreement(const Plan& plan, const pickplace::Run& run) {
     ASSERT_EQ(s.held, timeline.heldAt(s.t)) << "t = " << s.t;
     ASSERT_EQ(s.gripper, timeline.closedAt(s.t)) << "t = " << s.t;
   }
-  for (size_t k = 0; k < plan.samples.size(); ++k) {
-    ASSERT_EQ(plan.gripper[k], timeline.closedAt(plan.samples[k].t)) << k;
+  const PlanSamples samples(plan);
+  for (size_t k = 0; k < samples.size(); ++k) {
+    ASSERT_EQ(samples.gripper(k), timeline.closedAt(samples.time(k))) << k;
   }
   // The plan JSON, as the CLI writes it and as the studio sends it to the page.
   for (const nlohmann::json& report :

@@ -208,6 +208,7 @@ TEST(CsvLayout, PlanAndTrajectoryShareOneLayoutWithAContinuousQuaternion) {
             "t,q1,q2,q3,q4,q5,q6,qd1,qd2,qd3,qd4,qd5,qd6,qdd1,qdd2,qdd3,qdd4,qdd5,qdd6,tcp_x,"
             "tcp_y,tcp_z,tcp_qw,tcp_qx,tcp_qy,tcp_qz,gripper,stage");
   std::vector<double> previous;
+  const PlanSamples samples(plan);
   size_t rows = 0;
   while (std::getline(in, line)) {
     std::vector<double> v;
@@ -215,7 +216,7 @@ TEST(CsvLayout, PlanAndTrajectoryShareOneLayoutWithAContinuousQuaternion) {
     std::string cell;
     while (std::getline(cells, cell, ',')) v.push_back(std::stod(cell));
     ASSERT_EQ(v.size(), 28u);
-    EXPECT_EQ(v[27], plan.stage_of_sample[rows]);
+    EXPECT_EQ(v[27], samples.stage(rows));
     if (!previous.empty()) {
       double dot = 0;
       for (size_t i = 22; i < 26; ++i) dot += v[i] * previous[i];
@@ -226,7 +227,7 @@ TEST(CsvLayout, PlanAndTrajectoryShareOneLayoutWithAContinuousQuaternion) {
     previous = v;
     ++rows;
   }
-  EXPECT_EQ(rows, plan.samples.size());
+  EXPECT_EQ(rows, samples.size());
 }
 
 TEST(PlanWarnings, ThePathNearASingularityIsNamedWithItsStageAndJoint) {

@@ -42,15 +42,16 @@ bool hasEvent(const Run& run, SimEvent::Kind kind, const std::string& fragment) 
 /// Every sample within position, velocity and acceleration limits; time increasing.
 void expectWithinLimits(const Plan& plan) {
   const RobotModel& model = plan.task.robot;
-  for (size_t k = 0; k < plan.samples.size(); ++k) {
-    const auto& s = plan.samples[k];
+  const PlanSamples samples(plan);
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const TrajectorySample s = samples[k];
     ASSERT_TRUE(model.withinLimits(s.q, 1e-9)) << "t = " << s.t;
     for (int i = 0; i < kDof; ++i) {
       ASSERT_LE(std::abs(s.qd[i]), model.limits(i).max_velocity * (1 + 1e-9)) << "t = " << s.t;
       ASSERT_LE(std::abs(s.qdd[i]), model.limits(i).max_acceleration * (1 + 1e-9));
     }
     if (k > 0) {
-      ASSERT_GT(s.t, plan.samples[k - 1].t);
+      ASSERT_GT(s.t, samples.time(k - 1));
     }
   }
 }
@@ -59,6 +60,8 @@ TEST(Plan, ReportExampleEndToEnd) {
   auto task = defaultTask();
   ASSERT_TRUE(task) << task.error().message;
   const Plan plan = planOk(*task);
+  const std::vector<TrajectorySample> samples = PlanSamples(plan).all();
+  const std::vector<double> gripper = PlanSamples(plan).allGripper();
   const std::vector<StageKind> kinds = {StageKind::Ptp,     StageKind::Lin, StageKind::Grip,
                                         StageKind::Lin,     StageKind::Ptp, StageKind::Lin,
                                         StageKind::Release, StageKind::Lin, StageKind::Ptp};
@@ -72,15 +75,15 @@ TEST(Plan, ReportExampleEndToEnd) {
   EXPECT_EQ(plan.stages[1].task, 0);
 
   // Home at the start and the end.
-  EXPECT_TRUE(plan.samples.front().q.isZero(1e-12));
-  EXPECT_NEAR((plan.samples.back().q - task->home).cwiseAbs().maxCoeff(), 0, 1e-9);
-  EXPECT_DOUBLE_EQ(plan.report.cycle_time_s, plan.samples.back().t);
+  EXPECT_TRUE(samples.front().q.isZero(1e-12));
+  EXPECT_NEAR((samples.back().q - task->home).cwiseAbs().maxCoeff(), 0, 1e-9);
+  EXPECT_DOUBLE_EQ(plan.report.cycle_time_s, samples.back().t);
 
   // Every stage boundary is a sample, stages chain without gaps.
   for (size_t i = 0; i < plan.stages.size(); ++i) {
     const Stage& s = plan.stages[i];
-    EXPECT_DOUBLE_EQ(plan.samples[static_cast<size_t>(s.first_sample)].t, s.start_s);
-    EXPECT_DOUBLE_EQ(plan.samples[static_cast<size_t>(s.last_sample)].t, s.end_s);
+    EXPECT_DOUBLE_EQ(samples[static_cast<size_t>(s.first_sample)].t, s.start_s);
+    EXPECT_DOUBLE_EQ(samples[static_cast<size_t>(s.last_sample)].t, s.end_s);
     if (i > 0) {
       EXPECT_DOUBLE_EQ(s.start_s, plan.stages[i - 1].end_s);
     }
@@ -89,9 +92,7 @@ TEST(Plan, ReportExampleEndToEnd) {
   // The TCP reaches the pick and place poses exactly (grasp frames: tool pointing down).
   const Pose pick = task->objects[0].X_WG;
   const Pose place = task->tasks[0].X_WG_place;
-  const auto at = [&](const Stage& s) {
-    return plan.samples[static_cast<size_t>(s.last_sample)].X_WT;
-  };
+  const auto at = [&](const Stage& s) { return samples[static_cast<size_t>(s.last_sample)].X_WT; };
   EXPECT_LT((at(plan.stages[1]).translation() - pick.translation()).norm(), 1e-9);
   EXPECT_LT(rotationAngleBetween(at(plan.stages[1]).linear(), pick.linear()), 1e-9);
   EXPECT_LT((at(plan.stages[5]).translation() - place.translation()).norm(), 1e-9);
@@ -104,12 +105,12 @@ TEST(Plan, ReportExampleEndToEnd) {
   // LIN stages are straight, vertical, at constant orientation; FK agrees with the samples.
   for (const size_t i : {1u, 3u, 5u, 7u}) {
     const Stage& s = plan.stages[i];
-    const Pose& a = plan.samples[static_cast<size_t>(s.first_sample)].X_WT;
-    const Pose& b = plan.samples[static_cast<size_t>(s.last_sample)].X_WT;
+    const Pose& a = samples[static_cast<size_t>(s.first_sample)].X_WT;
+    const Pose& b = samples[static_cast<size_t>(s.last_sample)].X_WT;
     const Vector3 u = (b.translation() - a.translation()).normalized();
     EXPECT_NEAR(std::abs(u.z()), 1, 1e-9);
     for (int k = s.first_sample; k <= s.last_sample; ++k) {
-      const auto& sample = plan.samples[static_cast<size_t>(k)];
+      const auto& sample = samples[static_cast<size_t>(k)];
       const Vector3 d = sample.X_WT.translation() - a.translation();
       ASSERT_LT((d - d.dot(u) * u).norm(), 1e-6) << "stage " << s.name << " t " << sample.t;
       ASSERT_LT(rotationAngleBetween(sample.X_WT.linear(), a.linear()), 1e-6);
@@ -127,13 +128,13 @@ TEST(Plan, ReportExampleEndToEnd) {
   EXPECT_EQ(plan.events[0].kind, GripperEvent::Kind::Close);
   EXPECT_DOUBLE_EQ(plan.events[0].end_s - plan.events[0].start_s, 0.5);
   // The gripper is closed from the end of the grip to the start of the release.
-  for (size_t k = 0; k < plan.samples.size(); ++k) {
-    const double t = plan.samples[k].t;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const double t = samples[k].t;
     if (t > plan.events[0].end_s + 1e-9 && t < plan.events[1].start_s - 1e-9) {
-      ASSERT_EQ(plan.gripper[k], 1.0);
+      ASSERT_EQ(gripper[k], 1.0);
     }
     if (t < plan.events[0].start_s - 1e-9 || t > plan.events[1].end_s + 1e-9) {
-      ASSERT_EQ(plan.gripper[k], 0.0);
+      ASSERT_EQ(gripper[k], 0.0);
     }
   }
 
@@ -259,10 +260,11 @@ motion:
   expectWithinLimits(plan);
   // Every joint accelerates for 0.2 of the move and decelerates for 0.2.
   const Stage& ptp = plan.stages[0];
+  const PlanSamples samples(plan);
   int accelerating = 0, total = 0;
   for (int k = ptp.first_sample; k < ptp.last_sample; ++k) {
     ++total;
-    if (plan.samples[static_cast<size_t>(k)].qdd.norm() > 1e-9) ++accelerating;
+    if (samples[static_cast<size_t>(k)].qdd.norm() > 1e-9) ++accelerating;
   }
   EXPECT_NEAR(static_cast<double>(accelerating) / total, 0.4, 0.01);  // two blends of 0.2
 }
@@ -440,7 +442,7 @@ TEST(Plan, CsvHasTheTrajectoryColumnsThenTcpGripperAndStage) {
             "t,q1,q2,q3,q4,q5,q6,qd1,qd2,qd3,qd4,qd5,qd6,qdd1,qdd2,qdd3,qdd4,qdd5,qdd6,tcp_x,"
             "tcp_y,tcp_z,tcp_qw,tcp_qx,tcp_qy,tcp_qz,gripper,stage");  // issue 18: one layout
   EXPECT_EQ(static_cast<size_t>(std::count(csv->begin(), csv->end(), '\n')),
-            plan.samples.size() + 1);
+            plan.sample_times.size() + 1);
 }
 
 }  // namespace

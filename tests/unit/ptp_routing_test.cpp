@@ -115,18 +115,20 @@ TEST(PtpRouting, AColidingMoveIsRoutedAroundThePostFreeAtEverySampleAndBetween) 
   int segments = 0;
   for (const Segment& seg : plan.trajectory.segments()) segments += seg.label == "above place";
   EXPECT_EQ(segments, 1);
+  const PlanSamples samples(plan);
   for (int k = above_place->first_sample + 1; k < above_place->last_sample; ++k) {
-    EXPECT_GT(plan.samples[static_cast<size_t>(k)].qd.norm(), 1e-6) << k;
+    EXPECT_GT(samples[static_cast<size_t>(k)].qd.norm(), 1e-6) << k;
   }
 }
 
 TEST(PtpRouting, SeededPlansAreIdenticalRunToRun) {
   const TaskFile task = test::parse(postCell("planning: {seed: 7}\n"));
   const Plan a = test::planOk(task), b = test::planOk(task);
-  ASSERT_EQ(a.samples.size(), b.samples.size());
-  for (size_t i = 0; i < a.samples.size(); ++i) {
-    ASSERT_EQ(a.samples[i].q, b.samples[i].q) << i;
-    ASSERT_EQ(a.samples[i].t, b.samples[i].t) << i;
+  const PlanSamples a_samples(a), b_samples(b);
+  ASSERT_EQ(a_samples.size(), b_samples.size());
+  for (size_t i = 0; i < a_samples.size(); ++i) {
+    ASSERT_EQ(a_samples[i].q, b_samples[i].q) << i;
+    ASSERT_EQ(a_samples[i].t, b_samples[i].t) << i;
   }
 }
 
@@ -140,9 +142,10 @@ TEST(PtpRouting, ACleanCellIsPlannedAsWithoutRouting) {
   const Plan routed = test::planOk(test::parse(postCell("", "[-150, -150, 80]")));
   const Plan plain = test::planOk(
       test::parse(postCell("planning: {avoid_collisions: false}\n", "[-150, -150, 80]")));
-  ASSERT_EQ(routed.samples.size(), plain.samples.size());
-  for (size_t i = 0; i < routed.samples.size(); ++i) {
-    ASSERT_EQ(routed.samples[i].q, plain.samples[i].q) << i;
+  const PlanSamples routed_samples(routed), plain_samples(plain);
+  ASSERT_EQ(routed_samples.size(), plain_samples.size());
+  for (size_t i = 0; i < routed_samples.size(); ++i) {
+    ASSERT_EQ(routed_samples[i].q, plain_samples[i].q) << i;
   }
 }
 

@@ -40,8 +40,9 @@ Problem problemOf(TaskFile task, const std::string& file, const std::string& sta
     const Stage& s = plan->stages[i];
     if (s.name != stage) continue;
     found = true;
-    p.from = plan->samples[static_cast<size_t>(s.first_sample)].q;
-    p.to = plan->samples[static_cast<size_t>(s.last_sample)].q;
+    const PlanSamples samples(*plan);
+    p.from = samples[static_cast<size_t>(s.first_sample)].q;
+    p.to = samples[static_cast<size_t>(s.last_sample)].q;
     p.profile = plan->steps[i].joint.profile;
     p.speed = plan->steps[i].joint.speed;
     const double mid = (s.start_s + s.end_s) / 2;

@@ -57,7 +57,7 @@ void expectSpansHold(const Plan& plan) {
       EXPECT_GT(span.from_s, last) << stage.name << ": spans overlap";
       last = span.to_s;
       const double scale = stage.kind == StageKind::Ptp ? step.joint.speed : 1.0;
-      for (const TrajectorySample& s : plan.samples) {
+      for (const TrajectorySample& s : PlanSamples(plan).all()) {
         if (s.t < span.from_s - 1e-12 || s.t > span.to_s + 1e-12) continue;
         if (span.limit == "TCP speed") continue;  // a finite difference, checked by duration
         bool held = false;

@@ -80,6 +80,12 @@ std::vector<std::size_t> thinnedSampleIndices(const Plan& plan, std::size_t max_
 std::string planToJsonText(const Plan& plan, const PlanJsonOptions& options = {},
                            const nlohmann::json& extra = nlohmann::json::object());
 
+/// The samples object {"t", "q", "qd", "qdd", "tcp", "gripper", "stage"} of planToJsonText
+/// for the rows given (gripper and stage one value per row), at `decimals` (-1: full precision).
+std::string sampleColumnsJsonText(const std::vector<TrajectorySample>& rows,
+                                  const std::vector<double>& gripper, const std::vector<int>& stage,
+                                  int decimals);
+
 /// The run: {"ok", "objects": [{"name", "size", "initial_pose", "final_pose", "resting_on"}],
 /// "events": [{"t", "event", "object", "message", "stage"}], "violations", "warnings"}; with
 /// samples also {"samples": {"t", "q", "tcp", "gripper", "held"}}.

@@ -104,6 +104,9 @@ class Trajectory {
   JointVector end_q_ = JointVector::Zero(), end_qd_ = JointVector::Zero();
 };
 
+/// At most this many samples of one trajectory sampled into memory (`traj`, about 0.3 GB).
+inline constexpr double kMaxTrajectorySamples = 1e6;
+
 /// Samples at t = 0, dt, 2 dt, ... and always at the end: when dt does not divide the duration
 /// the last sample falls at the end (no sample closer than 1e-9 s to it is doubled). The TCP pose
 /// is the forward kinematics of q. Error for dt <= 0, non-finite, or an empty trajectory.
@@ -132,6 +135,25 @@ struct CsvOptions {
 /// Error when an extra column has the wrong number of values.
 Result<std::string> samplesToCsv(const std::vector<TrajectorySample>& samples,
                                  const CsvOptions& options = {});
+
+/// The same CSV written a row at a time, for samples evaluated on demand (a plan's): the header
+/// with the extra columns' names (`options.extra`'s values are not used), then per row its
+/// standard columns, one cell per extra column, and the row's end.
+class SampleCsvWriter {
+ public:
+  explicit SampleCsvWriter(const CsvOptions& options);
+  void beginRow(const TrajectorySample& s);
+  void cell(double value);
+  void cell(int value);
+  void cell(const std::string& value);
+  void endRow() { out_.push_back('\n'); }
+  const std::string& text() const { return out_; }
+
+ private:
+  bool tcp_, jerk_, segment_;
+  Quaternion previous_{1, 0, 0, 0};  ///< the last row's TCP quaternion (its sign is kept)
+  std::string out_;
+};
 
 /// JSON, SI units:
 /// {"units": {"t": "s", "q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "position": "m"},

@@ -16,6 +16,7 @@
 #include "pickplace/core/error.hpp"
 #include "pickplace/motion/trajectory.hpp"
 #include "pickplace/program/gripper_timeline.hpp"
+#include "pickplace/program/plan_samples.hpp"
 #include "pickplace/program/task.hpp"
 
 namespace pickplace {
@@ -47,7 +48,7 @@ struct Stage {
   int task = -1;        ///< 0-based task index, -1 outside tasks (the return home, programs)
   std::string context;  ///< "task 1 (pick cube)", "step 3 (movel)", "return home"
   std::string object;   ///< grip/release: the object (planned), may be empty
-  int first_sample = 0, last_sample = 0;  ///< indices into Plan::samples, inclusive
+  int first_sample = 0, last_sample = 0;  ///< sample indices (Plan::sample_times), inclusive
   /// ptp, lin: the zone radius of the end point [m] as planned: 0 at a fine point (the
   /// default, and always before a grip, release or wait and at the last move).
   double zone_m = 0;
@@ -102,12 +103,19 @@ struct PlanReport {
   PlanClearance clearance;                ///< with PlanOptions::check_collisions
 };
 
+/// A line's IK knots lie at least this far apart in its nominal time [s] (its own dt where that
+/// is coarser), and are refined where the TCP between them would leave the line by more than
+/// 1e-7 m or its orientation by 1e-6 rad (motion/cartesian_move.hpp): the plan's sample time
+/// does not set them, so a plan holds a few knots per line, not one per sample.
+inline constexpr double kLineIkPeriod = 0.005;
+
 /// The one range of a plan's sample time (motion.dt, plan --dt, the studio) [s].
 inline constexpr double kMinSampleTime = 1e-4;
 inline constexpr double kMaxSampleTime = 0.1;
-/// At most this many samples per plan (about 0.5 GB): a longer cycle or a finer dt is refused
-/// with a limit error before any sample is made.
-inline constexpr double kMaxPlanSamples = 1e6;
+/// At most this many samples per plan (2.7 h of cycle at 1 ms): a longer cycle or a finer dt is
+/// refused with a limit error before any sample is made. The plan holds their times as runs, not
+/// the samples, but every check evaluates each one (about 1 us a sample).
+inline constexpr double kMaxPlanSamples = 1e7;
 
 struct Plan;
 
@@ -134,11 +142,10 @@ struct Plan {
   std::vector<Step> steps{};  ///< the expanded program, one per stage
   Trajectory trajectory{};
   double dt = 0.001;
-  /// On the dt grid from 0, plus every stage boundary (each boundary one sample).
-  std::vector<TrajectorySample> samples{};
-  /// per sample: 0 open .. 1 closed (linear while it moves), gripper_timeline.closedAt(t)
-  std::vector<double> gripper{};
-  std::vector<int> stage_of_sample{};
+  /// The samples' times: on the dt grid from 0, plus every stage boundary (each boundary one
+  /// sample), with each one's segment and stage. The samples themselves are evaluated on
+  /// demand (PlanSamples, program/plan_samples.hpp): a plan holds its segments, not its samples.
+  SampleTimes sample_times{};
   std::vector<Stage> stages{};
   std::vector<GripperEvent> events{};  ///< the grip and release stages, in time order
   /// What each event does (one action per event): what is attached, held and released, when
