@@ -48,9 +48,12 @@ void BM_PlanDefaultCycle(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanDefaultCycle)->Unit(benchmark::kMillisecond);
 
-/// tests/data/pallet_64.yaml with 1, 2 or 4 layers (the argument: 16, 32 or 64 boxes and tasks;
-/// 64: 382 s of cycle). `held_MB`: the heap the plan holds (glibc's mallinfo2 before and after
-/// planning it, the plan alive); `time_per_task`: whether planning stays linear in the tasks.
+/// tests/data/pallet_64.yaml with 1, 2 or 4 layers (the first argument: 16, 32 or 64 boxes and
+/// tasks; 64: 382 s of cycle), and the second argument's count of idle boxes (16 per layer) on a
+/// stack of their own beside the arm, never picked: what the objects the arm does not go near
+/// cost (the broad phase, collision/sphere_sweep.hpp). `held_MB`: the heap the plan holds
+/// (glibc's mallinfo2 before and after planning it, the plan alive); `time_per_task`: whether
+/// planning stays linear in the tasks.
 void BM_PlanPallet(benchmark::State& state) {
   const std::string path = std::string(PICKPLACE_SOURCE_DIR) + "/tests/data/pallet_64.yaml";
   std::ifstream in(path);
@@ -60,6 +63,14 @@ void BM_PlanPallet(benchmark::State& state) {
   for (size_t at = text.find(four); at != std::string::npos;
        at = text.find(four, at + layers.size()))
     text.replace(at, four.size(), layers);
+  if (state.range(1) > 0) {
+    const std::string idle = fmt::format(
+        "  - name: idle\n    size: [15, 15, 15]\n    at: {{xyz: [-160, -120, 0], rpy: [180, 0, "
+        "0]}}\n"
+        "    pattern: {{rows: 4, columns: 4, layers: {}, pitch: [25, 25, 15]}}\n",
+        state.range(1) / 16);
+    text.insert(text.find("tasks:"), idle);
+  }
   auto task = parseTaskYaml(text, path);
   if (!task) {
     state.SkipWithError(task.error().message.c_str());
@@ -87,7 +98,12 @@ void BM_PlanPallet(benchmark::State& state) {
       static_cast<double>(task->tasks.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_PlanPallet)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlanPallet)
+    ->Args({16, 0})
+    ->Args({32, 0})
+    ->Args({64, 0})
+    ->Args({16, 48})
+    ->Unit(benchmark::kMillisecond);
 
 /// The same from the YAML text (what POST /api/plan does).
 void BM_ParseAndPlanDefaultCycle(benchmark::State& state) {

@@ -16,6 +16,7 @@
 
 #include "convex_pair.hpp"
 #include "pickplace/collision/link_collision_shapes.hpp"
+#include "sphere_sweep.hpp"
 
 namespace pickplace {
 namespace {
@@ -402,6 +403,7 @@ struct ArmCollisionChecker::Impl {
     Solid& o = objects[i];
     o.X_WC = X_WG;
     o.X_WC.translation() = X_WG * Vector3(0, 0, object_size_z[i] / 2);
+    object_sweep.set(static_cast<int>(i), o.X_WC.translation(), o.half.norm());
   }
 
   /// The solid's own frame for FCL (its geometry is centred on it except for a mesh).
@@ -425,6 +427,7 @@ struct ArmCollisionChecker::Impl {
   ToolGeometry tool;
   std::vector<Solid> tool_solids;
   std::vector<Solid> objects;
+  SphereSweep object_sweep;  ///< the objects' bounding spheres along x: the broad phase
   std::vector<std::string> object_names;
   std::vector<double> object_size_z;
   std::vector<Solid> obstacles;
@@ -757,6 +760,25 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     reach[k] =
         (part.piece >= 0 ? 0.5 * pieces[static_cast<size_t>(part.piece)].length : 0.0) + part.bound;
   }
+  // The broad phase: with a finite cutoff only the objects whose bounding spheres come within
+  // it of the box around every part's bounding sphere can pass the pair test below (it measures
+  // none farther than the cutoff from a part's sphere), found along x (collision/sphere_sweep.hpp)
+  // in the order the objects are numbered, so the answer is the same as over every object.
+  thread_local std::vector<int> near_objects;
+  // A few objects are culled pair by pair faster than the box is built (the post cell's one).
+  constexpr size_t kSweepFrom = 8;
+  const bool sweep = std::isfinite(cutoff) && m.objects.size() >= kSweepFrom;
+  if (sweep) {
+    Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity());
+    Vector3 hi = -lo;
+    for (size_t k = 0; k < count; ++k) {
+      const Vector3 centre = (parts[k].a + parts[k].b) / 2;
+      lo = lo.cwiseMin(centre - Vector3::Constant(reach[k]));
+      hi = hi.cwiseMax(centre + Vector3::Constant(reach[k]));
+    }
+    // 1 nm more than the pair test's reach: rounding never leaves out a pair it would measure.
+    m.object_sweep.near(lo, hi, cutoff + 1e-9, near_objects);
+  }
   // The table: the height of each part's lowest point above its top, exact for these shapes,
   // and so is its depth below it: the least translation out of a half-space (FCL's contact
   // depth against an fcl::Halfspace, without the call; fcl::distance takes no half-space, FCL
@@ -824,11 +846,15 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       }
       record(part.id, part.link, body, distance, depth);
     };
-    for (size_t j = 0; j < m.objects.size(); ++j) {
-      const int object = static_cast<int>(j);
-      if (object == query.held) continue;  // itself, or what the arm holds
-      if (part.flange_end && object == query.gripped) continue;
-      against(m.objects[j], {CellBody::Kind::Object, object});
+    auto againstObject = [&](int object) {
+      if (object == query.held) return;  // itself, or what the arm holds
+      if (part.flange_end && object == query.gripped) return;
+      against(m.objects[static_cast<size_t>(object)], {CellBody::Kind::Object, object});
+    };
+    if (sweep) {
+      for (const int object : near_objects) againstObject(object);
+    } else {
+      for (size_t j = 0; j < m.objects.size(); ++j) againstObject(static_cast<int>(j));
     }
     for (size_t j = 0; j < m.obstacles.size(); ++j) {
       against(m.obstacles[j], {CellBody::Kind::Obstacle, static_cast<int>(j)});

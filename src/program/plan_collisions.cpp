@@ -70,15 +70,43 @@ struct CollisionPass::State {
     done = -1;
   }
 
-  /// What is held, gripped and where the fingers are at sample k (after doActionsUntil).
+  /// What a check reads of sample k: from the samples' cache (the pass over the blocks), or
+  /// evaluated on their own (the second look at covered stretches, which would otherwise fill
+  /// a chunk of the cache for a few samples far apart).
+  struct At {
+    size_t k = 0;
+    double t = 0;
+    int stage = 0;
+    JointVector q = JointVector::Zero();
+    Pose X_WT = Pose::Identity();
+    double gripper = 1;
+  };
+  static At cached(const PlanSamples& samples, size_t k) {
+    const TrajectorySample& s = samples[k];
+    return {k, s.t, samples.stage(k), s.q, s.X_WT, samples.gripper(k)};
+  }
+  /// The same with the link frames computed into `frames` (the check then uses them).
+  At evaluated(const PlanSamples& samples, size_t k) {
+    const Plan& plan = samples.plan();
+    At at{k,
+          samples.time(k),
+          plan.sample_times.stage(k),
+          samples.joints(k),
+          Pose::Identity(),
+          samples.gripperAt(k)};
+    computeLinkFrames(plan.task.robot, at.q, frames);
+    at.X_WT = frames.tcp();
+    return at;
+  }
+
+  /// What is held, gripped and where the fingers are at a sample (after doActionsUntil).
   struct Held {
     int held = -1;
     Pose X_TO = Pose::Identity();
     int gripped = -1;
     double gripper_closed = 1;
   };
-  Held heldAt(const PlanSamples& samples, size_t k, bool lined_up = true) const {
-    const Plan& plan = samples.plan();
+  Held heldAt(const Plan& plan, const At& at, bool lined_up = true) const {
     const auto& actions = plan.gripper_timeline.actions;
     Held h;
     if (done >= 0) {
@@ -86,19 +114,19 @@ struct CollisionPass::State {
       h.X_TO = actions[static_cast<size_t>(done)].X_TO;
     }
     const CheckSettings& checks = plan.task.checks;
-    h.gripped =
-        h.held >= 0 || !lined_up
-            ? -1
-            : linedUpObject(X_WG, samples[k].X_WT, checks.attach_distance, checks.attach_angle);
-    h.gripper_closed = samples.gripper(k);
+    h.gripped = h.held >= 0 || !lined_up
+                    ? -1
+                    : linedUpObject(X_WG, at.X_WT, checks.attach_distance, checks.attach_angle);
+    h.gripper_closed = at.gripper;
     return h;
   }
 
-  /// Checks sample k with the cell cutoff and the arm-against-itself cutoff given; the report's
-  /// closest approach and the hits recorded.
-  void checkSample(const PlanSamples& samples, size_t k, const Held& h, double cutoff,
-                   double self_cutoff) {
-    computeLinkFrames(samples.plan().task.robot, samples[k].q, frames);
+  /// Checks a sample with the cell cutoff and the arm-against-itself cutoff given; the report's
+  /// closest approach and the hits recorded. `frames_ready`: `frames` hold the sample's link
+  /// frames already (evaluated).
+  void checkSample(const Plan& plan, const At& at, const Held& h, double cutoff, double self_cutoff,
+                   bool frames_ready = false) {
+    if (!frames_ready) computeLinkFrames(plan.task.robot, at.q, frames);
     const Pose X_WG_held = frames.tcp() * h.X_TO;
     query = ArmQuery{};
     query.held = h.held;
@@ -109,10 +137,10 @@ struct CollisionPass::State {
     query.self_distance_cutoff = self_cutoff;
     arm.check(frames, query, result);
     query.X_WG_held = nullptr;
-    const int stage = samples.stage(k);
-    const double t = samples[k].t;
+    const int stage = at.stage;
+    const double t = at.t;
     for (const ArmHit& hit : result.hits) record(hit, stage, t);
-    if (!result.hits.empty() && !first_sample) first_sample = k;
+    if (!result.hits.empty() && !first_sample) first_sample = at.k;
     // The closest approach to the cell (the arm against itself is measured for contact only);
     // the earliest of equal ones, as the samples come in time order.
     if (result.clearance < clearance.distance_m ||
@@ -176,8 +204,9 @@ void CollisionPass::run(const PlanSamples& samples, SampleRange range) {
   constexpr size_t kMaxHorizon = 256;
   for (size_t k = std::max(range.begin, s.next); k < range.end; k = s.next) {
     s.next = k + 1;
-    s.doActionsUntil(plan, samples[k].t);
-    const State::Held h = s.heldAt(samples, k);
+    const State::At at = State::cached(samples, k);
+    s.doActionsUntil(plan, at.t);
+    const State::Held h = s.heldAt(plan, at);
     const double held_reach = s.arm.heldReach(h.held, h.X_TO);
     // How far the arm may move from here to each later sample of this range with the same
     // gripper state (the sum of the per-step bounds: the path need not be straight), as far as
@@ -192,14 +221,14 @@ void CollisionPass::run(const PlanSamples& samples, SampleRange range) {
       // A change of what is held or of the fingers ends the stretch; so does the end of the
       // object the tool was lined up on (it counted for nothing here). One it comes to line up
       // on does not: it counted here, so the margin only errs on the safe side.
-      const State::Held at_j = s.heldAt(samples, j, h.gripped >= 0);
+      const State::Held at_j = s.heldAt(plan, State::cached(samples, j), h.gripped >= 0);
       if (at_j.held != h.held || at_j.gripper_closed != h.gripper_closed) break;
       if (h.gripped >= 0 && at_j.gripped != h.gripped) break;
     }
     // The cell as far as the closest approach so far (the report's clearance) plus the motion
     // needs; the arm against itself only as far as the motion needs.
     const double cover = 2 * ahead;
-    s.checkSample(samples, k, h, s.clearance.distance_m + cover, cover);
+    s.checkSample(plan, at, h, s.clearance.distance_m + cover, cover);
     if (s.reach.empty() || !s.result.hits.empty()) continue;
     const double margin = motionMargin(s.result, s.arm.options(), s.query);
     // The samples the margin covers, and the motion through them: the last one covered is
@@ -243,17 +272,22 @@ void CollisionPass::finish(const PlanSamples& samples) {
     if (c.lower > found + kTieSlack) continue;
     // Within the stretch, by the same bound: the samples after a check that stay farther than
     // the closest approach so far are passed over (the gripper state is the stretch's own).
+    // The samples evaluated on their own: the joints alone where only the bound is walked.
     for (size_t k = c.begin; k < c.end;) {
-      s.doActionsUntil(plan, samples[k].t);
-      const State::Held h = s.heldAt(samples, k);
+      const State::At at = s.evaluated(samples, k);
+      s.doActionsUntil(plan, at.t);
+      const State::Held h = s.heldAt(plan, at);
       const double cutoff = s.clearance.distance_m + kRecheckReach;
-      s.checkSample(samples, k, h, cutoff, 0);
+      s.checkSample(plan, at, h, cutoff, 0, true);
       const double here = std::min(s.result.clearance, cutoff);
       const double held_reach = s.arm.heldReach(h.held, h.X_TO);
       double moved = 0;
       size_t next = k + 1;
+      JointVector before = at.q;
       for (; next < c.end; ++next) {
-        moved += s.arm.displacementBound(samples[next - 1].q, samples[next].q, held_reach);
+        const JointVector q = samples.joints(next);
+        moved += s.arm.displacementBound(before, q, held_reach);
+        before = q;
         if (here - moved <= s.clearance.distance_m + kTieSlack) break;
       }
       k = next;

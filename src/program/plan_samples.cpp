@@ -117,6 +117,11 @@ TrajectorySample PlanSamples::evaluate(size_t i) const {
   return s;
 }
 
+JointVector PlanSamples::joints(size_t i) const {
+  const SampleTimes::Entry entry = plan_->sample_times.at(i);
+  return plan_->trajectory.stateIn(static_cast<size_t>(entry.segment), entry.t).q;
+}
+
 double PlanSamples::gripperAt(size_t i) const {
   return plan_->gripper_timeline.closedAt(plan_->sample_times.time(i));
 }

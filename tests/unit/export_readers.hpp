@@ -283,7 +283,9 @@ inline ReadProgram readKrl(const std::string& src, const std::string& dat) {
     const auto agg = krlAggregate(m[3]);
     if (m[1] == "E6AXIS") {
       JointVector q;
-      for (int i = 0; i < 6; ++i) q[i] = agg.at("A" + std::to_string(i + 1)) * kDeg;
+      // The names written out: "A" + std::to_string(i) trips g++ 12's -Wrestrict at -O3.
+      static const char* const kAxes[] = {"A1", "A2", "A3", "A4", "A5", "A6"};
+      for (int i = 0; i < 6; ++i) q[i] = agg.at(kAxes[i]) * kDeg;
       axes[m[2]] = q;
     } else {
       frames[m[2]] = krlFrame(agg);

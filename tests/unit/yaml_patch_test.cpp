@@ -1,6 +1,7 @@
 // patchYaml: the user's text edited in place. Unchanged parts stay byte for byte (comments, key
 // order, blank lines, spacing), edited values are written where they stood, and the result
 // always reads back as the edited document.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -134,7 +135,7 @@ TEST(YamlPatch, RandomEditsAlwaysReadBackAsTheEditedDocument) {
           if (doc.contains("motion")) doc["motion"].erase("linear");
           break;
         case 3:
-          doc["objects"].push_back(Json{{"name", "o" + std::to_string(rng() % 100)}});
+          doc["objects"].push_back(Json{{"name", fmt::format("o{}", rng() % 100)}});
           break;
         case 4:
           if (doc["objects"].size() > 1) doc["objects"].erase(doc["objects"].begin());

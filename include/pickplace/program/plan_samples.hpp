@@ -102,6 +102,9 @@ class PlanSamples {
   /// apart (a thinned plan, the end of a stage).
   TrajectorySample evaluate(size_t i) const;
   double gripperAt(size_t i) const;
+  /// Sample i's joint positions alone [rad], evaluated on their own (no FK): for walking a
+  /// bound over samples of which few are checked.
+  JointVector joints(size_t i) const;
 
   /// The samples at `indices` (ascending; each evaluated on its own), or every sample (through
   /// the cache), copied out.
