@@ -299,6 +299,13 @@ struct ArmCollisionChecker::Impl {
       object_size_z.push_back(o.size.z());
       setPose(objects.size() - 1, o.X_WG);
     }
+    std::vector<Vector3> centres;
+    std::vector<double> radii;
+    for (const Solid& o : objects) {
+      centres.push_back(o.X_WC.translation());
+      radii.push_back(o.half.norm());
+    }
+    object_sweep.assign(centres, radii);
     for (const Obstacle& o : cell.obstacles) obstacles.push_back(obstacleSolid(o));
     for (const Obstacle& o : cell.obstacles) obstacle_names.push_back(o.name);
     for (auto* solids : {&tool_solids, &objects, &obstacles}) {
@@ -403,7 +410,7 @@ struct ArmCollisionChecker::Impl {
     Solid& o = objects[i];
     o.X_WC = X_WG;
     o.X_WC.translation() = X_WG * Vector3(0, 0, object_size_z[i] / 2);
-    object_sweep.set(static_cast<int>(i), o.X_WC.translation(), o.half.norm());
+    if (i < object_sweep.size()) object_sweep.move(static_cast<int>(i), o.X_WC.translation());
   }
 
   /// The solid's own frame for FCL (its geometry is centred on it except for a mesh).

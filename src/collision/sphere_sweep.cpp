@@ -5,16 +5,20 @@
 
 namespace pickplace {
 
-void SphereSweep::set(int i, const Vector3& centre, double radius) {
-  const auto k = static_cast<size_t>(i);
-  if (k >= centres_.size()) {
-    centres_.resize(k + 1, Vector3::Zero());
-    radii_.resize(k + 1, 0.0);
-    for (auto n = static_cast<int>(by_x_.size()); n <= i; ++n) by_x_.push_back({0.0, n});
-  }
-  centres_[k] = centre;
-  radii_[k] = radius;
-  max_radius_ = std::max(max_radius_, radius);
+void SphereSweep::assign(const std::vector<Vector3>& centres, const std::vector<double>& radii) {
+  centres_ = centres;
+  radii_ = radii;
+  radii_.resize(centres_.size(), 0.0);
+  max_radius_ = 0;
+  for (const double r : radii_) max_radius_ = std::max(max_radius_, r);
+  by_x_.clear();
+  for (size_t k = 0; k < centres_.size(); ++k)
+    by_x_.push_back({centres_[k].x(), static_cast<int>(k)});
+  std::sort(by_x_.begin(), by_x_.end(), [](const Entry& a, const Entry& b) { return a.x < b.x; });
+}
+
+void SphereSweep::move(int i, const Vector3& centre) {
+  centres_[static_cast<size_t>(i)] = centre;
   auto entry =
       std::find_if(by_x_.begin(), by_x_.end(), [&](const Entry& e) { return e.index == i; });
   entry->x = centre.x();

@@ -12,9 +12,11 @@ namespace pickplace {
 
 class SphereSweep {
  public:
-  /// Sphere i of n: centre [m], radius [m]. Keeps the order along x (O(n) per call: objects
-  /// move only when they are let go).
-  void set(int i, const Vector3& centre, double radius);
+  /// The spheres, numbered 0..n-1 in the order given: centres [m], radii [m]. O(n log n).
+  void assign(const std::vector<Vector3>& centres, const std::vector<double>& radii);
+  /// Sphere i moved to `centre` [m]: back into its place along x (O(n): objects move only when
+  /// they are let go). @pre i < size()
+  void move(int i, const Vector3& centre);
 
   /// The indices of the spheres that come within `slack` [m] of the box [lo, hi] [m] (distance
   /// from the centre to the box at most radius + slack), ascending. O(log n + the slab's count).

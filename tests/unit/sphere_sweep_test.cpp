@@ -39,11 +39,11 @@ TEST(SphereSweep, FindsExactlyTheSpheresNearABoxAfterAnyMoves) {
   SphereSweep sweep;
   std::vector<Vector3> centres(200);
   std::vector<double> radii(200);
-  for (int i = 0; i < 200; ++i) {
-    centres[static_cast<size_t>(i)] = {coordinate(rng), coordinate(rng), coordinate(rng)};
-    radii[static_cast<size_t>(i)] = radius(rng);
-    sweep.set(i, centres[static_cast<size_t>(i)], radii[static_cast<size_t>(i)]);
+  for (size_t i = 0; i < 200; ++i) {
+    centres[i] = {coordinate(rng), coordinate(rng), coordinate(rng)};
+    radii[i] = radius(rng);
   }
+  sweep.assign(centres, radii);
   ASSERT_EQ(sweep.size(), 200u);
   std::vector<int> found;
   long total = 0;
@@ -52,7 +52,7 @@ TEST(SphereSweep, FindsExactlyTheSpheresNearABoxAfterAnyMoves) {
     for (int m = 0; m < 3; ++m) {
       const int i = pick(rng);
       centres[static_cast<size_t>(i)] = {coordinate(rng), coordinate(rng), coordinate(rng)};
-      sweep.set(i, centres[static_cast<size_t>(i)], radii[static_cast<size_t>(i)]);
+      sweep.move(i, centres[static_cast<size_t>(i)]);
     }
     const Vector3 corner(coordinate(rng), coordinate(rng), coordinate(rng));
     const Vector3 lo = corner, hi = corner + Vector3(size(rng), size(rng), size(rng));
