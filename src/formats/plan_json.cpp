@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <tuple>
 
 namespace pickplace {
 namespace {
@@ -485,11 +486,22 @@ json runToJson(const Run& run, bool with_samples) {
 }
 
 namespace {
-CsvOptions planCsvOptions() {
+/// The plan's CSV layout: the samples with their TCP, then gripper and stage. `row(k)` gives
+/// sample k, its gripper and its stage.
+template <class Row>
+std::string planLayoutCsv(size_t count, Row&& row) {
   CsvOptions options;
   options.tcp = true;
   options.extra = {{"gripper", {}}, {"stage", {}}};
-  return options;
+  SampleCsvWriter writer(options);
+  for (size_t k = 0; k < count; ++k) {
+    const auto [sample, gripper, stage] = row(k);
+    writer.beginRow(sample);
+    writer.cell(gripper);
+    writer.cell(stage);
+    writer.endRow();
+  }
+  return writer.text();
 }
 }  // namespace
 
@@ -499,28 +511,19 @@ Result<std::string> trajectoryCsv(const std::vector<TrajectorySample>& samples,
   if (gripper.size() != samples.size() || stage.size() != samples.size())
     return fail(fmt::format("csv: {} gripper and {} stage values for {} samples", gripper.size(),
                             stage.size(), samples.size()));
-  SampleCsvWriter writer(planCsvOptions());
-  for (size_t k = 0; k < samples.size(); ++k) {
-    writer.beginRow(samples[k]);
-    writer.cell(gripper[k]);
-    writer.cell(stage[k]);
-    writer.endRow();
-  }
-  return writer.text();
+  return planLayoutCsv(samples.size(), [&](size_t k) {
+    return std::tuple<const TrajectorySample&, double, int>{samples[k], gripper[k], stage[k]};
+  });
 }
 
 Result<std::string> planToCsv(const Plan& plan) {
   // Row by row in time order, each sample evaluated once (through the cache): no copy of the
   // samples is held beside the text.
   const PlanSamples samples(plan);
-  SampleCsvWriter writer(planCsvOptions());
-  for (size_t k = 0; k < samples.size(); ++k) {
-    writer.beginRow(samples[k]);
-    writer.cell(samples.gripper(k));
-    writer.cell(samples.stage(k));
-    writer.endRow();
-  }
-  return writer.text();
+  return planLayoutCsv(samples.size(), [&](size_t k) {
+    return std::tuple<const TrajectorySample&, double, int>{samples[k], samples.gripper(k),
+                                                            samples.stage(k)};
+  });
 }
 
 }  // namespace pickplace

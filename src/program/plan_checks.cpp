@@ -85,6 +85,7 @@ std::vector<std::string> nearSingularWarnings(const Plan& plan, const PathKinema
   std::vector<std::string> warnings;
   const RobotModel& model = plan.task.robot;
   double typical = -1;  // computed when the first stage is low enough to need it
+  const PlanSamples samples(plan);
   for (size_t stage = 0; stage < path.stage_min_sample.size(); ++stage) {
     const long k = path.stage_min_sample[stage];
     if (k < 0) continue;
@@ -93,12 +94,13 @@ std::vector<std::string> nearSingularWarnings(const Plan& plan, const PathKinema
     if (!(w < kNearSingularFraction * typical)) continue;
     // The joint that raises the manipulability most when it moves 1 degree either way: the
     // one to change (q5 at a wrist singularity, q3 stretched at the elbow).
-    const TrajectorySample s = PlanSamples(plan).evaluate(static_cast<size_t>(k));
+    const auto at = static_cast<size_t>(k);
+    const JointVector q_min = samples.joints(at);  // the joints alone: no FK needed here
     int joint = 0;
     double best_gain = -1;
     for (int i = 0; i < kDof; ++i) {
       for (const double step : {-kDegToRad, kDegToRad}) {
-        JointVector q = s.q;
+        JointVector q = q_min;
         q[i] += step;
         const double gain = manipulability(model, q) - w;
         if (gain > best_gain) {
@@ -112,8 +114,8 @@ std::vector<std::string> nearSingularWarnings(const Plan& plan, const PathKinema
         "{}, stage '{}': the path comes near a singularity at t = {:.3f} s (manipulability "
         "{:.3g} m^3, {:.2g}% of the arm's typical {:.3g} m^3; warned below {:g}%); joint {} ({}) "
         "moves it away fastest",
-        st.context, st.name, s.t, w, 100 * w / typical, typical, 100 * kNearSingularFraction,
-        joint + 1, model.joint(joint).name));
+        st.context, st.name, samples.time(at), w, 100 * w / typical, typical,
+        100 * kNearSingularFraction, joint + 1, model.joint(joint).name));
   }
   return warnings;
 }
