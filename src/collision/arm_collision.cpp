@@ -357,6 +357,58 @@ struct ArmCollisionChecker::Impl {
           std::max(chain + max_radius, flange_chain + tool_reach);
       flange_reach[static_cast<size_t>(joint - 1)] = flange_chain;
     }
+    layOutSlots();
+  }
+
+  /// The parts every check lays out, in its order: the link pieces no URDF shape replaces, the
+  /// URDF's shapes, the tool's solids (as far as kMaxParts), then the held object. Their
+  /// bounding spheres' radii about their segments' midpoints and, for each, the parts before it
+  /// it is checked against (the held object's are the tool's): found once, not per check.
+  void layOutSlots() {
+    struct Slot {
+      int link;
+      bool solid;  ///< a tool solid (or the held object): all pieces and shapes, not the flange end
+      bool flange_end;
+    };
+    std::vector<Slot> slots;
+    const auto& pieces = model.pieces();
+    for (size_t k = 0; k < pieces.size() && slots.size() < kMaxParts; ++k) {
+      const ArmPiece& piece = pieces[k];
+      // A link the URDF gives collision shapes is checked with them; the tool piece stays.
+      if (link_shapes.covered[static_cast<size_t>(piece.link)] &&
+          piece.to != ArmCollisionModel::kPoints - 1) {
+        continue;
+      }
+      slot_pieces.push_back(static_cast<int>(k));
+      slot_reach.push_back(0.5 * piece.length + piece.radius);
+      slots.push_back({piece.link, false, piece.flange_end});
+    }
+    for (const LinkCollisionShape& shape : link_shapes.shapes) {
+      if (slots.size() == kMaxParts) break;
+      slot_reach.push_back(boundingRadius(shape));
+      slots.push_back({shape.link, false, shape.link == kDof});
+    }
+    for (size_t s = 0; s < tool_solids.size() && slots.size() < kMaxParts; ++s) {
+      slot_reach.push_back(tool_solids[s].bound);
+      slots.push_back({kDof, true, true});
+    }
+    static_parts = slots.size();
+    slots.push_back({kDof, true, true});  // the held object
+    self_from.assign(slots.size() + 1, 0);
+    for (size_t k = 0; k < slots.size(); ++k) {
+      const Slot& part = slots[k];
+      for (size_t j = 0; j < static_parts; ++j) {
+        const Slot& other = slots[j];
+        if (other.solid || (!part.solid && j >= k)) continue;
+        if (!self_checked[static_cast<size_t>(part.link)][static_cast<size_t>(other.link)]) {
+          continue;
+        }
+        // The tool sits on the flange end and holds beneath it.
+        if (part.solid && other.flange_end) continue;
+        self_others.push_back(static_cast<std::uint8_t>(j));
+      }
+      self_from[k + 1] = self_others.size();
+    }
   }
 
   Solid obstacleSolid(const Obstacle& o) {
@@ -446,6 +498,12 @@ struct ArmCollisionChecker::Impl {
   fcl::DistanceRequestd distance_request;   ///< unsigned: negative when they intersect
   fcl::DistanceRequestd depth_request;      ///< signed: GJK + EPA, the least translation
   fcl::CollisionRequestd contact_request{16, true};
+  size_t static_parts = 0;         ///< the parts before the held object (layOutSlots)
+  std::vector<int> slot_pieces;    ///< the pieces among them, in order
+  std::vector<double> slot_reach;  ///< m, theirs
+  /// Part k is checked against parts self_others[self_from[k] .. self_from[k + 1]).
+  std::vector<std::uint8_t> self_others;
+  std::vector<size_t> self_from;
 };
 
 ArmCollisionChecker::ArmCollisionChecker(const RobotModel& robot, std::optional<double> table_z,
@@ -582,8 +640,11 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
 
   auto record = [&](const ArmPart& part, int link, const CellBody& body, double distance,
                     double depth) {
+    const bool hit = depth > m.tolerance(body);
+    // A yes/no answer keeps the hits alone.
+    if (query.first_hit && !hit) return;
     const double signed_distance = depth > 0 ? -depth : distance;
-    if (depth > m.tolerance(body)) {
+    if (hit) {
       auto same = std::find_if(out.hits.begin(), out.hits.end(),
                                [&](const ArmHit& h) { return h.part == part && h.body == body; });
       if (same == out.hits.end()) {
@@ -665,24 +726,19 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   thread_local std::array<Impl::Part, Impl::kMaxParts> parts;
   size_t count = 0;
   const auto& pieces = m.model.pieces();
-  for (size_t k = 0; k < pieces.size() && count < Impl::kMaxParts; ++k) {
-    const ArmPiece& piece = pieces[k];
-    // A link the URDF gives collision shapes is checked with them (below); the tool piece stays.
-    if (m.link_shapes.covered[static_cast<size_t>(piece.link)] &&
-        piece.to != ArmCollisionModel::kPoints - 1) {
-      continue;
-    }
+  for (const int k : m.slot_pieces) {
+    const ArmPiece& piece = pieces[static_cast<size_t>(k)];
     Impl::Part& part = parts[count++];
     part.urdf_shape = -1;
     part.id = {ArmPart::Kind::Link, piece.link};
     part.link = piece.link;
-    part.piece = static_cast<int>(k);
+    part.piece = k;
     part.flange_end = piece.flange_end;
     part.base_mount = piece.base_mount;
     part.a = p[static_cast<size_t>(piece.from)];
     part.b = p[static_cast<size_t>(piece.to)];
     part.bound = piece.radius;
-    part.geometry = m.shapes[k].get();
+    part.geometry = m.shapes[static_cast<size_t>(k)].get();
     part.primitive = true;
     part.cylinder = false;
     part.shape.kind = piece.shape == ArmPiece::Shape::Capsule ? convex::Primitive::Kind::Capsule
@@ -760,13 +816,8 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   }
 
   // Each part's bounding sphere about the middle of its segment: the first cull of every pair.
-  std::array<double, Impl::kMaxParts> reach;
-  for (size_t k = 0; k < count; ++k) {
-    const Impl::Part& part = parts[k];
-    // A piece's length is constant (its links are rigid); a solid's segment is a point.
-    reach[k] =
-        (part.piece >= 0 ? 0.5 * pieces[static_cast<size_t>(part.piece)].length : 0.0) + part.bound;
-  }
+  // A piece's length is constant (its links are rigid); a solid's segment is a point.
+  auto reachOf = [&](size_t k) { return k < m.static_parts ? m.slot_reach[k] : parts[k].bound; };
   // The broad phase: with a finite cutoff only the objects whose bounding spheres come within
   // it of the box around every part's bounding sphere can pass the pair test below (it measures
   // none farther than the cutoff from a part's sphere), found along x (collision/sphere_sweep.hpp)
@@ -780,8 +831,8 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     Vector3 hi = -lo;
     for (size_t k = 0; k < count; ++k) {
       const Vector3 centre = (parts[k].a + parts[k].b) / 2;
-      lo = lo.cwiseMin(centre - Vector3::Constant(reach[k]));
-      hi = hi.cwiseMax(centre + Vector3::Constant(reach[k]));
+      lo = lo.cwiseMin(centre - Vector3::Constant(reachOf(k)));
+      hi = hi.cwiseMax(centre + Vector3::Constant(reachOf(k)));
     }
     // 1 nm more than the pair test's reach: rounding never leaves out a pair it would measure.
     m.object_sweep.near(lo, hi, cutoff + 1e-9, near_objects);
@@ -826,18 +877,23 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     for (size_t k = 0; k < count; ++k) againstTable(parts[k]);
     if (!out.hits.empty()) return;
   }
+  // Read once: the stores below may alias the vectors' sizes as far as the compiler knows.
+  const int object_count = static_cast<int>(m.objects.size());
+  const int obstacle_count = static_cast<int>(m.obstacles.size());
   for (size_t k = 0; k < count; ++k) {
     const Impl::Part& part = parts[k];
-    const bool is_piece = part.piece >= 0;
     if (!query.first_hit) againstTable(part);
     // The objects and the obstacles.
     const Vector3 part_centre = (part.a + part.b) / 2;
-    const double part_reach = reach[k];
+    const double part_reach = reachOf(k);
+    // Bounding spheres first, in the loops (most pairs end there), then the part's bounding
+    // capsule against the solid's box.
+    auto spheresApart = [&](const Solid& solid) {
+      const double gap = part_reach + solid.bound + cellCutoff();
+      return (solid.X_WC.translation() - part_centre).squaredNorm() > gap * gap;
+    };
     auto against = [&](const Solid& solid, const CellBody& body) {
-      // Bounding spheres, then the part's bounding capsule against the solid's box.
       const double within = cellCutoff();
-      const double gap = part_reach + solid.bound + within;
-      if ((solid.X_WC.translation() - part_centre).squaredNorm() > gap * gap) return;
       if (boundGap(part.a, part.b, part.bound, solid) > within) return;
       double distance = 0, depth = 0;
       if (solid.primitive) {
@@ -856,32 +912,30 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     auto againstObject = [&](int object) {
       if (object == query.held) return;  // itself, or what the arm holds
       if (part.flange_end && object == query.gripped) return;
-      against(m.objects[static_cast<size_t>(object)], {CellBody::Kind::Object, object});
+      const Solid& solid = m.objects[static_cast<size_t>(object)];
+      if (!spheresApart(solid)) against(solid, {CellBody::Kind::Object, object});
     };
     if (sweep) {
       for (const int object : near_objects) againstObject(object);
     } else {
-      for (size_t j = 0; j < m.objects.size(); ++j) againstObject(static_cast<int>(j));
+      for (int j = 0; j < object_count; ++j) againstObject(j);
     }
-    for (size_t j = 0; j < m.obstacles.size(); ++j) {
-      against(m.obstacles[j], {CellBody::Kind::Obstacle, static_cast<int>(j)});
+    for (int j = 0; j < obstacle_count; ++j) {
+      const Solid& solid = m.obstacles[static_cast<size_t>(j)];
+      if (!spheresApart(solid)) against(solid, {CellBody::Kind::Obstacle, j});
     }
     if (query.first_hit && !out.hits.empty()) return;
     // The arm itself: against the link pieces before this part.
     if (!query.self) continue;
-    for (size_t j = 0; j < count; ++j) {
+    // The pairs of links that are not adjacent (the held object's are the tool's, layOutSlots).
+    const size_t slot = k < m.static_parts ? k : m.static_parts;
+    for (size_t pair = m.self_from[slot]; pair < m.self_from[slot + 1]; ++pair) {
+      const size_t j = m.self_others[pair];
       const Impl::Part& other = parts[j];
-      const bool urdf = part.urdf_shape >= 0;
-      if ((other.piece < 0 && other.urdf_shape < 0) || ((is_piece || urdf) && j >= k)) continue;
-      if (!m.self_checked[static_cast<size_t>(part.link)][static_cast<size_t>(other.link)]) {
-        continue;
-      }
-      // The tool sits on the flange end and holds beneath it.
-      if (!is_piece && !urdf && other.flange_end) continue;
       // Their bounding spheres first (the segments' midpoints, half lengths plus radii): most
       // pairs are farther apart than a check asks.
       const double within = selfCutoff();
-      const double gap = within + part_reach + reach[j];
+      const double gap = within + part_reach + m.slot_reach[j];
       if ((part.a + part.b - other.a - other.b).squaredNorm() > 4 * gap * gap) continue;
       const double bound =
           convex::segmentDistance(part.a, part.b, other.a, other.b) - part.bound - other.bound;

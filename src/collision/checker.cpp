@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/pose_product.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 
 namespace pickplace {
@@ -152,8 +153,8 @@ ArmCheckResult CollisionChecker::checkBounds(const JointVector& q, double cutoff
 bool CollisionChecker::collides(const JointVector& q) const {
   LinkFrames frames;
   computeLinkFrames(robot_, q, frames);
-  Pose X_WG = Pose::Identity();
-  if (held_.object >= 0) X_WG = frames.tcp() * held_.X_TO;
+  Pose X_WG;  // read only when an object is held
+  if (held_.object >= 0) X_WG = composed(frames.tcp(), held_.X_TO);
   ArmQuery at = query(0, held_.object >= 0 ? &X_WG : nullptr);
   at.first_hit = true;
   at.distances_as_bounds = true;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/pose_product.hpp"
 #include "core/sincos.hpp"
 
 namespace pickplace {
@@ -253,7 +254,7 @@ void computeLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames
     X.translation() = p;
     X.makeAffine();
   }
-  out.X_W[kDof + 1] = out.X_W[kDof] * model.toolFrame();
+  out.X_W[kDof + 1] = composed(out.X_W[kDof], model.toolFrame());
   const size_t shift = model.convention() == DhConvention::Modified ? 1 : 0;
   for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
     const Pose& X = out.X_W[i + shift];

@@ -30,6 +30,7 @@
 #include "pickplace/collision/checker.hpp"
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
+#include "pickplace/formats/urdf_file.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 #include "test_helpers.hpp"
 
@@ -670,6 +671,56 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
   EXPECT_LE(fcl_aborts, cases / 10'000 + 1);  // rare, or the reference is not FCL's
   RecordProperty("fcl_distance_overruled", fcl_distance_overruled);
   EXPECT_LE(fcl_distance_overruled, cases / 10'000 + 1);
+}
+
+/// The yes/no check (first_hit, bounds that decide contact, only hits kept; what
+/// CollisionChecker::collides asks) says "touches" exactly where the full check finds a hit: on
+/// random cells with tools, held objects and a URDF arm whose links have shapes of their own.
+TEST(CollisionFclReference, AYesNoCheckAnswersAsTheFullCheck) {
+  auto urdf = loadUrdfFile(std::string(PICKPLACE_SOURCE_DIR) + "/tests/data/urdf/arm_fixed.urdf");
+  ASSERT_TRUE(urdf) << urdf.error().message;
+  const std::vector<RobotModel> robots = {test::robot("seed6r"), test::robot("ur5"),
+                                          test::robot("puma560"), urdf->model};
+  std::mt19937_64 rng(20261224);
+  constexpr int kConfigurationsPerCell = 50;
+  const int cases = test::caseCount(40'000);
+  int touching = 0;
+  for (int done = 0; done < cases;) {
+    const RobotModel& robot = robots[static_cast<size_t>(done / kConfigurationsPerCell) % 4];
+    // The chain's length, DH or not: its frames' steps at zero.
+    const LinkFrames zero = linkFrames(robot, JointVector::Zero());
+    double reach = 0;
+    for (size_t i = 0; i + 1 < zero.X_W.size(); ++i) {
+      reach += (zero.X_W[i + 1].translation() - zero.X_W[i].translation()).norm();
+    }
+    const RandomCell random = randomCell(rng, 0.7 * reach);
+    const ArmCollisionChecker arm(robot, random.cell, random.tool);
+    for (int c = 0; c < kConfigurationsPerCell && done < cases; ++c, ++done) {
+      const LinkFrames frames = linkFrames(robot, test::randomConfiguration(robot, rng));
+      ArmQuery full;
+      full.gripper_closed = uniform(rng, 0, 1);
+      Pose X_WG_held = Pose::Identity();
+      if (!random.cell.objects.empty() && uniform(rng, 0, 1) < 0.5) {
+        full.held = static_cast<int>(rng() % random.cell.objects.size());
+        X_WG_held = frames.tcp();
+        full.X_WG_held = &X_WG_held;
+      }
+      ArmQuery yes_no = full;
+      yes_no.distance_cutoff = 0;
+      yes_no.first_hit = true;
+      yes_no.distances_as_bounds = true;
+      const ArmCheckResult all = arm.check(frames, full);
+      const ArmCheckResult first = arm.check(frames, yes_no);
+      ASSERT_EQ(first.hits.empty(), all.hits.empty())
+          << "case " << done << " (" << robot.name() << "): the full check finds "
+          << all.hits.size() << " hits";
+      ASSERT_LE(first.hits.size(), all.hits.size());
+      if (!all.hits.empty()) ++touching;
+    }
+  }
+  // Both answers were compared often.
+  EXPECT_GT(touching, cases / 10);
+  EXPECT_LT(touching, cases - cases / 10);
 }
 
 /// With a cutoff the checker measures less, never answers differently on contact: the hits are

@@ -121,8 +121,8 @@ struct ArmQuery {
   /// Also the arm against itself (pairs of links that are not adjacent, selfPairChecked).
   bool self = true;
   /// Stop at the first hit: the answer is only whether something touches (the hits then hold
-  /// one, the distances only what was measured before it; with distances_as_bounds its depth
-  /// may be less than the exact one).
+  /// one, and no distance is kept; with distances_as_bounds its depth may be less than the
+  /// exact one).
   bool first_hit = false;
   /// Only the least distances and the hits count (a margin, a yes/no answer): a pair that
   /// cannot be the least (its bound lies beyond the cutoff or the least so far) is bounded, not
