@@ -704,10 +704,11 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
                      const fcl::CollisionGeometryd& other, auto&& other_pose, bool primitive,
                      double tolerance, double within, double& distance, double& depth) {
     if (other_shape != nullptr) {
-      const convex::Answer answer = !query.distances_as_bounds ? convex::Answer::Exact
-                                    : query.first_hit          ? convex::Answer::Contact
-                                    : query.margin_only        ? convex::Answer::Margin
-                                                               : convex::Answer::Bounds;
+      const convex::Answer answer = !query.distances_as_bounds   ? convex::Answer::Exact
+                                    : query.first_hit            ? convex::Answer::Contact
+                                    : query.margin_only          ? convex::Answer::Margin
+                                    : query.hit_depths_as_bounds ? convex::Answer::HitsBounded
+                                                                 : convex::Answer::Bounds;
       const std::optional<convex::PairMeasure> closed =
           convex::measure(part.shape, *other_shape, answer, tolerance, within);
       if (closed) {

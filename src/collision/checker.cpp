@@ -130,24 +130,30 @@ ArmQuery CollisionChecker::query(double cutoff, const Pose* X_WG_held) const {
   return q;
 }
 
-ArmCheckResult CollisionChecker::checkWith(const JointVector& q, double cutoff, bool bounds) const {
+ArmCheckResult CollisionChecker::checkWith(const JointVector& q, double cutoff,
+                                           Measure measure) const {
   LinkFrames frames;
   computeLinkFrames(robot_, q, frames);
   Pose X_WG = Pose::Identity();
   if (held_.object >= 0) X_WG = frames.tcp() * held_.X_TO;
   ArmQuery at = query(cutoff, held_.object >= 0 ? &X_WG : nullptr);
-  at.distances_as_bounds = bounds;
+  at.distances_as_bounds = measure != Measure::Exact;
+  at.hit_depths_as_bounds = measure == Measure::HitsBounded;
   ArmCheckResult result;
   arm_.check(frames, at, result);
   return result;
 }
 
 ArmCheckResult CollisionChecker::check(const JointVector& q, double cutoff) const {
-  return checkWith(q, cutoff, false);
+  return checkWith(q, cutoff, Measure::Exact);
 }
 
 ArmCheckResult CollisionChecker::checkBounds(const JointVector& q, double cutoff) const {
-  return checkWith(q, cutoff, true);
+  return checkWith(q, cutoff, Measure::Bounds);
+}
+
+ArmCheckResult CollisionChecker::checkClearance(const JointVector& q, double cutoff) const {
+  return checkWith(q, cutoff, Measure::HitsBounded);
 }
 
 bool CollisionChecker::collides(const JointVector& q) const {

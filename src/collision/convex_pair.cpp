@@ -276,7 +276,8 @@ Primitive innerCapsule(const Primitive& cylinder) {
 constexpr double kCoreTouch = 1e-8;
 
 /// A swept core (capsule, sphere) against a cylinder: exact while the core stays outside it.
-/// Inside, the depth is at least the radius: a contact answer takes that, the others FCL's.
+/// Inside, the depth is at least the radius: a contact answer (and HitsBounded) takes that, the
+/// others FCL's.
 std::optional<PairMeasure> sweptAgainstCylinder(const Primitive& swept, const Primitive& cylinder,
                                                 Answer answer, double tolerance, double beyond) {
   // The capsule around the cylinder: exact where the nearest point is on the side, and with
@@ -287,10 +288,13 @@ std::optional<PairMeasure> sweptAgainstCylinder(const Primitive& swept, const Pr
   const PairMeasure outer = fromSigned(to_axis - swept.radius - cylinder.radius);
   const bool on_side = nearestOnTheSide(s_axis);
   if (on_side && to_axis - cylinder.radius > kCoreTouch) return outer;
+  // A hit whose depth may be a bound: the capsule inside the cylinder deeper than the tolerance.
+  const bool hit_bounded = answer == Answer::Contact || answer == Answer::HitsBounded;
+  const bool bounds = answer == Answer::Bounds || answer == Answer::HitsBounded;
   if (answer != Answer::Exact) {
-    if (answer == Answer::Bounds && outer.distance > beyond) return outer;
-    if (answer == Answer::Contact) {
-      if (outer.depth <= tolerance) return outer;
+    if (bounds && outer.distance > beyond) return outer;
+    if (answer == Answer::Contact && outer.depth <= tolerance) return outer;
+    if (hit_bounded) {
       const Primitive inner = innerCapsule(cylinder);
       const PairMeasure in = fromSigned(segmentDistance(swept.a, swept.b, inner.a, inner.b) -
                                         swept.radius - inner.radius);
@@ -300,7 +304,7 @@ std::optional<PairMeasure> sweptAgainstCylinder(const Primitive& swept, const Pr
   const double core =
       on_side ? 0.0 : distanceOffTheSide(swept.a, swept.b, cylinder.a, cylinder.b, cylinder.radius);
   if (core > kCoreTouch) return fromSigned(core - swept.radius);
-  if (answer == Answer::Contact && swept.radius > tolerance) return PairMeasure{0, swept.radius};
+  if (hit_bounded && swept.radius > tolerance) return PairMeasure{0, swept.radius};
   return std::nullopt;
 }
 
@@ -310,13 +314,17 @@ std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answe
                                    double tolerance, double beyond) {
   using Kind = Primitive::Kind;
   const bool margin = answer == Answer::Margin;
-  if (margin) answer = Answer::Bounds;
+  const bool hits_bounded = answer == Answer::HitsBounded;
+  // Both are Bounds with more allowed where a cylinder meets a box (below); a swept core
+  // against a cylinder keeps HitsBounded (it bounds the depth by the core's).
+  if (margin || hits_bounded) answer = Answer::Bounds;
   if (p.kind == Kind::Cylinder || q.kind == Kind::Cylinder) {
     const bool p_cylinder = p.kind == Kind::Cylinder;
     const Primitive& cylinder = p_cylinder ? p : q;
     const Primitive& other = p_cylinder ? q : p;
     if (sweptCore(other.kind)) {
-      return sweptAgainstCylinder(other, cylinder, answer, tolerance, beyond);
+      return sweptAgainstCylinder(other, cylinder, hits_bounded ? Answer::HitsBounded : answer,
+                                  tolerance, beyond);
     }
     // A box or another cylinder. The cylinder's bounding capsule (its axis swept by its radius)
     // holds it: a distance no larger, a depth no smaller. Where that capsule lies beyond what
@@ -350,6 +358,13 @@ std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answe
                                       cylinderBoxSeparation(cylinder.a, cylinder.b, cylinder.radius,
                                                             *other.X_WC, other.half));
         if (-lower <= tolerance) return fromSigned(lower);
+      }
+      if (hits_bounded) {
+        // A hit's depth may be a bound: the capsule inside the cylinder deeper than the
+        // tolerance, so the cylinder is too.
+        const std::optional<PairMeasure> inner =
+            measure(innerCapsule(cylinder), other, Answer::Contact, tolerance, beyond);
+        if (inner && inner->depth > tolerance) return inner;
       }
       return std::nullopt;
     }

@@ -115,12 +115,17 @@ enum class Answer : std::uint8_t {
   /// bound on its signed distance (a distance no larger, a depth no smaller) where that bound
   /// is not deeper than the tolerance: only the hits are exact. For the margins of line checks.
   Margin,
+  /// As Bounds, and a pair known to touch deeper than the tolerance may be given a lower bound
+  /// on its depth: which pairs are hits comes out exact, their depths need not (a router's
+  /// clearance, of which only the sign counts in contact).
+  HitsBounded,
 };
 
 /// The pair measured in closed form, or nullopt where FCL must answer: a capsule or sphere whose
-/// core meets a cylinder (but for Contact); a cylinder against a box not known to be apart, or
-/// against a cylinder (Exact; for Bounds within `beyond`; for Contact where neither the capsule
-/// around nor the one inside decides).
+/// core meets a cylinder (but for Contact and HitsBounded); a cylinder against a box not known
+/// to be apart, or against a cylinder (Exact; for Bounds within `beyond`; for Contact where
+/// neither the capsule around nor the one inside decides; for HitsBounded where the one inside
+/// is not deeper than the tolerance either).
 std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answer answer,
                                    double tolerance,
                                    double beyond = std::numeric_limits<double>::infinity());

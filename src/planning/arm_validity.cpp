@@ -27,8 +27,9 @@ ArmValidity::ArmValidity(const RobotModel& robot, const Cell& cell, const ToolGe
 }
 
 double ArmValidity::clearance(const JointVector& q, double cutoff) const {
-  // A margin: a bound that is no larger than the distance serves (and spares FCL).
-  const ArmCheckResult result = checker_.checkBounds(q, cutoff);
+  // A margin: a bound that is no larger than the distance serves (and spares FCL), and in
+  // contact only the sign counts (every caller stops there): a hit's depth may be a bound.
+  const ArmCheckResult result = checker_.checkClearance(q, cutoff);
   if (!result.hits.empty()) {
     double deepest = 0;
     for (const ArmHit& hit : result.hits) deepest = std::max(deepest, hit.penetration);
@@ -37,7 +38,7 @@ double ArmValidity::clearance(const JointVector& q, double cutoff) const {
   double least = std::min(result.clearance, result.self_clearance / 2);
   if (held_checker_) {
     // The held object against the resting objects: the object tolerance deeper is a hit.
-    const ArmCheckResult objects = held_checker_->checkBounds(q, cutoff);
+    const ArmCheckResult objects = held_checker_->checkClearance(q, cutoff);
     least =
         std::min(least, objects.signed_clearance + held_checker_->arm().options().object_tolerance);
   }

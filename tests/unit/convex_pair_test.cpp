@@ -380,13 +380,14 @@ TEST(ConvexPair, ExactAnswersAgreeWithFcl) {
 }
 
 /// Bounds keep the decision and are exact within `beyond`: no larger distance, no smaller depth,
-/// deeper than the tolerance exactly when FCL's depth is; a contact answer keeps the decision.
+/// deeper than the tolerance exactly when FCL's depth is; a contact answer keeps the decision;
+/// HitsBounded is Bounds but for a hit's depth, which may be less than the exact one.
 TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
   std::mt19937_64 rng(7);
   constexpr double kTolerance = 0.001;
   constexpr double kBand = 1e-4;    // FCL's EPA on a cylinder: a pair this close may go either way
   constexpr double kBeyond = 0.01;  // m: the least distance so far, say
-  int bounded = 0, decided = 0, margins = 0;
+  int bounded = 0, decided = 0, margins = 0, hits_bounded = 0;
   for (int k = 0; k < 100000; ++k) {
     const Shape a = randomShape(rng, kKinds[rng() % 4]);
     const Shape b = randomShape(rng, kKinds[rng() % 4]);
@@ -394,17 +395,22 @@ TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
     const double fcl_reference = fclSigned(a, b);
     // Where FCL 0.7 misses the depth (above): the support functions'.
     const double reference = fcl_reference == 0 ? sampledSigned(pa, pb) : fcl_reference;
-    for (const convex::Answer answer :
-         {convex::Answer::Bounds, convex::Answer::Contact, convex::Answer::Margin}) {
+    for (const convex::Answer answer : {convex::Answer::Bounds, convex::Answer::Contact,
+                                        convex::Answer::Margin, convex::Answer::HitsBounded}) {
       const auto ours = convex::measure(pa, pb, answer, kTolerance, kBeyond);
       if (!ours) continue;
       const double signed_ours = ours->depth > 0 ? -ours->depth : ours->distance;
-      if (answer == convex::Answer::Margin) {
+      const bool bounded_hit = answer == convex::Answer::HitsBounded && ours->depth > kTolerance;
+      if (bounded_hit) {
+        ++hits_bounded;
+        // A hit no deeper than the exact one (FCL's error as below).
+        ASSERT_GE(signed_ours, reference - 5e-5 - 5e-3 * std::abs(reference)) << k;
+      } else if (answer == convex::Answer::Margin) {
         ++margins;
         // A lower bound everywhere (FCL's error as below).
         ASSERT_LE(signed_ours, reference + 5e-5 + 5e-3 * std::abs(reference)) << k;
-      } else if (answer == convex::Answer::Bounds) {
-        ++bounded;
+      } else if (answer == convex::Answer::Bounds || answer == convex::Answer::HitsBounded) {
+        (answer == convex::Answer::Bounds ? bounded : hits_bounded) += 1;
         // FCL's own error on curved shapes (GJK, EPA) as above.
         ASSERT_LE(signed_ours, reference + 5e-5 + 5e-3 * std::abs(reference))
             << k << " kinds " << static_cast<int>(pa.kind) << "," << static_cast<int>(pb.kind);
@@ -427,7 +433,10 @@ TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
   }
   EXPECT_GT(bounded, 60000);
   EXPECT_GT(decided, bounded);
-  EXPECT_GT(margins, bounded);  // it answers where Bounds leaves the pair to FCL
+  EXPECT_GT(margins, bounded);       // it answers where Bounds leaves the pair to FCL
+  EXPECT_GT(hits_bounded, bounded);  // so does this, for the pairs deeper than the tolerance
+  RecordProperty("bounded", bounded);
+  RecordProperty("hits_bounded", hits_bounded);
 }
 
 /// The separating gaps of a cylinder and a box: never above their signed distance, and equal to

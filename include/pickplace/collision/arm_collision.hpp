@@ -135,6 +135,11 @@ struct ArmQuery {
   /// no larger, a depth no smaller than the exact ones), where that bound decides that it is
   /// not deeper than its tolerance. The hits are exact; the least distances may be less.
   bool margin_only = false;
+  /// With distances_as_bounds (not margin_only): a pair known to touch deeper than its
+  /// tolerance may be given a lower bound on its depth (the capsule inside a cylinder, a core
+  /// inside one), where FCL's EPA would measure it. Which pairs are hits comes out the same;
+  /// their depths may be less. For a router's clearance, of which only the sign counts there.
+  bool hit_depths_as_bounds = false;
 };
 
 /// The arm side of a pair: a link's pieces, one of the tool's solids, the held object.

@@ -15,6 +15,7 @@
 //   const CollisionChecker checker(task.robot, cellOf(task), task.tool_geometry);
 //   if (checker.collides(q)) ...
 //   if (!checker.segmentFree(q0, q1)) ...
+#include <cstdint>
 #include <limits>
 #include <memory>
 
@@ -85,6 +86,10 @@ class CollisionChecker {
   /// the exact ones, the hits the same): for margins, where FCL need not run.
   ArmCheckResult checkBounds(const JointVector& q,
                              double cutoff = std::numeric_limits<double>::infinity()) const;
+  /// The same, and a hit's depth may be a lower bound on the exact one
+  /// (ArmQuery::hit_depths_as_bounds): for a clearance of which only the sign counts in contact.
+  ArmCheckResult checkClearance(const JointVector& q,
+                                double cutoff = std::numeric_limits<double>::infinity()) const;
   /// How far any point of the arm, the tool or the held object can move from q0 to q1, m.
   double displacementBound(const JointVector& q0, const JointVector& q1) const;
 
@@ -93,7 +98,8 @@ class CollisionChecker {
 
  private:
   ArmQuery query(double cutoff, const Pose* X_WG_held) const;
-  ArmCheckResult checkWith(const JointVector& q, double cutoff, bool bounds) const;
+  enum class Measure : std::uint8_t { Exact, Bounds, HitsBounded };
+  ArmCheckResult checkWith(const JointVector& q, double cutoff, Measure measure) const;
   RobotModel robot_;
   HeldObject held_;
   ArmCollisionChecker arm_;
