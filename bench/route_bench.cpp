@@ -1,9 +1,9 @@
 // Collision-free joint moves (docs/routing.md), side by side in one run:
 //   ours:  planning::routeJointMove: RRT-Connect on the continuous segment check, shortening,
 //          timing through the waypoints and the check of the timed curve;
-//   peer:  MoveIt's default pipeline rebuilt: OMPL RRT-Connect with the same FCL collision
-//          model as the validity checker at MoveIt's default resolution
-//          (longest_valid_segment_fraction 0.005 of the space's extent), then OMPL's
+//   peer:  MoveIt's default pipeline rebuilt: OMPL RRT-Connect with FCL as the validity
+//          checker (fcl_scene.hpp: the same shapes, any contact a collision) at MoveIt's default
+//          resolution (longest_valid_segment_fraction 0.005 of the space's extent), then OMPL's
 //          PathSimplifier::simplifyMax... as SimpleSetup::simplifySolution does (no timing).
 // on two cells: the post (a post on the arc from pick to place; the move above the place with
 // the cube held) and the shelf (examples/shelf_cell.yaml's: from inside it, where the cube stood,
@@ -12,10 +12,10 @@
 // reports: median_ms (time per move, median over the seeds), success (fraction), length_x
 // (mean path length in joint space over the straight joint line), touching (paths of which
 // some configuration between their states is in contact, found by a scan at 0.5 mrad along the
-// path with FCL; ours: along the timed curve), and for ours duration_s (the median route
-// duration, timed as one path by TOPP-RA) beside segment_duration_s (the median of the
-// per-segment timing, timeRouteBySegments, on the same paths; not in median_ms) and
-// duration_ratio (the median of ours / per-segment, route by route).
+// path with our checker, the same judge for both; ours: along the timed curve), and for ours
+// duration_s (the median route duration, timed as one path by TOPP-RA) beside segment_duration_s
+// (the median of the per-segment timing, timeRouteBySegments, on the same paths; not in median_ms)
+// and duration_ratio (the median of ours / per-segment, route by route).
 #include <benchmark/benchmark.h>
 
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -30,6 +30,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "fcl_scene.hpp"
 #include "pickplace/formats/task_file.hpp"
 #include "pickplace/planning/arm_validity.hpp"
 #include "pickplace/planning/route.hpp"
@@ -62,6 +63,7 @@ struct Problem {
   TaskFile task;
   JointVector from = JointVector::Zero(), to = JointVector::Zero();
   std::unique_ptr<ArmValidity> validity{};
+  std::unique_ptr<FclScene> fcl{};  ///< the same cell for the peer
 };
 
 /// The move of `stage` as the planner has it without routing, with the object the plan holds
@@ -83,6 +85,8 @@ Problem problem(TaskFile task, const std::string& stage) {
   }
   p.validity =
       std::make_unique<ArmValidity>(p.task.robot, cellOf(p.task), p.task.tool_geometry, held);
+  p.fcl = std::make_unique<FclScene>(p.task.robot, cellOf(p.task), p.task.tool_geometry,
+                                     held.object, held.X_TO);
   return p;
 }
 
@@ -219,7 +223,7 @@ void routeOmplFcl(benchmark::State& state, const Problem& p, double range = 0) {
         return q;
       };
       setup.setStateValidityChecker(
-          [&](const ob::State* s) { return p.validity->clearance(toJoints(s), 1e-3) > 0; });
+          [&](const ob::State* s) { return !p.fcl->collides(toJoints(s)); });
       setup.getSpaceInformation()->setStateValidityCheckingResolution(0.005);
       auto planner = std::make_shared<og::RRTConnect>(setup.getSpaceInformation());
       if (range > 0) planner->setRange(range);
