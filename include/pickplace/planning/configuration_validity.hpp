@@ -18,7 +18,8 @@ class ConfigurationValidity {
   /// The least distance between the arm (tool, held object) and anything it may not touch, m;
   /// <= 0 in contact. Pairs farther than `cutoff` may be left out (the answer is then > cutoff).
   /// A lower bound serves (the checks stay conservative): ArmValidity answers a cylinder or
-  /// two boxes apart by a bound where that decides.
+  /// two boxes apart by a bound where that decides, and in contact only the sign counts (a
+  /// hit's depth may be a bound, ArmQuery::hit_depths_as_bounds).
   virtual double clearance(const JointVector& q, double cutoff) const = 0;
   /// The name of what the arm is closest to (or in) at q: an obstacle's name, "table", or
   /// empty when nothing is near.
