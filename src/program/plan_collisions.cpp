@@ -135,6 +135,10 @@ struct CollisionPass::State {
     query.X_WG_held = h.held >= 0 ? &X_WG_held : nullptr;
     query.distance_cutoff = cutoff;
     query.self_distance_cutoff = self_cutoff;
+    // Only the least distances and the hits count here: a pair that cannot be the least is
+    // bounded, not measured (the same least distances, hits and depths as measuring each,
+    // which the check of every sample, the reference in tests, still does).
+    query.distances_as_bounds = !every_sample;
     arm.check(frames, query, result);
     query.X_WG_held = nullptr;
     const int stage = at.stage;
