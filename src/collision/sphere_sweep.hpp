@@ -19,7 +19,8 @@ class SphereSweep {
   void move(int i, const Vector3& centre);
 
   /// The indices of the spheres that come within `slack` [m] of the box [lo, hi] [m] (distance
-  /// from the centre to the box at most radius + slack), ascending. O(log n + the slab's count).
+  /// from the centre to the box at most radius + slack), ascending. O(log n + the slab's count +
+  /// n / 64): they are marked in a bitmap by index, not sorted.
   void near(const Vector3& lo, const Vector3& hi, double slack, std::vector<int>& out) const;
 
   size_t size() const { return centres_.size(); }
