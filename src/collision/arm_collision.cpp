@@ -881,6 +881,41 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   // Read once: the stores below may alias the vectors' sizes as far as the compiler knows.
   const int object_count = static_cast<int>(m.objects.size());
   const int obstacle_count = static_cast<int>(m.obstacles.size());
+  // A part against a solid of the cell: the part's bounding capsule against the solid's box,
+  // then the pair measured.
+  auto against = [&](const Impl::Part& part, const Solid& solid, const CellBody& body) {
+    const double within = cellCutoff();
+    if (boundGap(part.a, part.b, part.bound, solid) > within) return;
+    double distance = 0, depth = 0;
+    if (solid.primitive) {
+      const convex::Primitive shape =
+          solidPrimitive(solid.X_WC, solid.half, solid.cylinder, solid.sphere);
+      measure(
+          part, &shape, *solid.geometry, [&] { return Impl::fclPose(solid); }, true,
+          m.tolerance(body), within, distance, depth);
+    } else {
+      measure(
+          part, nullptr, *solid.geometry, [&] { return Impl::fclPose(solid); }, false,
+          m.tolerance(body), within, distance, depth);
+    }
+    record(part.id, part.link, body, distance, depth);
+  };
+  // A router's clearance (its least distances, hits and their sign; no labels) takes the pairs
+  // of the parts and the solids nearest first, by their bounding spheres: the pairs farther
+  // than the least found are then bounded, not measured. In the parts' order a long cutoff (a
+  // step of the continuous check) had pair after pair measured, each a little closer than the
+  // last (24 per check in the 64-box pallet, 5.5 nearest first). The least distances and the
+  // hits are the same in any order; only the labels of exact ties could differ, and the
+  // order of the hits, which that query does not read.
+  struct Candidate {
+    double gap;  ///< m: the bounding spheres' gap, a bound on the pair's distance
+    size_t part;
+    const Solid* solid;
+    CellBody body;
+  };
+  thread_local std::vector<Candidate> nearest_first;
+  const bool best_first = query.hit_depths_as_bounds;
+  nearest_first.clear();
   for (size_t k = 0; k < count; ++k) {
     const Impl::Part& part = parts[k];
     if (!query.first_hit) againstTable(part);
@@ -893,28 +928,16 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       const double gap = part_reach + solid.bound + cellCutoff();
       return (solid.X_WC.translation() - part_centre).squaredNorm() > gap * gap;
     };
-    auto against = [&](const Solid& solid, const CellBody& body) {
-      const double within = cellCutoff();
-      if (boundGap(part.a, part.b, part.bound, solid) > within) return;
-      double distance = 0, depth = 0;
-      if (solid.primitive) {
-        const convex::Primitive shape =
-            solidPrimitive(solid.X_WC, solid.half, solid.cylinder, solid.sphere);
-        measure(
-            part, &shape, *solid.geometry, [&] { return Impl::fclPose(solid); }, true,
-            m.tolerance(body), within, distance, depth);
-      } else {
-        measure(
-            part, nullptr, *solid.geometry, [&] { return Impl::fclPose(solid); }, false,
-            m.tolerance(body), within, distance, depth);
-      }
-      record(part.id, part.link, body, distance, depth);
+    auto againstSolid = [&](const Solid& solid, const CellBody& body) {
+      if (spheresApart(solid)) return;
+      if (!best_first) return against(part, solid, body);
+      const double gap = (solid.X_WC.translation() - part_centre).norm() - part_reach - solid.bound;
+      nearest_first.push_back({gap, k, &solid, body});
     };
     auto againstObject = [&](int object) {
       if (object == query.held) return;  // itself, or what the arm holds
       if (part.flange_end && object == query.gripped) return;
-      const Solid& solid = m.objects[static_cast<size_t>(object)];
-      if (!spheresApart(solid)) against(solid, {CellBody::Kind::Object, object});
+      againstSolid(m.objects[static_cast<size_t>(object)], {CellBody::Kind::Object, object});
     };
     if (sweep) {
       for (const int object : near_objects) againstObject(object);
@@ -922,8 +945,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       for (int j = 0; j < object_count; ++j) againstObject(j);
     }
     for (int j = 0; j < obstacle_count; ++j) {
-      const Solid& solid = m.obstacles[static_cast<size_t>(j)];
-      if (!spheresApart(solid)) against(solid, {CellBody::Kind::Obstacle, j});
+      againstSolid(m.obstacles[static_cast<size_t>(j)], {CellBody::Kind::Obstacle, j});
     }
     if (query.first_hit && !out.hits.empty()) return;
     // The arm itself: against the link pieces before this part.
@@ -953,6 +975,18 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
       record(part.id, part.link, {CellBody::Kind::Link, other.link}, distance, depth);
     }
     if (query.first_hit && !out.hits.empty()) return;
+  }
+  if (!best_first) return;
+  // A heap: most candidates lie beyond the least once the nearest few are measured, and are
+  // never ordered.
+  auto farther = [](const Candidate& a, const Candidate& b) { return a.gap > b.gap; };
+  std::make_heap(nearest_first.begin(), nearest_first.end(), farther);
+  for (auto end = nearest_first.end(); end != nearest_first.begin(); --end) {
+    std::pop_heap(nearest_first.begin(), end, farther);
+    const Candidate& c = *(end - 1);
+    // 1 nm more than the gap's rounding: the pair test below decides those nearer.
+    if (c.gap > cellCutoff() + 1e-9) break;  // so are all the others
+    against(parts[c.part], *c.solid, c.body);
   }
 }
 

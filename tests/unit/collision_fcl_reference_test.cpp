@@ -19,6 +19,8 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -721,6 +723,117 @@ TEST(CollisionFclReference, AYesNoCheckAnswersAsTheFullCheck) {
   // Both answers were compared often.
   EXPECT_GT(touching, cases / 10);
   EXPECT_LT(touching, cases - cases / 10);
+}
+
+/// The checks that measure only what can be the least (ArmQuery::distances_as_bounds: the
+/// planner's pass over a plan; with hit_depths_as_bounds the router's clearance, which takes
+/// the nearest pairs first) answer as the check that measures every pair: the same hits, the
+/// same least distances up to the cutoff; the router's may bound a hit's depth from below.
+TEST(CollisionFclReference, ALeastDistanceCheckAnswersAsTheExactCheck) {
+  auto urdf = loadUrdfFile(std::string(PICKPLACE_SOURCE_DIR) + "/tests/data/urdf/arm_fixed.urdf");
+  ASSERT_TRUE(urdf) << urdf.error().message;
+  const std::vector<RobotModel> robots = {test::robot("seed6r"), test::robot("ur5"),
+                                          test::robot("puma560"), urdf->model};
+  std::mt19937_64 rng(1225);
+  constexpr int kConfigurationsPerCell = 25;
+  const int cases = test::caseCount(100'000);
+  const double inf = std::numeric_limits<double>::infinity();
+  int touching = 0, near_cutoff = 0, many_objects = 0;
+  using HitKey = std::tuple<int, int, int, int>;
+  auto hitKeys = [](const ArmCheckResult& r) {
+    std::map<HitKey, double> keys;
+    for (const ArmHit& h : r.hits) {
+      keys[{static_cast<int>(h.part.kind), h.part.index, static_cast<int>(h.body.kind),
+            h.body.index}] = h.penetration;
+    }
+    return keys;
+  };
+  for (int done = 0; done < cases;) {
+    const RobotModel& robot = robots[static_cast<size_t>(done / kConfigurationsPerCell) % 4];
+    const LinkFrames zero = linkFrames(robot, JointVector::Zero());
+    double reach = 0;
+    for (size_t i = 0; i + 1 < zero.X_W.size(); ++i) {
+      reach += (zero.X_W[i + 1].translation() - zero.X_W[i].translation()).norm();
+    }
+    RandomCell random = randomCell(rng, 0.7 * reach);
+    // Every other cell a crowd of small boxes (the broad phase's sweep, many pairs near).
+    if ((done / kConfigurationsPerCell) % 2 == 1) {
+      ++many_objects;
+      for (int i = 0; i < 16; ++i) {
+        ObjectSpec o;
+        o.name = "box " + std::to_string(i);
+        o.size = Vector3::Constant(0.04 * reach);
+        o.X_WG = randomPose(rng, 0.5 * reach);
+        random.cell.objects.push_back(o);
+      }
+    }
+    const ArmCollisionChecker arm(robot, random.cell, random.tool);
+    for (int c = 0; c < kConfigurationsPerCell && done < cases; ++c, ++done) {
+      const LinkFrames frames = linkFrames(robot, test::randomConfiguration(robot, rng));
+      ArmQuery exact;
+      exact.gripper_closed = uniform(rng, 0, 1);
+      Pose X_WG_held = Pose::Identity();
+      if (!random.cell.objects.empty() && uniform(rng, 0, 1) < 0.5) {
+        exact.held = static_cast<int>(rng() % random.cell.objects.size());
+        X_WG_held = frames.tcp();
+        exact.X_WG_held = &X_WG_held;
+      }
+      const double cutoffs[] = {0.0, 0.02 * reach, 0.3 * reach, inf};
+      exact.distance_cutoff = cutoffs[rng() % 4];
+      ArmQuery bounds = exact;
+      bounds.distances_as_bounds = true;
+      ArmQuery router = bounds;
+      router.hit_depths_as_bounds = true;
+      const ArmCheckResult all = arm.check(frames, exact);
+      const ArmCheckResult least = arm.check(frames, bounds);
+      const ArmCheckResult clearance = arm.check(frames, router);
+      const double cut = exact.distance_cutoff;
+      auto within = [&](double d) { return std::min(d, cut); };
+      SCOPED_TRACE(::testing::Message()
+                   << "case " << done << " (" << robot.name() << "), cutoff " << cut);
+      // The planner's: the hits in the same order with the same depths, the least distances
+      // and their pairs.
+      ASSERT_EQ(least.hits.size(), all.hits.size());
+      for (size_t h = 0; h < all.hits.size(); ++h) {
+        EXPECT_EQ(least.hits[h].part, all.hits[h].part);
+        EXPECT_EQ(least.hits[h].body, all.hits[h].body);
+        EXPECT_EQ(least.hits[h].penetration, all.hits[h].penetration);
+      }
+      ASSERT_EQ(within(least.clearance), within(all.clearance));
+      EXPECT_EQ(within(least.signed_clearance), within(all.signed_clearance));
+      EXPECT_EQ(within(least.contact_margin), within(all.contact_margin));
+      EXPECT_EQ(within(least.self_clearance), within(all.self_clearance));
+      EXPECT_EQ(within(least.self_signed_clearance), within(all.self_signed_clearance));
+      if (all.clearance <= cut) {
+        EXPECT_EQ(least.clearance_part, all.clearance_part);
+        EXPECT_EQ(least.clearance_body, all.clearance_body);
+      }
+      // The router's: the same pairs in contact, each no deeper than it is; apart, the same
+      // least distances.
+      const std::map<HitKey, double> hits = hitKeys(all), bounded = hitKeys(clearance);
+      ASSERT_EQ(bounded.size(), hits.size());
+      for (const auto& [key, depth] : hits) {
+        ASSERT_TRUE(bounded.count(key)) << "a hit the router's check misses";
+        // FCL's EPA, the exact check's depth, may fall short of the true one (the band of
+        // ConvexPair.BoundsAndContactAnswersKeepTheDecision).
+        EXPECT_LE(bounded.at(key), depth + 5e-5 + 5e-3 * depth);
+      }
+      ASSERT_EQ(within(clearance.clearance), within(all.clearance));
+      EXPECT_EQ(within(clearance.self_clearance), within(all.self_clearance));
+      if (all.hits.empty()) {
+        EXPECT_EQ(within(clearance.signed_clearance), within(all.signed_clearance));
+        EXPECT_EQ(within(clearance.contact_margin), within(all.contact_margin));
+      }
+      if (!all.hits.empty()) ++touching;
+      if (all.clearance > 0 && all.clearance <= cut && std::isfinite(cut)) ++near_cutoff;
+    }
+  }
+  // Contacts, clean configurations and least distances inside a finite cutoff were compared.
+  std::cout << "touching " << touching << " of " << cases << ", apart within a finite cutoff "
+            << near_cutoff << ", crowded cells " << many_objects << "\n";
+  EXPECT_GT(touching, cases / 10);
+  EXPECT_LT(touching, cases - cases / 10);
+  EXPECT_GT(near_cutoff, cases / 20);
 }
 
 /// With a cutoff the checker measures less, never answers differently on contact: the hits are

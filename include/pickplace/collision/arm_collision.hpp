@@ -139,6 +139,8 @@ struct ArmQuery {
   /// tolerance may be given a lower bound on its depth (the capsule inside a cylinder, a core
   /// inside one), where FCL's EPA would measure it. Which pairs are hits comes out the same;
   /// their depths may be less. For a router's clearance, of which only the sign counts there.
+  /// The pairs are then taken nearest first: the hits may come in another order, and an exact
+  /// tie of least distances may name another pair.
   bool hit_depths_as_bounds = false;
 };
 
