@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <random>
 
 #include "pickplace/planning/route.hpp"
@@ -94,6 +95,83 @@ TEST(SegmentCheck, AgreesWithADenseScanOnRandomSegments) {
   }
   EXPECT_GT(free, 0);
   EXPECT_GT(blocked, 0);
+}
+
+/// Balls of the sum norm in joint space: the motion bound sum_i |dq_i| is exactly how fast
+/// their clearance can fall, so a check that steps farther than its margins allow is caught.
+class DiamondCell final : public ConfigurationValidity {
+ public:
+  std::vector<std::pair<JointVector, double>> diamonds;  ///< centre, radius
+  double clearance(const JointVector& q, double /*cutoff*/) const override {
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& [centre, radius] : diamonds)
+      d = std::min(d, (q - centre).lpNorm<1>() - radius);
+    return d;
+  }
+  std::string closestObstacle(const JointVector& /*q*/) const override { return "diamond"; }
+  const JointVector& motionBound() const override { return bound_; }
+
+ private:
+  JointVector bound_ = JointVector::Ones();
+};
+
+/// The continuous check of a timed curve (firstContact, halving the stretches its margins do
+/// not cover) against a dense scan: straight lines at constant speed (where the clearance can
+/// fall as fast as the bound says) and curves that bend (q_i = a_i + b_i sin(w_i t)) past two
+/// diamonds. Free only where nothing along the curve comes closer than the clearance; a
+/// contact named at a point within the resolution of it, with every point before it free.
+TEST(ContinuousCheck, FirstContactAgreesWithADenseScanOfCurves) {
+  std::mt19937_64 rng(1225);
+  std::uniform_real_distribution<double> u(-1.5, 1.5), amplitude(0, 1), rate(0.5, 4), unit(0, 1),
+      offset(-0.1, 0.1);
+  const ContinuousCheck check{.clearance = 0.05, .resolution = 1e-4};
+  constexpr double kDuration = 2;
+  const int trials = test::caseCount(4000);
+  int free = 0, blocked = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    JointVector a, b, w;
+    for (int i = 0; i < kDof; ++i) a[i] = u(rng), b[i] = amplitude(rng), w[i] = rate(rng);
+    const bool straight = trial % 2 == 0;
+    auto at = [&](double t) {
+      JointVector q;
+      for (int i = 0; i < kDof; ++i) q[i] = a[i] + b[i] * (straight ? t : std::sin(w[i] * t));
+      return q;
+    };
+    const JointVector peak = straight ? JointVector(b.cwiseAbs()) : JointVector(b.cwiseProduct(w));
+    // Two diamonds near the curve: a straight line's ahead of it in every joint (so that its
+    // clearance falls as fast as the bound allows until it is passed), a bending curve's
+    // about its radius plus the clearance from a point of it. Some touch, some leave it free.
+    DiamondCell cell;
+    for (int k = 0; k < 2; ++k) {
+      const double t = kDuration * unit(rng);
+      const double radius = 0.05 + 0.4 * unit(rng);
+      JointVector away;
+      for (int i = 0; i < kDof; ++i)
+        away[i] = straight ? std::copysign(0.6 * unit(rng), b[i]) : u(rng);
+      if (!straight) away *= (radius + check.clearance + offset(rng)) / away.lpNorm<1>();
+      cell.diamonds.emplace_back(at(t) + away, radius);
+    }
+    const double contact = firstContact(cell, at, kDuration, peak, check);
+    // The scan: every 0.2 mrad of the fastest point's motion.
+    const double step = 2e-4 / std::max(peak.sum(), 1e-9);
+    const double until = contact < 0 ? kDuration : contact;
+    double least_before = std::numeric_limits<double>::infinity();
+    for (double t = 0; t < until; t += step) {
+      least_before = std::min(least_before, cell.clearance(at(t), 0));
+    }
+    EXPECT_GE(least_before, check.clearance - 1e-9) << trial << ": touches before " << contact;
+    if (contact < 0) {
+      EXPECT_GE(cell.clearance(at(kDuration), 0), check.clearance) << trial;
+      ++free;
+    } else {
+      EXPECT_LE(contact, kDuration);
+      EXPECT_LT(cell.clearance(at(contact), 0), check.clearance + check.resolution) << trial;
+      ++blocked;
+    }
+  }
+  std::cout << "free " << free << ", in contact " << blocked << " of " << trials << "\n";
+  EXPECT_GT(free, trials / 10);
+  EXPECT_GT(blocked, trials / 10);
 }
 
 TEST(JointPath, TheFreeStraightLineIsKept) {

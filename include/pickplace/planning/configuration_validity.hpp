@@ -3,9 +3,11 @@
 // it, and a bound on how fast the arm's points move with each joint. From these two the
 // continuous checks follow (conservative advancement): at q with clearance d, every q' with
 // sum_i r_i |q'_i - q_i| < d is free too, since no point of the arm moves farther than that.
-// So a segment or a timed move is stepped by what the clearance allows, never by a fixed
-// resolution: nothing thinner than a step can be passed through.
+// So a segment or a timed move is covered by the balls of the configurations looked at (halved
+// where not covered, stepped forward before a contact), never sampled at a fixed resolution:
+// nothing thinner than a step can be passed through.
 #include <algorithm>
+#include <array>
 #include <string>
 
 #include "pickplace/core/types.hpp"
@@ -63,16 +65,53 @@ double firstContact(const ConfigurationValidity& validity, const Curve& q_of_t, 
                     const JointVector& peak_speed, const ContinuousCheck& check) {
   const double speed = pointSpeedBound(validity, peak_speed);  // m/s
   const double keep = check.clearance + check.resolution;
-  double t = 0;
-  for (;;) {
-    const JointVector q = q_of_t(t);
-    const double remaining = speed * (duration - t);
-    const double d = validity.clearance(q, remaining + keep) - check.clearance;
-    if (d < check.resolution) return t;
-    if (t >= duration) return -1;
-    // Free up to where the arm can have moved d; the step never falls below the resolution.
-    t = speed > 0 ? std::min(duration, t + d / speed) : duration;
+  // The margin at t: how far any point may move from q(t) and keep the clearance, m, measured
+  // as far as `reach` asks.
+  auto margin = [&](double t, double reach) {
+    return validity.clearance(q_of_t(t), reach + keep) - check.clearance;
+  };
+  const double span = speed * duration;
+  const double d0 = margin(0, span);
+  if (d0 < check.resolution) return 0;
+  const double d1 = margin(duration, span);
+  const double first = d1 < check.resolution ? duration : -1;
+  if (!(speed > 0)) return first;
+  // The stretches that neither end's margin covers, halved where each is looked at, the
+  // earlier half first: a look covers its margin on both sides (twice what a step forward
+  // covers). Each half leaves at most half its stretch uncovered, and a look whose margin is
+  // at least the resolution covers twice the resolution: at most log2(span / resolution) + 2
+  // levels, far below the stack's depth for any arm.
+  struct Stretch {
+    double ta, tb;  ///< s
+    double da, db;  ///< m: the margins at ta and tb (0 at a contact)
+  };
+  std::array<Stretch, 128> stack;
+  size_t top = 0;
+  stack[top++] = {0, duration, d0, std::max(d1, 0.0)};
+  while (top > 0) {
+    const Stretch s = stack[--top];
+    const double open = speed * (s.tb - s.ta) - s.da - s.db;  // m: not covered
+    if (open <= 0) continue;
+    // The middle of what is not covered; its margin reaches as far as the farther end.
+    const double tm = std::clamp(s.ta + (s.da + open / 2) / speed, s.ta, s.tb);
+    const double dm = margin(tm, speed * std::max(tm - s.ta, s.tb - tm));
+    if (dm < check.resolution) {
+      // In contact at tm, so the first contact lies in [ta, tm], after the stretches already
+      // covered: stepped from ta by its margins as far as tm (halving would close in on tm
+      // without an end), as a step forward covers what lies before the point it lands on.
+      double t = s.ta, d = s.da;
+      for (;;) {
+        t += d / speed;
+        if (t >= tm) return tm;
+        d = margin(t, speed * (tm - t));
+        if (d < check.resolution) return t;
+      }
+    }
+    if (top + 2 > stack.size()) return tm;  // unreachable (the bound above): counted a contact
+    stack[top++] = {tm, s.tb, dm, s.db};
+    stack[top++] = {s.ta, tm, s.da, dm};
   }
+  return first;
 }
 
 }  // namespace pickplace
