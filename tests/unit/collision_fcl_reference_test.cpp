@@ -144,6 +144,30 @@ RandomCell randomCell(std::mt19937_64& rng, double reach) {
   return out;
 }
 
+/// The chain's length, DH or not: its frames' steps at zero, m.
+double chainLength(const RobotModel& robot) {
+  const LinkFrames zero = linkFrames(robot, JointVector::Zero());
+  double reach = 0;
+  for (size_t i = 0; i + 1 < zero.X_W.size(); ++i) {
+    reach += (zero.X_W[i + 1].translation() - zero.X_W[i].translation()).norm();
+  }
+  return reach;
+}
+
+/// A query with the fingers anywhere between open and closed and, half the time when the cell
+/// has objects, one of them held at the TCP (its grasp frame there, in `X_WG_held`).
+ArmQuery randomGrip(std::mt19937_64& rng, const Cell& cell, const LinkFrames& frames,
+                    Pose& X_WG_held) {
+  ArmQuery query;
+  query.gripper_closed = uniform(rng, 0, 1);
+  if (!cell.objects.empty() && uniform(rng, 0, 1) < 0.5) {
+    query.held = static_cast<int>(rng() % cell.objects.size());
+    X_WG_held = frames.tcp();
+    query.X_WG_held = &X_WG_held;
+  }
+  return query;
+}
+
 /// One side of a pair as FCL sees it.
 struct Shape {
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
@@ -689,24 +713,13 @@ TEST(CollisionFclReference, AYesNoCheckAnswersAsTheFullCheck) {
   int touching = 0;
   for (int done = 0; done < cases;) {
     const RobotModel& robot = robots[static_cast<size_t>(done / kConfigurationsPerCell) % 4];
-    // The chain's length, DH or not: its frames' steps at zero.
-    const LinkFrames zero = linkFrames(robot, JointVector::Zero());
-    double reach = 0;
-    for (size_t i = 0; i + 1 < zero.X_W.size(); ++i) {
-      reach += (zero.X_W[i + 1].translation() - zero.X_W[i].translation()).norm();
-    }
+    const double reach = chainLength(robot);
     const RandomCell random = randomCell(rng, 0.7 * reach);
     const ArmCollisionChecker arm(robot, random.cell, random.tool);
     for (int c = 0; c < kConfigurationsPerCell && done < cases; ++c, ++done) {
       const LinkFrames frames = linkFrames(robot, test::randomConfiguration(robot, rng));
-      ArmQuery full;
-      full.gripper_closed = uniform(rng, 0, 1);
       Pose X_WG_held = Pose::Identity();
-      if (!random.cell.objects.empty() && uniform(rng, 0, 1) < 0.5) {
-        full.held = static_cast<int>(rng() % random.cell.objects.size());
-        X_WG_held = frames.tcp();
-        full.X_WG_held = &X_WG_held;
-      }
+      const ArmQuery full = randomGrip(rng, random.cell, frames, X_WG_held);
       ArmQuery yes_no = full;
       yes_no.distance_cutoff = 0;
       yes_no.first_hit = true;
@@ -750,11 +763,7 @@ TEST(CollisionFclReference, ALeastDistanceCheckAnswersAsTheExactCheck) {
   };
   for (int done = 0; done < cases;) {
     const RobotModel& robot = robots[static_cast<size_t>(done / kConfigurationsPerCell) % 4];
-    const LinkFrames zero = linkFrames(robot, JointVector::Zero());
-    double reach = 0;
-    for (size_t i = 0; i + 1 < zero.X_W.size(); ++i) {
-      reach += (zero.X_W[i + 1].translation() - zero.X_W[i].translation()).norm();
-    }
+    const double reach = chainLength(robot);
     RandomCell random = randomCell(rng, 0.7 * reach);
     // Every other cell a crowd of small boxes (the broad phase's sweep, many pairs near).
     if ((done / kConfigurationsPerCell) % 2 == 1) {
@@ -770,14 +779,8 @@ TEST(CollisionFclReference, ALeastDistanceCheckAnswersAsTheExactCheck) {
     const ArmCollisionChecker arm(robot, random.cell, random.tool);
     for (int c = 0; c < kConfigurationsPerCell && done < cases; ++c, ++done) {
       const LinkFrames frames = linkFrames(robot, test::randomConfiguration(robot, rng));
-      ArmQuery exact;
-      exact.gripper_closed = uniform(rng, 0, 1);
       Pose X_WG_held = Pose::Identity();
-      if (!random.cell.objects.empty() && uniform(rng, 0, 1) < 0.5) {
-        exact.held = static_cast<int>(rng() % random.cell.objects.size());
-        X_WG_held = frames.tcp();
-        exact.X_WG_held = &X_WG_held;
-      }
+      ArmQuery exact = randomGrip(rng, random.cell, frames, X_WG_held);
       const double cutoffs[] = {0.0, 0.02 * reach, 0.3 * reach, inf};
       exact.distance_cutoff = cutoffs[rng() % 4];
       ArmQuery bounds = exact;
