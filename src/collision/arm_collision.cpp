@@ -915,7 +915,7 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   };
   thread_local std::vector<Candidate> nearest_first;
   const bool best_first = query.hit_depths_as_bounds;
-  nearest_first.clear();
+  if (best_first) nearest_first.clear();
   for (size_t k = 0; k < count; ++k) {
     const Impl::Part& part = parts[k];
     if (!query.first_hit) againstTable(part);
