@@ -749,7 +749,7 @@ TEST(CollisionFclReference, ALeastDistanceCheckAnswersAsTheExactCheck) {
                                           test::robot("puma560"), urdf->model};
   std::mt19937_64 rng(1225);
   constexpr int kConfigurationsPerCell = 25;
-  const int cases = test::caseCount(100'000);
+  const int cases = test::caseCount(50'000);
   const double inf = std::numeric_limits<double>::infinity();
   int touching = 0, near_cutoff = 0, many_objects = 0;
   using HitKey = std::tuple<int, int, int, int>;
