@@ -24,13 +24,19 @@ class JointSpaceCell final : public ConfigurationValidity {
     double radius;
   };
   std::vector<Ball> balls;
+  /// Balls of the sum norm (diamonds): the motion bound sum_i |dq_i| is then exactly how fast
+  /// their clearance can fall, so a check that steps farther than its margins allow is caught.
+  bool sum_norm = false;
   /// A wall across the whole space: |q[joint] - at| < half_width is blocked.
   std::optional<std::pair<int, double>> wall;
   double wall_half_width = 0.1;
 
   double ballClearance(const JointVector& q) const {
     double d = std::numeric_limits<double>::infinity();
-    for (const Ball& b : balls) d = std::min(d, (q - b.centre).norm() - b.radius);
+    for (const Ball& b : balls) {
+      const double from_centre = sum_norm ? (q - b.centre).lpNorm<1>() : (q - b.centre).norm();
+      d = std::min(d, from_centre - b.radius);
+    }
     return d;
   }
   double wallClearance(const JointVector& q) const {
@@ -97,29 +103,11 @@ TEST(SegmentCheck, AgreesWithADenseScanOnRandomSegments) {
   EXPECT_GT(blocked, 0);
 }
 
-/// Balls of the sum norm in joint space: the motion bound sum_i |dq_i| is exactly how fast
-/// their clearance can fall, so a check that steps farther than its margins allow is caught.
-class DiamondCell final : public ConfigurationValidity {
- public:
-  std::vector<std::pair<JointVector, double>> diamonds;  ///< centre, radius
-  double clearance(const JointVector& q, double /*cutoff*/) const override {
-    double d = std::numeric_limits<double>::infinity();
-    for (const auto& [centre, radius] : diamonds)
-      d = std::min(d, (q - centre).lpNorm<1>() - radius);
-    return d;
-  }
-  std::string closestObstacle(const JointVector& /*q*/) const override { return "diamond"; }
-  const JointVector& motionBound() const override { return bound_; }
-
- private:
-  JointVector bound_ = JointVector::Ones();
-};
-
 /// The continuous check of a timed curve (firstContact, halving the stretches its margins do
 /// not cover) against a dense scan: straight lines at constant speed (where the clearance can
 /// fall as fast as the bound says) and curves that bend (q_i = a_i + b_i sin(w_i t)) past two
-/// diamonds. Free only where nothing along the curve comes closer than the clearance; a
-/// contact named at a point within the resolution of it, with every point before it free.
+/// balls of the sum norm. Free only where nothing along the curve comes closer than the clearance;
+/// a contact named at a point within the resolution of it, with every point before it free.
 TEST(ContinuousCheck, FirstContactAgreesWithADenseScanOfCurves) {
   std::mt19937_64 rng(1225);
   std::uniform_real_distribution<double> u(-1.5, 1.5), amplitude(0, 1), rate(0.5, 4), unit(0, 1),
@@ -141,7 +129,8 @@ TEST(ContinuousCheck, FirstContactAgreesWithADenseScanOfCurves) {
     // Two diamonds near the curve: a straight line's ahead of it in every joint (so that its
     // clearance falls as fast as the bound allows until it is passed), a bending curve's
     // about its radius plus the clearance from a point of it. Some touch, some leave it free.
-    DiamondCell cell;
+    JointSpaceCell cell;
+    cell.sum_norm = true;
     for (int k = 0; k < 2; ++k) {
       const double t = kDuration * unit(rng);
       const double radius = 0.05 + 0.4 * unit(rng);
@@ -149,7 +138,7 @@ TEST(ContinuousCheck, FirstContactAgreesWithADenseScanOfCurves) {
       for (int i = 0; i < kDof; ++i)
         away[i] = straight ? std::copysign(0.6 * unit(rng), b[i]) : u(rng);
       if (!straight) away *= (radius + check.clearance + offset(rng)) / away.lpNorm<1>();
-      cell.diamonds.emplace_back(at(t) + away, radius);
+      cell.balls.push_back({at(t) + away, radius});
     }
     const double contact = firstContact(cell, at, kDuration, peak, check);
     // The scan: every 0.2 mrad of the fastest point's motion.
