@@ -44,18 +44,14 @@ void SphereSweep::near(const Vector3& lo, const Vector3& hi, double slack,
   // Marked in a bitmap by index and read out in order: no sort of what the slab holds.
   thread_local std::vector<std::uint64_t> marked;
   marked.resize((centres_.size() + 63) / 64, 0);
-  size_t first = marked.size(), last = 0;
   for (; it != by_x_.end() && it->x <= hi.x() + reach; ++it) {
     const auto k = static_cast<size_t>(it->index);
     const Vector3& c = centres_[k];
     const double r = radii_[k] + slack;
-    if ((lo - c).cwiseMax(c - hi).cwiseMax(0.0).squaredNorm() <= r * r) {
+    if ((lo - c).cwiseMax(c - hi).cwiseMax(0.0).squaredNorm() <= r * r)
       marked[k / 64] |= std::uint64_t{1} << (k % 64);
-      first = std::min(first, k / 64);
-      last = std::max(last, k / 64);
-    }
   }
-  for (size_t w = first; w <= last && w < marked.size(); ++w) {
+  for (size_t w = 0; w < marked.size(); ++w) {
     for (std::uint64_t bits = marked[w]; bits != 0; bits &= bits - 1)
       out.push_back(static_cast<int>(w * 64 + static_cast<size_t>(std::countr_zero(bits))));
     marked[w] = 0;
