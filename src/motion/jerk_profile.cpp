@@ -132,7 +132,8 @@ JerkProfile JerkProfile::fromCandidate(const KinematicState& start, const Kinema
 Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
                                              const KinematicState& target,
                                              const ProfileLimits& limits,
-                                             FeasibleDurations* durations, JerkScan* scan) {
+                                             FeasibleDurations* durations, JerkScan* scan,
+                                             bool tail) {
   if (scan) scan->count = 0;
   PICKPLACE_TRY(const auto problem, validate(start, target, limits));
   if (atRest(start) && atRest(target)) {  // the closed-form double S
@@ -142,7 +143,8 @@ Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
     return fromSCurve(s);
   }
   std::array<Candidate, kMaxCandidates> c{};
-  const int n = closedCandidates(problem, c);
+  int n = closedCandidates(problem, c, tail);
+  if (n == 0 && !tail) n = closedCandidates(problem, c);  // the bang-bang family's alone
   if (n == 0)  // cannot happen: distance(vp) - dp changes sign on [-V, V] or a cruise works
     return fail(ErrorKind::Limit, "jerk profile: no profile found between these states");
   if (durations) {
@@ -155,6 +157,44 @@ Result<JerkProfile> JerkProfile::minimumTime(const KinematicState& start,
     scan->count = 1;
   }
   return fromCandidate(start, target, limits, c[0], c[0].time);
+}
+
+Result<double> JerkProfile::durationBound(const KinematicState& start, const KinematicState& target,
+                                          const ProfileLimits& limits) {
+  PICKPLACE_TRY(const auto P, validate(start, target, limits));
+  const double dp = target.position - start.position;
+  double bound = std::numeric_limits<double>::infinity();
+  Shape shape;
+  for (const double vp : {P.V, -P.V}) {
+    P.shape(vp, shape);
+    const double cruise = (dp - shape.distance()) / vp;
+    if (cruise >= 0) bound = std::min(bound, shape.time() + cruise);
+  }
+  VelocityChange stop, go;
+  velocityChange(start.velocity, start.acceleration, 0, 0, P.A, P.J, stop);
+  velocityChange(0, 0, target.velocity, target.acceleration, P.A, P.J, go);
+  const auto middle = SCurveProfile::minimumTime(0, dp - stop.distance - go.distance, limits);
+  if (middle) bound = std::min(bound, stop.time + middle->duration() + go.time);
+  return bound;
+}
+
+bool JerkProfile::fasterTail(const KinematicState& start, const KinematicState& target,
+                             const ProfileLimits& limits, JerkProfile& profile,
+                             FeasibleDurations* durations) {
+  if (start.acceleration == 0 && target.acceleration == 0) return false;
+  const Problem P{start, target, limits.max_velocity, limits.max_acceleration, limits.max_jerk};
+  Candidate best{0, 0, 0, profile.duration()};
+  scanTail(P, best);
+  if (best.family == 0) return false;
+  profile = fromCandidate(start, target, limits, best, best.time);
+  if (durations) {
+    auto& d = *durations;
+    if (d.count == kMaxCandidates) --d.count;
+    std::copy_backward(d.start.begin(), d.start.begin() + d.count, d.start.begin() + d.count + 1);
+    d.start[0] = best.time;
+    ++d.count;
+  }
+  return true;
 }
 
 Result<JerkProfile> JerkProfile::withDuration(const KinematicState& start,

@@ -378,7 +378,8 @@ bool cruiseCandidate(const Problem& P, double vp, Candidate& c) {
 
 }  // namespace
 
-int closedCandidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidates>& out) {
+int closedCandidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidates>& out,
+                     bool tail) {
   int n = 0;
   auto add = [&](const Candidate& c) {
     if (n < JerkProfile::kMaxCandidates) out[static_cast<size_t>(n++)] = c;
@@ -408,7 +409,7 @@ int closedCandidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCa
     out[static_cast<size_t>(m++)] = out[k];
   }
   n = m;
-  if (P.start.acceleration == 0 && P.target.acceleration == 0) return n;
+  if (!tail || (P.start.acceleration == 0 && P.target.acceleration == 0)) return n;
   Candidate best{0, 0, 0, n > 0 ? out[0].time : std::numeric_limits<double>::infinity()};
   scanTail(P, best);
   return prependTail(out, n, best);

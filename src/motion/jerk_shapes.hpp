@@ -309,7 +309,9 @@ inline int prependTail(std::array<Candidate, JerkProfile::kMaxCandidates>& out, 
 
 /// Every profile that starts an interval of feasible durations, ascending by time, as the
 /// scan's candidates() finds them, in closed form (jerk_profile_closed.cpp); returns the count.
-int closedCandidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidates>& out);
+/// `tail` false: the peak-velocity shape's only (scanTail left to the caller).
+int closedCandidates(const Problem& P, std::array<Candidate, JerkProfile::kMaxCandidates>& out,
+                     bool tail = true);
 
 /// The peak-velocity shape with a cruise that takes exactly T (the lowest peak velocity of
 /// those that do, as the scan picks it), in closed form, into out; false when there is none.

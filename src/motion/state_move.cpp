@@ -63,6 +63,170 @@ JointState StateMove::at(double t) const {
 
 namespace {
 
+/// The first n joint indices of `order`, slowest first by key(i) (an insertion sort: six).
+template <class Key>
+void slowestFirst(std::array<int, kDof>& order, int n, Key&& key) {
+  for (int a = 1; a < n; ++a)
+    for (int b = a;
+         b > 0 && key(order[static_cast<size_t>(b)]) > key(order[static_cast<size_t>(b - 1)]); --b)
+      std::swap(order[static_cast<size_t>(b)], order[static_cast<size_t>(b - 1)]);
+}
+
+/// The joints of one plan on their way to a common duration.
+struct Joints {
+  Joints(const std::array<KinematicState, kDof>& f, const std::array<KinematicState, kDof>& t,
+         const std::array<ProfileLimits, kDof>& l, bool scan)
+      : from(f), to(t), limits(l), by_scan(scan) {}
+
+  const std::array<KinematicState, kDof>& from;
+  const std::array<KinematicState, kDof>& to;
+  const std::array<ProfileLimits, kDof>& limits;
+  bool by_scan = false;
+  StateMove move;
+  std::array<JerkProfile, kDof> fastest{};  // each known joint's minimum-time profile
+  std::array<FeasibleDurations, kDof> feasible{};
+  std::array<JerkScan, kDof> scans;  // for the longer durations
+  std::array<bool, kDof> known{};    // minimum time and feasible starts found
+  bool complete = false;             // known for every joint
+
+  Result<void> minimum(const RobotModel& model, int i, bool tail) {
+    const auto k = static_cast<size_t>(i);
+    auto p =
+        by_scan
+            ? JerkProfile::minimumTimeByScan(from[k], to[k], limits[k], &feasible[k], &scans[k])
+            : JerkProfile::minimumTime(from[k], to[k], limits[k], &feasible[k], &scans[k], tail);
+    if (!p) return tl::unexpected(withJoint(model, i, p.error()));
+    fastest[k] = *p;
+    known[k] = true;
+    return {};
+  }
+
+  /// The slowest joint's minimum and which joint has it (the first of a tie).
+  void lead() {
+    move.duration = 0, move.leading_joint = -1;
+    for (int i = 0; i < kDof; ++i) {
+      const double t = fastest[static_cast<size_t>(i)].duration();
+      if (known[static_cast<size_t>(i)] && (move.leading_joint < 0 || t > move.duration))
+        move.duration = t, move.leading_joint = i;
+    }
+  }
+
+  /// Every joint's minimum, with the bang-bang family (JerkProfile::fasterTail) where it can
+  /// decide: it only lowers a joint's minimum below its peak-velocity shape's and adds that
+  /// duration as an isolated one, so a joint whose shape is faster than another joint's
+  /// minimum needs none.
+  Result<void> all(const RobotModel& model) {
+    for (int i = 0; i < kDof; ++i)
+      if (!known[static_cast<size_t>(i)]) PICKPLACE_CHECK(minimum(model, i, /*tail=*/false));
+    if (!by_scan) tails();
+    complete = true;
+    lead();
+    return {};
+  }
+
+  /// Only the joints whose minimum can be the slowest: none is slower than its
+  /// JerkProfile::durationBound, so a joint whose bound is below a minimum found is not needed
+  /// unless it cannot take the slowest minimum (then synchronise() says so and all() follows).
+  Result<void> sparse(const RobotModel& model) {
+    std::array<double, kDof> bound{};
+    for (int i = 0; i < kDof; ++i) {
+      const auto k = static_cast<size_t>(i);
+      if (atRest(from[k]) && atRest(to[k])) {  // the double S: its minimum is as cheap
+        PICKPLACE_CHECK(minimum(model, i, false));
+        bound[k] = fastest[k].duration();
+        continue;
+      }
+      auto b = JerkProfile::durationBound(from[k], to[k], limits[k]);
+      if (!b) return tl::unexpected(withJoint(model, i, b.error()));
+      bound[k] = *b;
+    }
+    std::array<int, kDof> order{};
+    for (int i = 0; i < kDof; ++i) order[static_cast<size_t>(i)] = i;
+    slowestFirst(order, kDof, [&](int i) { return bound[static_cast<size_t>(i)]; });
+    double slowest = -1;
+    for (const int i : order) {
+      if (bound[static_cast<size_t>(i)] < slowest) break;
+      if (!known[static_cast<size_t>(i)]) PICKPLACE_CHECK(minimum(model, i, false));
+      slowest = std::max(slowest, fastest[static_cast<size_t>(i)].duration());
+    }
+    tails();
+    lead();
+    return {};
+  }
+
+  /// fasterTail for the known joints whose peak-velocity minimum is not below the others'
+  /// minima, from the slowest on.
+  void tails() {
+    std::array<int, kDof> order{};
+    int n = 0;
+    for (int i = 0; i < kDof; ++i)
+      if (known[static_cast<size_t>(i)]) order[static_cast<size_t>(n++)] = i;
+    slowestFirst(order, n, [&](int i) { return fastest[static_cast<size_t>(i)].duration(); });
+    double slowest = -1;
+    for (int m = 0; m < n; ++m) {
+      const auto k = static_cast<size_t>(order[static_cast<size_t>(m)]);
+      if (fastest[k].duration() < slowest) break;
+      JerkProfile::fasterTail(from[k], to[k], limits[k], fastest[k], &feasible[k]);
+      slowest = std::max(slowest, fastest[k].duration());
+    }
+  }
+
+  /// The smallest common duration: the slowest known minimum, or else (with every joint known)
+  /// the first start of a feasible interval after it at which every joint has a profile. Sets
+  /// move.duration, the leading joint and every joint's profile; returns -1, or the joint
+  /// that blocked the last duration tried.
+  int synchronise() {
+    std::array<double, kDof * 16 + 1> tries{};
+    size_t n = 0;
+    tries[n++] = move.duration;
+    if (complete)
+      for (int i = 0; i < kDof; ++i)
+        for (int c = 0; c < feasible[static_cast<size_t>(i)].count; ++c) {
+          const double t = feasible[static_cast<size_t>(i)].start[static_cast<size_t>(c)];
+          if (t > move.duration) tries[n++] = t;
+        }
+    std::sort(tries.begin() + 1, tries.begin() + static_cast<std::ptrdiff_t>(n));
+    // Only the first try (the slowest minimum) keeps joints at their own minimum time: the
+    // later ones are longer than every known joint's.
+    int blocker = -1;
+    for (size_t c = 0; c < n; ++c) {
+      const double T = tries[c];
+      blocker = -1;
+      for (int i = 0; i < kDof && blocker < 0; ++i) {
+        const auto k = static_cast<size_t>(i);
+        if (c == 0 && known[k] && fastest[k].duration() == T) {
+          move.joints[k] = fastest[k];
+          continue;
+        }
+        if (atRest(from[k]) && atRest(to[k])) {  // the closed-form double S, stretched
+          auto s = SCurveProfile::withDuration(from[k].position, to[k].position, T, limits[k]);
+          if (s) {
+            move.joints[k] = JerkProfile::fromSCurve(*s);
+            continue;
+          }
+        }
+        auto p = by_scan ? JerkProfile::withDurationByScan(from[k], to[k], T, limits[k], &scans[k])
+                         : JerkProfile::withDuration(from[k], to[k], T, limits[k], &scans[k]);
+        if (p)
+          move.joints[k] = *p;
+        else
+          blocker = i;
+      }
+      if (blocker < 0) {
+        if (c > 0) {
+          for (int i = 0; i < kDof; ++i)  // the joint whose interval starts at T set it
+            for (int m = 0; m < feasible[static_cast<size_t>(i)].count; ++m)
+              if (feasible[static_cast<size_t>(i)].start[static_cast<size_t>(m)] == T)
+                move.leading_joint = i;
+        }
+        move.duration = T;
+        return -1;
+      }
+    }
+    return blocker;
+  }
+};
+
 /// The plan, with the joints timed by JerkProfile's closed form or (`by_scan`) by its scan.
 Result<StateMove> plan(const RobotModel& model, const StateMoveRequest& r, bool by_scan) {
   if (!(r.speed > 0 && r.speed <= 1))
@@ -88,67 +252,21 @@ Result<StateMove> plan(const RobotModel& model, const StateMoveRequest& r, bool 
     limits[k] = {l.max_velocity * s, l.max_acceleration * s * s, l.max_jerk * s * s * s};
   }
 
-  // Every joint's minimum time and the starts of its feasible duration intervals.
-  StateMove move;
-  std::array<FeasibleDurations, kDof> feasible{};
-  std::array<JerkScan, kDof> scans;  // for the longer durations below
-  for (int i = 0; i < kDof; ++i) {
-    const auto k = static_cast<size_t>(i);
-    auto p =
-        by_scan ? JerkProfile::minimumTimeByScan(from[k], to[k], limits[k], &feasible[k], &scans[k])
-                : JerkProfile::minimumTime(from[k], to[k], limits[k], &feasible[k], &scans[k]);
-    if (!p) return tl::unexpected(withJoint(model, i, p.error()));
-    move.joints[k] = *p;
-    if (move.leading_joint < 0 || p->duration() > move.duration)
-      move.duration = p->duration(), move.leading_joint = i;
+  // Every joint's minimum time and the starts of its feasible duration intervals: first only
+  // for the joints that can set the common duration (Joints::sparse), then, if the common
+  // duration is not simply the slowest minimum, for all.
+  Joints j(from, to, limits, by_scan);
+  if (by_scan) {
+    PICKPLACE_CHECK(j.all(model));
+  } else {
+    PICKPLACE_CHECK(j.sparse(model));
   }
-  // The smallest common duration: the slowest joint's minimum time, or else the first start of
-  // a feasible interval after it at which every joint has a profile.
-  std::array<double, kDof * 16 + 1> tries{};
-  size_t n = 0;
-  tries[n++] = move.duration;
-  for (int i = 0; i < kDof; ++i)
-    for (int c = 0; c < feasible[static_cast<size_t>(i)].count; ++c) {
-      const double t = feasible[static_cast<size_t>(i)].start[static_cast<size_t>(c)];
-      if (t > move.duration) tries[n++] = t;
-    }
-  std::sort(tries.begin() + 1, tries.begin() + static_cast<std::ptrdiff_t>(n));
-  // Only the first try (the slowest minimum) keeps joints at their own minimum time: the later
-  // ones are longer than every joint's, so the minimum-time profiles are never needed again.
-  std::array<double, kDof> own{};
-  for (size_t k = 0; k < kDof; ++k) own[k] = move.joints[k].duration();
-  int blocker = -1;
-  for (size_t c = 0; c < n; ++c) {
-    const double T = tries[c];
-    blocker = -1;
-    for (int i = 0; i < kDof && blocker < 0; ++i) {
-      const auto k = static_cast<size_t>(i);
-      if (c == 0 && own[k] == T) continue;     // its minimum-time profile, still in place
-      if (atRest(from[k]) && atRest(to[k])) {  // the closed-form double S, stretched
-        auto s = SCurveProfile::withDuration(from[k].position, to[k].position, T, limits[k]);
-        if (s) {
-          move.joints[k] = JerkProfile::fromSCurve(*s);
-          continue;
-        }
-      }
-      auto p = by_scan ? JerkProfile::withDurationByScan(from[k], to[k], T, limits[k], &scans[k])
-                       : JerkProfile::withDuration(from[k], to[k], T, limits[k], &scans[k]);
-      if (p)
-        move.joints[k] = *p;
-      else
-        blocker = i;
-    }
-    if (blocker < 0) {
-      if (c > 0) {
-        for (int i = 0; i < kDof; ++i)  // the joint whose interval starts at T set it
-          for (int m = 0; m < feasible[static_cast<size_t>(i)].count; ++m)
-            if (feasible[static_cast<size_t>(i)].start[static_cast<size_t>(m)] == T)
-              move.leading_joint = i;
-      }
-      move.duration = T;
-      break;
-    }
+  int blocker = j.synchronise();
+  if (blocker >= 0 && !j.complete) {
+    PICKPLACE_CHECK(j.all(model));
+    blocker = j.synchronise();
   }
+  StateMove& move = j.move;
   if (blocker >= 0)
     return fail(ErrorKind::Limit,
                 fmt::format("state move: no common duration: {} cannot take any duration from "

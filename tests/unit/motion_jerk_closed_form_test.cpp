@@ -121,6 +121,65 @@ TEST(JerkClosedForm, OneAxisEqualsTheScan) {
   EXPECT_LT(scan_missed, stretched / 1000);
 }
 
+// The two steps a synchronised move takes (the peak-velocity shape, then the bang-bang family
+// where it can decide) give what one step gives: the same profile, the same feasible starts.
+TEST(JerkClosedForm, MinimumTimeInTwoStepsIsMinimumTimeInOne) {
+  std::mt19937_64 rng(41);
+  const int n = test::caseCount(200'000);  // 2e4 in CI
+  int faster_tail = 0;
+  for (int c = 0; c < n; ++c) {
+    const Problem k = randomProblem(rng, c);
+    const std::string what = "case " + std::to_string(c) + " " + describe(k);
+    FeasibleDurations once, twice;
+    const auto one = JerkProfile::minimumTime(k.start, k.target, k.limits, &once);
+    auto two = JerkProfile::minimumTime(k.start, k.target, k.limits, &twice, nullptr, false);
+    ASSERT_EQ(bool(one), bool(two)) << what;
+    if (!one) {
+      ASSERT_EQ(one.error().message, two.error().message) << what;
+      continue;
+    }
+    if (JerkProfile::fasterTail(k.start, k.target, k.limits, *two, &twice)) ++faster_tail;
+    ASSERT_EQ(two->duration(), one->duration()) << what;
+    ASSERT_EQ(two->phaseCount(), one->phaseCount()) << what;
+    for (int p = 0; p < one->phaseCount(); ++p) {
+      ASSERT_EQ(two->phaseDuration(p), one->phaseDuration(p)) << what << " phase " << p;
+      ASSERT_EQ(two->phaseJerk(p), one->phaseJerk(p)) << what << " phase " << p;
+    }
+    ASSERT_EQ(twice.count, once.count) << what;
+    for (int i = 0; i < once.count; ++i)
+      ASSERT_EQ(twice.start[static_cast<size_t>(i)], once.start[static_cast<size_t>(i)]) << what;
+  }
+  std::printf("two steps: the bang-bang family faster in %d of %d\n", faster_tail, n);
+  EXPECT_GT(faster_tail, n / 1000);  // the second step is not idle here
+}
+
+// durationBound is what lets a synchronised move skip the joints that cannot be the slowest:
+// never below the minimum time (a profile outside the family, so this also checks that the
+// family's minimum is no slower than it), and the same errors.
+TEST(JerkClosedForm, TheDurationBoundIsNeverBelowTheMinimumTime) {
+  std::mt19937_64 rng(43);
+  const int n = test::caseCount(200'000);  // 2e4 in CI
+  int tight = 0, planned = 0;
+  for (int c = 0; c < n; ++c) {
+    const Problem k = randomProblem(rng, c);
+    const std::string what = "case " + std::to_string(c) + " " + describe(k);
+    const auto minimum = JerkProfile::minimumTime(k.start, k.target, k.limits);
+    const auto bound = JerkProfile::durationBound(k.start, k.target, k.limits);
+    ASSERT_EQ(bool(minimum), bool(bound)) << what;
+    if (!minimum) {
+      ASSERT_EQ(minimum.error().message, bound.error().message) << what;
+      continue;
+    }
+    ++planned;
+    ASSERT_GE(*bound, minimum->duration() * (1 - 1e-12)) << what;
+    if (*bound <= minimum->duration() * (1 + 1e-9)) ++tight;
+  }
+  std::printf("duration bound: equal to the minimum (a cruise at the limit) in %d of %d\n", tight,
+              planned);
+  EXPECT_GT(planned, n * 8 / 10);
+  EXPECT_GT(tight, 0);
+}
+
 TEST(JerkClosedForm, SixJointsEqualTheScan) {
   const RobotModel model = test::robot("seed6r");
   std::mt19937_64 rng(37);

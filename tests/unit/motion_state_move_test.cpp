@@ -145,6 +145,39 @@ TEST(StateMove, ABlockedDurationOfOneJointPushesTheCommonDurationToItsNextInterv
   FAIL() << "no blocked interval found";
 }
 
+// The planner times the joints that cannot be the slowest without their own minimum
+// (JerkProfile::durationBound) and the slowest one's bang-bang family only where it can
+// decide: a slowest joint whose minimum is a bang-bang profile (a short move against a
+// start's acceleration, the others still) must still set the common duration.
+TEST(StateMove, ASlowestJointWhoseMinimumIsBangBangSetsTheCommonDuration) {
+  const RobotModel model = test::robot("seed6r");
+  std::mt19937_64 rng(47);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const ProfileLimits l0 = jointLimits(model, 0);
+  int found = 0;
+  for (int c = 0; c < 20000 && found < 50; ++c) {
+    const KinematicState a{0.3 * u(rng), 0.7 * l0.max_velocity * u(rng),
+                           0.9 * l0.max_acceleration * u(rng)};
+    const KinematicState b{a.position + 0.05 * u(rng), 0.7 * l0.max_velocity * u(rng),
+                           0.9 * l0.max_acceleration * u(rng)};
+    auto shape = JerkProfile::minimumTime(a, b, l0, nullptr, nullptr, /*tail=*/false);
+    if (!shape || !JerkProfile::fasterTail(a, b, l0, *shape)) continue;
+    StateMoveRequest r;
+    r.from.q.setConstant(0.1), r.to.q.setConstant(0.1);
+    r.from.q[0] = a.position, r.from.qd[0] = a.velocity, r.from.qdd[0] = a.acceleration;
+    r.to.q[0] = b.position, r.to.qd[0] = b.velocity, r.to.qdd[0] = b.acceleration;
+    const auto move = planStateMove(model, r);
+    if (!move) continue;  // leaves the joint range on the way
+    ++found;
+    ASSERT_EQ(move->duration, shape->duration()) << "case " << c;
+    ASSERT_EQ(move->leading_joint, 0) << "case " << c;
+    const auto ref = planStateMoveByScan(model, r);
+    ASSERT_TRUE(ref) << "case " << c;
+    ASSERT_NEAR(move->duration, ref->duration, 1e-9 * ref->duration) << "case " << c;
+  }
+  EXPECT_EQ(found, 50);
+}
+
 TEST(StateMove, RestToRestIsTheSlowestDoubleS) {
   const RobotModel model = test::robot("seed6r");
   StateMoveRequest r;

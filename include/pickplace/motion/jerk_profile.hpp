@@ -84,10 +84,27 @@ class JerkProfile {
   /// limits or one whose velocity must pass v_max.
   /// `durations`, when given, receives the starts of the feasible duration intervals; `scan`
   /// the scan, for withDuration.
+  /// `tail` false: the peak-velocity shape's fastest only (its feasible starts in
+  /// `durations`), the bang-bang family left to fasterTail() (a synchronised move needs it only
+  /// for the joints that can set the common duration; it is half of the minimum's cost).
   static Result<JerkProfile> minimumTime(const KinematicState& start, const KinematicState& target,
                                          const ProfileLimits& limits,
                                          FeasibleDurations* durations = nullptr,
-                                         JerkScan* scan = nullptr);
+                                         JerkScan* scan = nullptr, bool tail = true);
+  /// The second step of minimumTime(..., tail = false) for the same states and limits: when a
+  /// bang-bang (or single-ramp) profile is faster than `profile`, it replaces it and its
+  /// duration goes first in `durations` (the last dropped when full), which then hold what
+  /// minimumTime(..., tail = true) gives; returns whether it did. The states must be valid.
+  static bool fasterTail(const KinematicState& start, const KinematicState& target,
+                         const ProfileLimits& limits, JerkProfile& profile,
+                         FeasibleDurations* durations = nullptr);
+  /// A duration no shorter than minimumTime's, without its roots (a few hundred instructions
+  /// against thousands): the faster of a cruise at +-v_max (one of minimumTime's candidates,
+  /// where it goes the right way) and stopping, a rest-to-rest double S, then reaching the
+  /// target state from rest (a profile outside the family, never faster than its optimum:
+  /// tested). Errors: minimumTime's for invalid states or limits.
+  static Result<double> durationBound(const KinematicState& start, const KinematicState& target,
+                                      const ProfileLimits& limits);
   /// The same boundary states over exactly `duration`. Refused (ErrorKind::Limit) when shorter
   /// than the minimum time or inside a blocked interval (with non-zero boundary states a
   /// longer duration is not always possible).

@@ -7,6 +7,9 @@
 // joint can take exactly (with non-zero boundary states some longer durations are blocked for a
 // joint, so this can be longer than the slowest joint's minimum). Every joint stays within its
 // position limits over the whole move, or the move is refused naming the joint and the peak.
+// Only the joints that can be the slowest get their minimum solved (JerkProfile::durationBound
+// says which cannot); the others are timed to the common duration directly, and all of them
+// are solved only when one cannot take it (the same plan, bit for bit, as solving all).
 //
 //   StateMoveRequest r;
 //   r.from = {q, qd, qdd};          // where the arm is now
