@@ -14,12 +14,16 @@ constexpr int kBlendSteps = 12;        ///< at least this many intervals a blend
 constexpr int kCheckPerInterval = 8;   ///< points checked inside each interval
 constexpr int kRefinements = 4;        ///< rounds of halving the intervals found over a limit
 
-/// The largest fraction of a velocity and of an acceleration limit inside interval k.
-std::pair<double, double> intervalPeak(const PathMove& move, size_t k, const JointVector& v,
-                                       const JointVector& a) {
+/// The largest fraction of a velocity and of an acceleration limit inside interval k. On a
+/// straight piece (dq/ds constant, d2q/ds2 zero) qd = dq/ds sdot and qdd = dq/ds sddot, with
+/// sdot linear and sddot constant inside the interval (TOPP-RA's constant path acceleration): the
+/// peaks are at its ends, so only they are evaluated.
+std::pair<double, double> intervalPeak(const PathMove& move, size_t k, bool straight,
+                                       const JointVector& v, const JointVector& a) {
   const std::vector<double>& t = move.timing().times();
   double over_v = 0, over_a = 0;
-  for (int i = 0; i <= kCheckPerInterval; ++i) {
+  const int step = straight ? kCheckPerInterval : 1;
+  for (int i = 0; i <= kCheckPerInterval; i += step) {
     const JointState st = move.at(t[k] + (t[k + 1] - t[k]) * i / kCheckPerInterval);
     over_v = std::max(over_v, (st.qd.cwiseAbs().array() / v.array()).maxCoeff());
     over_a = std::max(over_a, (st.qdd.cwiseAbs().array() / a.array()).maxCoeff());
@@ -70,8 +74,12 @@ Result<PathMove> PathMove::create(std::shared_ptr<const CornerPath> path,
     // limit inside an interval, that interval is halved and the path parameterised again.
     over_v = over_a = 0;
     std::vector<double> refined{grid_s.front()};
+    const std::vector<CornerPiece>& pieces = move.path_->pieces();
     for (size_t k = 0; k + 1 < grid_s.size(); ++k) {
-      const auto [v, a] = intervalPeak(move, k, max_velocity, max_acceleration);
+      // Every interval lies in one piece: the grid has every piece boundary.
+      const bool straight =
+          pieces[move.path_->pieceAt(0.5 * (grid_s[k] + grid_s[k + 1]))].corner < 0;
+      const auto [v, a] = intervalPeak(move, k, straight, max_velocity, max_acceleration);
       over_v = std::max(over_v, v);
       over_a = std::max(over_a, a);
       if (v > 1 || a > 1) refined.push_back(0.5 * (grid_s[k] + grid_s[k + 1]));

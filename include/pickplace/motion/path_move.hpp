@@ -10,7 +10,9 @@
 // blends by their curvature too (the tangent turns by at most 0.05 rad from one point to the
 // next, at least 12 intervals a blend). The parameterisation keeps 0.998 of every limit at the
 // grid points; between them the joints' speed and acceleration follow the geometry, so every
-// interval is checked at 8 points inside, and an interval where some joint goes over a limit
+// interval of a blend is checked at 8 points inside (of a straight piece at its ends, where its
+// peaks are: dq/ds is constant there, the path acceleration too within an interval, and the
+// path speed linear), and an interval where some joint goes over a limit
 // is halved and the path parameterised again (up to 4 rounds). Whatever is still over after
 // that slows the whole timing uniformly by the factor that brings it back (velocity / f,
 // acceleration / f^2). Jerk is not limited: the acceleration steps at the grid points.
