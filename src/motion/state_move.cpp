@@ -75,18 +75,17 @@ void slowestFirst(std::array<int, kDof>& order, int n, Key&& key) {
 /// The joints of one plan on their way to a common duration.
 struct Joints {
   Joints(const std::array<KinematicState, kDof>& f, const std::array<KinematicState, kDof>& t,
-         const std::array<ProfileLimits, kDof>& l, bool scan)
-      : from(f), to(t), limits(l), by_scan(scan) {}
+         const std::array<ProfileLimits, kDof>& l, bool scan, StateMove& m)
+      : from(f), to(t), limits(l), by_scan(scan), move(m) {}
 
   const std::array<KinematicState, kDof>& from;
   const std::array<KinematicState, kDof>& to;
   const std::array<ProfileLimits, kDof>& limits;
   bool by_scan = false;
-  StateMove move;
-  std::array<JerkProfile, kDof> fastest{};  // each known joint's minimum-time profile
+  StateMove& move;  // the plan's own (returned without a copy)
   std::array<FeasibleDurations, kDof> feasible{};
   std::array<JerkScan, kDof> scans;  // for the longer durations
-  std::array<bool, kDof> known{};    // minimum time and feasible starts found
+  std::array<bool, kDof> known{};    // minimum time (in move.joints) and feasible starts found
   bool complete = false;             // known for every joint
 
   Result<void> minimum(const RobotModel& model, int i, bool tail) {
@@ -96,7 +95,7 @@ struct Joints {
             ? JerkProfile::minimumTimeByScan(from[k], to[k], limits[k], &feasible[k], &scans[k])
             : JerkProfile::minimumTime(from[k], to[k], limits[k], &feasible[k], &scans[k], tail);
     if (!p) return tl::unexpected(withJoint(model, i, p.error()));
-    fastest[k] = *p;
+    move.joints[k] = *p;
     known[k] = true;
     return {};
   }
@@ -105,7 +104,7 @@ struct Joints {
   void lead() {
     move.duration = 0, move.leading_joint = -1;
     for (int i = 0; i < kDof; ++i) {
-      const double t = fastest[static_cast<size_t>(i)].duration();
+      const double t = move.joints[static_cast<size_t>(i)].duration();
       if (known[static_cast<size_t>(i)] && (move.leading_joint < 0 || t > move.duration))
         move.duration = t, move.leading_joint = i;
     }
@@ -115,9 +114,9 @@ struct Joints {
   /// decide: it only lowers a joint's minimum below its peak-velocity shape's and adds that
   /// duration as an isolated one, so a joint whose shape is faster than another joint's
   /// minimum needs none.
+  /// Solves the known ones again too: synchronise() overwrites their minima with its tries.
   Result<void> all(const RobotModel& model) {
-    for (int i = 0; i < kDof; ++i)
-      if (!known[static_cast<size_t>(i)]) PICKPLACE_CHECK(minimum(model, i, /*tail=*/false));
+    for (int i = 0; i < kDof; ++i) PICKPLACE_CHECK(minimum(model, i, /*tail=*/false));
     if (!by_scan) tails();
     complete = true;
     lead();
@@ -133,7 +132,7 @@ struct Joints {
       const auto k = static_cast<size_t>(i);
       if (atRest(from[k]) && atRest(to[k])) {  // the double S: its minimum is as cheap
         PICKPLACE_CHECK(minimum(model, i, false));
-        bound[k] = fastest[k].duration();
+        bound[k] = move.joints[k].duration();
         continue;
       }
       auto b = JerkProfile::durationBound(from[k], to[k], limits[k]);
@@ -147,7 +146,7 @@ struct Joints {
     for (const int i : order) {
       if (bound[static_cast<size_t>(i)] < slowest) break;
       if (!known[static_cast<size_t>(i)]) PICKPLACE_CHECK(minimum(model, i, false));
-      slowest = std::max(slowest, fastest[static_cast<size_t>(i)].duration());
+      slowest = std::max(slowest, move.joints[static_cast<size_t>(i)].duration());
     }
     tails();
     lead();
@@ -161,13 +160,13 @@ struct Joints {
     int n = 0;
     for (int i = 0; i < kDof; ++i)
       if (known[static_cast<size_t>(i)]) order[static_cast<size_t>(n++)] = i;
-    slowestFirst(order, n, [&](int i) { return fastest[static_cast<size_t>(i)].duration(); });
+    slowestFirst(order, n, [&](int i) { return move.joints[static_cast<size_t>(i)].duration(); });
     double slowest = -1;
     for (int m = 0; m < n; ++m) {
       const auto k = static_cast<size_t>(order[static_cast<size_t>(m)]);
-      if (fastest[k].duration() < slowest) break;
-      JerkProfile::fasterTail(from[k], to[k], limits[k], fastest[k], &feasible[k]);
-      slowest = std::max(slowest, fastest[k].duration());
+      if (move.joints[k].duration() < slowest) break;
+      JerkProfile::fasterTail(from[k], to[k], limits[k], move.joints[k], &feasible[k]);
+      slowest = std::max(slowest, move.joints[k].duration());
     }
   }
 
@@ -187,17 +186,16 @@ struct Joints {
         }
     std::sort(tries.begin() + 1, tries.begin() + static_cast<std::ptrdiff_t>(n));
     // Only the first try (the slowest minimum) keeps joints at their own minimum time: the
-    // later ones are longer than every known joint's.
+    // later ones are longer than every known joint's. The tries overwrite the minima.
+    std::array<double, kDof> own{};
+    for (size_t k = 0; k < kDof; ++k) own[k] = known[k] ? move.joints[k].duration() : -1;
     int blocker = -1;
     for (size_t c = 0; c < n; ++c) {
       const double T = tries[c];
       blocker = -1;
       for (int i = 0; i < kDof && blocker < 0; ++i) {
         const auto k = static_cast<size_t>(i);
-        if (c == 0 && known[k] && fastest[k].duration() == T) {
-          move.joints[k] = fastest[k];
-          continue;
-        }
+        if (c == 0 && own[k] == T) continue;     // its minimum-time profile, still in place
         if (atRest(from[k]) && atRest(to[k])) {  // the closed-form double S, stretched
           auto s = SCurveProfile::withDuration(from[k].position, to[k].position, T, limits[k]);
           if (s) {
@@ -255,7 +253,8 @@ Result<StateMove> plan(const RobotModel& model, const StateMoveRequest& r, bool 
   // Every joint's minimum time and the starts of its feasible duration intervals: first only
   // for the joints that can set the common duration (Joints::sparse), then, if the common
   // duration is not simply the slowest minimum, for all.
-  Joints j(from, to, limits, by_scan);
+  StateMove move;
+  Joints j(from, to, limits, by_scan, move);
   if (by_scan) {
     PICKPLACE_CHECK(j.all(model));
   } else {
@@ -266,7 +265,6 @@ Result<StateMove> plan(const RobotModel& model, const StateMoveRequest& r, bool 
     PICKPLACE_CHECK(j.all(model));
     blocker = j.synchronise();
   }
-  StateMove& move = j.move;
   if (blocker >= 0)
     return fail(ErrorKind::Limit,
                 fmt::format("state move: no common duration: {} cannot take any duration from "
