@@ -110,11 +110,10 @@ struct Joints {
     }
   }
 
-  /// Every joint's minimum, with the bang-bang family (JerkProfile::fasterTail) where it can
-  /// decide: it only lowers a joint's minimum below its peak-velocity shape's and adds that
-  /// duration as an isolated one, so a joint whose shape is faster than another joint's
-  /// minimum needs none.
-  /// Solves the known ones again too: synchronise() overwrites their minima with its tries.
+  /// Every joint's minimum (the known ones again too: synchronise() overwrites the minima with
+  /// its tries), with the bang-bang family (JerkProfile::fasterTail) where it can decide: it
+  /// only lowers a joint's minimum below its peak-velocity shape's and adds that duration as an
+  /// isolated one, so a joint whose shape is faster than another joint's minimum needs none.
   Result<void> all(const RobotModel& model) {
     for (int i = 0; i < kDof; ++i) PICKPLACE_CHECK(minimum(model, i, /*tail=*/false));
     if (!by_scan) tails();
