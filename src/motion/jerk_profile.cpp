@@ -165,9 +165,8 @@ Result<double> JerkProfile::durationBound(const KinematicState& start, const Kin
   const double dp = target.position - start.position;
   double bound = std::numeric_limits<double>::infinity();
   Shape shape;
-  for (const double vp : {P.V, -P.V}) {
-    P.shape(vp, shape);
-    const double cruise = (dp - shape.distance()) / vp;
+  for (const double vp : {P.V, -P.V}) {  // minimumTime's cruise candidates
+    const double cruise = P.cruiseThrough(vp, shape);
     if (cruise >= 0) bound = std::min(bound, shape.time() + cruise);
   }
   VelocityChange stop, go;
@@ -187,13 +186,7 @@ bool JerkProfile::fasterTail(const KinematicState& start, const KinematicState& 
   scanTail(P, best);
   if (best.family == 0) return false;
   profile = fromCandidate(start, target, limits, best, best.time);
-  if (durations) {
-    auto& d = *durations;
-    if (d.count == kMaxCandidates) --d.count;
-    std::copy_backward(d.start.begin(), d.start.begin() + d.count, d.start.begin() + d.count + 1);
-    d.start[0] = best.time;
-    ++d.count;
-  }
+  if (durations) durations->count = pushFront(durations->start, durations->count, best.time);
   return true;
 }
 

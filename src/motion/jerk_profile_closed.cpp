@@ -361,10 +361,8 @@ double acceptTolerance(const Problem& P) {
 
 /// A cruise at vp = +-V (the shape through it, then the cruise that covers the rest).
 bool cruiseCandidate(const Problem& P, double vp, Candidate& c) {
-  const double dp = P.target.position - P.start.position;
   Shape shape;
-  P.shape(vp, shape);
-  const double cruise = (dp - shape.distance()) / vp;
+  const double cruise = P.cruiseThrough(vp, shape);
   if (!(cruise >= 0)) return false;
   for (int k = 0; k < 3; ++k) {
     c.ramps[static_cast<size_t>(k)] = shape.up.ramps[static_cast<size_t>(k)];

@@ -82,6 +82,12 @@ struct Problem {
     velocityChange(start.velocity, start.acceleration, vp, 0, A, J, s.up);
     velocityChange(vp, 0, target.velocity, target.acceleration, A, J, s.down);
   }
+  /// The shape through vp into s, and the cruise at vp [s] that covers the rest of the
+  /// distance (negative or NaN: none goes the right way).
+  double cruiseThrough(double vp, Shape& s) const {
+    shape(vp, s);
+    return (target.position - start.position - s.distance()) / vp;
+  }
   /// The root tolerance of the distance equations [u]: relative to the distances the move
   /// involves (the distance to go, and what the boundary states cover while they stop), not
   /// to 1 u: a move of a micrometre needs its roots to 1e-15 of a micrometre, or its time is
@@ -296,15 +302,21 @@ inline bool withinVelocity(const Problem& P, double sigma, const Tail& tail) {
   return true;
 }
 
+/// Puts x before the n first elements of out (the last dropped when full); returns the new
+/// count.
+template <class T, size_t N>
+int pushFront(std::array<T, N>& out, int n, const T& x) {
+  if (n == static_cast<int>(N)) --n;
+  std::copy_backward(out.begin(), out.begin() + n, out.begin() + n + 1);
+  out[0] = x;
+  return n + 1;
+}
+
 /// Puts `best` (a tail-family candidate, family != 0) before the n candidates of out (the last
 /// dropped when full); returns the new count.
 inline int prependTail(std::array<Candidate, JerkProfile::kMaxCandidates>& out, int n,
                        const Candidate& best) {
-  if (best.family == 0) return n;
-  if (n == JerkProfile::kMaxCandidates) --n;
-  std::copy_backward(out.begin(), out.begin() + n, out.begin() + n + 1);
-  out[0] = best;
-  return n + 1;
+  return best.family == 0 ? n : pushFront(out, n, best);
 }
 
 /// Every profile that starts an interval of feasible durations, ascending by time, as the

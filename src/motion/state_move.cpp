@@ -86,7 +86,10 @@ struct Joints {
   std::array<FeasibleDurations, kDof> feasible{};
   std::array<JerkScan, kDof> scans;  // for the longer durations
   std::array<bool, kDof> known{};    // minimum time (in move.joints) and feasible starts found
-  bool complete = false;             // known for every joint
+
+  bool complete() const {
+    return std::all_of(known.begin(), known.end(), [](bool k) { return k; });
+  }
 
   Result<void> minimum(const RobotModel& model, int i, bool tail) {
     const auto k = static_cast<size_t>(i);
@@ -117,7 +120,6 @@ struct Joints {
   Result<void> all(const RobotModel& model) {
     for (int i = 0; i < kDof; ++i) PICKPLACE_CHECK(minimum(model, i, /*tail=*/false));
     if (!by_scan) tails();
-    complete = true;
     lead();
     return {};
   }
@@ -177,7 +179,7 @@ struct Joints {
     std::array<double, kDof * 16 + 1> tries{};
     size_t n = 0;
     tries[n++] = move.duration;
-    if (complete)
+    if (complete())
       for (int i = 0; i < kDof; ++i)
         for (int c = 0; c < feasible[static_cast<size_t>(i)].count; ++c) {
           const double t = feasible[static_cast<size_t>(i)].start[static_cast<size_t>(c)];
@@ -260,7 +262,7 @@ Result<StateMove> plan(const RobotModel& model, const StateMoveRequest& r, bool 
     PICKPLACE_CHECK(j.sparse(model));
   }
   int blocker = j.synchronise();
-  if (blocker >= 0 && !j.complete) {
+  if (blocker >= 0 && !j.complete()) {
     PICKPLACE_CHECK(j.all(model));
     blocker = j.synchronise();
   }
