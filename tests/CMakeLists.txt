@@ -4,6 +4,9 @@ add_executable(unit_tests ${unit_sources})
 target_link_libraries(unit_tests PRIVATE pickplace_lib GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp
                       fcl)  # fcl: the collision checker's reference (collision_fcl_reference_test)
 target_include_directories(unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/app)
+# OMPL: the router's nearest-neighbour search against OMPL's own (joint_space_nearest_test).
+target_include_directories(unit_tests SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(unit_tests PRIVATE ${PICKPLACE_OMPL_LIBRARY})
 target_compile_definitions(unit_tests PRIVATE PICKPLACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 pickplace_warnings(unit_tests)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -17,6 +17,8 @@
 #include <mutex>
 #include <random>
 
+#include "planning/joint_space_nearest.hpp"
+
 namespace pickplace {
 namespace {
 
@@ -234,7 +236,7 @@ Result<JointPath> planJointPath(const RobotModel& robot, const ConfigurationVali
   if (options.range > 0) planner->setRange(options.range);
   // A linear scan beats a tree on the few hundred states these searches grow, and draws no
   // random pivots: the plan depends on the seed alone.
-  planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
+  planner->setNearestNeighbors<JointSpaceNearest>();
   const ob::PlannerStatus status =
       planner->solve(ob::timedPlannerTerminationCondition(options.time_limit));
   path.clearance_queries += queries.load();

@@ -103,6 +103,28 @@ TEST(SegmentCheck, AgreesWithADenseScanOnRandomSegments) {
   EXPECT_GT(blocked, 0);
 }
 
+/// A segment that runs along a wall just outside the clearance needs thousands of looks, more
+/// open stretches at once than the breadth-first queue holds (it goes on depth first then):
+/// free, in fewer than twice the looks its margins need (length / twice the margin; halving
+/// covers a stretch in a power of two of looks); the same with a ball touching it near its far
+/// end is refused.
+TEST(SegmentCheck, AGrazingSegmentIsCoveredBeyondTheQueue) {
+  JointSpaceCell cell;
+  const ContinuousCheck check{.clearance = 0.05, .resolution = 1e-4};
+  constexpr double kMargin = 2e-4;
+  cell.wall = {{0, 0.0}};
+  const double beside = cell.wall_half_width + check.clearance + kMargin;
+  const JointVector a = joints(beside, -0.5, 0, 0, 0, 0), b = joints(beside, 0.5, 0, 0, 0, 0);
+  int looks = 0;
+  EXPECT_TRUE(segmentFree(cell, a, b, check, &looks));
+  const double needed = 1.0 / (2 * kMargin);  // 2500
+  EXPECT_GT(looks, needed);
+  EXPECT_LT(looks, 2 * needed);
+  cell.balls.push_back({joints(beside, 0.4, 0, 0, 0, 0), 0.01});
+  EXPECT_FALSE(segmentFree(cell, a, b, check));
+  EXPECT_FALSE(segmentFree(cell, b, a, check));
+}
+
 /// The continuous check of a timed curve (firstContact, halving the stretches its margins do
 /// not cover) against a dense scan: straight lines at constant speed (where the clearance can
 /// fall as fast as the bound says) and curves that bend (q_i = a_i + b_i sin(w_i t)) past two
