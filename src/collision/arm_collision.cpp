@@ -595,6 +595,40 @@ double ArmCollisionChecker::displacementBound(const JointVector& q0, const Joint
   return bound;
 }
 
+namespace {
+
+/// The lever arms of the parts at these frames (ArmQuery::lever_arms): per joint, the largest
+/// distance of a part it moves from its axis, a capsule's from its segment's ends (the distance
+/// to a line is convex along the segment), plus the largest radius among them (one root per
+/// joint, not one per part: a bound all the same). A piece that starts where the one before it
+/// ended (the chain's points) has that end measured once.
+template <class Part>
+void leverArms(const LinkFrames& frames, const Part* parts, size_t count, JointVector& out) {
+  for (int i = 0; i < kDof; ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (frames.prismatic[k]) {
+      out[i] = 1;
+      continue;
+    }
+    const Vector3& o = frames.axis_point[k];
+    const Vector3& z = frames.axis_direction[k];
+    double far = 0, radius = 0;  // m^2, m
+    const Vector3* last = nullptr;
+    for (size_t n = 0; n < count; ++n) {
+      const Part& part = parts[n];
+      if (part.link <= i) continue;  // not moved by joint i
+      if (last == nullptr || part.a != *last)
+        far = std::max(far, (part.a - o).cross(z).squaredNorm());
+      if (part.b != part.a) far = std::max(far, (part.b - o).cross(z).squaredNorm());
+      last = &part.b;
+      radius = std::max(radius, part.bound);
+    }
+    out[i] = std::sqrt(far) + radius;
+  }
+}
+
+}  // namespace
+
 ArmCheckResult ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query) const {
   ArmCheckResult result;
   check(frames, query, result);
@@ -704,11 +738,12 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
                      const fcl::CollisionGeometryd& other, auto&& other_pose, bool primitive,
                      double tolerance, double within, double& distance, double& depth) {
     if (other_shape != nullptr) {
-      const convex::Answer answer = !query.distances_as_bounds   ? convex::Answer::Exact
-                                    : query.first_hit            ? convex::Answer::Contact
-                                    : query.margin_only          ? convex::Answer::Margin
-                                    : query.hit_depths_as_bounds ? convex::Answer::HitsBounded
-                                                                 : convex::Answer::Bounds;
+      const convex::Answer answer = !query.distances_as_bounds    ? convex::Answer::Exact
+                                    : query.first_hit             ? convex::Answer::Contact
+                                    : query.margin_only           ? convex::Answer::Margin
+                                    : !query.hit_depths_as_bounds ? convex::Answer::Bounds
+                                    : query.contact_sign_only     ? convex::Answer::Sign
+                                                                  : convex::Answer::HitsBounded;
       const std::optional<convex::PairMeasure> closed =
           convex::measure(part.shape, *other_shape, answer, tolerance, within);
       if (closed) {
@@ -815,6 +850,8 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
     part.geometry = m.objects[h].geometry.get();
     part.shape = solidPrimitive(part.X_WC, part.half, false, false);
   }
+
+  if (query.lever_arms != nullptr) leverArms(frames, parts.data(), count, *query.lever_arms);
 
   // Each part's bounding sphere about the middle of its segment: the first cull of every pair.
   // A piece's length is constant (its links are rigid); a solid's segment is a point.

@@ -130,8 +130,8 @@ ArmQuery CollisionChecker::query(double cutoff, const Pose* X_WG_held) const {
   return q;
 }
 
-ArmCheckResult CollisionChecker::checkWith(const JointVector& q, double cutoff,
-                                           Measure measure) const {
+ArmCheckResult CollisionChecker::checkWith(const JointVector& q, double cutoff, Measure measure,
+                                           JointVector* lever_arms) const {
   LinkFrames frames;
   computeLinkFrames(robot_, q, frames);
   Pose X_WG = Pose::Identity();
@@ -139,6 +139,8 @@ ArmCheckResult CollisionChecker::checkWith(const JointVector& q, double cutoff,
   ArmQuery at = query(cutoff, held_.object >= 0 ? &X_WG : nullptr);
   at.distances_as_bounds = measure != Measure::Exact;
   at.hit_depths_as_bounds = measure == Measure::HitsBounded;
+  at.contact_sign_only = measure == Measure::HitsBounded;
+  at.lever_arms = lever_arms;
   ArmCheckResult result;
   arm_.check(frames, at, result);
   return result;
@@ -152,8 +154,9 @@ ArmCheckResult CollisionChecker::checkBounds(const JointVector& q, double cutoff
   return checkWith(q, cutoff, Measure::Bounds);
 }
 
-ArmCheckResult CollisionChecker::checkClearance(const JointVector& q, double cutoff) const {
-  return checkWith(q, cutoff, Measure::HitsBounded);
+ArmCheckResult CollisionChecker::checkClearance(const JointVector& q, double cutoff,
+                                                JointVector* lever_arms) const {
+  return checkWith(q, cutoff, Measure::HitsBounded, lever_arms);
 }
 
 bool CollisionChecker::collides(const JointVector& q) const {

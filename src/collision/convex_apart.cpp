@@ -21,6 +21,10 @@ namespace {
 
 /// Edges within this of the lower bound end the search, m.
 constexpr double kReached = 1e-12;
+/// A separating plane's gap within this of the distance between the pair of points it comes
+/// from proves them the nearest pair, m (the root found along an edge lies within about 1e-9 m
+/// of it: measured 1.5e-9 m on the shelf cell's wrist near a wall's edge).
+constexpr double kCertified = 1e-7;
 
 /// The sign of x, 0 for 0: the middle of a support set that is an edge or a face.
 double signOrZero(double x) {
@@ -65,6 +69,32 @@ double faceGap(const Vector3& ha, const Vector3& d, const Rotation& R, const Vec
   return gap;
 }
 
+/// The gap between the box [-half, half] and the solid cylinder of `radius` about the axis from
+/// a along the unit u for `length` (both in the box's frame) along the line from the
+/// cylinder's point nearest to `p`, a point of the box, to p: their supports along it. Where it
+/// is positive the line's normal plane separates them, so it is a lower bound on their distance
+/// and the line's length an upper one; where the two lie within kCertified of each other the gap
+/// is returned (p and that point are then the nearest pair), otherwise nullopt.
+std::optional<double> edgeCertificate(const Vector3& p, const Vector3& a, const Vector3& u,
+                                      double length, double radius, const Vector3& half) {
+  const Vector3 w = p - a;
+  const double z = w.dot(u);
+  Vector3 radial = w - z * u;
+  const double rho = radial.norm();
+  if (rho > radius) radial *= radius / rho;
+  const Vector3 q = a + std::clamp(z, 0.0, length) * u + radial;  // the cylinder's nearest to p
+  const double distance = (p - q).norm();
+  if (!(distance > 1e-12)) return std::nullopt;
+  const Vector3 normal = (p - q) / distance;  // from the cylinder towards the box
+  const double box_least = -half.dot(normal.cwiseAbs());
+  const Vector3 centre = a + 0.5 * length * u;
+  const double cylinder_most =
+      normal.dot(centre) + 0.5 * length * std::abs(u.dot(normal)) + radius * u.cross(normal).norm();
+  const double gap = box_least - cylinder_most;
+  if (!(gap > 0) || distance - gap > kCertified) return std::nullopt;
+  return gap;
+}
+
 }  // namespace
 
 double boxBoxDistance(const Pose& X_WA, const Vector3& half_a, const Pose& X_WB,
@@ -99,7 +129,8 @@ double boxBoxDistance(const Pose& X_WA, const Vector3& half_a, const Pose& X_WB,
 }
 
 std::optional<double> cylinderBoxDistance(const Vector3& a, const Vector3& b, double radius,
-                                          const Pose& X_WB, const Vector3& half, double lower) {
+                                          const Pose& X_WB, const Vector3& half, double lower,
+                                          bool prove_apart) {
   const Rotation& R = X_WB.linear();
   const Vector3 a_B = R.transpose() * (a - X_WB.translation());
   const Vector3 b_B = R.transpose() * (b - X_WB.translation());
@@ -129,7 +160,11 @@ std::optional<double> cylinderBoxDistance(const Vector3& a, const Vector3& b, do
   // The cylinder's axis separates them when the box's extent along it misses the axis' span.
   const double axis_gap = std::abs(u.dot(c)) - h - half.dot(u.cwiseAbs());
   lower = std::max({lower, best_gap, axis_gap});
-  if (!(lower > 0)) return std::nullopt;  // not known to be apart: FCL answers
+  // Not known to be apart: FCL answers, or the edges are searched all the same and the nearest
+  // pair they give must prove it (edgeCertificate). Apart, no face's interior is nearest (its
+  // gap would be positive), so an edge is.
+  const bool known_apart = lower > 0;
+  if (!known_apart && !prove_apart) return std::nullopt;
   // An edge is nearest only to points in its normal cone, beyond both its faces' planes: the
   // cylinder must reach past both (its extent along each axis). The others are left out.
   Vector3 extent;
@@ -155,16 +190,20 @@ std::optional<double> cylinderBoxDistance(const Vector3& a, const Vector3& b, do
     }
     return false;
   });
+  if (n == 0) return std::nullopt;  // no edge reached (only by rounding): FCL answers
   std::sort(edges.begin(), edges.begin() + static_cast<std::ptrdiff_t>(n),
             [](const Edge& x, const Edge& y) { return x.bound < y.bound; });
   double best = std::numeric_limits<double>::infinity();
+  Vector3 nearest = Vector3::Zero();  // on the box, in its frame
   for (size_t e = 0; e < n; ++e) {
     const Edge& edge = edges[e];
-    if (edge.bound >= best || best <= lower + kReached) break;
-    best = std::min(best, segmentCylinderDistance(edge.p0, edge.p1, a_B, b_B, radius));
+    if (edge.bound >= best || (known_apart && best <= lower + kReached)) break;
+    double t = 0;
+    const double d = segmentCylinderDistance(edge.p0, edge.p1, a_B, b_B, radius, &t);
+    if (d < best) best = d, nearest = edge.p0 + t * (edge.p1 - edge.p0);
   }
-  if (n == 0) return std::nullopt;  // no edge reached (only by rounding): FCL answers
-  return best;
+  if (known_apart) return best;
+  return edgeCertificate(nearest, a_B, u, length, radius, half);
 }
 
 }  // namespace pickplace::convex

@@ -114,7 +114,7 @@ bool nearestOnTheSide(double s_axis) {
 /// The distance between segment p0-p1 and the cylinder where its nearest point is not on the
 /// side (an end disc or its rim).
 double distanceOffTheSide(const Vector3& p0, const Vector3& p1, const Vector3& a, const Vector3& b,
-                          double radius) {
+                          double radius, double* closest = nullptr) {
   // The root of the slope along the segment: the distance to a convex solid is convex
   // along it and smooth where positive, so its slope (the unit vector from the nearest point,
   // dotted with the segment) rises monotonically through 0 at the least.
@@ -130,7 +130,10 @@ double distanceOffTheSide(const Vector3& p0, const Vector3& p1, const Vector3& a
     if (rho > radius) radial *= radius / rho;
     const Vector3 away = w - (std::clamp(z, 0.0, length) * u + radial);
     const double distance = away.norm();
-    least = std::min(least, distance);
+    if (distance < least) {
+      least = distance;
+      if (closest != nullptr) *closest = t;
+    }
     return distance > 0 ? away.dot(d) / distance : 0.0;
   };
   double lo = 0, hi = 1;
@@ -165,11 +168,11 @@ double distanceOffTheSide(const Vector3& p0, const Vector3& p1, const Vector3& a
 }  // namespace
 
 double segmentCylinderDistance(const Vector3& p0, const Vector3& p1, const Vector3& a,
-                               const Vector3& b, double radius) {
+                               const Vector3& b, double radius, double* closest) {
   double s_axis = 0;
-  const double to_axis = segmentDistance(a, b, p0, p1, &s_axis, nullptr);
+  const double to_axis = segmentDistance(a, b, p0, p1, &s_axis, closest);
   if (nearestOnTheSide(s_axis)) return std::max(0.0, to_axis - radius);
-  return distanceOffTheSide(p0, p1, a, b, radius);
+  return distanceOffTheSide(p0, p1, a, b, radius, closest);
 }
 
 double segmentDistance(const Vector3& p0, const Vector3& p1, const Vector3& q0, const Vector3& q1,
@@ -314,7 +317,8 @@ std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answe
                                    double tolerance, double beyond) {
   using Kind = Primitive::Kind;
   const bool margin = answer == Answer::Margin;
-  const bool hits_bounded = answer == Answer::HitsBounded;
+  const bool sign = answer == Answer::Sign;
+  const bool hits_bounded = answer == Answer::HitsBounded || sign;
   // Both are Bounds with more allowed where a cylinder meets a box (below); a swept core
   // against a cylinder keeps HitsBounded (it bounds the depth by the core's).
   if (margin || hits_bounded) answer = Answer::Bounds;
@@ -343,7 +347,7 @@ std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answe
       if (answer == Answer::Bounds && capsule.distance > beyond) return capsule;
       if (answer == Answer::Contact && capsule.depth <= tolerance) return capsule;
       if (const auto apart = cylinderBoxDistance(cylinder.a, cylinder.b, cylinder.radius,
-                                                 *other.X_WC, other.half, capsule.distance)) {
+                                                 *other.X_WC, other.half, capsule.distance, sign)) {
         return PairMeasure{*apart, 0};
       }
     }
@@ -366,6 +370,10 @@ std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answe
             measure(innerCapsule(cylinder), other, Answer::Contact, tolerance, beyond);
         if (inner && inner->depth > tolerance) return inner;
       }
+      // Its capsule touches the box, no plane separates them, the capsule inside is not deeper
+      // than the tolerance: touching, as far as a clearance's sign needs (0 is no larger than
+      // the distance, and in contact it is the distance).
+      if (sign && other.kind == Kind::Box) return PairMeasure{0, 0};
       return std::nullopt;
     }
     if (outer && outer->depth <= tolerance) return outer;

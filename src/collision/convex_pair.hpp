@@ -64,9 +64,9 @@ double pointCylinderDistance(const Vector3& p, const Vector3& a, const Vector3& 
 
 /// The distance between segment p0-p1 and the solid cylinder of `radius` about the axis a-b, m
 /// (where the nearest point is not on its side, the root of its slope along the segment, to
-/// 1e-12 of it); 0 when they meet.
+/// 1e-12 of it); 0 when they meet. `closest`: where on the segment it is least (0 at p0, 1 at p1).
 double segmentCylinderDistance(const Vector3& p0, const Vector3& p1, const Vector3& a,
-                               const Vector3& b, double radius);
+                               const Vector3& b, double radius, double* closest = nullptr);
 
 /// The distance between segments p0-p1 and q0-q1, m (Ericson, "Real-Time Collision Detection",
 /// 5.1.9); `s`, `t`: where on each it is least (0 at the first end, 1 at the second).
@@ -89,8 +89,13 @@ double boxBoxDistance(const Pose& X_WA, const Vector3& half_a, const Pose& X_WB,
 /// half] at X_WB, m, exactly (to 1e-12 as segmentCylinderDistance), where a plane is known to
 /// separate them: a box face's, the cylinder axis', or `lower` > 0, a lower bound such as the
 /// distance of the capsule around the cylinder. nullopt where none is (in contact, or nearly).
+/// `prove_apart`: where none is, the edges are searched all the same, and the nearest pair of an
+/// edge and the cylinder they give proves them apart where the plane normal to the line between
+/// the two points separates them (their supports along it): then the gap of the supports, a
+/// lower bound within 1e-7 m of the distance; nullopt where that fails too.
 std::optional<double> cylinderBoxDistance(const Vector3& a, const Vector3& b, double radius,
-                                          const Pose& X_WB, const Vector3& half, double lower);
+                                          const Pose& X_WB, const Vector3& half, double lower,
+                                          bool prove_apart = false);
 
 /// A lower bound on the signed distance of the solid cylinder of `radius` about the axis a-b
 /// and the box [-half, half] at X_WB, m (negative: minus an upper bound on the penetration
@@ -119,13 +124,20 @@ enum class Answer : std::uint8_t {
   /// on its depth: which pairs are hits comes out exact, their depths need not (a router's
   /// clearance, of which only the sign counts in contact).
   HitsBounded,
+  /// As HitsBounded, for a clearance of which only the sign counts in contact (the router's): a
+  /// cylinder against a box that no plane is known to separate is proven apart where it can be
+  /// (cylinderBoxDistance's prove_apart), and where that fails and the capsule inside it is not
+  /// deeper than the tolerance either, answered as touching (distance 0, depth 0): no larger
+  /// than its distance, though a hit may come out as touching and a pair a few nanometres apart
+  /// as well. Which pairs are apart, and their distances, come out as Bounds'.
+  Sign,
 };
 
 /// The pair measured in closed form, or nullopt where FCL must answer: a capsule or sphere whose
 /// core meets a cylinder (but for Contact and HitsBounded); a cylinder against a box not known
 /// to be apart, or against a cylinder (Exact; for Bounds within `beyond`; for Contact where
 /// neither the capsule around nor the one inside decides; for HitsBounded where the one inside
-/// is not deeper than the tolerance either).
+/// is not deeper than the tolerance either; for Sign never against a box).
 std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answer answer,
                                    double tolerance,
                                    double beyond = std::numeric_limits<double>::infinity());

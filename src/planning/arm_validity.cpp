@@ -27,9 +27,19 @@ ArmValidity::ArmValidity(const RobotModel& robot, const Cell& cell, const ToolGe
 }
 
 double ArmValidity::clearance(const JointVector& q, double cutoff) const {
+  return clearanceOf(q, cutoff, nullptr);
+}
+
+double ArmValidity::look(const JointVector& q, double cutoff, JointVector& lever) const {
+  const double d = clearanceOf(q, cutoff, &lever);
+  lever = lever.cwiseMin(bound_);  // either is a bound
+  return d;
+}
+
+double ArmValidity::clearanceOf(const JointVector& q, double cutoff, JointVector* lever) const {
   // A margin: a bound that is no larger than the distance serves (and spares FCL), and in
   // contact only the sign counts (every caller stops there): a hit's depth may be a bound.
-  const ArmCheckResult result = checker_.checkClearance(q, cutoff);
+  const ArmCheckResult result = checker_.checkClearance(q, cutoff, lever);
   if (!result.hits.empty()) {
     double deepest = 0;
     for (const ArmHit& hit : result.hits) deepest = std::max(deepest, hit.penetration);

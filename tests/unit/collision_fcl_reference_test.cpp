@@ -741,7 +741,9 @@ TEST(CollisionFclReference, AYesNoCheckAnswersAsTheFullCheck) {
 /// The checks that measure only what can be the least (ArmQuery::distances_as_bounds: the
 /// planner's pass over a plan; with hit_depths_as_bounds the router's clearance, which takes
 /// the nearest pairs first) answer as the check that measures every pair: the same hits, the
-/// same least distances up to the cutoff; the router's may bound a hit's depth from below.
+/// same least distances up to the cutoff; the router's may bound a hit's depth from below, and
+/// with contact_sign_only (its clearance as CollisionChecker::checkClearance asks) a contact may
+/// come out as touching and a pair apart by no plane found as well (at most 1 in 1000).
 TEST(CollisionFclReference, ALeastDistanceCheckAnswersAsTheExactCheck) {
   auto urdf = loadUrdfFile(std::string(PICKPLACE_SOURCE_DIR) + "/tests/data/urdf/arm_fixed.urdf");
   ASSERT_TRUE(urdf) << urdf.error().message;
@@ -751,7 +753,7 @@ TEST(CollisionFclReference, ALeastDistanceCheckAnswersAsTheExactCheck) {
   constexpr int kConfigurationsPerCell = 25;
   const int cases = test::caseCount(50'000);
   const double inf = std::numeric_limits<double>::infinity();
-  int touching = 0, near_cutoff = 0, many_objects = 0;
+  int touching = 0, near_cutoff = 0, many_objects = 0, apart = 0, sign_touching_apart = 0;
   using HitKey = std::tuple<int, int, int, int>;
   auto hitKeys = [](const ArmCheckResult& r) {
     std::map<HitKey, double> keys;
@@ -787,9 +789,14 @@ TEST(CollisionFclReference, ALeastDistanceCheckAnswersAsTheExactCheck) {
       bounds.distances_as_bounds = true;
       ArmQuery router = bounds;
       router.hit_depths_as_bounds = true;
+      ArmQuery sign_query = router;  // CollisionChecker::checkClearance's
+      sign_query.contact_sign_only = true;
+      JointVector lever;
+      sign_query.lever_arms = &lever;
       const ArmCheckResult all = arm.check(frames, exact);
       const ArmCheckResult least = arm.check(frames, bounds);
       const ArmCheckResult clearance = arm.check(frames, router);
+      const ArmCheckResult sign = arm.check(frames, sign_query);
       const double cut = exact.distance_cutoff;
       auto within = [&](double d) { return std::min(d, cut); };
       SCOPED_TRACE(::testing::Message()
@@ -827,13 +834,33 @@ TEST(CollisionFclReference, ALeastDistanceCheckAnswersAsTheExactCheck) {
         EXPECT_EQ(within(clearance.signed_clearance), within(all.signed_clearance));
         EXPECT_EQ(within(clearance.contact_margin), within(all.contact_margin));
       }
+      // With contact_sign_only: in contact exactly where the exact check is (a hit may come out
+      // as touching, distance 0), apart no farther than it and, but for a pair no plane was
+      // found for (answered touching, counted), as far within FCL's band.
+      const double sign_least = std::min(sign.clearance, sign.self_clearance);
+      const double all_least = std::min(all.clearance, all.self_clearance);
+      if (!all.hits.empty()) {
+        EXPECT_TRUE(!sign.hits.empty() || sign_least <= 0) << "a contact the sign misses";
+      } else if (all_least > 0) {
+        EXPECT_TRUE(sign.hits.empty());
+        EXPECT_LE(within(sign_least), within(all_least) + 1e-9);
+        if (sign_least <= 0) {
+          ++sign_touching_apart;
+        } else {
+          EXPECT_GE(within(sign_least), within(all_least) - 5e-5 - 5e-3 * within(all_least));
+        }
+      }
+      for (int i = 0; i < kDof; ++i) EXPECT_TRUE(std::isfinite(lever[i]) && lever[i] >= 0);
       if (!all.hits.empty()) ++touching;
+      if (all_least > 0) ++apart;
       if (all.clearance > 0 && all.clearance <= cut && std::isfinite(cut)) ++near_cutoff;
     }
   }
   // Contacts, clean configurations and least distances inside a finite cutoff were compared.
   std::cout << "touching " << touching << " of " << cases << ", apart within a finite cutoff "
-            << near_cutoff << ", crowded cells " << many_objects << "\n";
+            << near_cutoff << ", crowded cells " << many_objects << "; apart " << apart
+            << ", of them touching by the sign " << sign_touching_apart << "\n";
+  EXPECT_LT(sign_touching_apart, apart / 1000 + 1);
   EXPECT_GT(touching, cases / 10);
   EXPECT_LT(touching, cases - cases / 10);
   EXPECT_GT(near_cutoff, cases / 20);

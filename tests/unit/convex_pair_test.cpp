@@ -439,6 +439,56 @@ TEST(ConvexPair, BoundsAndContactAnswersKeepTheDecision) {
   RecordProperty("hits_bounded", hits_bounded);
 }
 
+/// The router's Sign answer for a cylinder against a box: always closed form (never FCL), never
+/// a distance above FCL's (whose GJK converges from above) and the same within `beyond`, never
+/// apart where the pair overlaps beyond FCL's band, a hit only where FCL's depth is beyond the
+/// tolerance; an apart pair may come out as touching only where no plane was found, which these
+/// cases count (none measured apart by more than FCL's error).
+TEST(ConvexPair, SignAnswersACylinderAgainstABoxWithoutFcl) {
+  std::mt19937_64 rng(1226);
+  constexpr double kTolerance = 0.001, kBand = 1e-4, kBeyond = 0.01;
+  int apart = 0, touching = 0, hits = 0, touching_apart = 0, proven = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const Shape cylinder = randomShape(rng, Primitive::Kind::Cylinder);
+    const Shape box = randomShape(rng, Primitive::Kind::Box);
+    const Primitive pc = placed(cylinder), pb = placed(box);
+    const auto ours = convex::measure(pc, pb, convex::Answer::Sign, kTolerance, kBeyond);
+    ASSERT_TRUE(ours) << k << ": Sign leaves no cylinder against a box to FCL";
+    const double reference = fclSigned(cylinder, box);
+    const auto hits_bounded =
+        convex::measure(pc, pb, convex::Answer::HitsBounded, kTolerance, kBeyond);
+    if (ours->distance > 0) {
+      ++apart;
+      if (!hits_bounded) ++proven;  // where HitsBounded asks FCL: the edge's proof
+      ASSERT_LE(ours->distance, reference + 1e-9) << k;
+      if (ours->distance <= kBeyond) {
+        ASSERT_NEAR(ours->distance, reference, 5e-5 + 5e-3 * reference) << k;
+      }
+    } else if (ours->depth > kTolerance) {
+      ++hits;
+      ASSERT_LT(reference, -kTolerance + kBand) << k;
+    } else {
+      ++touching;
+      if (reference > 5e-5) ++touching_apart;
+    }
+    if (reference < -kBand) {
+      ASSERT_EQ(ours->distance, 0) << k << ": in contact, never apart";
+    }
+    if (reference < -kTolerance - kBand && hits_bounded && hits_bounded->depth > kTolerance) {
+      ASSERT_GT(ours->depth, kTolerance) << k << ": a hit HitsBounded finds stays one";
+    }
+  }
+  std::printf(
+      "Sign: %d apart (%d proven by an edge), %d hits, %d touching (%d of them apart "
+      "by FCL beyond its error)\n",
+      apart, proven, hits, touching, touching_apart);
+  EXPECT_GT(apart, 10000);
+  EXPECT_GT(proven, 100);
+  EXPECT_GT(hits, 1000);
+  EXPECT_GT(touching, 100);
+  EXPECT_EQ(touching_apart, 0);
+}
+
 /// The separating gaps of a cylinder and a box: never above their signed distance, and equal to
 /// it where a face normal or the axis is the least translation (a cylinder upright on a face,
 /// lying on it, an edge into its side).

@@ -142,6 +142,20 @@ struct ArmQuery {
   /// The pairs are then taken nearest first: the hits may come in another order, and an exact
   /// tie of least distances may name another pair.
   bool hit_depths_as_bounds = false;
+  /// With hit_depths_as_bounds, for a clearance of which only the sign counts in contact: a
+  /// cylinder against a box that may touch and is neither proven apart nor known to be deeper
+  /// than its tolerance is answered as touching (convex::Answer::Sign), where FCL's GJK and EPA
+  /// would measure it. A hit may then come out as touching (distance 0): the least distance is 0
+  /// either way. The router's clearance (CollisionChecker::checkClearance).
+  bool contact_sign_only = false;
+  /// When set, filled with the lever arms at this configuration, m/rad: per joint, the largest
+  /// distance from that joint's axis of a point of the parts it moves (links beyond it, the
+  /// tool's solids, the held object; each part by its bounding capsule or sphere), so turning
+  /// joint i alone by dq moves no such point farther than lever_i |dq| while no other joint
+  /// moves. A prismatic joint's entry is 1 (its parts move as far as it does). For the router's
+  /// continuous checks (planning/configuration_validity.hpp), whose global bound
+  /// (displacementBound) takes the chain at full stretch.
+  JointVector* lever_arms = nullptr;
 };
 
 /// The arm side of a pair: a link's pieces, one of the tool's solids, the held object.

@@ -87,9 +87,13 @@ class CollisionChecker {
   ArmCheckResult checkBounds(const JointVector& q,
                              double cutoff = std::numeric_limits<double>::infinity()) const;
   /// The same, and a hit's depth may be a lower bound on the exact one
-  /// (ArmQuery::hit_depths_as_bounds): for a clearance of which only the sign counts in contact.
+  /// (ArmQuery::hit_depths_as_bounds), a cylinder touching a box neither proven apart nor
+  /// deeper than its tolerance may be answered as touching (ArmQuery::contact_sign_only): for a
+  /// clearance of which only the sign counts in contact.
+  /// `lever_arms`: when given, filled as ArmQuery::lever_arms says.
   ArmCheckResult checkClearance(const JointVector& q,
-                                double cutoff = std::numeric_limits<double>::infinity()) const;
+                                double cutoff = std::numeric_limits<double>::infinity(),
+                                JointVector* lever_arms = nullptr) const;
   /// How far any point of the arm, the tool or the held object can move from q0 to q1, m.
   double displacementBound(const JointVector& q0, const JointVector& q1) const;
 
@@ -99,7 +103,8 @@ class CollisionChecker {
  private:
   ArmQuery query(double cutoff, const Pose* X_WG_held) const;
   enum class Measure : std::uint8_t { Exact, Bounds, HitsBounded };
-  ArmCheckResult checkWith(const JointVector& q, double cutoff, Measure measure) const;
+  ArmCheckResult checkWith(const JointVector& q, double cutoff, Measure measure,
+                           JointVector* lever_arms = nullptr) const;
   RobotModel robot_;
   HeldObject held_;
   ArmCollisionChecker arm_;

@@ -21,6 +21,9 @@ class ArmValidity final : public ConfigurationValidity {
   /// The least distance to the cell, and half the least distance of the arm to itself (both
   /// sides of a self pair move, so the pair closes at most twice as fast as one point moves).
   double clearance(const JointVector& q, double cutoff) const override;
+  /// The same, with the checker's lever arms at q (ArmQuery::lever_arms), no larger than
+  /// motionBound().
+  double look(const JointVector& q, double cutoff, JointVector& lever) const override;
   /// The body the arm is closest to (or deepest in) at q: "post", "table", "cube", "link 1 (j1)".
   std::string closestObstacle(const JointVector& q) const override;
   const JointVector& motionBound() const override { return bound_; }
@@ -28,6 +31,8 @@ class ArmValidity final : public ConfigurationValidity {
   const CollisionChecker& checker() const { return checker_; }
 
  private:
+  double clearanceOf(const JointVector& q, double cutoff, JointVector* lever) const;
+
   CollisionChecker checker_;
   std::optional<CollisionChecker> held_checker_;  ///< the objects alone, when one is held
   JointVector bound_ = JointVector::Zero();

@@ -8,6 +8,7 @@
 // nothing thinner than a step can be passed through.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <string>
 
 #include "pickplace/core/types.hpp"
@@ -29,6 +30,47 @@ class ConfigurationValidity {
   /// r_i, m/rad: no point of the checked bodies moves farther than r_i |dq_i| when joint i
   /// turns by dq_i (the others fixed).
   virtual const JointVector& motionBound() const = 0;
+  /// The clearance at q as clearance() gives it and, in `lever`, per joint a bound at q on how
+  /// far the checked points it moves lie from its axis, m/rad: turning joint i alone by dq from
+  /// q moves none of them farther than lever_i |dq| (ArmQuery::lever_arms). No larger than
+  /// motionBound(), which takes the chain at full stretch; the default is motionBound() itself.
+  /// The continuous checks cover more of a curve with each look with it (CurveCover).
+  virtual double look(const JointVector& q, double cutoff, JointVector& lever) const {
+    lever = motionBound();
+    return clearance(q, cutoff);
+  }
+};
+
+/// How far along a curve one look covers it. The curve's joints move at most `rate` per unit
+/// of its parameter (rad, or rad/s for a timed curve). A look at q with margin d and lever arms
+/// lambda covers h on either side, the larger of d / S and the root of A h + B h^2 / 2 = d,
+/// where S = sum_i R_i rate_i (R = motionBound(): the bound the whole curve shares), A =
+/// sum_i lambda_i rate_i and B = sum_i rate_i sum_{j>i} R_j rate_j. While the parameter moves
+/// by h the lever arm of joint i grows by at most sum_{j>i} R_j rate_j h (only the joints
+/// beyond it move its points relative to its axis; those before it move the axis with them), so
+/// no point moves farther than A h + B h^2 / 2: every configuration within h is free.
+class CurveCover {
+ public:
+  CurveCover(const ConfigurationValidity& validity, const JointVector& rate);
+  /// m per unit of the parameter: S, how fast any point can move along the whole curve.
+  double speed() const { return speed_; }
+  /// The parameter a look with margin `margin` (m, >= 0) and lever arms `lever` covers on
+  /// either side; at least margin / speed().
+  double span(double margin, const JointVector& lever) const;
+  /// m per unit of the parameter: A, how fast the points move at a look with these lever arms.
+  double rateAt(const JointVector& lever) const { return lever.dot(rate_); }
+  /// m: how far any point moves within `h` of a look whose rate (rateAt) is `at`, at most: what
+  /// a look there must measure to cover h (its cutoff). A look's rate is no larger than a
+  /// look's `h` away plus B h.
+  double reach(double at, double h) const {
+    return std::min(speed_ * h, at * h + growth_ * h * h / 2);
+  }
+  double growth() const { return growth_; }  ///< B, m per unit of the parameter squared
+
+ private:
+  JointVector rate_;
+  double speed_ = 0;   ///< S
+  double growth_ = 0;  ///< B
 };
 
 /// An obstacle's name as messages say it: "the table", "'post'", "nothing".
@@ -63,53 +105,59 @@ double pointSpeedBound(const ConfigurationValidity& validity, const JointVector&
 template <class Curve>
 double firstContact(const ConfigurationValidity& validity, const Curve& q_of_t, double duration,
                     const JointVector& peak_speed, const ContinuousCheck& check) {
-  const double speed = pointSpeedBound(validity, peak_speed);  // m/s
+  const CurveCover cover(validity, peak_speed);
+  const double speed = cover.speed();  // m/s
   const double keep = check.clearance + check.resolution;
   // The margin at t: how far any point may move from q(t) and keep the clearance, m, measured
-  // as far as `reach` asks.
-  auto margin = [&](double t, double reach) {
-    return validity.clearance(q_of_t(t), reach + keep) - check.clearance;
+  // as far as `reach` asks; `span`: how long before and after t the curve stays within it, s.
+  JointVector lever;
+  auto margin = [&](double t, double reach, double& span) {
+    const double d = validity.look(q_of_t(t), reach + keep, lever) - check.clearance;
+    span = cover.span(std::max(d, 0.0), lever);
+    return d;
   };
-  const double span = speed * duration;
-  const double d0 = margin(0, span);
+  const double whole = speed * duration;
+  double h0 = 0, h1 = 0;
+  const double d0 = margin(0, whole, h0);
   if (d0 < check.resolution) return 0;
-  const double d1 = margin(duration, span);
+  const double d1 = margin(duration, whole, h1);
   const double first = d1 < check.resolution ? duration : -1;
   if (!(speed > 0)) return first;
-  // The stretches that neither end's margin covers, halved where each is looked at, the
-  // earlier half first: a look covers its margin on both sides (twice what a step forward
-  // covers). Each half leaves at most half its stretch uncovered, and a look whose margin is
-  // at least the resolution covers twice the resolution: at most log2(span / resolution) + 2
-  // levels, far below the stack's depth for any arm.
+  // The stretches that neither end's look covers, halved where each is looked at, the earlier
+  // half first: a look covers its span on both sides (twice what a step forward covers). Each
+  // half leaves at most half its stretch uncovered, and a look whose margin is at least the
+  // resolution covers at least resolution / speed on either side: at most
+  // log2(speed * duration / resolution) + 2 levels, far below the stack's depth for any arm.
   struct Stretch {
     double ta, tb;  ///< s
-    double da, db;  ///< m: the margins at ta and tb (0 at a contact)
+    double ha, hb;  ///< s: how far the looks at ta and tb cover into it (0 at a contact)
   };
   std::array<Stretch, 128> stack;
   size_t top = 0;
-  stack[top++] = {0, duration, d0, std::max(d1, 0.0)};
+  stack[top++] = {0, duration, h0, h1};
   while (top > 0) {
     const Stretch s = stack[--top];
-    const double open = speed * (s.tb - s.ta) - s.da - s.db;  // m: not covered
+    const double open = (s.tb - s.ta) - s.ha - s.hb;  // s: not covered
     if (open <= 0) continue;
     // The middle of what is not covered; its margin reaches as far as the farther end.
-    const double tm = std::clamp(s.ta + (s.da + open / 2) / speed, s.ta, s.tb);
-    const double dm = margin(tm, speed * std::max(tm - s.ta, s.tb - tm));
+    const double tm = std::clamp(s.ta + s.ha + open / 2, s.ta, s.tb);
+    double hm = 0;
+    const double dm = margin(tm, speed * std::max(tm - s.ta, s.tb - tm), hm);
     if (dm < check.resolution) {
       // In contact at tm, so the first contact lies in [ta, tm], after the stretches already
-      // covered: stepped from ta by its margins as far as tm (halving would close in on tm
+      // covered: stepped from ta by its spans as far as tm (halving would close in on tm
       // without an end), as a step forward covers what lies before the point it lands on.
-      double t = s.ta, d = s.da;
+      double t = s.ta, h = s.ha;
       for (;;) {
-        t += d / speed;
+        t += h;
         if (t >= tm) return tm;
-        d = margin(t, speed * (tm - t));
+        const double d = margin(t, speed * (tm - t), h);
         if (d < check.resolution) return t;
       }
     }
     if (top + 2 > stack.size()) return tm;  // unreachable (the bound above): counted a contact
-    stack[top++] = {tm, s.tb, dm, s.db};
-    stack[top++] = {s.ta, tm, s.da, dm};
+    stack[top++] = {tm, s.tb, hm, s.hb};
+    stack[top++] = {s.ta, tm, s.ha, hm};
   }
   return first;
 }
