@@ -319,6 +319,9 @@ std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answe
   const bool margin = answer == Answer::Margin;
   const bool sign = answer == Answer::Sign;
   const bool hits_bounded = answer == Answer::HitsBounded || sign;
+  // Where a lower bound within 1e-7 m serves (a yes/no answer, a margin, a clearance's sign), a
+  // cylinder near a box may be proven apart by its nearest edge pair (cylinderBoxDistance).
+  const bool prove_apart = sign || margin || answer == Answer::Contact;
   // Both are Bounds with more allowed where a cylinder meets a box (below); a swept core
   // against a cylinder keeps HitsBounded (it bounds the depth by the core's).
   if (margin || hits_bounded) answer = Answer::Bounds;
@@ -346,8 +349,9 @@ std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answe
       outer = capsule;
       if (answer == Answer::Bounds && capsule.distance > beyond) return capsule;
       if (answer == Answer::Contact && capsule.depth <= tolerance) return capsule;
-      if (const auto apart = cylinderBoxDistance(cylinder.a, cylinder.b, cylinder.radius,
-                                                 *other.X_WC, other.half, capsule.distance, sign)) {
+      if (const auto apart =
+              cylinderBoxDistance(cylinder.a, cylinder.b, cylinder.radius, *other.X_WC, other.half,
+                                  capsule.distance, prove_apart)) {
         return PairMeasure{*apart, 0};
       }
     }

@@ -136,8 +136,9 @@ enum class Answer : std::uint8_t {
 /// The pair measured in closed form, or nullopt where FCL must answer: a capsule or sphere whose
 /// core meets a cylinder (but for Contact and HitsBounded); a cylinder against a box not known
 /// to be apart, or against a cylinder (Exact; for Bounds within `beyond`; for Contact where
-/// neither the capsule around nor the one inside decides; for HitsBounded where the one inside
-/// is not deeper than the tolerance either; for Sign never against a box).
+/// neither the capsule around nor the one inside decides and no edge proves them apart, for
+/// Margin where no edge does; for HitsBounded where the one inside is not deeper than the
+/// tolerance either; for Sign never against a box).
 std::optional<PairMeasure> measure(const Primitive& p, const Primitive& q, Answer answer,
                                    double tolerance,
                                    double beyond = std::numeric_limits<double>::infinity());
