@@ -15,15 +15,23 @@ constexpr int kCheckPerInterval = 8;   ///< points checked inside each interval
 constexpr int kRefinements = 4;        ///< rounds of halving the intervals found over a limit
 
 /// The largest fraction of a velocity and of an acceleration limit inside interval k. On a
-/// straight piece (dq/ds constant, d2q/ds2 zero) qd = dq/ds sdot and qdd = dq/ds sddot, with
-/// sdot linear and sddot constant inside the interval (TOPP-RA's constant path acceleration): the
-/// peaks are at its ends, so only they are evaluated.
-std::pair<double, double> intervalPeak(const PathMove& move, size_t k, bool straight,
+/// straight piece (dq/ds = d constant, d2q/ds2 zero) qd = d sdot and qdd = d sddot, with sdot
+/// linear and sddot constant inside the interval (TOPP-RA's constant path acceleration): the
+/// peaks are at its ends, given by the timing's own sdot there and its sddot, without evaluating
+/// the path. Inside a blend the interval is evaluated at kCheckPerInterval + 1 points.
+std::pair<double, double> intervalPeak(const PathMove& move, size_t k, const CornerPiece& piece,
                                        const JointVector& v, const JointVector& a) {
-  const std::vector<double>& t = move.timing().times();
+  const PathTiming& timing = move.timing();
+  if (piece.corner < 0) {
+    const double rate = std::max(timing.rates()[k], timing.rates()[k + 1]);
+    const double over_v = (piece.d.cwiseAbs().array() / v.array()).maxCoeff() * rate;
+    const double over_a =
+        (piece.d.cwiseAbs().array() / a.array()).maxCoeff() * std::abs(timing.accelerations()[k]);
+    return {over_v, over_a};
+  }
+  const std::vector<double>& t = timing.times();
   double over_v = 0, over_a = 0;
-  const int step = straight ? kCheckPerInterval : 1;
-  for (int i = 0; i <= kCheckPerInterval; i += step) {
+  for (int i = 0; i <= kCheckPerInterval; ++i) {
     const JointState st = move.at(t[k] + (t[k + 1] - t[k]) * i / kCheckPerInterval);
     over_v = std::max(over_v, (st.qd.cwiseAbs().array() / v.array()).maxCoeff());
     over_a = std::max(over_a, (st.qdd.cwiseAbs().array() / a.array()).maxCoeff());
@@ -77,9 +85,8 @@ Result<PathMove> PathMove::create(std::shared_ptr<const CornerPath> path,
     const std::vector<CornerPiece>& pieces = move.path_->pieces();
     for (size_t k = 0; k + 1 < grid_s.size(); ++k) {
       // Every interval lies in one piece: the grid has every piece boundary.
-      const bool straight =
-          pieces[move.path_->pieceAt(0.5 * (grid_s[k] + grid_s[k + 1]))].corner < 0;
-      const auto [v, a] = intervalPeak(move, k, straight, max_velocity, max_acceleration);
+      const CornerPiece& piece = pieces[move.path_->pieceAt(0.5 * (grid_s[k] + grid_s[k + 1]))];
+      const auto [v, a] = intervalPeak(move, k, piece, max_velocity, max_acceleration);
       over_v = std::max(over_v, v);
       over_a = std::max(over_a, a);
       if (v > 1 || a > 1) refined.push_back(0.5 * (grid_s[k] + grid_s[k + 1]));
