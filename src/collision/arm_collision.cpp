@@ -653,7 +653,8 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   ArmCollisionModel::Points p;
   m.model.points(frames, p);
   const double cutoff = std::max(query.distance_cutoff, 0.0);
-  const double self_cutoff = std::clamp(query.self_distance_cutoff, 0.0, cutoff);
+  const double self_cutoff = std::max(
+      std::isfinite(query.self_distance_cutoff) ? query.self_distance_cutoff : cutoff, 0.0);
   // With bounds (a margin, a yes/no answer) only the least distances count: a pair whose bound
   // lies beyond the least so far cannot change them and is not measured. Hits are never left
   // out (their bound is 0).

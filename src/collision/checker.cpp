@@ -140,6 +140,9 @@ ArmCheckResult CollisionChecker::checkWith(const JointVector& q, double cutoff, 
   at.distances_as_bounds = measure != Measure::Exact;
   at.hit_depths_as_bounds = measure == Measure::HitsBounded;
   at.contact_sign_only = measure == Measure::HitsBounded;
+  // The router halves the arm's distance to itself (both sides move): measured twice as far, so
+  // that an answer beyond the cutoff is one for the halved distance as well.
+  if (measure == Measure::HitsBounded) at.self_distance_cutoff = 2 * cutoff;
   at.lever_arms = lever_arms;
   ArmCheckResult result;
   arm_.check(frames, at, result);

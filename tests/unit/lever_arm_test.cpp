@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pickplace/collision/checker.hpp"
 #include "pickplace/formats/task_file.hpp"
 #include "pickplace/kinematics/forward_kinematics.hpp"
 #include "pickplace/planning/arm_validity.hpp"
@@ -165,6 +166,47 @@ TEST(LeverArms, BoundHowFarPointsTravelOnSeed6r) {
 }
 TEST(LeverArms, BoundHowFarPointsTravelOnUr5e) {
   expectPointsTravelWithinTheBound("ur5e");
+}
+
+/// The router's clearance with a cutoff: an answer below the cutoff is no larger than the one
+/// without (a lower bound), and an answer above it means the clearance is above it too, also
+/// where the nearest is the arm against itself, whose distance the clearance halves (a pair
+/// left out beyond the cutoff may be less than twice it apart).
+TEST(ArmValidity, ACutoffNeverHidesAClearanceBelowIt) {
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const std::string robot_name : {"seed6r", "ur5e"}) {
+    TaskFile task = cellWithTool(robot_name);
+    const RobotModel& robot = task.robot;
+    HeldObject held;
+    held.object = 0;
+    held.X_TO.translation() = Vector3(0, 0, 0.02);
+    const ArmValidity validity(robot, cellOf(task), task.tool_geometry, held);
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> zero_one(0, 1);
+    int below = 0, self_nearest = 0;
+    for (int trial = 0; trial < test::caseCount(20000); ++trial) {
+      JointVector q;
+      for (int i = 0; i < kDof; ++i) {
+        q[i] = robot.limits(i).min + zero_one(rng) * (robot.limits(i).max - robot.limits(i).min);
+      }
+      const double exact = validity.clearance(q, inf);
+      if (!(exact > 0)) continue;
+      const ArmCheckResult all = validity.checker().check(q);
+      if (all.self_clearance / 2 <= all.clearance) ++self_nearest;
+      for (const double fraction : {0.3, 0.6, 0.9, 1.2, 1.8}) {
+        const double cutoff = fraction * exact;
+        const double answer = validity.clearance(q, cutoff);
+        ASSERT_LE(std::min(answer, cutoff), exact + 1e-12)
+            << robot_name << " trial " << trial << " cutoff " << cutoff;
+        if (cutoff > exact) {
+          ++below;
+          ASSERT_LE(answer, exact + 1e-12) << robot_name << " trial " << trial;
+        }
+      }
+    }
+    EXPECT_GT(below, 100);
+    EXPECT_GT(self_nearest, 100);  // the halved self distance is the nearest in many cases
+  }
 }
 
 TEST(LeverArms, BoundTheMotionOfSeed6r) {

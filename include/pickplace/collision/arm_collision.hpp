@@ -110,8 +110,9 @@ struct ArmQuery {
   int gripped = -1;
   /// Pairs farther than this are not measured (the result's clearance then stays above it).
   double distance_cutoff = std::numeric_limits<double>::infinity();
-  /// The same for the arm against itself, when smaller (the planner measures its own links
-  /// only as far as the motion to the next sample needs).
+  /// The same for the arm against itself; infinite: distance_cutoff. The planner measures its
+  /// own links only as far as the motion to the next sample needs, the router's clearance twice
+  /// as far as its cutoff (it halves them: CollisionChecker::checkClearance).
   double self_distance_cutoff = std::numeric_limits<double>::infinity();
   /// 0 open .. 1 closed: where the tool's fingers are (ToolShape::open_offset).
   double gripper_closed = 1;

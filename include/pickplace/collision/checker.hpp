@@ -89,8 +89,9 @@ class CollisionChecker {
   /// The same, and a hit's depth may be a lower bound on the exact one
   /// (ArmQuery::hit_depths_as_bounds), a cylinder touching a box neither proven apart nor
   /// deeper than its tolerance may be answered as touching (ArmQuery::contact_sign_only): for a
-  /// clearance of which only the sign counts in contact.
-  /// `lever_arms`: when given, filled as ArmQuery::lever_arms says.
+  /// clearance of which only the sign counts in contact. The arm against itself is measured up
+  /// to twice the cutoff (a router halves that distance). `lever_arms`: when given, filled as
+  /// ArmQuery::lever_arms says.
   ArmCheckResult checkClearance(const JointVector& q,
                                 double cutoff = std::numeric_limits<double>::infinity(),
                                 JointVector* lever_arms = nullptr) const;
