@@ -37,16 +37,13 @@ CurvePoint blendAt(const CornerPiece& p, double s) {
   const double L = p.s1 - p.s0;
   const double u = std::clamp((s - p.s0) / L, 0.0, 1.0);
   CurvePoint out;
-  // Horner for q and its u-derivatives.
+  // Horner for q and its third u-derivative; the first two as CornerPath::slopeAt has them.
   for (int m = 5; m >= 0; --m) {
     const auto k = static_cast<size_t>(m);
     out.q = out.q * u + p.c[k];
-    if (m >= 1) out.dq = out.dq * u + m * p.c[k];
-    if (m >= 2) out.ddq = out.ddq * u + m * (m - 1) * p.c[k];
     if (m >= 3) out.dddq = out.dddq * u + m * (m - 1) * (m - 2) * p.c[k];
   }
-  out.dq /= L;
-  out.ddq /= L * L;
+  CornerPath::slopeAt(p, s, out.dq, out.ddq);
   out.dddq /= L * L * L;
   return out;
 }
@@ -133,6 +130,26 @@ size_t CornerPath::pieceAt(double s) const {
   const auto it = std::upper_bound(pieces_.begin(), pieces_.end(), s,
                                    [](double v, const CornerPiece& p) { return v < p.s1; });
   return std::min(static_cast<size_t>(std::distance(pieces_.begin(), it)), pieces_.size() - 1);
+}
+
+void CornerPath::slopeAt(const CornerPiece& p, double s, JointVector& dq, JointVector& ddq) {
+  if (p.corner < 0) {
+    dq = p.d;
+    ddq.setZero();
+    return;
+  }
+  // blendAt's Horner steps for the two derivatives alone.
+  const double L = p.s1 - p.s0;
+  const double u = std::clamp((s - p.s0) / L, 0.0, 1.0);
+  dq.setZero();
+  ddq.setZero();
+  for (int m = 5; m >= 1; --m) {
+    const auto k = static_cast<size_t>(m);
+    dq = dq * u + m * p.c[k];
+    if (m >= 2) ddq = ddq * u + m * (m - 1) * p.c[k];
+  }
+  dq /= L;
+  ddq /= L * L;
 }
 
 CurvePoint CornerPath::at(double s) const {

@@ -32,9 +32,10 @@ std::pair<double, double> intervalPeak(const PathMove& move, size_t k, const Cor
   const std::vector<double>& t = timing.times();
   double over_v = 0, over_a = 0;
   for (int i = 0; i <= kCheckPerInterval; ++i) {
-    const JointState st = move.at(t[k] + (t[k + 1] - t[k]) * i / kCheckPerInterval);
-    over_v = std::max(over_v, (st.qd.cwiseAbs().array() / v.array()).maxCoeff());
-    over_a = std::max(over_a, (st.qdd.cwiseAbs().array() / a.array()).maxCoeff());
+    JointVector qd, qdd;
+    move.rateAt(t[k] + (t[k + 1] - t[k]) * i / kCheckPerInterval, qd, qdd);
+    over_v = std::max(over_v, (qd.cwiseAbs().array() / v.array()).maxCoeff());
+    over_a = std::max(over_a, (qdd.cwiseAbs().array() / a.array()).maxCoeff());
   }
   return {over_v, over_a};
 }
@@ -100,6 +101,21 @@ Result<PathMove> PathMove::create(std::shared_ptr<const CornerPath> path,
   move.slowdown_ = std::max({1.0, over_v, std::sqrt(over_a)});
   if (move.slowdown_ > 1) move.slowdown_ *= 1 + 1e-9;
   return move;
+}
+
+void PathMove::rateAt(double t, JointVector& qd, JointVector& qdd) const {
+  if (!(t > 0) || t >= duration()) {
+    qd.setZero();
+    qdd.setZero();
+    return;
+  }
+  const ProfileState s = timing_.pathAt(t / slowdown_);
+  const double v = s.velocity / slowdown_, a = s.acceleration / (slowdown_ * slowdown_);
+  const double at_s = std::clamp(s.position, 0.0, path_->length());  // as CornerPath::at
+  JointVector dq, ddq;
+  CornerPath::slopeAt(path_->pieces()[path_->pieceAt(at_s)], at_s, dq, ddq);
+  qd = dq * v;
+  qdd = dq * a + ddq * v * v;
 }
 
 JointState PathMove::at(double t) const {

@@ -59,6 +59,9 @@ class CornerPath {
   /// The piece s falls in (clamped to the path).
   size_t pieceAt(double s) const;
   CurvePoint at(double s) const;  ///< clamped to [0, length()]
+  /// dq/ds and d2q/ds2 at s on piece `piece` (s clamped to it): the same numbers as at()'s, for
+  /// a caller that knows the piece and needs no more (the timing's check of a blend).
+  static void slopeAt(const CornerPiece& piece, double s, JointVector& dq, JointVector& ddq);
   const JointVector& start() const { return start_; }
   const JointVector& end() const { return end_; }
 

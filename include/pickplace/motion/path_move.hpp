@@ -36,6 +36,9 @@ class PathMove {
 
   double duration() const { return timing_.duration() * slowdown_; }  ///< s
   JointState at(double t) const;  ///< held at the ends outside [0, duration]
+  /// qd and qdd at t, the same numbers as at()'s, without q and the jerk (the check between
+  /// the grid points).
+  void rateAt(double t, JointVector& qd, JointVector& qdd) const;
   JointVector start() const { return path_->start(); }
   JointVector end() const { return path_->end(); }
   const CornerPath& path() const { return *path_; }
