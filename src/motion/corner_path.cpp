@@ -138,7 +138,7 @@ void CornerPath::slopeAt(const CornerPiece& p, double s, JointVector& dq, JointV
     ddq.setZero();
     return;
   }
-  // blendAt's Horner steps for the two derivatives alone.
+  // Horner for the first two u-derivatives (blendAt takes them from here).
   const double L = p.s1 - p.s0;
   const double u = std::clamp((s - p.s0) / L, 0.0, 1.0);
   dq.setZero();

@@ -28,9 +28,8 @@ CurveCover::CurveCover(const ConfigurationValidity& validity, const JointVector&
   }
 }
 
-double CurveCover::span(double margin, const JointVector& lever) const {
+double CurveCover::span(double margin, double A) const {
   const double global = margin / speed_;
-  const double A = lever.dot(rate_);
   // The root of A h + B h^2 / 2 = margin, in the form that does not cancel.
   const double local = 2 * margin / (A + std::sqrt(A * A + 2 * growth_ * margin));
   return std::max(global, std::isfinite(local) ? local : 0.0);
@@ -58,8 +57,8 @@ bool segmentFree(const ConfigurationValidity& validity, const JointVector& a, co
     ++count;
     const JointVector q = u >= 1 ? b : JointVector(a + u * delta);
     const double d = validity.look(q, reach + keep, lever) - check.clearance;
-    span = cover.span(std::max(d, 0.0), lever);
     rate = cover.rateAt(lever);
+    span = cover.span(std::max(d, 0.0), rate);
     return d;
   };
   auto answer = [&](bool free) {

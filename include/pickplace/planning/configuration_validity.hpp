@@ -54,11 +54,11 @@ class CurveCover {
   CurveCover(const ConfigurationValidity& validity, const JointVector& rate);
   /// m per unit of the parameter: S, how fast any point can move along the whole curve.
   double speed() const { return speed_; }
-  /// The parameter a look with margin `margin` (m, >= 0) and lever arms `lever` covers on
-  /// either side; at least margin / speed().
-  double span(double margin, const JointVector& lever) const;
   /// m per unit of the parameter: A, how fast the points move at a look with these lever arms.
   double rateAt(const JointVector& lever) const { return lever.dot(rate_); }
+  /// The parameter a look with margin `margin` (m, >= 0) covers on either side, where the
+  /// points move at `rate` (rateAt of its lever arms); at least margin / speed().
+  double span(double margin, double rate) const;
   /// m: how far any point moves within `h` of a look whose rate (rateAt) is `at`, at most: what
   /// a look there must measure to cover h (its cutoff). A look's rate is no larger than a
   /// look's `h` away plus B h.
@@ -113,7 +113,7 @@ double firstContact(const ConfigurationValidity& validity, const Curve& q_of_t, 
   JointVector lever;
   auto margin = [&](double t, double reach, double& span) {
     const double d = validity.look(q_of_t(t), reach + keep, lever) - check.clearance;
-    span = cover.span(std::max(d, 0.0), lever);
+    span = cover.span(std::max(d, 0.0), cover.rateAt(lever));
     return d;
   };
   const double whole = speed * duration;
