@@ -62,15 +62,6 @@ inline void applyRow(const RobotModel::PackedRow& row, double ct, double st, Rot
   }
 }
 
-inline void applyRow(const RobotModel& model, int i, double ct, double st, Rotation& R,
-                     Vector3& p) {
-  if (model.convention() == DhConvention::Modified) {
-    applyRow<DhConvention::Modified>(model.packedRow(i), ct, st, R, p);
-  } else {
-    applyRow<DhConvention::Standard>(model.packedRow(i), ct, st, R, p);
-  }
-}
-
 // (R, p) <- (R, p) * origin * Motion(q) for a general chain joint, given cos and sin of q.
 inline void applyJoint(const RobotModel::PackedJoint& joint, double q, double c, double s,
                        Rotation& R, Vector3& p) {
@@ -233,33 +224,46 @@ void computeGeneralLinkFrames(const RobotModel& model, const JointVector& q, Lin
   out.X_W[kDof + 1] = out.X_W[kDof] * model.toolFrame();
 }
 
-}  // namespace
-
-void computeLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out) {
-  if (!model.hasDh()) {
-    computeGeneralLinkFrames(model, q, out);
-    return;
-  }
+// The DH path, one convention throughout: each axis is read off its frame as the chain passes
+// it (frame i's z in the standard convention, frame i+1's in the modified one).
+template <DhConvention kConvention>
+void computeDhLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out) {
+  constexpr bool kModified = kConvention == DhConvention::Modified;
   out.prismatic = {};
   out.X_W[0] = model.baseFrame();
   Rotation R = model.baseFrame().linear();
   Vector3 p = model.baseFrame().translation();
   std::array<double, kDof> sines{}, cosines{};
   jointSinCos(model, q, sines, cosines);
-  for (int i = 0; i < kDof; ++i) {
-    const auto k = static_cast<size_t>(i);
-    applyRow(model, i, cosines[k], sines[k], R, p);
-    Pose& X = out.X_W[static_cast<size_t>(i) + 1];
+  for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
+    if constexpr (!kModified) {
+      out.axis_point[i] = p;
+      out.axis_direction[i] = R.col(2);
+    }
+    applyRow<kConvention>(model.packedRow(static_cast<int>(i)), cosines[i], sines[i], R, p);
+    if constexpr (kModified) {
+      out.axis_point[i] = p;
+      out.axis_direction[i] = R.col(2);
+    }
+    Pose& X = out.X_W[i + 1];
     X.linear() = R;
     X.translation() = p;
     X.makeAffine();
   }
-  out.X_W[kDof + 1] = composed(out.X_W[kDof], model.toolFrame());
-  const size_t shift = model.convention() == DhConvention::Modified ? 1 : 0;
-  for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
-    const Pose& X = out.X_W[i + shift];
-    out.axis_point[i] = X.translation();
-    out.axis_direction[i] = X.linear().col(2);
+  // Without a tool the TCP is the flange (the product with the identity is skipped).
+  out.X_W[kDof + 1] =
+      model.toolIsFlange() ? out.X_W[kDof] : composed(out.X_W[kDof], model.toolFrame());
+}
+
+}  // namespace
+
+void computeLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out) {
+  if (!model.hasDh()) {
+    computeGeneralLinkFrames(model, q, out);
+  } else if (model.convention() == DhConvention::Modified) {
+    computeDhLinkFrames<DhConvention::Modified>(model, q, out);
+  } else {
+    computeDhLinkFrames<DhConvention::Standard>(model, q, out);
   }
 }
 

@@ -94,10 +94,6 @@ double PlanSamples::time(size_t i) const {
   return plan_->sample_times.time(i);
 }
 
-int PlanSamples::stage(size_t i) const {
-  return slotOf(i).stages[i % kChunk];
-}
-
 void PlanSamples::evaluateInto(const SampleTimes::Entry& entry, TrajectorySample& s) const {
   s.t = entry.t;
   s.segment = entry.segment;
@@ -126,10 +122,8 @@ double PlanSamples::gripperAt(size_t i) const {
   return plan_->gripper_timeline.closedAt(plan_->sample_times.time(i));
 }
 
-const PlanSamples::Slot& PlanSamples::slotOf(size_t i) const {
-  const size_t chunk = i / kChunk;
+const PlanSamples::Slot& PlanSamples::fill(size_t chunk) const {
   Slot& slot = slots_[chunk % kSlots];
-  if (slot.chunk == chunk) return slot;
   const GripperTimeline& timeline = plan_->gripper_timeline;
   const RobotModel& model = plan_->task.robot;
   const size_t begin = chunk * kChunk;
@@ -155,18 +149,6 @@ const PlanSamples::Slot& PlanSamples::slotOf(size_t i) const {
   });
   slot.chunk = chunk;
   return slot;
-}
-
-const TrajectorySample& PlanSamples::operator[](size_t i) const {
-  return slotOf(i).samples[i % kChunk];
-}
-
-double PlanSamples::gripper(size_t i) const {
-  return slotOf(i).gripper[i % kChunk];
-}
-
-double PlanSamples::manipulability(size_t i) const {
-  return slotOf(i).manipulability[i % kChunk];
 }
 
 std::vector<TrajectorySample> PlanSamples::gather(const std::vector<size_t>& indices) const {

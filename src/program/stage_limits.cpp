@@ -80,16 +80,21 @@ void StageLimitPass::run(const PlanSamples& samples, SampleRange range) {
   const Plan& plan = samples.plan();
   const RobotModel& model = plan.task.robot;
   std::vector<Stage>& stages = state_->stages;
+  int stage_before = -1;  // sample k - 1's stage, within the range
   for (size_t k = range.begin; k < range.end; ++k) {
-    const auto index = static_cast<size_t>(samples.stage(k));
+    const int stage_k = samples.stage(k);
+    // A stage's first sample is the boundary: its acceleration is the move before's end.
+    const bool first =
+        k == 0 || (k == range.begin ? samples.stage(k - 1) : stage_before) != stage_k;
+    stage_before = stage_k;
+    const auto index = static_cast<size_t>(stage_k);
     if (index >= stages.size() || index >= plan.steps.size()) continue;
     Stage& stage = stages[index];
     const Step& step = plan.steps[index];
     if (step.kind != StageKind::Ptp && step.kind != StageKind::Lin) continue;
-    // A stage's first sample is the boundary: its acceleration is the move before's end.
-    if (k == 0 || samples.stage(k - 1) != samples.stage(k)) continue;
+    if (first) continue;
     const Binding binding = bindingAt(model, samples, step, k);
-    const double t = samples.time(k);
+    const double t = samples[k].t;
     Binding& open = state_->open[index];
     if (binding.kind != Binding::Kind::None && binding == open) {
       stage.limited_by.back().to_s = t;

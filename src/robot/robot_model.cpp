@@ -120,6 +120,7 @@ void dhToChain(DhConvention convention, std::vector<JointSpec>& joints, Pose& X_
 }
 
 RobotModel::RobotModel(RobotSpec spec) : spec_(std::move(spec)) {
+  tool_is_flange_ = spec_.X_FT.matrix() == Eigen::Matrix4d::Identity();
   const bool dh = spec_.form == ChainForm::Dh;
   if (dh) dhToChain(spec_.convention, spec_.joints, spec_.X_6F);
   for (size_t i = 0; i < spec_.joints.size() && i < packed_.size(); ++i) {

@@ -89,14 +89,14 @@ class PlanSamples {
   size_t size() const;
   bool empty() const { return size() == 0; }
   /// @pre i < size()
-  const TrajectorySample& operator[](size_t i) const;
+  const TrajectorySample& operator[](size_t i) const { return slotOf(i).samples[i % kChunk]; }
   const TrajectorySample& front() const { return (*this)[0]; }
   const TrajectorySample& back() const { return (*this)[size() - 1]; }
   double time(size_t i) const;
-  int stage(size_t i) const;
-  double gripper(size_t i) const;
+  int stage(size_t i) const { return slotOf(i).stages[i % kChunk]; }
+  double gripper(size_t i) const { return slotOf(i).gripper[i % kChunk]; }
   /// |det J| [m^3]. @pre constructed with Manipulability::Kept
-  double manipulability(size_t i) const;
+  double manipulability(size_t i) const { return slotOf(i).manipulability[i % kChunk]; }
 
   /// Sample i (or its gripper) evaluated on its own, past the cache: for a few samples far
   /// apart (a thinned plan, the end of a stage).
@@ -121,7 +121,13 @@ class PlanSamples {
     std::vector<int> stages;
     std::vector<double> manipulability;
   };
-  const Slot& slotOf(size_t i) const;
+  /// The slot holding sample i's chunk: a hit is read inline, a miss fills the slot.
+  const Slot& slotOf(size_t i) const {
+    const size_t chunk = i / kChunk;
+    const Slot& slot = slots_[chunk % kSlots];
+    return slot.chunk == chunk ? slot : fill(chunk);
+  }
+  const Slot& fill(size_t chunk) const;
   void evaluateInto(const SampleTimes::Entry& entry, TrajectorySample& s) const;
   const Plan* plan_;
   bool keep_manipulability_;

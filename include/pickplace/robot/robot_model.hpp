@@ -134,6 +134,8 @@ class RobotModel {
   const JointLimits& limits(int i) const { return joint(i).limits; }
   const Pose& baseFrame() const { return spec_.X_WB; }  ///< X_WB
   const Pose& toolFrame() const { return spec_.X_FT; }  ///< X_FT
+  /// True when X_FT is exactly the identity (no tool: the TCP at the flange).
+  bool toolIsFlange() const { return tool_is_flange_; }
   const std::map<std::string, JointVector>& namedPoses() const { return spec_.named_poses; }
   JointVector home() const { return spec_.named_poses.at("home"); }
   const RobotSpec& spec() const { return spec_; }
@@ -174,6 +176,7 @@ class RobotModel {
   std::array<PackedRow, kDof> packed_{};
   std::array<PackedJoint, kDof> packed_joints_{};
   double chain_length_ = 0, reach_bound_ = 0;
+  bool tool_is_flange_ = false;
 };
 
 /// The DH rows of a spec as a general chain (ChainJoint per joint and X_6F): the same FK to
