@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,26 +34,51 @@ std::string label(const RobotModel& model, const Binding& b) {
   return fmt::format("{} {}", joint, quantity);
 }
 
+/// A stage's limits as its samples are compared with them: per joint the velocity,
+/// acceleration and jerk limits its step scales to (infinite where a limit does not apply or
+/// is not set: it never binds).
+struct StageBounds {
+  std::array<double, kDof> velocity{}, acceleration{}, jerk{};
+  bool line = false;
+};
+
+StageBounds boundsOf(const RobotModel& model, const Step& step) {
+  constexpr double kNever = std::numeric_limits<double>::infinity();
+  const auto usable = [](double limit) {
+    return limit > 0 && std::isfinite(limit) ? limit : kNever;
+  };
+  StageBounds b;
+  b.line = step.kind == StageKind::Lin;
+  const double scale = b.line ? 1.0 : step.joint.speed;
+  const bool jerk = !b.line && step.joint.profile == ProfileType::SCurve;
+  for (int i = 0; i < kDof; ++i) {
+    const JointLimits& l = model.limits(i);
+    const auto k = static_cast<size_t>(i);
+    b.velocity[k] = usable(l.max_velocity * scale);
+    b.acceleration[k] = usable(l.max_acceleration * scale * scale);
+    b.jerk[k] = jerk ? usable(l.max_jerk * scale * scale * scale) : kNever;
+  }
+  return b;
+}
+
 /// The binding limit at sample k of a stage planned by `step` (Kind::None: none binds).
-Binding bindingAt(const RobotModel& model, const PlanSamples& samples, const Step& step, size_t k) {
+Binding bindingAt(const PlanSamples& samples, const Step& step, const StageBounds& bounds,
+                  size_t k) {
   const TrajectorySample& s = samples[k];
-  const bool line = step.kind == StageKind::Lin;
-  const double scale = line ? 1.0 : step.joint.speed;
-  const bool jerk = !line && step.joint.profile == ProfileType::SCurve;
   double best = kBinds;
   Binding binding;
+  // An infinite limit gives 0 (or NaN for an infinite value): never at least kBinds.
   auto consider = [&](double value, double limit, int joint, Binding::Kind kind) {
-    if (!(limit > 0) || !std::isfinite(limit)) return;
     const double fraction = std::abs(value) / limit;
     if (fraction >= best) best = fraction, binding = {kind, joint};
   };
   for (int i = 0; i < kDof; ++i) {
-    const JointLimits& l = model.limits(i);
-    consider(s.qd[i], l.max_velocity * scale, i, Binding::Kind::Velocity);
-    consider(s.qdd[i], l.max_acceleration * scale * scale, i, Binding::Kind::Acceleration);
-    if (jerk) consider(s.qddd[i], l.max_jerk * scale * scale * scale, i, Binding::Kind::Jerk);
+    const auto k_i = static_cast<size_t>(i);
+    consider(s.qd[i], bounds.velocity[k_i], i, Binding::Kind::Velocity);
+    consider(s.qdd[i], bounds.acceleration[k_i], i, Binding::Kind::Acceleration);
+    consider(s.qddd[i], bounds.jerk[k_i], i, Binding::Kind::Jerk);
   }
-  if (line && binding.kind == Binding::Kind::None) {
+  if (bounds.line && binding.kind == Binding::Kind::None) {
     // The TCP speed over the step into this sample (a line's cruise is straight and uniform).
     const TrajectorySample& before = samples[k - 1];
     const double dt = s.t - before.t;
@@ -81,6 +108,8 @@ void StageLimitPass::run(const PlanSamples& samples, SampleRange range) {
   const RobotModel& model = plan.task.robot;
   std::vector<Stage>& stages = state_->stages;
   int stage_before = -1;  // sample k - 1's stage, within the range
+  int bounds_stage = -1;  // the stage `bounds` are of
+  StageBounds bounds;
   for (size_t k = range.begin; k < range.end; ++k) {
     const int stage_k = samples.stage(k);
     // A stage's first sample is the boundary: its acceleration is the move before's end.
@@ -93,7 +122,11 @@ void StageLimitPass::run(const PlanSamples& samples, SampleRange range) {
     const Step& step = plan.steps[index];
     if (step.kind != StageKind::Ptp && step.kind != StageKind::Lin) continue;
     if (first) continue;
-    const Binding binding = bindingAt(model, samples, step, k);
+    if (bounds_stage != stage_k) {
+      bounds = boundsOf(model, step);
+      bounds_stage = stage_k;
+    }
+    const Binding binding = bindingAt(samples, step, bounds, k);
     const double t = samples[k].t;
     Binding& open = state_->open[index];
     if (binding.kind != Binding::Kind::None && binding == open) {

@@ -111,7 +111,9 @@ void expectLeverArmsBoundTheMotion(const std::string& robot_name) {
 /// Along q + tau rate, tau in [0, h], the arm's joint origins, the flange and the held box's
 /// centre travel no farther than A h + B h^2 / 2 (their path lengths, summed over 400 steps):
 /// over long moves of every joint the lever arms grow (a folded arm unfolding), which the B
-/// term bounds. The largest travel over its bound comes close to 1.
+/// term bounds. The largest travel over its bound comes close to 1. And a look's span for a
+/// margin d (CurveCover::span, the parameter it covers on either side) keeps every point within
+/// d on both sides: where the lever arms grow, a span from A alone (d / A) would not.
 void expectPointsTravelWithinTheBound(const std::string& robot_name) {
   TaskFile task = cellWithTool(robot_name);
   const RobotModel& robot = task.robot;
@@ -130,25 +132,33 @@ void expectPointsTravelWithinTheBound(const std::string& robot_name) {
     out.push_back(frames.tcp() * held.X_TO * box_centre_in_G);
     return out;
   };
-  double closest = 0;
+  // Each point's path length along q + tau rate, tau in [0, h].
+  auto travelAlong = [&](const JointVector& q, const JointVector& rate, double h) {
+    constexpr int kSteps = 400;
+    std::vector<Vector3> before = points(q);
+    std::vector<double> travel(before.size(), 0.0);
+    for (int step = 1; step <= kSteps; ++step) {
+      const std::vector<Vector3> now = points(q + (h * step / kSteps) * rate);
+      for (size_t k = 0; k < now.size(); ++k) travel[k] += (now[k] - before[k]).norm();
+      before = now;
+    }
+    return travel;
+  };
+  double closest = 0, closest_span = 0;
   for (int trial = 0; trial < test::caseCount(20000); ++trial) {
     JointVector q, rate;
     for (int i = 0; i < kDof; ++i) {
       q[i] = robot.limits(i).min + zero_one(rng) * (robot.limits(i).max - robot.limits(i).min);
       rate[i] = unit(rng);
     }
+    // A third of the trials turn the base and the elbow alone, fast: the arm sweeping round
+    // while it unfolds or folds, where the lever arm of the first joint grows most.
+    if (trial % 3 == 1) rate = JointVector{3 * unit(rng), 0, 3 * unit(rng), 0, 0, 0};
     JointVector lever;
     validity.look(q, std::numeric_limits<double>::infinity(), lever);
     const CurveCover cover(validity, rate);
     for (const double h : {0.1, 0.5, 1.5}) {
-      constexpr int kSteps = 400;
-      std::vector<Vector3> before = points(q);
-      std::vector<double> travel(before.size(), 0.0);
-      for (int step = 1; step <= kSteps; ++step) {
-        const std::vector<Vector3> now = points(q + (h * step / kSteps) * rate);
-        for (size_t k = 0; k < now.size(); ++k) travel[k] += (now[k] - before[k]).norm();
-        before = now;
-      }
+      const std::vector<double> travel = travelAlong(q, rate, h);
       const double bound = cover.rateAt(lever) * h + cover.growth() * h * h / 2;
       for (size_t k = 0; k < travel.size(); ++k) {
         ASSERT_LE(travel[k], bound + 1e-12)
@@ -156,9 +166,23 @@ void expectPointsTravelWithinTheBound(const std::string& robot_name) {
         closest = std::max(closest, travel[k] / bound);
       }
     }
+    if (trial % 3 != 1) continue;  // the spans on the base-and-elbow trials
+    for (const double margin : {0.05, 0.3, 1.0}) {
+      const double h = cover.span(margin, cover.rateAt(lever));
+      ASSERT_GE(h, margin / cover.speed() * (1 - 1e-15)) << robot_name << " trial " << trial;
+      for (const double side : {1.0, -1.0}) {
+        for (const double travel : travelAlong(q, side * rate, h)) {
+          ASSERT_LE(travel, margin + 1e-12)
+              << robot_name << " trial " << trial << " margin " << margin << " side " << side;
+          closest_span = std::max(closest_span, travel / margin);
+        }
+      }
+    }
   }
-  std::printf("%s: the travel up to %.3f of its bound\n", robot_name.c_str(), closest);
+  std::printf("%s: the travel up to %.3f of its bound, within a span up to %.3f of its margin\n",
+              robot_name.c_str(), closest, closest_span);
   EXPECT_GT(closest, 0.7);
+  EXPECT_GT(closest_span, 0.7);
 }
 
 TEST(LeverArms, BoundHowFarPointsTravelOnSeed6r) {
