@@ -226,7 +226,7 @@ void computeGeneralLinkFrames(const RobotModel& model, const JointVector& q, Lin
 
 // The DH path, one convention throughout: each axis is read off its frame as the chain passes
 // it (frame i's z in the standard convention, frame i+1's in the modified one).
-template <DhConvention kConvention>
+template <DhConvention kConvention, bool kEveryFrame = true>
 void computeDhLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out) {
   constexpr bool kModified = kConvention == DhConvention::Modified;
   out.prismatic = {};
@@ -245,7 +245,15 @@ void computeDhLinkFrames(const RobotModel& model, const JointVector& q, LinkFram
       out.axis_point[i] = p;
       out.axis_direction[i] = R.col(2);
     }
-    Pose& X = out.X_W[i + 1];
+    if constexpr (kEveryFrame) {
+      Pose& X = out.X_W[i + 1];
+      X.linear() = R;
+      X.translation() = p;
+      X.makeAffine();
+    }
+  }
+  if constexpr (!kEveryFrame) {
+    Pose& X = out.X_W[kDof];
     X.linear() = R;
     X.translation() = p;
     X.makeAffine();
@@ -264,6 +272,16 @@ void computeLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames
     computeDhLinkFrames<DhConvention::Modified>(model, q, out);
   } else {
     computeDhLinkFrames<DhConvention::Standard>(model, q, out);
+  }
+}
+
+void computeAxesAndTcp(const RobotModel& model, const JointVector& q, LinkFrames& out) {
+  if (!model.hasDh()) {
+    computeGeneralLinkFrames(model, q, out);
+  } else if (model.convention() == DhConvention::Modified) {
+    computeDhLinkFrames<DhConvention::Modified, false>(model, q, out);
+  } else {
+    computeDhLinkFrames<DhConvention::Standard, false>(model, q, out);
   }
 }
 

@@ -140,7 +140,7 @@ const PlanSamples::Slot& PlanSamples::fill(size_t chunk) const {
     evaluateInto(entry, s);
     slot.stages[at] = entry.stage;
     // The link frames give the TCP and the Jacobian at once.
-    computeLinkFrames(model, s.q, frames);
+    computeAxesAndTcp(model, s.q, frames);
     s.X_WT = frames.tcp();
     if (keep_manipulability_) slot.manipulability[at] = std::abs(jacobianDeterminant(frames));
     // The samples are in time order: the last gripper action done moves forward only.

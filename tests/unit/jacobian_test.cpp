@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 #include "pickplace/core/rotation.hpp"
 #include "pickplace/core/units.hpp"
@@ -100,6 +101,44 @@ TEST(LinkFrames, TcpAndFlangeAgreeWithFk) {
     const Vector3 offset = frames.tcp().translation() - frames.flange().translation();
     EXPECT_NEAR(offset.dot(frames.flange().linear().col(2)), 0.04, 1e-12);
   }
+}
+
+/// computeAxesAndTcp gives the same axes, flange and TCP as computeLinkFrames, to the bit: for
+/// both DH conventions (seed6r modified, ur5e standard) and a general chain, with a tool and
+/// without one (where the TCP is the flange itself).
+TEST(LinkFrames, AxesAndTcpAreThoseOfAllTheFrames) {
+  const Pose tool = poseFromXyzRpy(Vector3(0.01, -0.02, 0.04), {0.1, 0.2, 0.3});
+  std::vector<RobotModel> models;
+  for (const char* name : {"seed6r", "ur5e"}) {
+    const RobotModel bare = test::robot(name);
+    models.push_back(bare);
+    models.push_back(*bare.withFrames(Pose::Identity(), tool));
+    RobotSpec chain = bare.spec();  // its chain is filled for DH models too
+    chain.form = ChainForm::General;
+    models.push_back(*RobotModel::create(chain));
+  }
+  std::mt19937_64 rng(11);
+  for (const RobotModel& model : models) {
+    for (int n = 0; n < 200; ++n) {
+      const JointVector q = test::randomConfiguration(model, rng);
+      const LinkFrames all = linkFrames(model, q);
+      LinkFrames some;
+      computeAxesAndTcp(model, q, some);
+      ASSERT_EQ(some.tcp().matrix(), all.tcp().matrix()) << model.name();
+      ASSERT_EQ(some.flange().matrix(), all.flange().matrix()) << model.name();
+      for (size_t i = 0; i < static_cast<size_t>(kDof); ++i) {
+        ASSERT_EQ(some.axis_point[i], all.axis_point[i]) << model.name() << " axis " << i;
+        ASSERT_EQ(some.axis_direction[i], all.axis_direction[i]) << model.name() << " axis " << i;
+        ASSERT_EQ(some.prismatic[i], all.prismatic[i]);
+      }
+      ASSERT_EQ(jacobianDeterminant(some), jacobianDeterminant(all)) << model.name();
+      if (model.toolIsFlange()) {
+        ASSERT_EQ(all.tcp().matrix(), all.flange().matrix());
+      }
+    }
+  }
+  EXPECT_TRUE(models[0].toolIsFlange());
+  EXPECT_FALSE(models[1].toolIsFlange());
 }
 
 }  // namespace

@@ -41,6 +41,9 @@ Pose chainPose(const RobotModel& model, const JointVector& q);
 
 void computeLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out);
 LinkFrames linkFrames(const RobotModel& model, const JointVector& q);
+/// Of the link frames only what the Jacobian and the TCP need: the axes, the flange and the TCP
+/// (X_W[1 .. kDof - 1] are left as they were; the same numbers as computeLinkFrames').
+void computeAxesAndTcp(const RobotModel& model, const JointVector& q, LinkFrames& out);
 
 /// Geometric Jacobian of the TCP in the world frame: [v; w] = J qd.
 Jacobian jacobian(const RobotModel& model, const JointVector& q);
