@@ -226,7 +226,7 @@ void computeGeneralLinkFrames(const RobotModel& model, const JointVector& q, Lin
 
 // The DH path, one convention throughout: each axis is read off its frame as the chain passes
 // it (frame i's z in the standard convention, frame i+1's in the modified one).
-template <DhConvention kConvention, bool kEveryFrame = true>
+template <DhConvention kConvention, bool kEveryFrame>
 void computeDhLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out) {
   constexpr bool kModified = kConvention == DhConvention::Modified;
   out.prismatic = {};
@@ -263,26 +263,26 @@ void computeDhLinkFrames(const RobotModel& model, const JointVector& q, LinkFram
       model.toolIsFlange() ? out.X_W[kDof] : composed(out.X_W[kDof], model.toolFrame());
 }
 
-}  // namespace
-
-void computeLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out) {
+// The model's own path: a general chain computes every frame either way.
+template <bool kEveryFrame>
+void computeFrames(const RobotModel& model, const JointVector& q, LinkFrames& out) {
   if (!model.hasDh()) {
     computeGeneralLinkFrames(model, q, out);
   } else if (model.convention() == DhConvention::Modified) {
-    computeDhLinkFrames<DhConvention::Modified>(model, q, out);
+    computeDhLinkFrames<DhConvention::Modified, kEveryFrame>(model, q, out);
   } else {
-    computeDhLinkFrames<DhConvention::Standard>(model, q, out);
+    computeDhLinkFrames<DhConvention::Standard, kEveryFrame>(model, q, out);
   }
 }
 
+}  // namespace
+
+void computeLinkFrames(const RobotModel& model, const JointVector& q, LinkFrames& out) {
+  computeFrames<true>(model, q, out);
+}
+
 void computeAxesAndTcp(const RobotModel& model, const JointVector& q, LinkFrames& out) {
-  if (!model.hasDh()) {
-    computeGeneralLinkFrames(model, q, out);
-  } else if (model.convention() == DhConvention::Modified) {
-    computeDhLinkFrames<DhConvention::Modified, false>(model, q, out);
-  } else {
-    computeDhLinkFrames<DhConvention::Standard, false>(model, q, out);
-  }
+  computeFrames<false>(model, q, out);
 }
 
 LinkFrames linkFrames(const RobotModel& model, const JointVector& q) {

@@ -107,21 +107,17 @@ void StageLimitPass::run(const PlanSamples& samples, SampleRange range) {
   const Plan& plan = samples.plan();
   const RobotModel& model = plan.task.robot;
   std::vector<Stage>& stages = state_->stages;
-  int stage_before = -1;  // sample k - 1's stage, within the range
   int bounds_stage = -1;  // the stage `bounds` are of
   StageBounds bounds;
   for (size_t k = range.begin; k < range.end; ++k) {
     const int stage_k = samples.stage(k);
-    // A stage's first sample is the boundary: its acceleration is the move before's end.
-    const bool first =
-        k == 0 || (k == range.begin ? samples.stage(k - 1) : stage_before) != stage_k;
-    stage_before = stage_k;
     const auto index = static_cast<size_t>(stage_k);
     if (index >= stages.size() || index >= plan.steps.size()) continue;
     Stage& stage = stages[index];
     const Step& step = plan.steps[index];
     if (step.kind != StageKind::Ptp && step.kind != StageKind::Lin) continue;
-    if (first) continue;
+    // A stage's first sample is the boundary: its acceleration is the move before's end.
+    if (k == 0 || samples.stage(k - 1) != stage_k) continue;
     if (bounds_stage != stage_k) {
       bounds = boundsOf(model, step);
       bounds_stage = stage_k;
