@@ -31,9 +31,11 @@ test: build format-check
 	$(MAKE) test-asan
 	$(MAKE) fuzz FUZZ_SECONDS=5
 
+# ASan + UBSan at -O1 with assertions on (a Debug build with its -O0 raised): at -O0 nothing of
+# Eigen is inlined and the sanitised tests took ten times as long (2032 s against 199 s).
 test-asan: setup
-	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPICKPLACE_SANITIZE=ON \
-	  -DPICKPLACE_BUILD_APPS=OFF
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
+	  -DPICKPLACE_SANITIZE=ON -DPICKPLACE_BUILD_APPS=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS) --target unit_tests
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS) -L unit
