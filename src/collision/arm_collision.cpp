@@ -11,7 +11,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <utility>
 
 #include "convex_pair.hpp"
@@ -228,6 +230,12 @@ double boundGap(const Vector3& a, const Vector3& b, double r, const Solid& solid
   const Vector3 lo = a_C.cwiseMin(b_C) - Vector3::Constant(r);
   const Vector3 hi = a_C.cwiseMax(b_C) + Vector3::Constant(r);
   return (lo - solid.half).cwiseMax(-solid.half - hi).cwiseMax(0.0).norm();
+}
+
+/// A new checker's layout id: 1, 2, ... (an address could be reused by the next checker).
+std::uint64_t nextLayoutId() {
+  static std::atomic<std::uint64_t> last{0};
+  return ++last;
 }
 
 }  // namespace
@@ -498,6 +506,8 @@ struct ArmCollisionChecker::Impl {
   fcl::DistanceRequestd distance_request;   ///< unsigned: negative when they intersect
   fcl::DistanceRequestd depth_request;      ///< signed: GJK + EPA, the least translation
   fcl::CollisionRequestd contact_request{16, true};
+  /// Which checker laid out a thread's parts last (check): unique over the process, never 0.
+  const std::uint64_t layout_id = nextLayoutId();
   size_t static_parts = 0;         ///< the parts before the held object (layOutSlots)
   std::vector<int> slot_pieces;    ///< the pieces among them, in order
   std::vector<double> slot_reach;  ///< m, theirs
@@ -759,29 +769,35 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
 
   // The parts at this configuration: the link pieces, the tool's solids, the held object.
   // Per thread, not per call: 32 parts are 11 kB, and laying them out each check cost a fifth
-  // of it (measured). Every field a check reads is written first.
+  // of it (measured). Every field a check reads is written first. The fields that are the
+  // same at every configuration (a part's kind, index, radius, FCL shape) are written only when
+  // the parts were last laid out by another checker: a router alternates two at most.
   thread_local std::array<Impl::Part, Impl::kMaxParts> parts;
+  thread_local std::uint64_t parts_laid_out_by = 0;  // an Impl's layout_id; 0: none
+  const bool constant_fields_kept = parts_laid_out_by == m.layout_id;
+  parts_laid_out_by = m.layout_id;
   size_t count = 0;
   const auto& pieces = m.model.pieces();
   for (const int k : m.slot_pieces) {
     const ArmPiece& piece = pieces[static_cast<size_t>(k)];
     Impl::Part& part = parts[count++];
+    part.a = p[static_cast<size_t>(piece.from)];
+    part.b = p[static_cast<size_t>(piece.to)];
+    part.shape.a = part.a;
+    part.shape.b = part.b;
+    if (constant_fields_kept) continue;
     part.urdf_shape = -1;
     part.id = {ArmPart::Kind::Link, piece.link};
     part.link = piece.link;
     part.piece = k;
     part.flange_end = piece.flange_end;
     part.base_mount = piece.base_mount;
-    part.a = p[static_cast<size_t>(piece.from)];
-    part.b = p[static_cast<size_t>(piece.to)];
     part.bound = piece.radius;
     part.geometry = m.shapes[static_cast<size_t>(k)].get();
     part.primitive = true;
     part.cylinder = false;
     part.shape.kind = piece.shape == ArmPiece::Shape::Capsule ? convex::Primitive::Kind::Capsule
                                                               : convex::Primitive::Kind::Cylinder;
-    part.shape.a = part.a;
-    part.shape.b = part.b;
     part.shape.radius = piece.radius;
     part.shape.X_WC = nullptr;
     part.shape.half = Vector3::Constant(piece.radius);
@@ -791,23 +807,25 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   for (size_t s = 0; s < m.link_shapes.shapes.size() && count < Impl::kMaxParts; ++s) {
     const LinkCollisionShape& shape = m.link_shapes.shapes[s];
     Impl::Part& part = parts[count++];
-    part.id = {ArmPart::Kind::Link, shape.link};
-    part.link = shape.link;
-    part.piece = -1;
-    part.urdf_shape = static_cast<int>(s);
-    part.flange_end = shape.link == kDof;
-    part.base_mount = shape.link == 0;
     part.X_WC = shapeInWorld(frames, shape);
     part.a = part.b = part.X_WC.translation();
-    part.bound = boundingRadius(shape);
-    part.half = shape.kind == LinkCollisionShape::Kind::Box
-                    ? Vector3(shape.size / 2)
-                    : Vector3(shape.radius, shape.radius,
-                              shape.kind == LinkCollisionShape::Kind::Sphere ? shape.radius
-                                                                             : shape.length / 2);
-    part.cylinder = shape.kind == LinkCollisionShape::Kind::Cylinder;
-    part.primitive = true;
-    part.geometry = m.link_geometry[s].get();
+    if (!constant_fields_kept) {
+      part.id = {ArmPart::Kind::Link, shape.link};
+      part.link = shape.link;
+      part.piece = -1;
+      part.urdf_shape = static_cast<int>(s);
+      part.flange_end = shape.link == kDof;
+      part.base_mount = shape.link == 0;
+      part.bound = boundingRadius(shape);
+      part.half = shape.kind == LinkCollisionShape::Kind::Box
+                      ? Vector3(shape.size / 2)
+                      : Vector3(shape.radius, shape.radius,
+                                shape.kind == LinkCollisionShape::Kind::Sphere ? shape.radius
+                                                                               : shape.length / 2);
+      part.cylinder = shape.kind == LinkCollisionShape::Kind::Cylinder;
+      part.primitive = true;
+      part.geometry = m.link_geometry[s].get();
+    }
     part.shape = solidPrimitive(part.X_WC, part.half, part.cylinder,
                                 shape.kind == LinkCollisionShape::Kind::Sphere);
   }
@@ -815,19 +833,21 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
   for (size_t s = 0; s < m.tool_solids.size() && count < Impl::kMaxParts; ++s) {
     const Solid& solid = m.tool_solids[s];
     Impl::Part& part = parts[count++];
-    part.id = {ArmPart::Kind::Tool, static_cast<int>(s)};
-    part.link = kDof;
-    part.piece = -1;
-    part.urdf_shape = -1;
-    part.flange_end = true;
-    part.base_mount = false;
     part.X_WC = X_WF * m.tool.shapes[s].at(query.gripper_closed);
     part.a = part.b = part.X_WC.translation();
-    part.half = solid.half;
-    part.bound = solid.bound;
-    part.cylinder = solid.cylinder;
-    part.primitive = true;
-    part.geometry = solid.geometry.get();
+    if (!constant_fields_kept) {
+      part.id = {ArmPart::Kind::Tool, static_cast<int>(s)};
+      part.link = kDof;
+      part.piece = -1;
+      part.urdf_shape = -1;
+      part.flange_end = true;
+      part.base_mount = false;
+      part.half = solid.half;
+      part.bound = solid.bound;
+      part.cylinder = solid.cylinder;
+      part.primitive = true;
+      part.geometry = solid.geometry.get();
+    }
     part.shape = solidPrimitive(part.X_WC, part.half, part.cylinder, false);
   }
   if (query.held >= 0 && count < Impl::kMaxParts) {

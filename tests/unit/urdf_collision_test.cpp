@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "pickplace/collision/arm_collision.hpp"
@@ -97,6 +98,79 @@ TEST(UrdfCollision, TheCheckerUsesTheShapesOfTheLinksTheyCover) {
   const RobotModel capsules = *RobotModel::create(spec);
   const ArmCheckResult without = ArmCollisionChecker(capsules, std::nullopt, {box}).check(frames);
   EXPECT_EQ(link3(without), without.hits.end());
+}
+
+// Checkers keep their parts' constant fields in per-thread storage while the same checker asks
+// again: two of different models asked in turn (URDF shapes on one, tool solids on the other)
+// must answer each configuration as each answers it alone.
+TEST(UrdfCollision, TwoCheckersInTurnAnswerAsEachAlone) {
+  const RobotModel urdf = armFixed();
+  const RobotModel seed6r = test::robot("seed6r");
+  Cell cell;
+  cell.table_z = -0.05;
+  ObjectSpec box;
+  box.name = "box";
+  box.size = Vector3(0.08, 0.08, 0.1);
+  box.X_WG = Pose(Eigen::Translation3d(0.2, 0.1, 0.05)) *
+             Pose(Eigen::AngleAxisd(kPi, Vector3::UnitX()));  // z down into the box
+  cell.objects = {box};
+  ToolGeometry tool;
+  ToolShape body{.name = "body", .shape = ToolShape::Shape::Box, .size = {0.03, 0.06, 0.03}};
+  body.X_FS.translation() = Vector3(0, 0, 0.015);
+  ToolShape finger{.name = "finger", .shape = ToolShape::Shape::Box, .size = {0.01, 0.01, 0.04}};
+  finger.X_FS.translation() = Vector3(0, 0.01, 0.05);
+  finger.open_offset = Vector3(0, 0.02, 0);
+  ToolShape pin{
+      .name = "pin", .shape = ToolShape::Shape::Cylinder, .radius = 0.005, .height = 0.05};
+  pin.X_FS.translation() = Vector3(0.02, 0, 0.04);
+  tool.shapes = {body, finger, pin};
+  const ArmCollisionChecker with_shapes(urdf, cell, {});
+  const ArmCollisionChecker with_tool(seed6r, cell, tool);
+
+  std::mt19937_64 rng(61);
+  constexpr size_t kConfigurations = 300;
+  std::vector<JointVector> q_urdf, q_seed6r;
+  for (size_t n = 0; n < kConfigurations; ++n) {
+    q_urdf.push_back(test::randomConfiguration(urdf, rng));
+    q_seed6r.push_back(test::randomConfiguration(seed6r, rng));
+  }
+  const auto ask = [](const ArmCollisionChecker& checker, const RobotModel& model,
+                      const JointVector& q, size_t n) {
+    ArmQuery query;
+    query.gripper_closed = static_cast<double>(n % 2);  // the fingers' poses change with it
+    return checker.check(linkFrames(model, q), query);
+  };
+  std::vector<ArmCheckResult> alone_urdf, alone_seed6r;
+  for (size_t n = 0; n < kConfigurations; ++n)
+    alone_urdf.push_back(ask(with_shapes, urdf, q_urdf[n], n));
+  for (size_t n = 0; n < kConfigurations; ++n)
+    alone_seed6r.push_back(ask(with_tool, seed6r, q_seed6r[n], n));
+
+  const auto expectSame = [](const ArmCheckResult& turn, const ArmCheckResult& alone, size_t n) {
+    ASSERT_EQ(turn.hits.size(), alone.hits.size()) << "configuration " << n;
+    for (size_t h = 0; h < turn.hits.size(); ++h) {
+      EXPECT_TRUE(turn.hits[h].part == alone.hits[h].part &&
+                  turn.hits[h].body == alone.hits[h].body)
+          << "configuration " << n << ", hit " << h;
+      EXPECT_EQ(turn.hits[h].penetration, alone.hits[h].penetration) << "configuration " << n;
+    }
+    EXPECT_EQ(turn.clearance, alone.clearance) << "configuration " << n;
+    EXPECT_EQ(turn.self_clearance, alone.self_clearance) << "configuration " << n;
+    EXPECT_EQ(turn.signed_clearance, alone.signed_clearance) << "configuration " << n;
+    EXPECT_EQ(turn.self_signed_clearance, alone.self_signed_clearance) << "configuration " << n;
+  };
+  size_t hits_urdf = 0, hits_seed6r = 0;
+  for (size_t n = 0; n < kConfigurations; ++n) {
+    expectSame(ask(with_shapes, urdf, q_urdf[n], n), alone_urdf[n], n);
+    expectSame(ask(with_tool, seed6r, q_seed6r[n], n), alone_seed6r[n], n);
+    hits_urdf += !alone_urdf[n].hits.empty();
+    hits_seed6r += !alone_seed6r[n].hits.empty();
+  }
+  // Both answer "collides" and "free" in the set, so a mixed-up part would show.
+  EXPECT_GT(hits_urdf, 10u);
+  EXPECT_LT(hits_urdf, kConfigurations - 10);
+  EXPECT_GT(hits_seed6r, 10u);
+  EXPECT_LT(hits_seed6r, kConfigurations - 10);
 }
 
 }  // namespace
