@@ -31,8 +31,8 @@ test: build format-check
 	$(MAKE) test-asan
 	$(MAKE) fuzz FUZZ_SECONDS=5
 
-# ASan + UBSan at -O1 with assertions on (a Debug build with its -O0 raised): at -O0 nothing of
-# Eigen is inlined and the sanitised tests took ten times as long (2032 s against 199 s).
+# ASan + UBSan at -O1 with assertions on (a Debug build with its -O0 raised): at -O0, with no
+# inlining, the sanitised tests took ten times as long (2032 s against 199 s).
 test-asan: setup
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
 	  -DPICKPLACE_SANITIZE=ON -DPICKPLACE_BUILD_APPS=OFF
