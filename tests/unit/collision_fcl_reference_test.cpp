@@ -567,7 +567,12 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
   constexpr int kConfigurationsPerCell = 50;
   const ArmCheckOptions options{.table_tolerance = 1e-6, .object_tolerance = 0.001};
   int with_hits = 0, clean = 0, compared_depths = 0, fcl_aborts = 0, epa_overruled = 0;
-  int mesh_depth_differences = 0, fcl_distance_overruled = 0;
+  int fcl_distance_overruled = 0;
+  // Mesh depths that differ: one per pair of a cell and FCL depth. A part the joints do not
+  // move (the base's piece) meets a mesh alike at every configuration of its cell: in the deep
+  // run one such pair, 1.0145 mm deep for FCL and within the 1 mm tolerance for ours, came 50
+  // times, once per configuration.
+  std::set<std::tuple<int, std::tuple<int, int, int, int>, double>> mesh_differences;
   for (int done = 0; done < cases;) {
     const RobotModel& robot = robots[static_cast<size_t>(done / kConfigurationsPerCell) % 3];
     double reach = 0;
@@ -614,7 +619,7 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
         if (!sampled) {
           // A mesh: both depths are FCL's deepest triangle contact (in two frames), not a least
           // translation, and there is no second opinion; counted, and rare.
-          ++mesh_depth_differences;
+          mesh_differences.insert({done / kConfigurationsPerCell, key, fcl_depth});
           continue;
         }
         EXPECT_NEAR(hit.penetration, *sampled, 1e-6 + 1e-3 * *sampled)
@@ -634,7 +639,7 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
           }
           // A mesh, within FCL's depth accuracy (2 %, as above) of the tolerance: counted.
           if (!sampled && ref.depth.at(key) <= 2e-5 + 1.02 * options.object_tolerance) {
-            ++mesh_depth_differences;
+            mesh_differences.insert({done / kConfigurationsPerCell, key, ref.depth.at(key)});
             continue;
           }
         }
@@ -692,6 +697,7 @@ TEST(CollisionFclReference, AgreesWithFclOnRandomCellsAndConfigurations) {
   RecordProperty("fcl_aborts", fcl_aborts);
   RecordProperty("epa_overruled", epa_overruled);
   EXPECT_LE(epa_overruled, cases / 10'000 + 1);  // rare, or the reference is not FCL's
+  const int mesh_depth_differences = static_cast<int>(mesh_differences.size());
   RecordProperty("mesh_depth_differences", mesh_depth_differences);
   EXPECT_LE(mesh_depth_differences, cases / 100'000 + 1);
   EXPECT_LE(fcl_aborts, cases / 10'000 + 1);  // rare, or the reference is not FCL's
