@@ -390,15 +390,62 @@ struct ArmCollisionChecker::Impl {
       slot_pieces.push_back(static_cast<int>(k));
       slot_reach.push_back(0.5 * piece.length + piece.radius);
       slots.push_back({piece.link, false, piece.flange_end});
+      Part& part = part_templates.emplace_back();
+      part.id = {ArmPart::Kind::Link, piece.link};
+      part.link = piece.link;
+      part.piece = static_cast<int>(k);
+      part.flange_end = piece.flange_end;
+      part.base_mount = piece.base_mount;
+      part.bound = piece.radius;
+      part.geometry = shapes[k].get();
+      part.primitive = true;
+      part.cylinder = false;
+      part.urdf_shape = -1;
+      part.shape.kind = piece.shape == ArmPiece::Shape::Capsule ? convex::Primitive::Kind::Capsule
+                                                                : convex::Primitive::Kind::Cylinder;
+      part.shape.radius = piece.radius;
+      part.shape.X_WC = nullptr;
+      part.shape.half = Vector3::Constant(piece.radius);
     }
-    for (const LinkCollisionShape& shape : link_shapes.shapes) {
-      if (slots.size() == kMaxParts) break;
+    // The URDF's collision shapes, as solids of their links: the base link's does not count
+    // against the table (its mount), the flange link's not against the gripped or held object.
+    for (size_t s = 0; s < link_shapes.shapes.size() && slots.size() < kMaxParts; ++s) {
+      const LinkCollisionShape& shape = link_shapes.shapes[s];
       slot_reach.push_back(boundingRadius(shape));
       slots.push_back({shape.link, false, shape.link == kDof});
+      Part& part = part_templates.emplace_back();
+      part.id = {ArmPart::Kind::Link, shape.link};
+      part.link = shape.link;
+      part.piece = -1;
+      part.urdf_shape = static_cast<int>(s);
+      part.flange_end = shape.link == kDof;
+      part.base_mount = shape.link == 0;
+      part.bound = boundingRadius(shape);
+      part.half = shape.kind == LinkCollisionShape::Kind::Box
+                      ? Vector3(shape.size / 2)
+                      : Vector3(shape.radius, shape.radius,
+                                shape.kind == LinkCollisionShape::Kind::Sphere ? shape.radius
+                                                                               : shape.length / 2);
+      part.cylinder = shape.kind == LinkCollisionShape::Kind::Cylinder;
+      part.primitive = true;
+      part.geometry = link_geometry[s].get();
     }
     for (size_t s = 0; s < tool_solids.size() && slots.size() < kMaxParts; ++s) {
-      slot_reach.push_back(tool_solids[s].bound);
+      const Solid& solid = tool_solids[s];
+      slot_reach.push_back(solid.bound);
       slots.push_back({kDof, true, true});
+      Part& part = part_templates.emplace_back();
+      part.id = {ArmPart::Kind::Tool, static_cast<int>(s)};
+      part.link = kDof;
+      part.piece = -1;
+      part.urdf_shape = -1;
+      part.flange_end = true;
+      part.base_mount = false;
+      part.half = solid.half;
+      part.bound = solid.bound;
+      part.cylinder = solid.cylinder;
+      part.primitive = true;
+      part.geometry = solid.geometry.get();
     }
     static_parts = slots.size();
     slots.push_back({kDof, true, true});  // the held object
@@ -508,7 +555,9 @@ struct ArmCollisionChecker::Impl {
   fcl::CollisionRequestd contact_request{16, true};
   /// Which checker laid out a thread's parts last (check): unique over the process, never 0.
   const std::uint64_t layout_id = nextLayoutId();
-  size_t static_parts = 0;         ///< the parts before the held object (layOutSlots)
+  size_t static_parts = 0;  ///< the parts before the held object (layOutSlots)
+  /// Those parts' fields that no configuration changes (kind, index, radius, FCL shape, box).
+  std::vector<Part> part_templates;
   std::vector<int> slot_pieces;    ///< the pieces among them, in order
   std::vector<double> slot_reach;  ///< m, theirs
   /// Part k is checked against parts self_others[self_from[k] .. self_from[k + 1]).
@@ -769,85 +818,36 @@ void ArmCollisionChecker::check(const LinkFrames& frames, const ArmQuery& query,
 
   // The parts at this configuration: the link pieces, the tool's solids, the held object.
   // Per thread, not per call: 32 parts are 11 kB, and laying them out each check cost a fifth
-  // of it (measured). Every field a check reads is written first. The fields that are the
-  // same at every configuration (a part's kind, index, radius, FCL shape) are written only when
-  // the parts were last laid out by another checker: a router alternates two at most.
+  // of it (measured). Every field a check reads is written first. The fields no configuration
+  // changes come from the checker's templates, copied only when another checker laid the parts
+  // out last in this thread (a router alternates two at most).
   thread_local std::array<Impl::Part, Impl::kMaxParts> parts;
   thread_local std::uint64_t parts_laid_out_by = 0;  // an Impl's layout_id; 0: none
-  const bool constant_fields_kept = parts_laid_out_by == m.layout_id;
-  parts_laid_out_by = m.layout_id;
+  if (parts_laid_out_by != m.layout_id) {
+    std::copy(m.part_templates.begin(), m.part_templates.end(), parts.begin());
+    parts_laid_out_by = m.layout_id;
+  }
   size_t count = 0;
   const auto& pieces = m.model.pieces();
   for (const int k : m.slot_pieces) {
     const ArmPiece& piece = pieces[static_cast<size_t>(k)];
     Impl::Part& part = parts[count++];
-    part.a = p[static_cast<size_t>(piece.from)];
-    part.b = p[static_cast<size_t>(piece.to)];
-    part.shape.a = part.a;
-    part.shape.b = part.b;
-    if (constant_fields_kept) continue;
-    part.urdf_shape = -1;
-    part.id = {ArmPart::Kind::Link, piece.link};
-    part.link = piece.link;
-    part.piece = k;
-    part.flange_end = piece.flange_end;
-    part.base_mount = piece.base_mount;
-    part.bound = piece.radius;
-    part.geometry = m.shapes[static_cast<size_t>(k)].get();
-    part.primitive = true;
-    part.cylinder = false;
-    part.shape.kind = piece.shape == ArmPiece::Shape::Capsule ? convex::Primitive::Kind::Capsule
-                                                              : convex::Primitive::Kind::Cylinder;
-    part.shape.radius = piece.radius;
-    part.shape.X_WC = nullptr;
-    part.shape.half = Vector3::Constant(piece.radius);
+    part.a = part.shape.a = p[static_cast<size_t>(piece.from)];
+    part.b = part.shape.b = p[static_cast<size_t>(piece.to)];
   }
-  // The URDF's collision shapes, as solids of their links: the base link's does not count
-  // against the table (its mount), the flange link's not against the gripped or held object.
   for (size_t s = 0; s < m.link_shapes.shapes.size() && count < Impl::kMaxParts; ++s) {
     const LinkCollisionShape& shape = m.link_shapes.shapes[s];
     Impl::Part& part = parts[count++];
     part.X_WC = shapeInWorld(frames, shape);
     part.a = part.b = part.X_WC.translation();
-    if (!constant_fields_kept) {
-      part.id = {ArmPart::Kind::Link, shape.link};
-      part.link = shape.link;
-      part.piece = -1;
-      part.urdf_shape = static_cast<int>(s);
-      part.flange_end = shape.link == kDof;
-      part.base_mount = shape.link == 0;
-      part.bound = boundingRadius(shape);
-      part.half = shape.kind == LinkCollisionShape::Kind::Box
-                      ? Vector3(shape.size / 2)
-                      : Vector3(shape.radius, shape.radius,
-                                shape.kind == LinkCollisionShape::Kind::Sphere ? shape.radius
-                                                                               : shape.length / 2);
-      part.cylinder = shape.kind == LinkCollisionShape::Kind::Cylinder;
-      part.primitive = true;
-      part.geometry = m.link_geometry[s].get();
-    }
     part.shape = solidPrimitive(part.X_WC, part.half, part.cylinder,
                                 shape.kind == LinkCollisionShape::Kind::Sphere);
   }
   const Pose& X_WF = frames.flange();
   for (size_t s = 0; s < m.tool_solids.size() && count < Impl::kMaxParts; ++s) {
-    const Solid& solid = m.tool_solids[s];
     Impl::Part& part = parts[count++];
     part.X_WC = X_WF * m.tool.shapes[s].at(query.gripper_closed);
     part.a = part.b = part.X_WC.translation();
-    if (!constant_fields_kept) {
-      part.id = {ArmPart::Kind::Tool, static_cast<int>(s)};
-      part.link = kDof;
-      part.piece = -1;
-      part.urdf_shape = -1;
-      part.flange_end = true;
-      part.base_mount = false;
-      part.half = solid.half;
-      part.bound = solid.bound;
-      part.cylinder = solid.cylinder;
-      part.primitive = true;
-      part.geometry = solid.geometry.get();
-    }
     part.shape = solidPrimitive(part.X_WC, part.half, part.cylinder, false);
   }
   if (query.held >= 0 && count < Impl::kMaxParts) {
